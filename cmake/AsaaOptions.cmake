@@ -1,0 +1,42 @@
+# Warnings, sanitizers and helpers shared by every target.
+
+function(asaa_target_defaults target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+    -Wnon-virtual-dtor -Wcast-align -Woverloaded-virtual)
+  if(ASAA_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+  if(ASAA_SANITIZE)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# asaa_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, registered with CTest.
+function(asaa_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ASAA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  asaa_target_defaults(${name})
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
+  if(T_LABELS)
+    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
+  endif()
+endfunction()
+
+# asaa_bench(NAME SOURCES ... LIBS ...): one Google Benchmark program (not a test).
+function(asaa_bench name)
+  if(NOT ASAA_BUILD_BENCHMARKS)
+    return()
+  endif()
+  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${B_SOURCES})
+  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE ASAA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  asaa_target_defaults(${name})
+endfunction()

@@ -1,0 +1,75 @@
+#pragma once
+// The vocabulary of parameter structs (Drake's Serialize pattern).
+//
+// Every parameter struct has one member template that visits each field:
+//
+//   struct SudParams {
+//     double eps1 = 1.0;  // weight of horizontal displacement (-)
+//     template <typename Archive>
+//     void Serialize(Archive* a) {
+//       a->Visit("eps1", &eps1, Check().AtLeast(0.0));
+//     }
+//   };
+//
+// The YAML loader, the dumper and `--set` are archives (outside core/); core/
+// only states names, defaults and constraints, so it stays free of I/O.
+
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace asaa {
+
+/// Constraint on one field: numeric bounds, allowed strings, required.
+struct Check {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;  // true: lo itself is not allowed
+  bool hi_open = false;  // true: hi itself is not allowed
+  bool required = false;  // key must be present in the file
+  std::vector<std::string> one_of;  // allowed values of a string field
+
+  Check& AtLeast(double v) { lo = v; lo_open = false; return *this; }
+  Check& Above(double v) { lo = v; lo_open = true; return *this; }
+  Check& AtMost(double v) { hi = v; hi_open = false; return *this; }
+  Check& Below(double v) { hi = v; hi_open = true; return *this; }
+  Check& In(double a, double b) { lo = a; hi = b; lo_open = hi_open = false; return *this; }
+  Check& Positive() { return Above(0.0); }
+  Check& NonNegative() { return AtLeast(0.0); }
+  Check& Required() { required = true; return *this; }
+  Check& OneOf(std::vector<std::string> values) { one_of = std::move(values); return *this; }
+
+  /// True when v satisfies the numeric bounds.
+  [[nodiscard]] bool Admits(double v) const {
+    if (!(v == v)) return false;  // NaN never admitted
+    if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+    if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+    return true;
+  }
+  [[nodiscard]] bool Bounded() const {
+    return lo != -std::numeric_limits<double>::infinity() ||
+           hi != std::numeric_limits<double>::infinity();
+  }
+  /// Human text for the bounds, e.g. "a number in (0, 5]".
+  [[nodiscard]] std::string Describe(const std::string& what) const {
+    if (!Bounded()) return what;
+    auto num = [](double v) {
+      std::string s = std::to_string(v);
+      // trim trailing zeros of std::to_string
+      if (s.find('.') != std::string::npos) {
+        while (!s.empty() && s.back() == '0') s.pop_back();
+        if (!s.empty() && s.back() == '.') s.pop_back();
+      }
+      return s;
+    };
+    const bool has_lo = lo != -std::numeric_limits<double>::infinity();
+    const bool has_hi = hi != std::numeric_limits<double>::infinity();
+    if (has_lo && has_hi)
+      return what + " in " + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+    if (has_lo) return what + (lo_open ? " > " : " >= ") + num(lo);
+    return what + (hi_open ? " < " : " <= ") + num(hi);
+  }
+};
+
+}  // namespace asaa

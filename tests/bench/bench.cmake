@@ -1,0 +1,1 @@
+# tests/bench/bench.cmake: asaa_test(...) / asaa_bench(...) entries

@@ -1,0 +1,1 @@
+# tests/core/avoid.cmake: asaa_test(...) / asaa_bench(...) entries

@@ -1,0 +1,1 @@
+# tests/core/sense.cmake: asaa_test(...) / asaa_bench(...) entries

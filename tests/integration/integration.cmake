@@ -1,0 +1,1 @@
+# tests/integration/integration.cmake: asaa_test(...) / asaa_bench(...) entries

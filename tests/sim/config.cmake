@@ -1,0 +1,1 @@
+# tests/sim/config.cmake: asaa_test(...) / asaa_bench(...) entries

@@ -1,0 +1,1 @@
+# tests/sim/physics.cmake: asaa_test(...) / asaa_bench(...) entries

@@ -1,0 +1,1 @@
+# tests/sim/sensors.cmake: asaa_test(...) / asaa_bench(...) entries

@@ -1,0 +1,2 @@
+# the `asaa` command line
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli.cmake)
