@@ -14,15 +14,16 @@ endfunction()
 asaa_core_library(asaa_core_base messages.cpp)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/sense.cmake)     # SUD, gaze, time sync, lifting, tracker
+include(${CMAKE_CURRENT_SOURCE_DIR}/map.cmake)       # local map, distance field
 include(${CMAKE_CURRENT_SOURCE_DIR}/avoid.cmake)     # map, EDF, primitives, planner, controllers
 include(${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cmake)  # the robot stack wired together
 
 add_library(asaa_core INTERFACE)
-target_link_libraries(asaa_core INTERFACE asaa_core_pipeline asaa_core_avoid asaa_core_sense asaa_core_base)
+target_link_libraries(asaa_core INTERFACE asaa_core_pipeline asaa_core_avoid asaa_core_map asaa_core_sense asaa_core_base)
 
 # write what asaa_core links, for the isolation test
 set(core_links "")
-foreach(lib asaa_core_base asaa_core_sense asaa_core_avoid asaa_core_pipeline)
+foreach(lib asaa_core_base asaa_core_sense asaa_core_map asaa_core_avoid asaa_core_pipeline)
   if(TARGET ${lib})
     get_target_property(type ${lib} TYPE)
     if(type STREQUAL "INTERFACE_LIBRARY")

@@ -1,4 +1,3 @@
-# core/pipeline.cmake: sources of asaa_core_pipeline, listed explicitly.
-# (placeholder until the first sources land)
-add_library(asaa_core_pipeline INTERFACE)
-target_link_libraries(asaa_core_pipeline INTERFACE asaa_core_base)
+# core/pipeline.cmake: the robot stack wired together.
+asaa_core_library(asaa_core_pipeline pipeline.cpp)
+target_link_libraries(asaa_core_pipeline PUBLIC asaa_core_sense asaa_core_map asaa_core_avoid asaa_core_base)

@@ -1,4 +1,7 @@
-# sim/loop.cmake: sources of asaa_sim_loop, listed explicitly.
-# (placeholder until the first sources land)
-add_library(asaa_sim_loop INTERFACE)
-target_link_libraries(asaa_sim_loop INTERFACE asaa_core_base)
+# sim/loop.cmake: asaa_sim_loop, the multi-rate closed loop and the metrics.
+add_library(asaa_sim_loop STATIC
+  ${CMAKE_CURRENT_LIST_DIR}/loop.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp)
+target_include_directories(asaa_sim_loop PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(asaa_sim_loop PUBLIC asaa_core asaa_sim_physics asaa_sim_sensors)
+asaa_target_defaults(asaa_sim_loop)

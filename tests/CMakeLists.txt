@@ -8,6 +8,7 @@ add_test(NAME core_isolation
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/sense.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/core/map.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/avoid.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/config.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/physics.cmake)

@@ -1,1 +1,11 @@
-# (placeholder until the first sources land)
+# tools/cli.cmake: the `asaa` executable (build/asaa). One source file per
+# command (cmd_<name>.cpp, declared in commands.hpp).
+add_executable(asaa
+  ${CMAKE_CURRENT_LIST_DIR}/main.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/config_kinds.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/cmd_config.cpp)
+target_include_directories(asaa PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(asaa PRIVATE asaa_config CLI11::CLI11)
+target_compile_definitions(asaa PRIVATE ASAA_GIT_REVISION="${ASAA_GIT_REVISION}")
+set_target_properties(asaa PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+asaa_target_defaults(asaa)

@@ -1,1 +1,34 @@
-# tests/sim/config.cmake: asaa_test(...) / asaa_bench(...) entries
+# tests/sim/config.cmake: the strict YAML archive and the `asaa config` command.
+asaa_test(config_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/config_test.cpp LIBS asaa_config)
+
+# the command line path: exit code 2 plus the exact file:line:col message
+set(ASAA_CONFIG_FIXTURES ${CMAKE_CURRENT_LIST_DIR}/../data/config)
+add_test(NAME cli_version COMMAND $<TARGET_FILE:asaa> --version)
+set_tests_properties(cli_version PROPERTIES PASS_REGULAR_EXPRESSION "^asaa [^\n]+")
+add_test(NAME cli_config_check_bad
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/bad_world.yaml --kind world)
+set_tests_properties(cli_config_check_bad PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: [^\n]*bad_world\\.yaml:11:20: pedestrian_groups\\[1\\]\\.speed_max_mps: expected a number in \\[0, 5\\], got \"fast\"")
+add_test(NAME cli_config_check_typo
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/typo_world.yaml --kind world)
+set_tests_properties(cli_config_check_typo PROPERTIES PASS_REGULAR_EXPRESSION
+  "typo_world\\.yaml:6:1: density_scal: unknown key \\(did you mean \"density_scale\"\\?\\)")
+add_test(NAME cli_config_check_good
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/good_world.yaml --kind world)
+set_tests_properties(cli_config_check_good PROPERTIES PASS_REGULAR_EXPRESSION "good_world\\.yaml: ok \\(world\\)")
+add_test(NAME cli_config_check_set_bad
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/good_world.yaml --kind world
+          --set objects[0].radius=-1)
+set_tests_properties(cli_config_check_set_bad PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: --set objects\\[0\\]\\.radius=-1: objects\\[0\\]\\.radius: expected a number > 0, got \"-1\"")
+add_test(NAME cli_config_dump
+  COMMAND $<TARGET_FILE:asaa> config dump ${ASAA_CONFIG_FIXTURES}/good_world.yaml --kind world
+          --set density_scale=2.5)
+set_tests_properties(cli_config_dump PROPERTIES PASS_REGULAR_EXPRESSION "density_scale: 2\\.5")
+add_test(NAME cli_config_unknown_kind
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/good_world.yaml)
+set_tests_properties(cli_config_unknown_kind PROPERTIES PASS_REGULAR_EXPRESSION "cannot infer the config kind")
+# the exit code itself: 2 on bad input
+add_test(NAME cli_config_exit_code
+  COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/bad_world.yaml --kind world)
+set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)

@@ -1,0 +1,20 @@
+#pragma once
+// Angle helpers shared by the sense modules.
+
+#include <cmath>
+
+namespace asaa::core {
+
+constexpr double kPi = 3.14159265358979323846;
+
+/// Wrap an angle (rad) to (-pi, pi].
+inline double WrapPi(double a) {
+  double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
+  if (w <= -kPi) w += 2.0 * kPi;
+  return w;
+}
+
+/// Signed difference a - b wrapped to (-pi, pi] (rad).
+inline double AngleDiff(double a, double b) { return WrapPi(a - b); }
+
+}  // namespace asaa::core

@@ -1,0 +1,45 @@
+#pragma once
+// From a 2-D detection box and the aligned depth image to a world-frame
+// cylinder (paper Sec. III-D).
+
+#include <optional>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/messages.hpp"
+#include "core/serialize.hpp"
+
+namespace asaa::core {
+
+struct LiftingParams {
+  int window_half_px = 3;           // depth window around the box centre: (2h+1)^2 pixels (px)
+  double min_depth_m = 0.2;         // depths below are invalid (m)
+  double max_depth_m = 10.0;        // depths above are invalid (m)
+  double min_valid_fraction = 0.3;  // of the window's pixels with valid depth, else no result (-)
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("window_half_px", &window_half_px, Check().In(0, 50));
+    a->Visit("min_depth_m", &min_depth_m, Check().NonNegative());
+    a->Visit("max_depth_m", &max_depth_m, Check().Positive());
+    a->Visit("min_valid_fraction", &min_valid_fraction, Check().In(0.0, 1.0));
+  }
+};
+
+struct LiftedObstacle {
+  double stamp_s = 0.0;                          // time of the image (s)
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero(); // cylinder centre: axis point at mid-height (m)
+  double radius_m = 0.0;
+  double height_m = 0.0;
+  double depth_m = 0.0;                          // estimated depth of the visible surface (m, along the optical axis)
+};
+
+/// Lift one box. T_WC: camera link pose (C is FLU, x along the optical axis) at
+/// the image's capture time. nullopt when the window has too little valid depth.
+/// stamp_s of the result is depth.stamp_s; the caller may overwrite it with T'.
+std::optional<LiftedObstacle> LiftDetection(const BoundingBox& box, const DepthImage& depth,
+                                            const Eigen::Isometry3d& T_WC,
+                                            const LiftingParams& params);
+
+}  // namespace asaa::core

@@ -1,0 +1,327 @@
+#include "core/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/angles.hpp"
+
+namespace asaa::core {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MicrosSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+}
+
+double YawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x_W = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x_W.y(), x_W.x());
+}
+
+constexpr std::size_t kMaxStoredImages = 32;
+
+}  // namespace
+
+const std::vector<std::string>& ParadigmNames() {
+  static const std::vector<std::string> names{"asaa", "rotating_velocity", "yaw_planned",
+                                              "yaw_velocity"};
+  return names;
+}
+
+Paradigm ParseParadigm(const std::string& name) {
+  const auto& names = ParadigmNames();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<Paradigm>(i);
+  }
+  std::string valid;
+  for (const auto& n : names) valid += (valid.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown paradigm \"" + name + "\" (valid: " + valid + ")");
+}
+
+const char* ToString(Paradigm p) { return ParadigmNames()[static_cast<std::size_t>(p)].c_str(); }
+
+bool UsesServo(Paradigm p) { return p == Paradigm::kAsaa || p == Paradigm::kRotatingVelocity; }
+
+bool UsesMultiObjective(Paradigm p) { return p == Paradigm::kAsaa || p == Paradigm::kYawPlanned; }
+
+namespace {
+
+GazeParams GazeParamsFor(const PipelineParams& p, Paradigm paradigm) {
+  GazeParams g = p.gaze;
+  // the servo realises hinge angles inside the cable limits; the body yaws freely
+  if (!UsesServo(paradigm)) g.domain = "free";
+  return g;
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
+    : params_(params),
+      vehicle_(vehicle),
+      paradigm_(ParseParadigm(params.paradigm)),
+      sync_(params.time_sync),
+      sud_(params.sud),
+      gaze_(MakeGazePlanner(UsesMultiObjective(paradigm_) ? "multi_objective" : "velocity",
+                            GazeParamsFor(params, paradigm_))),
+      tracker_(params.tracker),
+      map_(params.map),
+      planner_(params.planner),
+      controller_(params.control, vehicle),
+      servo_(params.servo),
+      yaw_limiter_(params.gaze_rate_max_rad_s) {}
+
+void Pipeline::SetGoal(const Eigen::Vector3d& goal_W) {
+  goal_W_ = goal_W;
+  has_goal_ = true;
+  debug_.has_goal = true;
+}
+
+void Pipeline::OnPose(const PoseStamped& pose) {
+  pose_ = pose;
+  have_pose_ = true;
+  sync_.AddPose(pose);
+  if (!yaw_hold_set_) {
+    yaw_hold_rad_ = YawOf(pose.q_WB);
+    yaw_limiter_.Reset(yaw_hold_rad_);
+    gaze_last_planned_ = UsesServo(paradigm_) ? 0.0 : yaw_hold_rad_;
+    gaze_target_ = gaze_last_planned_;
+    yaw_hold_set_ = true;
+  }
+}
+
+void Pipeline::OnAutopilotState(const PoseStamped& state) {
+  state_ = state;
+  have_state_ = true;
+}
+
+void Pipeline::OnHeadAngle(const HeadAngleStamped& angle) {
+  angle_ = angle;
+  have_angle_ = true;
+  sync_.AddHeadAngle(angle);
+}
+
+Eigen::Isometry3d Pipeline::CameraPose(const PoseStamped& pose, double head_angle_rad) const {
+  Eigen::Isometry3d T_WB = Eigen::Isometry3d::Identity();
+  T_WB.linear() = pose.q_WB.normalized().toRotationMatrix();
+  T_WB.translation() = pose.p_WB;
+  Eigen::Isometry3d T_BH = Eigen::Isometry3d::Identity();
+  T_BH.translation() = vehicle_.p_BH;
+  T_BH.linear() = Eigen::AngleAxisd(head_angle_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  Eigen::Isometry3d T_HC = Eigen::Isometry3d::Identity();
+  T_HC.translation() = vehicle_.p_HC;
+  return T_WB * T_BH * T_HC;
+}
+
+bool Pipeline::SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad,
+                       double* t_capture) {
+  *t_capture = image_stamp_s - params_.time_sync.image_delay_s;
+  if (!params_.use_time_sync) {
+    if (!have_pose_ || !have_angle_) return false;
+    *pose = pose_;
+    *head_angle_rad = angle_.angle_rad;
+    return true;
+  }
+  const SyncedState s = sync_.Query(image_stamp_s);
+  if (s.status != SyncStatus::kOk) return false;
+  *pose = s.pose;
+  *head_angle_rad = s.head_angle_rad;
+  *t_capture = s.t_corrected_s;
+  return true;
+}
+
+void Pipeline::OnDepth(const DepthImage& image) {
+  PoseStamped pose;
+  double head_angle = 0.0, t_capture = 0.0;
+  if (!SyncFor(image.stamp_s, &pose, &head_angle, &t_capture)) {
+    ++debug_.sync_failures;
+    return;
+  }
+  ++debug_.depth_frames;
+  const Eigen::Isometry3d T_WC = CameraPose(pose, head_angle);
+
+  // map: recentre, insert with tracked pedestrians boxed out, distance field
+  const auto t_map = Clock::now();
+  std::vector<Eigen::AlignedBox3d> exclusion_W;
+  for (const ObstaclePrediction& o : tracker_.Predictions(t_capture)) {
+    const Eigen::Vector3d c = o.CentreAt(t_capture);
+    const Eigen::Vector3d half = 0.5 * params_.map.clear_box_m;
+    exclusion_W.emplace_back(c - half, c + half);
+  }
+  map_.Recenter(pose.p_WB);
+  map_.InsertDepth(image, T_WC, exclusion_W);
+  map_.UpdateDistanceField();
+  timings_.map_us += MicrosSince(t_map);
+  ++timings_.map_n;
+
+  images_.push_back({image, T_WC, t_capture});
+  while (images_.size() > kMaxStoredImages) images_.pop_front();
+
+  // SUD and gaze at the camera rate
+  UpdateGaze(image.stamp_s, pose, head_angle);
+}
+
+void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double synced_angle) {
+  // SUD: coverage of the frame just seen, displacement since the last update
+  const auto t_sud = Clock::now();
+  const double camera_yaw_W = WrapPi(YawOf(synced_pose.q_WB) + synced_angle);
+  if (!sud_initialised_) {
+    sud_last_p_W_ = synced_pose.p_WB;
+    sud_initialised_ = true;
+  }
+  sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, params_.camera_hfov_rad);
+  sud_last_p_W_ = synced_pose.p_WB;
+  timings_.sud_us += MicrosSince(t_sud);
+  ++timings_.sud_n;
+  debug_.camera_yaw_W = camera_yaw_W;
+
+  // gaze planning from the newest state
+  const auto t_gaze = Clock::now();
+  const double body_yaw = YawOf(pose_.q_WB);
+  GazeInput in;
+  in.reference_yaw_rad = body_yaw;
+  in.current_rad = UsesServo(paradigm_) ? angle_.angle_rad : body_yaw;
+  in.last_planned_rad = gaze_last_planned_;
+  in.has_goal = has_goal_;
+  const Eigen::Vector3d to_goal = goal_W_ - pose_.p_WB;
+  in.goal_dir_W = std::atan2(to_goal.y(), to_goal.x());
+  in.v_W = pose_.v_WB.head<2>();
+  for (const ObstaclePrediction& o : tracker_.Predictions(t_s)) {
+    GazeObstacle g;
+    g.p_rel_W = (o.CentreAt(t_s) - pose_.p_WB).head<2>();
+    g.v_rel_W = (o.v_W - pose_.v_WB).head<2>();
+    in.obstacles.push_back(g);
+  }
+  in.sud = &sud_;
+  in.hfov_rad = params_.camera_hfov_rad;
+  const GazeResult r = gaze_->Plan(in);
+  gaze_target_ = r.angle_rad;
+  gaze_last_planned_ = r.angle_rad;
+  debug_.gaze_target_yaw_W = r.yaw_W;
+  timings_.gaze_us += MicrosSince(t_gaze);
+  ++timings_.gaze_n;
+}
+
+void Pipeline::OnDetections(const Detections& detections) {
+  ++debug_.detections_frames;
+  const StoredImage* match = nullptr;
+  for (const StoredImage& s : images_) {
+    if (std::abs(s.image.stamp_s - detections.image_stamp_s) < 1e-9) match = &s;
+  }
+  if (match == nullptr) {
+    ++debug_.sync_failures;
+    return;
+  }
+  const auto t0 = Clock::now();
+  std::vector<LiftedObstacle> lifted;
+  for (const BoundingBox& box : detections.boxes) {
+    std::optional<LiftedObstacle> o = LiftDetection(box, match->image, match->T_WC, params_.lifting);
+    if (o) {
+      o->stamp_s = match->t_capture_s;
+      lifted.push_back(*o);
+    }
+  }
+  tracker_.Update(match->t_capture_s, lifted);
+  timings_.tracker_us += MicrosSince(t0);
+  ++timings_.tracker_n;
+}
+
+void Pipeline::StepPlanner(double t_s) {
+  if (!have_pose_ || !has_goal_) return;
+  const auto t0 = Clock::now();
+  PlannerState s;
+  s.p_W = pose_.p_WB;
+  s.v_W = pose_.v_WB;
+  s.a_W = has_plan_ ? plan_.Acceleration(std::clamp(t_s - plan_t0_s_, 0.0, plan_.Duration()))
+                    : Eigen::Vector3d::Zero();
+  debug_.obstacles = tracker_.Predictions(t_s);
+  PlanResult r = planner_.Plan(t_s, s, goal_W_, map_, debug_.obstacles);
+  if (r.has_path) {
+    plan_ = r.primitive;
+    plan_t0_s_ = t_s;
+    has_plan_ = true;
+    hover_set_ = false;
+  } else {
+    // hover where the robot is until a path is found
+    if (!hover_set_) {
+      hover_p_W_ = pose_.p_WB;
+      hover_set_ = true;
+    }
+    has_plan_ = false;
+  }
+  debug_.has_path = r.has_path;
+  debug_.hovering_no_path = !r.has_path;
+  debug_.last_plan = std::move(r);
+  debug_.last_plan_t_s = t_s;
+  timings_.planner_us += MicrosSince(t0);
+  ++timings_.planner_n;
+}
+
+FlightSetpoint Pipeline::CurrentSetpoint(double t_s) const {
+  FlightSetpoint sp;
+  if (has_plan_) {
+    const double T = plan_.Duration();
+    const double tr = t_s - plan_t0_s_;
+    if (tr <= T) {
+      sp.p_W = plan_.Position(tr);
+      sp.v_W = plan_.Velocity(tr);
+      sp.a_W = plan_.Acceleration(tr);
+    } else {
+      // past the end: continue at the end velocity (replanning catches up)
+      sp.v_W = plan_.Velocity(T);
+      sp.p_W = plan_.Position(T) + sp.v_W * (tr - T);
+      sp.a_W.setZero();
+    }
+  } else {
+    sp.p_W = hover_set_ ? hover_p_W_ : (have_state_ ? state_.p_WB : pose_.p_WB);
+    sp.v_W.setZero();
+    sp.a_W.setZero();
+  }
+  return sp;
+}
+
+RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
+  if (!have_state_) {
+    RotorCommand hover;
+    hover.omega_rad_s.fill(vehicle_.HoverOmega());
+    return hover;
+  }
+  const auto t0 = Clock::now();
+  FlightSetpoint sp = CurrentSetpoint(t_s);
+  if (!hover_set_ && !has_plan_) {
+    // before the first plan: hold the position first seen
+    hover_p_W_ = state_.p_WB;
+    hover_set_ = true;
+    sp.p_W = hover_p_W_;
+  }
+  if (UsesServo(paradigm_)) {
+    sp.yaw_rad = yaw_hold_rad_;
+  } else {
+    // yaw paradigms: the gaze angle becomes the yaw setpoint, under the same rate limit
+    sp.yaw_rad = yaw_limiter_.StepAngle(gaze_target_, dt_s);
+    sp.yaw_rate_rad_s = yaw_limiter_.Rate();
+  }
+  const RotorCommand cmd = controller_.Update(dt_s, state_, sp);
+  timings_.control_us += MicrosSince(t0);
+  ++timings_.control_n;
+  return cmd;
+}
+
+HeadCommand Pipeline::StepServo(double /*t_s*/, double dt_s) {
+  if (!have_angle_) return {};
+  const double target = UsesServo(paradigm_) ? gaze_target_ : 0.0;
+  return servo_.Update(dt_s, angle_.angle_rad, target);
+}
+
+void Pipeline::ResetMotion(double /*t_s*/) {
+  has_plan_ = false;
+  hover_set_ = false;
+  controller_.Reset();
+  servo_.Reset();
+  debug_.has_path = false;
+  if (have_pose_) yaw_limiter_.Reset(UsesServo(paradigm_) ? yaw_hold_rad_ : YawOf(pose_.q_WB));
+}
+
+}  // namespace asaa::core

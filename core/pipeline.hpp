@@ -1,0 +1,188 @@
+#pragma once
+// The robot stack wired together (DESIGN "One loop, two sides", right side):
+// time sync, detection lifting, tracker, local map + EDF, SUD, gaze planner,
+// path planner, flight and servo controllers. It consumes only timestamped
+// sensor messages and emits rotor and head commands; it never sees truth.
+
+#include <array>
+#include <deque>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "core/detection_lifting.hpp"
+#include "core/flight_controller.hpp"
+#include "core/gaze_planner.hpp"
+#include "core/local_map.hpp"
+#include "core/messages.hpp"
+#include "core/obstacle.hpp"
+#include "core/path_planner.hpp"
+#include "core/serialize.hpp"
+#include "core/servo_controller.hpp"
+#include "core/sud.hpp"
+#include "core/time_sync.hpp"
+#include "core/tracker.hpp"
+#include "core/vehicle.hpp"
+
+namespace asaa::core {
+
+/// The four paradigms of DESIGN's table.
+enum class Paradigm { kAsaa, kRotatingVelocity, kYawPlanned, kYawVelocity };
+
+/// All paradigm names, in the order of the enum.
+const std::vector<std::string>& ParadigmNames();
+/// Parses a paradigm name; throws std::invalid_argument listing the valid ones.
+Paradigm ParseParadigm(const std::string& name);
+const char* ToString(Paradigm p);
+/// True when the camera rotates on the servo (body yaw held).
+bool UsesServo(Paradigm p);
+/// True when the gaze target comes from the multi-objective planner.
+bool UsesMultiObjective(Paradigm p);
+
+/// Rates of the robot-side loops (Hz). Sensor rates live with the sensors.
+struct RobotRates {
+  double planner_hz = 20.0;   // path planning (DESIGN)
+  double control_hz = 250.0;  // position/attitude/rate cascade
+  double servo_hz = 100.0;    // head servo PID
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("planner_hz", &planner_hz, Check().In(1.0, 200.0));
+    a->Visit("control_hz", &control_hz, Check().In(50.0, 2000.0));
+    a->Visit("servo_hz", &servo_hz, Check().In(10.0, 2000.0));
+  }
+};
+
+/// Everything the robot stack is configured with, shared by all paradigms
+/// except the one `paradigm` key.
+struct PipelineParams {
+  std::string paradigm = "asaa";
+  RobotRates rates;
+  SudParams sud;
+  GazeParams gaze;
+  TimeSyncParams time_sync;
+  LiftingParams lifting;
+  TrackerParams tracker;
+  MapParams map;
+  PlannerParams planner;
+  FlightControllerParams control;
+  ServoParams servo;
+  double gaze_rate_max_rad_s = 1.2;  // limit on the gaze rate, servo or body yaw (Sec. IV-A)
+  bool use_time_sync = true;         // false: use the newest pose and angle (ablation)
+  double camera_hfov_rad = 80.0 * kPi / 180.0;  // theta_h, from the camera calibration
+};
+
+/// A snapshot of what the robot believes, for metrics and videos.
+struct PipelineDebug {
+  bool has_goal = false;
+  bool has_path = false;           // the last planning call found a path
+  bool hovering_no_path = false;   // hovering because no path was found
+  PlanResult last_plan;
+  double last_plan_t_s = 0.0;
+  std::vector<ObstaclePrediction> obstacles;  // predictions at the last planning call
+  double gaze_target_yaw_W = 0.0;  // last gaze plan, world yaw (rad)
+  double camera_yaw_W = 0.0;       // estimated camera yaw (rad)
+  int depth_frames = 0;
+  int detections_frames = 0;
+  int sync_failures = 0;           // images or detections dropped for lack of synced pose
+};
+
+/// Accumulated compute time per module (wall clock, for reports only).
+struct ModuleTimings {
+  double sud_us = 0.0, gaze_us = 0.0, tracker_us = 0.0, map_us = 0.0, planner_us = 0.0,
+         control_us = 0.0;
+  int sud_n = 0, gaze_n = 0, tracker_n = 0, map_n = 0, planner_n = 0, control_n = 0;
+};
+
+class Pipeline {
+ public:
+  Pipeline(const PipelineParams& params, const VehicleParams& vehicle);
+
+  /// A new goal from the task (mission command).
+  void SetGoal(const Eigen::Vector3d& goal_W);
+  /// Sensor messages, delivered at the time they arrive.
+  void OnPose(const PoseStamped& pose);
+  void OnAutopilotState(const PoseStamped& state);
+  void OnHeadAngle(const HeadAngleStamped& angle);
+  void OnDepth(const DepthImage& image);
+  void OnDetections(const Detections& detections);
+
+  /// Periodic work, called by the loop at the rates of `params().rates`.
+  void StepPlanner(double t_s);
+  RotorCommand StepControl(double t_s, double dt_s);
+  HeadCommand StepServo(double t_s, double dt_s);
+
+  /// Forget the plan and controller state and hover where the robot is
+  /// (after a crash reset). The map and the tracks are kept.
+  void ResetMotion(double t_s);
+
+  [[nodiscard]] Paradigm paradigm() const { return paradigm_; }
+  [[nodiscard]] const PipelineParams& params() const { return params_; }
+  [[nodiscard]] const PipelineDebug& debug() const { return debug_; }
+  [[nodiscard]] const ModuleTimings& timings() const { return timings_; }
+  [[nodiscard]] const Sud& sud() const { return sud_; }
+  [[nodiscard]] const LocalMap& map() const { return map_; }
+  [[nodiscard]] const Tracker& tracker() const { return tracker_; }
+
+ private:
+  // the camera pose from a body pose and a hinge angle
+  Eigen::Isometry3d CameraPose(const PoseStamped& pose, double head_angle_rad) const;
+  // the synced pose and head angle for an image stamp; false when unavailable
+  bool SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad, double* t_capture);
+  void UpdateGaze(double t_s, const PoseStamped& pose, double head_angle_rad);
+  FlightSetpoint CurrentSetpoint(double t_s) const;
+
+  PipelineParams params_;
+  VehicleParams vehicle_;
+  Paradigm paradigm_;
+
+  TimeSync sync_;
+  Sud sud_;
+  std::unique_ptr<GazePlanner> gaze_;
+  Tracker tracker_;
+  LocalMap map_;
+  PathPlanner planner_;
+  FlightController controller_;
+  ServoController servo_;
+  RateLimiter yaw_limiter_;
+
+  // newest inputs
+  bool have_pose_ = false, have_state_ = false, have_angle_ = false;
+  PoseStamped pose_;
+  PoseStamped state_;
+  HeadAngleStamped angle_;
+
+  // depth images kept for detection lifting: (image, T_WC, capture time)
+  struct StoredImage {
+    DepthImage image;
+    Eigen::Isometry3d T_WC;
+    double t_capture_s;
+  };
+  std::deque<StoredImage> images_;
+
+  // goal and plan
+  bool has_goal_ = false;
+  Eigen::Vector3d goal_W_ = Eigen::Vector3d::Zero();
+  bool has_plan_ = false;
+  MotionPrimitive plan_;
+  double plan_t0_s_ = 0.0;
+  Eigen::Vector3d hover_p_W_ = Eigen::Vector3d::Zero();
+  bool hover_set_ = false;
+
+  // gaze
+  bool sud_initialised_ = false;
+  Eigen::Vector3d sud_last_p_W_ = Eigen::Vector3d::Zero();
+  double gaze_last_planned_ = 0.0;   // xi_{t-1} in the planner's coordinate
+  double gaze_target_ = 0.0;         // hinge angle (servo) or world yaw (yaw paradigms)
+  double yaw_hold_rad_ = 0.0;        // body yaw held by the servo paradigms
+  bool yaw_hold_set_ = false;
+
+  PipelineDebug debug_;
+  ModuleTimings timings_;
+};
+
+}  // namespace asaa::core

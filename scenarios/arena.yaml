@@ -1,0 +1,18 @@
+# The owl and the rat (paper Sec. V-A): in a 6 m x 6 m arena with static and
+# dynamic obstacles, the goal escapes to a random position on the far side
+# whenever the robot comes within the capture radius. The paper counts 100
+# goal changes per paradigm; here one episode makes 25, so 4 seeds make 100.
+world: worlds/arena.yaml
+paradigm: asaa
+task:
+  type: arena
+  start_W: [-2.0, -2.0, 1.2]
+  start_yaw_deg: 45
+  goal_W: [2.0, 2.0, 1.2]
+  capture_radius_m: 0.6
+  goal_changes: 25
+  arena_centre_W: [0.0, 0.0]
+  arena_half_size_m: 3.0
+  goal_margin_m: 0.6
+  goal_min_radius_m: 1.2
+  timeout_s: 300

@@ -1,0 +1,272 @@
+#include "scenarios/episode.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <map>
+#include <stdexcept>
+
+#include "core/angles.hpp"
+#include "sim/yaml_config.hpp"
+
+#ifndef ASAA_GIT_REVISION
+#define ASAA_GIT_REVISION "unknown"
+#endif
+
+namespace asaa::scenarios {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double YawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
+
+// horizontal clearance from a point to the footprint of a static object (m)
+double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d c = o.position.head<2>();
+  if (o.type == "cylinder") return (p - c).norm() - o.radius;
+  const double yaw = o.yaw_deg * kPi / 180.0;
+  const Eigen::Vector2d d = Eigen::Rotation2Dd(-yaw) * (p - c);
+  const Eigen::Vector2d q = d.cwiseAbs() - 0.5 * o.size.head<2>();
+  const Eigen::Vector2d outside = q.cwiseMax(0.0);
+  return outside.norm() + std::min(std::max(q.x(), q.y()), 0.0);
+}
+
+struct SafeState {
+  double t_s;
+  Eigen::Vector3d p_W;
+  double yaw_rad;
+};
+
+}  // namespace
+
+std::string HashText(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets) {
+  std::vector<std::string> scenario_sets, world_sets;
+  for (const std::string& s : sets) {
+    if (s.rfind("world.", 0) == 0) {
+      world_sets.push_back(s.substr(6));
+    } else {
+      scenario_sets.push_back(s);
+    }
+  }
+  LoadedScenario out;
+  out.path = path;
+  out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
+  out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets);
+  out.resolved_yaml = config::DumpYaml(out.config) + "---\n" + config::DumpYaml(out.world);
+  return out;
+}
+
+Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig& world,
+                                 const Eigen::Vector3d& p_W, std::mt19937_64* rng) {
+  const Eigen::Vector2d c = task.arena_centre_W;
+  const Eigen::Vector2d away = p_W.head<2>() - c;
+  const double half = task.arena_half_size_m - task.goal_margin_m;
+  std::uniform_real_distribution<double> coord(-half, half);
+  for (int attempt = 0; attempt < 2000; ++attempt) {
+    const Eigen::Vector2d g = c + Eigen::Vector2d(coord(*rng), coord(*rng));
+    if ((g - c).norm() < task.goal_min_radius_m) continue;
+    if ((g - c).dot(away) >= 0.0) continue;  // the other side of the arena
+    bool clear = true;
+    for (const sim::ObjectConfig& o : world.objects) {
+      if (FootprintDistance(o, g) < task.goal_margin_m) { clear = false; break; }
+    }
+    if (clear) return {g.x(), g.y(), task.goal_W.z()};
+  }
+  // no free sample (a crowded arena): mirror through the centre
+  const Eigen::Vector2d g = c - away;
+  return {g.x(), g.y(), task.goal_W.z()};
+}
+
+sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions& options) {
+  const ScenarioConfig& cfg = scenario.config;
+  const TaskConfig& task = cfg.task;
+  const auto wall0 = std::chrono::steady_clock::now();
+
+  sim::LoopSetup setup;
+  setup.world = scenario.world;
+  setup.physics = cfg.physics;
+  setup.sensors = cfg.sensors;
+  setup.vehicle = cfg.vehicle;
+  setup.robot = cfg.robot;
+  if (!options.paradigm.empty()) setup.robot.paradigm = options.paradigm;
+  core::ParseParadigm(setup.robot.paradigm);  // throws on a bad name
+  setup.seed = options.seed;
+
+  sim::RunMetrics m;
+  m.scenario = task.type;
+  m.paradigm = setup.robot.paradigm;
+  m.seed = options.seed;
+  m.version = ASAA_GIT_REVISION;
+  m.config_hash = HashText(scenario.resolved_yaml);
+
+  sim::ClosedLoop loop(setup);
+  const double start_yaw = task.start_yaw_deg * kPi / 180.0;
+  loop.ResetRobot(task.start_W, start_yaw);
+
+  std::mt19937_64 goal_rng(options.seed * 0xD1B54A32D192ED03ULL + 7);
+  TaskState ts;
+  ts.goal_W = task.goal_W;
+  loop.robot().SetGoal(ts.goal_W);
+
+  const double dt = cfg.physics.dt_s;
+  const double end_s = options.duration_s > 0.0 ? std::min(options.duration_s, task.timeout_s)
+                                                : task.timeout_s;
+  const int clearance_every = sim::StepsPerPeriod(100.0, dt);
+  const int fov_every = sim::StepsPerPeriod(30.0, dt);
+  const int safe_every = sim::StepsPerPeriod(4.0, dt);
+  const double hfov = loop.sensors().Intrinsics().HorizontalFov();
+  const double fov_range_m = cfg.sensors.stereo.max_depth_m;
+
+  std::deque<SafeState> safe;
+  safe.push_back({0.0, task.start_W, start_yaw});
+  std::map<int, std::pair<double, double>> fov_time;  // id -> (in range, in FOV) seconds
+  double hover_s = 0.0;
+  Eigen::Vector3d p_prev = task.start_W;
+  bool reached = false;
+
+  while (loop.Time() < end_s - 0.5 * dt) {
+    loop.Step();
+    const double t = loop.Time();
+    const sim::QuadState& q = loop.world().Quad();
+    ts.collision_now = ts.crash_now = false;
+
+    // guard the numbers
+    if (!q.p_WB.allFinite() || !q.v_WB.allFinite() || !q.q_WB.coeffs().allFinite()) {
+      m.status = "failed";
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "non-finite robot state at t = %.3f s", t);
+      m.failure_reason = buf;
+      break;
+    }
+
+    // progress
+    m.distance_m += (q.p_WB - p_prev).norm();
+    p_prev = q.p_WB;
+    const core::PipelineDebug& dbg = loop.robot().debug();
+    if (dbg.hovering_no_path) hover_s += dt;
+
+    // contact episodes
+    bool crashed = false;
+    for (const sim::CollisionEvent& e : loop.StepEvents()) {
+      if (e.severe) {
+        ++m.crashes;
+        crashed = true;
+        ts.crash_now = true;
+        continue;
+      }
+      ++m.collisions;
+      ts.collision_now = true;
+      if (dbg.has_path) ++m.collisions_moving;
+      if (e.kind == "pedestrian") {
+        ++m.collisions_pedestrian;
+      } else {
+        ++m.collisions_static;
+      }
+    }
+    if (crashed) {
+      // back to the newest safe state that is old enough; the run goes on
+      SafeState s = safe.front();
+      for (const SafeState& c : safe) {
+        if (c.t_s <= t - task.safe_state_age_s) s = c;
+      }
+      loop.ResetRobot(s.p_W, s.yaw_rad);
+      p_prev = s.p_W;
+    }
+
+    // clearances
+    if (loop.StepIndex() % clearance_every == 0) {
+      m.min_clearance_static_m = std::min(m.min_clearance_static_m, loop.world().ClearanceStatic());
+      m.min_clearance_pedestrian_m =
+          std::min(m.min_clearance_pedestrian_m, loop.world().ClearancePedestrian());
+    }
+    if (loop.StepIndex() % safe_every == 0 && !loop.world().InContact() &&
+        loop.world().ClearanceStatic() > 0.3 && loop.world().ClearancePedestrian() > 0.3) {
+      safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
+      while (safe.size() > 64) safe.pop_front();
+    }
+
+    // time each nearby pedestrian spends inside the camera's horizontal FOV
+    if (loop.StepIndex() % fov_every == 0) {
+      const double cam_yaw = YawOf(q.q_WH);
+      const double period = fov_every * dt;
+      for (const sim::PedestrianState& p : loop.world().Pedestrians()) {
+        const Eigen::Vector2d d = p.p_W - q.p_WB.head<2>();
+        if (d.norm() > fov_range_m) continue;
+        auto& [in_range, in_fov] = fov_time[p.id];
+        in_range += period;
+        if (std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), cam_yaw)) <= 0.5 * hfov) in_fov += period;
+      }
+    }
+
+    // task logic
+    const double to_goal = (q.p_WB - ts.goal_W).norm();
+    if (task.type == "street") {
+      if (to_goal < task.goal_tolerance_m) {
+        m.goals_reached = 1;
+        reached = true;
+        ts.done = true;
+      }
+    } else if (to_goal < task.capture_radius_m) {
+      ++ts.goal_changes;
+      ++m.goals_reached;
+      ts.goal_W = SampleEscapeGoal(task, scenario.world, q.p_WB, &goal_rng);
+      loop.robot().SetGoal(ts.goal_W);
+      if (ts.goal_changes >= task.goal_changes) ts.done = true;
+    }
+    if (options.observer) options.observer(loop, ts);
+    if (ts.done) break;
+  }
+
+  // totals
+  m.sim_time_s = loop.Time();
+  m.goal_changes = ts.goal_changes;
+  m.mean_speed_mps = m.sim_time_s > 0.0 ? m.distance_m / m.sim_time_s : 0.0;
+  m.hover_fraction = m.sim_time_s > 0.0 ? hover_s / m.sim_time_s : 0.0;
+  double fov_sum = 0.0;
+  int fov_n = 0;
+  for (const auto& [id, times] : fov_time) {
+    if (times.first < 1.0) continue;
+    fov_sum += times.second / times.first;
+    ++fov_n;
+  }
+  m.pedestrian_fov_fraction = fov_n > 0 ? fov_sum / fov_n : 0.0;
+  const core::PipelineDebug& dbg = loop.robot().debug();
+  m.depth_frames = dbg.depth_frames;
+  m.detection_frames = dbg.detections_frames;
+  m.tracks_confirmed = loop.robot().tracker().ConfirmedCount();
+  if (dbg.sync_failures > 0) {
+    m.Warn(std::to_string(dbg.sync_failures) + " sensor messages dropped for lack of a synced pose");
+  }
+  if (m.status == "ok" && task.type == "street" && !reached && options.duration_s <= 0.0) {
+    m.status = "timeout";
+  }
+  const core::ModuleTimings& tm = loop.robot().timings();
+  auto mean = [](double sum, int n) { return n > 0 ? sum / n : 0.0; };
+  m.timings_us["sud"] = mean(tm.sud_us, tm.sud_n);
+  m.timings_us["gaze"] = mean(tm.gaze_us, tm.gaze_n);
+  m.timings_us["tracker"] = mean(tm.tracker_us, tm.tracker_n);
+  m.timings_us["map"] = mean(tm.map_us, tm.map_n);
+  m.timings_us["planner"] = mean(tm.planner_us, tm.planner_n);
+  m.timings_us["control"] = mean(tm.control_us, tm.control_n);
+  m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  m.real_time_factor = m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0;
+  return m;
+}
+
+}  // namespace asaa::scenarios

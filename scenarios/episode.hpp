@@ -1,0 +1,62 @@
+#pragma once
+// One episode of a scenario: load the files, fly the closed loop under the
+// task's logic (street: reach the end; arena: the goal escapes when
+// approached), and measure it.
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "scenarios/scenario_config.hpp"
+#include "sim/loop.hpp"
+#include "sim/metrics.hpp"
+#include "sim/world_config.hpp"
+
+namespace asaa::scenarios {
+
+/// A scenario file with its world, both fully resolved.
+struct LoadedScenario {
+  std::string path;
+  ScenarioConfig config;
+  sim::WorldConfig world;
+  std::string resolved_yaml;  // dump of both, for the config hash
+};
+
+/// Loads a scenario file and the world it names. `sets` are `key.path=value`
+/// overrides; those starting with `world.` apply to the world file.
+LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets = {});
+
+/// The task's view of the episode, passed to observers (videos).
+struct TaskState {
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  int goal_changes = 0;
+  bool done = false;
+  bool collision_now = false;  // a collision began in this step
+  bool crash_now = false;      // a crash began in this step
+};
+
+struct EpisodeOptions {
+  std::string paradigm;         // empty: the scenario file's
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;      // > 0: stop after this much sim time (smoke tests)
+  /// Called after every physics step (videos); may be empty.
+  std::function<void(const sim::ClosedLoop&, const TaskState&)> observer;
+};
+
+/// Runs one episode and returns its metrics (status "failed" with a reason
+/// when the state went non-finite; exceptions only for setup errors).
+sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions& options);
+
+/// A new arena goal on the far side of the centre from p_W, clear of static
+/// objects by goal_margin_m (the owl-and-rat escape rule).
+Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig& world,
+                                 const Eigen::Vector3d& p_W, std::mt19937_64* rng);
+
+/// FNV-1a 64-bit hash of a text, as 16 hex digits.
+std::string HashText(const std::string& text);
+
+}  // namespace asaa::scenarios

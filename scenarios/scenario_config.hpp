@@ -1,0 +1,97 @@
+#pragma once
+// The schema of a scenario file (scenarios/*.yaml): which world, which task,
+// and every parameter of the robot stack, the sensors and the physics. The
+// sections sit at the top level so that `--set gaze.lambda3=0` and
+// `--set camera.fov_deg=60` address them directly.
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "core/pipeline.hpp"
+#include "core/serialize.hpp"
+#include "core/vehicle.hpp"
+#include "sim/physics_params.hpp"
+#include "sim/sensor_params.hpp"
+#include "sim/world_config.hpp"
+
+namespace asaa::scenarios {
+
+/// The task: fly to a goal (street) or chase an escaping goal (arena).
+struct TaskConfig {
+  std::string type = "street";                   // "street" or "arena"
+  Eigen::Vector3d start_W{2.0, 0.0, 1.5};        // start position, hovering (m)
+  double start_yaw_deg = 0.0;                    // start heading (deg)
+  Eigen::Vector3d goal_W{48.0, 0.0, 1.5};        // street: the goal; arena: the first goal (m)
+  double goal_tolerance_m = 0.6;                 // street: reached within this distance (m)
+  double timeout_s = 120.0;                      // episode ends here at the latest (s)
+  // arena (owl and rat)
+  double capture_radius_m = 0.6;                 // the goal escapes when the robot is this close (m)
+  int goal_changes = 25;                         // the episode ends after this many escapes (-)
+  Eigen::Vector2d arena_centre_W{0.0, 0.0};      // (m)
+  double arena_half_size_m = 3.0;                // the arena is a square of twice this (m)
+  double goal_margin_m = 0.6;                    // new goals keep this clearance from walls and objects (m)
+  double goal_min_radius_m = 1.2;                // new goals at least this far from the centre (m)
+  // crash recovery
+  double safe_state_age_s = 1.0;                 // reset to a safe state at least this old (s)
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("type", &type, Check().OneOf({"street", "arena"}).Required());
+    a->Visit("start_W", &start_W, Check().In(-1e4, 1e4));
+    a->Visit("start_yaw_deg", &start_yaw_deg, Check().In(-360.0, 360.0));
+    a->Visit("goal_W", &goal_W, Check().In(-1e4, 1e4));
+    a->Visit("goal_tolerance_m", &goal_tolerance_m, Check().Positive());
+    a->Visit("timeout_s", &timeout_s, Check().In(0.01, 1e5));
+    a->Visit("capture_radius_m", &capture_radius_m, Check().Positive());
+    a->Visit("goal_changes", &goal_changes, Check().In(1, 100000));
+    a->Visit("arena_centre_W", &arena_centre_W, Check().In(-1e4, 1e4));
+    a->Visit("arena_half_size_m", &arena_half_size_m, Check().Positive());
+    a->Visit("goal_margin_m", &goal_margin_m, Check().NonNegative());
+    a->Visit("goal_min_radius_m", &goal_min_radius_m, Check().NonNegative());
+    a->Visit("safe_state_age_s", &safe_state_age_s, Check().In(0.0, 60.0));
+  }
+};
+
+/// A whole scenario file. `world` names the world file (relative to the
+/// repository root); the world's own keys are overridden with `--set world.KEY=...`.
+struct ScenarioConfig {
+  std::string world;
+  TaskConfig task;
+  core::PipelineParams robot;
+  sim::SensorParams sensors;
+  sim::PhysicsParams physics;
+  core::VehicleParams vehicle;
+
+  ScenarioConfig() {
+    robot.time_sync.image_delay_s = sensors.camera.capture_delay_s;  // the robot's calibrated T_delay
+  }
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("world", &world, Check().Required());
+    a->Visit("task", &task, Check().Required());
+    a->Visit("paradigm", &robot.paradigm, Check().OneOf(core::ParadigmNames()));
+    a->Visit("rates", &robot.rates);
+    a->Visit("sud", &robot.sud);
+    a->Visit("gaze", &robot.gaze);
+    a->Visit("gaze_rate_max_rad_s", &robot.gaze_rate_max_rad_s, Check().Positive());
+    a->Visit("use_time_sync", &robot.use_time_sync);
+    a->Visit("time_sync", &robot.time_sync);
+    a->Visit("lifting", &robot.lifting);
+    a->Visit("tracker", &robot.tracker);
+    a->Visit("map", &robot.map);
+    a->Visit("planner", &robot.planner);
+    a->Visit("control", &robot.control);
+    a->Visit("servo", &robot.servo);
+    a->Visit("camera", &sensors.camera);
+    a->Visit("stereo", &sensors.stereo);
+    a->Visit("detector", &sensors.detector);
+    a->Visit("pose", &sensors.pose);
+    a->Visit("encoder", &sensors.encoder);
+    a->Visit("physics", &physics);
+    a->Visit("vehicle", &vehicle);
+  }
+};
+
+}  // namespace asaa::scenarios

@@ -1,0 +1,44 @@
+#pragma once
+// Stereo depth model (default mode): depth -> disparity f B / z -> sub-pixel
+// noise -> quantisation -> depth, so the error grows as z^2; no depth outside
+// [min_depth_m, max_depth_m]; plus the rotation motion-blur error of
+// Sec. IV-A as a function of |v_cam| (eq:relative velocity), with dropouts.
+
+#include <random>
+#include <vector>
+
+#include "core/messages.hpp"
+#include "sim/renderer.hpp"
+#include "sim/sensor_params.hpp"
+
+namespace asaa::sim {
+
+class DepthModel {
+ public:
+  DepthModel(const StereoParams& params, const core::CameraIntrinsics& K);
+
+  /// Noisy depth (0: no depth) from the truth frame. v_cam_rot_rad_s is the
+  /// camera's yaw rate (xi_dot + psi_dot); a pixel at depth z moves at
+  /// |v_cam| = z |omega| relative to the camera (eq:relative velocity).
+  void Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::mt19937_64* rng,
+             std::vector<float>* depth_out) const;
+
+  /// Std of the stereo (no blur) depth error at z, first order:
+  /// z^2 / (f B) * sqrt(sigma_d^2 + q^2 / 12).
+  [[nodiscard]] double ExpectedSigma(double z_m) const;
+  /// Std of the blur depth error at z and |v_cam|: blur_ref_error_m at the
+  /// reference point, times (z / z_ref)^2 (a disparity error), times the
+  /// smear-rate ratio ((v / z) / (v_ref / z_ref))^blur_exponent.
+  [[nodiscard]] double BlurError(double z_m, double v_cam_mps) const;
+  /// Fraction of pixels lost to blur at depth z and |v_cam|.
+  [[nodiscard]] double DropoutFraction(double z_m, double v_cam_mps) const;
+  /// f B (px m).
+  [[nodiscard]] double FocalBaseline() const { return fb_; }
+
+ private:
+  StereoParams p_;
+  core::CameraIntrinsics K_;
+  double fb_;
+};
+
+}  // namespace asaa::sim

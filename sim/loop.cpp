@@ -1,0 +1,59 @@
+#include "sim/loop.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace asaa::sim {
+
+int StepsPerPeriod(double rate_hz, double dt_s) {
+  return std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * dt_s))));
+}
+
+ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup) {
+  world_ = std::make_unique<World>(setup_.world, setup_.physics, setup_.vehicle, setup_.seed);
+  // the sensors' noise has its own stream, distinct from the pedestrians'
+  sensors_ = std::make_unique<Sensors>(setup_.sensors, setup_.world, setup_.vehicle,
+                                       setup_.seed * 0x9E3779B97F4A7C15ULL + 17);
+  core::PipelineParams robot = setup_.robot;
+  robot.camera_hfov_rad = sensors_->Intrinsics().HorizontalFov();
+  robot_ = std::make_unique<core::Pipeline>(robot, setup_.vehicle);
+  const double dt = setup_.physics.dt_s;
+  planner_every_ = StepsPerPeriod(robot.rates.planner_hz, dt);
+  control_every_ = StepsPerPeriod(robot.rates.control_hz, dt);
+  servo_every_ = StepsPerPeriod(robot.rates.servo_hz, dt);
+  world_->SetHeadLocked(!core::UsesServo(robot_->paradigm()));
+  rotors_.omega_rad_s.fill(setup_.vehicle.HoverOmega(setup_.physics.gravity_mps2));
+}
+
+void ClosedLoop::ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad) {
+  world_->ResetQuad(p_WB, yaw_rad);
+  robot_->ResetMotion(Time());
+  rotors_.omega_rad_s.fill(setup_.vehicle.HoverOmega(setup_.physics.gravity_mps2));
+  head_ = core::HeadCommand{};
+}
+
+void ClosedLoop::Step() {
+  const double t = world_->Time();
+  const double dt = setup_.physics.dt_s;
+
+  // world -> robot: the messages that arrive now
+  outbox_.Clear();
+  sensors_->Step(t, world_->Quad(), world_->Pedestrians(), &outbox_);
+  for (const auto& m : outbox_.poses) robot_->OnPose(m);
+  for (const auto& m : outbox_.autopilot) robot_->OnAutopilotState(m);
+  for (const auto& m : outbox_.head_angles) robot_->OnHeadAngle(m);
+  for (const auto& m : outbox_.depth_images) robot_->OnDepth(m);
+  for (const auto& m : outbox_.detections) robot_->OnDetections(m);
+
+  // robot periodic work
+  if (step_ % planner_every_ == 0) robot_->StepPlanner(t);
+  if (step_ % control_every_ == 0) rotors_ = robot_->StepControl(t, control_every_ * dt);
+  if (step_ % servo_every_ == 0) head_ = robot_->StepServo(t, servo_every_ * dt);
+
+  // robot -> world
+  world_->Step(rotors_, head_);
+  events_ = world_->TakeNewEvents();
+  ++step_;
+}
+
+}  // namespace asaa::sim

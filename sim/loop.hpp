@@ -1,0 +1,72 @@
+#pragma once
+// The fixed-step multi-rate closed loop (DESIGN "One loop, two sides"): the
+// world and its sensors on one side, the robot stack on the other, passing
+// only timestamped messages. Every rate is an integer number of physics
+// steps, so the schedule is exact and the run deterministic.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/messages.hpp"
+#include "core/pipeline.hpp"
+#include "core/vehicle.hpp"
+#include "sim/physics_params.hpp"
+#include "sim/sensor_params.hpp"
+#include "sim/sensors.hpp"
+#include "sim/world.hpp"
+#include "sim/world_config.hpp"
+
+namespace asaa::sim {
+
+struct LoopSetup {
+  WorldConfig world;
+  PhysicsParams physics;
+  SensorParams sensors;
+  core::VehicleParams vehicle;
+  core::PipelineParams robot;
+  std::uint64_t seed = 1;
+};
+
+/// Converts a rate to a whole number of physics steps (at least 1).
+int StepsPerPeriod(double rate_hz, double dt_s);
+
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const LoopSetup& setup);
+
+  /// Advances one physics step: sensor messages in, robot periodic work,
+  /// commands out, physics. Collision events of the step go to StepEvents().
+  void Step();
+
+  [[nodiscard]] double Time() const { return world_->Time(); }
+  [[nodiscard]] std::int64_t StepIndex() const { return step_; }
+  [[nodiscard]] const std::vector<CollisionEvent>& StepEvents() const { return events_; }
+  /// The messages delivered in the last step (for recording and videos).
+  [[nodiscard]] const SensorOutbox& StepMessages() const { return outbox_; }
+
+  World& world() { return *world_; }
+  const World& world() const { return *world_; }
+  Sensors& sensors() { return *sensors_; }
+  const Sensors& sensors() const { return *sensors_; }
+  core::Pipeline& robot() { return *robot_; }
+  const core::Pipeline& robot() const { return *robot_; }
+  const LoopSetup& setup() const { return setup_; }
+
+  /// Puts the robot back at a safe hovering state (after a crash).
+  void ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad);
+
+ private:
+  LoopSetup setup_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<Sensors> sensors_;
+  std::unique_ptr<core::Pipeline> robot_;
+  int planner_every_ = 1, control_every_ = 1, servo_every_ = 1;
+  std::int64_t step_ = 0;
+  core::RotorCommand rotors_;
+  core::HeadCommand head_;
+  SensorOutbox outbox_;
+  std::vector<CollisionEvent> events_;
+};
+
+}  // namespace asaa::sim

@@ -1,0 +1,220 @@
+#include "sim/metrics.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace asaa::sim {
+namespace {
+
+std::string Quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
+          out += buf;
+        } else {
+          out += c;
+        }
+    }
+  }
+  return out + "\"";
+}
+
+// JSON has no inf/nan: write them as strings so the file stays valid
+std::string JsonNumber(double v) {
+  if (!std::isfinite(v)) return Quote(FormatDouble(v));
+  return FormatDouble(v);
+}
+
+struct Field {
+  std::string name;
+  std::string json;  // JSON text of the value
+  std::string csv;   // CSV text of the value
+  bool wall_clock = false;
+};
+
+std::vector<Field> Fields(const RunMetrics& m) {
+  auto num = [](const std::string& n, double v, bool wall = false) {
+    return Field{n, JsonNumber(v), FormatDouble(v), wall};
+  };
+  auto integer = [](const std::string& n, long long v) {
+    return Field{n, std::to_string(v), std::to_string(v), false};
+  };
+  auto str = [](const std::string& n, const std::string& v) { return Field{n, Quote(v), v, false}; };
+  return {
+      str("scenario", m.scenario),
+      str("paradigm", m.paradigm),
+      Field{"seed", std::to_string(m.seed), std::to_string(m.seed), false},
+      str("version", m.version),
+      str("config_hash", m.config_hash),
+      str("status", m.status),
+      str("failure_reason", m.failure_reason),
+      num("sim_time_s", m.sim_time_s),
+      num("wall_time_s", m.wall_time_s, true),
+      num("real_time_factor", m.real_time_factor, true),
+      integer("collisions", m.collisions),
+      integer("collisions_moving", m.collisions_moving),
+      integer("collisions_static", m.collisions_static),
+      integer("collisions_pedestrian", m.collisions_pedestrian),
+      integer("crashes", m.crashes),
+      num("min_clearance_static_m", m.min_clearance_static_m),
+      num("min_clearance_pedestrian_m", m.min_clearance_pedestrian_m),
+      num("mean_speed_mps", m.mean_speed_mps),
+      num("distance_m", m.distance_m),
+      integer("goals_reached", m.goals_reached),
+      integer("goal_changes", m.goal_changes),
+      num("hover_fraction", m.hover_fraction),
+      num("pedestrian_fov_fraction", m.pedestrian_fov_fraction),
+      integer("depth_frames", m.depth_frames),
+      integer("detection_frames", m.detection_frames),
+      integer("tracks_confirmed", m.tracks_confirmed),
+      integer("warnings", m.warnings),
+  };
+}
+
+std::string Json(const RunMetrics& m, bool wall_clock) {
+  std::ostringstream os;
+  os << "{\n";
+  for (const Field& f : Fields(m)) {
+    if (f.wall_clock && !wall_clock) continue;
+    os << "  " << Quote(f.name) << ": " << f.json << ",\n";
+  }
+  os << "  \"warning_messages\": [";
+  for (std::size_t i = 0; i < m.warning_messages.size(); ++i) {
+    os << (i ? ", " : "") << Quote(m.warning_messages[i]);
+  }
+  os << "]";
+  if (wall_clock) {
+    os << ",\n  \"timings_us\": {";
+    bool first = true;
+    for (const auto& [k, v] : m.timings_us) {
+      os << (first ? "" : ", ") << Quote(k) << ": " << JsonNumber(v);
+      first = false;
+    }
+    os << "}";
+  }
+  os << "\n}\n";
+  return os.str();
+}
+
+}  // namespace
+
+std::string FormatDouble(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  for (int precision = 6; precision <= 17; ++precision) {
+    std::snprintf(buf, sizeof(buf), "%.*g", precision, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  return buf;
+}
+
+std::string RunMetrics::ToJson() const { return Json(*this, true); }
+
+std::string RunMetrics::ToJsonWithoutWallClock() const { return Json(*this, false); }
+
+void RunMetrics::Warn(const std::string& message) {
+  ++warnings;
+  if (warning_messages.size() < 20) warning_messages.push_back(message);
+}
+
+const std::vector<std::string>& MetricColumns() {
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> c;
+    for (const Field& f : Fields(RunMetrics{})) c.push_back(f.name);
+    return c;
+  }();
+  return columns;
+}
+
+std::vector<std::string> MetricRow(const RunMetrics& m) {
+  std::vector<std::string> row;
+  for (const Field& f : Fields(m)) row.push_back(f.csv);
+  return row;
+}
+
+std::map<std::string, std::string> ParseFlatJson(const std::string& text) {
+  std::map<std::string, std::string> out;
+  std::size_t i = 0;
+  auto skip = [&] {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+  };
+  auto read_string = [&]() {
+    std::string s;
+    ++i;  // opening quote
+    while (i < text.size() && text[i] != '"') {
+      if (text[i] == '\\' && i + 1 < text.size()) {
+        ++i;
+        const char c = text[i];
+        s += c == 'n' ? '\n' : c == 't' ? '\t' : c;
+      } else {
+        s += text[i];
+      }
+      ++i;
+    }
+    ++i;  // closing quote
+    return s;
+  };
+  skip();
+  if (i >= text.size() || text[i] != '{') throw std::runtime_error("metrics JSON: expected '{'");
+  ++i;
+  while (true) {
+    skip();
+    if (i >= text.size()) throw std::runtime_error("metrics JSON: unexpected end");
+    if (text[i] == '}') break;
+    if (text[i] == ',') { ++i; continue; }
+    if (text[i] != '"') throw std::runtime_error("metrics JSON: expected a key");
+    const std::string key = read_string();
+    skip();
+    if (i >= text.size() || text[i] != ':') throw std::runtime_error("metrics JSON: expected ':'");
+    ++i;
+    skip();
+    if (text[i] == '"') {
+      out[key] = read_string();
+    } else if (text[i] == '[' || text[i] == '{') {
+      // nested values are skipped (balanced brackets, strings respected)
+      int depth = 0;
+      do {
+        if (text[i] == '"') { read_string(); continue; }
+        if (text[i] == '[' || text[i] == '{') ++depth;
+        if (text[i] == ']' || text[i] == '}') --depth;
+        ++i;
+      } while (i < text.size() && depth > 0);
+    } else {
+      const std::size_t start = i;
+      while (i < text.size() && text[i] != ',' && text[i] != '}' && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+      out[key] = text.substr(start, i - start);
+    }
+  }
+  return out;
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw std::runtime_error(path + ": cannot write file");
+    f << content;
+    f.flush();
+    if (!f) throw std::runtime_error(path + ": write failed");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot rename the temporary file into place");
+  }
+}
+
+}  // namespace asaa::sim

@@ -1,0 +1,354 @@
+#pragma once
+// The one strict YAML configuration mechanism (Drake's LoadYamlFile).
+//
+// A config is a plain struct with `template <class A> void Serialize(A* a)`
+// that calls `a->Visit("key", &field, Check()...)` once per field (see
+// core/serialize.hpp). Three archives walk it:
+//   LoadArchive    YAML tree -> struct, strict: unknown keys, duplicate keys,
+//                  wrong types, out-of-range values, missing Required keys and
+//                  malformed YAML all throw ConfigError naming
+//                  `FILE:LINE:COL: key.path: expected ..., got ...`.
+//   DumpArchive    struct -> YAML, every field, doubles round-trip exactly.
+//   KeyCollector   the keys of one struct level (unknown-key check, hints).
+// `--set key.path=value` strings are applied to the YAML tree before loading
+// (value parsed as YAML), so they get the same validation; errors caused by
+// an override start with `--set key.path=value: ` instead of the file.
+//
+// yaml-cpp stays in yaml_config.cpp: the header only sees opaque cursors.
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <tuple>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/serialize.hpp"
+
+namespace asaa::config {
+
+/// Any configuration problem; what() is the full user-facing message.
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(const std::string& message) : std::runtime_error(message) {}
+};
+
+namespace detail {
+struct TreeImpl;
+struct CursorImpl;
+struct EmitterImpl;
+}  // namespace detail
+
+/// A parsed YAML document that remembers where each part came from (file or
+/// --set string), so errors can name the origin. Cheap to copy (shared).
+class YamlTree {
+ public:
+  /// Parses a file; throws ConfigError (`FILE: cannot open file`,
+  /// `FILE:L:C: malformed YAML: ...`).
+  static YamlTree FromFile(const std::string& path);
+  /// Parses text; `source_name` stands for the file name in messages.
+  static YamlTree FromString(const std::string& text, const std::string& source_name);
+
+  /// Applies `key.path=value` overrides in order (value parsed as YAML; list
+  /// elements as `objects[2].radius=0.3`; index == size appends). Missing
+  /// intermediate maps are created; validation happens at load time.
+  void ApplySets(const std::vector<std::string>& sets);
+
+  /// When the value at `key_path` is a string, treats it as a file name
+  /// (relative names resolved against `base_dir`, or the working directory
+  /// when empty), parses that file and puts its tree in place of the string;
+  /// errors inside it then name that file. Returns the resolved file name, or
+  /// "" when the key is absent or already a map (inline). Call before
+  /// ApplySets so `--set world.x=...` reaches the included tree.
+  std::string IncludeFile(const std::string& key_path, const std::string& base_dir = "");
+
+  /// The source name given at construction (the file path).
+  [[nodiscard]] const std::string& source_name() const;
+
+  std::shared_ptr<detail::TreeImpl> impl_;
+};
+
+namespace detail {
+
+/// One node of a YamlTree with its key path and origin (used by LoadArchive).
+class Cursor {
+ public:
+  Cursor() = default;
+  /// The node at `key_path` ("" = root); throws when a path element is absent.
+  static Cursor At(const YamlTree& tree, const std::string& key_path);
+
+  // scalars: parse and check, or throw ConfigError
+  [[nodiscard]] double ReadDouble(const Check& check) const;
+  [[nodiscard]] int ReadInt(const Check& check) const;
+  [[nodiscard]] bool ReadBool(const Check& check) const;
+  [[nodiscard]] std::string ReadString(const Check& check) const;
+
+  // lists. `what` names the elements in messages, e.g. "numbers".
+  /// Number of elements; throws unless a list (null counts as empty).
+  [[nodiscard]] std::size_t ListSize(const std::string& what) const;
+  /// Throws unless a list of exactly n elements.
+  void ExpectList(std::size_t n, const std::string& what) const;
+  [[nodiscard]] Cursor Element(std::size_t i) const;
+
+  // maps
+  /// Throws unless a map (null counts as empty) whose keys are unique scalars
+  /// taken from `keys` (unknown key: suggestion by edit distance).
+  void OpenMap(const std::vector<std::string>& keys);
+  /// The child at `key` of an opened map; false when the key is absent.
+  bool Child(const std::string& key, Cursor* out) const;
+  [[noreturn]] void ThrowMissing(const std::string& key) const;
+
+ private:
+  std::shared_ptr<CursorImpl> impl_;
+};
+
+/// Thin wrapper of YAML::Emitter.
+class Emitter {
+ public:
+  Emitter();
+  ~Emitter();
+  Emitter(const Emitter&) = delete;
+  Emitter& operator=(const Emitter&) = delete;
+  void BeginMap();
+  void EndMap();
+  void BeginSeq(bool flow);
+  void EndSeq();
+  void Key(const std::string& key);
+  void Double(double v);
+  void Int(int v);
+  void Bool(bool v);
+  void String(const std::string& v);
+  [[nodiscard]] std::string str() const;
+
+ private:
+  std::unique_ptr<EmitterImpl> impl_;
+};
+
+/// Shortest decimal text that parses back to exactly `v` (always has a '.'
+/// or an exponent, e.g. "1.0", "8.54858e-06").
+std::string FormatDouble(double v);
+
+// ---- type traits --------------------------------------------------------
+
+struct SerializeProbe {
+  template <class T>
+  void Visit(const std::string&, T*, const Check& = Check()) {}
+};
+template <class T, class = void>
+struct HasSerialize : std::false_type {};
+template <class T>
+struct HasSerialize<T, std::void_t<decltype(std::declval<T&>().Serialize(
+                           static_cast<SerializeProbe*>(nullptr)))>>
+    : std::true_type {};
+
+template <class T>
+struct IsStdVector : std::false_type {};
+template <class T, class A>
+struct IsStdVector<std::vector<T, A>> : std::true_type {};
+
+template <class T>
+struct IsStdArray : std::false_type {};
+template <class T, std::size_t N>
+struct IsStdArray<std::array<T, N>> : std::true_type {};
+
+template <class T>
+struct IsFixedVector : std::false_type {};
+template <int N>
+struct IsFixedVector<Eigen::Matrix<double, N, 1>> : std::true_type {};
+
+/// Plural noun for a list of T in messages ("numbers", "lists of 3 numbers").
+template <class T>
+std::string Plural() {
+  if constexpr (std::is_same_v<T, double>) {
+    return "numbers";
+  } else if constexpr (std::is_same_v<T, int>) {
+    return "integers";
+  } else if constexpr (std::is_same_v<T, bool>) {
+    return "booleans";
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return "strings";
+  } else if constexpr (IsFixedVector<T>::value) {
+    return "lists of " + std::to_string(T::RowsAtCompileTime) + " numbers";
+  } else if constexpr (IsStdArray<T>::value) {
+    return "lists of " + std::to_string(std::tuple_size<T>::value) + " " +
+           Plural<typename T::value_type>();
+  } else if constexpr (IsStdVector<T>::value) {
+    return "lists of " + Plural<typename T::value_type>();
+  } else {
+    return "maps";
+  }
+}
+
+}  // namespace detail
+
+/// Records the keys of one struct level.
+class KeyCollector {
+ public:
+  template <class T>
+  void Visit(const std::string& name, T* /*field*/, const Check& /*check*/ = Check()) {
+    keys.push_back(name);
+  }
+  std::vector<std::string> keys;
+};
+
+/// The keys Serialize visits at the top level of T.
+template <class T>
+std::vector<std::string> KeysOf(T* value) {
+  KeyCollector c;
+  value->Serialize(&c);
+  return c.keys;
+}
+
+/// Loads one opened map (a struct level) from a cursor.
+class LoadArchive {
+ public:
+  explicit LoadArchive(detail::Cursor map) : map_(std::move(map)) {}
+
+  template <class T>
+  void Visit(const std::string& name, T* field, const Check& check = Check()) {
+    detail::Cursor child;
+    if (!map_.Child(name, &child)) {
+      if (check.required) map_.ThrowMissing(name);
+      return;  // absent: keep the default
+    }
+    Read(child, field, check);
+  }
+
+  /// Reads any supported type from a cursor.
+  template <class T>
+  static void Read(const detail::Cursor& c, T* field, const Check& check) {
+    if constexpr (std::is_same_v<T, double>) {
+      *field = c.ReadDouble(check);
+    } else if constexpr (std::is_same_v<T, int>) {
+      *field = c.ReadInt(check);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      *field = c.ReadBool(check);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      *field = c.ReadString(check);
+    } else if constexpr (detail::IsFixedVector<T>::value) {
+      constexpr int n = T::RowsAtCompileTime;
+      c.ExpectList(n, "numbers");
+      T out;
+      for (int i = 0; i < n; ++i) out[i] = c.Element(static_cast<std::size_t>(i)).ReadDouble(check);
+      *field = out;
+    } else if constexpr (detail::IsStdArray<T>::value) {
+      using E = typename T::value_type;
+      constexpr std::size_t n = std::tuple_size<T>::value;
+      c.ExpectList(n, detail::Plural<E>());
+      T out{};
+      for (std::size_t i = 0; i < n; ++i) Read(c.Element(i), &out[i], check);
+      *field = out;
+    } else if constexpr (detail::IsStdVector<T>::value) {
+      using E = typename T::value_type;
+      const std::size_t n = c.ListSize(detail::Plural<E>());
+      T out(n);
+      for (std::size_t i = 0; i < n; ++i) Read(c.Element(i), &out[i], check);
+      *field = std::move(out);
+    } else {
+      static_assert(detail::HasSerialize<T>::value,
+                    "config field type must be double, int, bool, std::string, Eigen "
+                    "vector, std::array, std::vector or a struct with Serialize");
+      detail::Cursor map = c;
+      T out{};
+      map.OpenMap(KeysOf(&out));
+      LoadArchive sub(map);
+      out.Serialize(&sub);
+      *field = std::move(out);
+    }
+  }
+
+ private:
+  detail::Cursor map_;
+};
+
+/// Writes every field of a struct level.
+class DumpArchive {
+ public:
+  explicit DumpArchive(detail::Emitter* e) : e_(e) {}
+
+  template <class T>
+  void Visit(const std::string& name, T* field, const Check& /*check*/ = Check()) {
+    e_->Key(name);
+    Write(*field);
+  }
+
+  template <class T>
+  void Write(const T& v) {
+    if constexpr (std::is_same_v<T, double>) {
+      e_->Double(v);
+    } else if constexpr (std::is_same_v<T, int>) {
+      e_->Int(v);
+    } else if constexpr (std::is_same_v<T, bool>) {
+      e_->Bool(v);
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      e_->String(v);
+    } else if constexpr (detail::IsFixedVector<T>::value) {
+      e_->BeginSeq(true);
+      for (int i = 0; i < T::RowsAtCompileTime; ++i) e_->Double(v[i]);
+      e_->EndSeq();
+    } else if constexpr (detail::IsStdArray<T>::value || detail::IsStdVector<T>::value) {
+      using E = typename T::value_type;
+      constexpr bool flow = std::is_arithmetic_v<E> || std::is_same_v<E, std::string> ||
+                            detail::IsFixedVector<E>::value;
+      e_->BeginSeq(flow);
+      for (const auto& x : v) Write(x);
+      e_->EndSeq();
+    } else {
+      T copy = v;  // Serialize is non-const
+      e_->BeginMap();
+      copy.Serialize(this);
+      e_->EndMap();
+    }
+  }
+
+ private:
+  detail::Emitter* e_;
+};
+
+/// Loads the sub-tree at `key_path` ("" = the whole document, "world" = the
+/// map under `world:`) into *out, strictly. Keys absent keep *out's values.
+template <class T>
+void LoadYamlNode(const YamlTree& tree, const std::string& key_path, T* out) {
+  detail::Cursor map = detail::Cursor::At(tree, key_path);
+  map.OpenMap(KeysOf(out));
+  LoadArchive a(map);
+  out->Serialize(&a);
+}
+
+/// Loads a YAML file into a T (defaults for absent keys), after `sets`.
+template <class T>
+T LoadYamlFile(const std::string& path, const std::vector<std::string>& sets = {}) {
+  YamlTree tree = YamlTree::FromFile(path);
+  tree.ApplySets(sets);
+  T out{};
+  LoadYamlNode(tree, "", &out);
+  return out;
+}
+
+/// Same as LoadYamlFile for text; `source_name` stands for the file name.
+template <class T>
+T LoadYamlString(const std::string& text, const std::string& source_name,
+                 const std::vector<std::string>& sets = {}) {
+  YamlTree tree = YamlTree::FromString(text, source_name);
+  tree.ApplySets(sets);
+  T out{};
+  LoadYamlNode(tree, "", &out);
+  return out;
+}
+
+/// Every field of `value` as a YAML document; LoadYamlString of it gives
+/// back identical fields.
+template <class T>
+std::string DumpYaml(const T& value) {
+  detail::Emitter e;
+  DumpArchive a(&e);
+  a.Write(value);
+  return e.str() + "\n";
+}
+
+}  // namespace asaa::config

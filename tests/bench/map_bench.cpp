@@ -1,0 +1,105 @@
+// Map building beside the paper's Table (Atom x7: 49.4 ms for one frame).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "core/local_map.hpp"
+
+namespace asaa::core {
+namespace {
+
+// a 320x240 frame of a wall at 5.5 m and boxes at 2-4.5 m (camera at the origin, x forward)
+DepthImage SyntheticFrame() {
+  DepthImage img;
+  img.K = CameraIntrinsics::FromFov(320, 240, 87.0 * M_PI / 180.0);
+  img.depth_m.assign(320 * 240, 0.f);
+  const std::vector<Eigen::AlignedBox3d> boxes = {
+      {Eigen::Vector3d(2.0, -1.5, -1.0), Eigen::Vector3d(2.6, -0.8, 1.0)},
+      {Eigen::Vector3d(3.0, 0.5, -1.0), Eigen::Vector3d(3.5, 1.5, 0.6)},
+      {Eigen::Vector3d(4.0, -0.4, -1.0), Eigen::Vector3d(4.5, 0.3, 1.5)},
+      {Eigen::Vector3d(5.5, -20.0, -20.0), Eigen::Vector3d(6.0, 20.0, 20.0)},  // wall
+      {Eigen::Vector3d(-20.0, -20.0, -1.3), Eigen::Vector3d(20.0, 20.0, -1.0)}, // floor
+  };
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) {
+      const Eigen::Vector3d dir = img.K.BackProject(u + 0.5, v + 0.5, 1.0);  // x = 1
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& b : boxes) {
+        double t0 = 0.0, t1 = best;
+        for (int a = 0; a < 3; ++a) {
+          double ta = b.min()[a] / dir[a], tb = b.max()[a] / dir[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1) best = std::min(best, t0);
+      }
+      if (std::isfinite(best)) img.depth_m[static_cast<size_t>(v) * 320 + u] = static_cast<float>(best);
+    }
+  return img;
+}
+
+// one frame into an empty 64^3 map plus the EDF update (the paper's "map building")
+void BM_InsertFrameAndEdfIntoEmptyMap(benchmark::State& state) {
+  const DepthImage img = SyntheticFrame();
+  LocalMap map{MapParams()};
+  map.Recenter({0.0, 0.0, 0.0});
+  for (auto _ : state) {
+    state.PauseTiming();
+    map.Clear();
+    state.ResumeTiming();
+    map.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+    map.UpdateDistanceField();
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_InsertFrameAndEdfIntoEmptyMap)->Unit(benchmark::kMillisecond);
+
+// steady flight: the map recentres on a moving camera each frame (0.1 m per frame)
+void BM_InsertFrameAndEdfMoving(benchmark::State& state) {
+  const DepthImage img = SyntheticFrame();
+  LocalMap map{MapParams()};
+  double x = 0.0;
+  for (auto _ : state) {
+    x += 0.1;
+    if (x > 50.0) x = 0.0;
+    Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+    T_WC.translation() = Eigen::Vector3d(x, 0.0, 0.0);
+    map.Recenter(T_WC.translation());
+    map.InsertDepth(img, T_WC, {});
+    map.UpdateDistanceField();
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_InsertFrameAndEdfMoving)->Unit(benchmark::kMillisecond);
+
+void BM_InsertFrameOnly(benchmark::State& state) {
+  const DepthImage img = SyntheticFrame();
+  LocalMap map{MapParams()};
+  map.Recenter({0.0, 0.0, 0.0});
+  for (auto _ : state) {
+    map.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_InsertFrameOnly)->Unit(benchmark::kMillisecond);
+
+// full EDF recompute over the 64^3 map holding the frame
+void BM_EdfFullRecompute(benchmark::State& state) {
+  const DepthImage img = SyntheticFrame();
+  LocalMap map{MapParams()};
+  map.Recenter({0.0, 0.0, 0.0});
+  map.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  for (auto _ : state) {
+    map.RecomputeDistanceField();
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_EdfFullRecompute)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace asaa::core

@@ -1,0 +1,2 @@
+#include "core/gaze_planner.hpp"
+#include <gtest/gtest.h>

@@ -1,0 +1,81 @@
+// `asaa run SCENARIO.yaml --paradigm P --seed N --out DIR [--set k=v ...]`:
+// one episode, a one-screen summary, DIR/metrics.json.
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/pipeline.hpp"
+#include "scenarios/episode.hpp"
+#include "sim/metrics.hpp"
+#include "tools/commands.hpp"
+#include "tools/run_output.hpp"
+
+namespace asaa::tools {
+
+void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os) {
+  char line[256];
+  os << "scenario " << m.scenario << "  paradigm " << m.paradigm << "  seed " << m.seed
+     << "  status " << m.status << (m.failure_reason.empty() ? "" : " (" + m.failure_reason + ")")
+     << "\n";
+  std::snprintf(line, sizeof(line),
+                "sim time %.1f s  wall %.1f s  real-time factor %.1fx\n"
+                "collisions %d (moving %d; static %d, pedestrian %d)  crashes %d\n"
+                "distance %.1f m  mean speed %.2f m/s  goals reached %d  hovering %.0f%%\n"
+                "min clearance: static %.2f m, pedestrian %.2f m  pedestrians in FOV %.0f%%\n",
+                m.sim_time_s, m.wall_time_s, m.real_time_factor, m.collisions, m.collisions_moving,
+                m.collisions_static, m.collisions_pedestrian, m.crashes, m.distance_m,
+                m.mean_speed_mps, m.goals_reached, 100.0 * m.hover_fraction,
+                m.min_clearance_static_m, m.min_clearance_pedestrian_m,
+                100.0 * m.pedestrian_fov_fraction);
+  os << line;
+  os << "compute (mean per call):";
+  for (const auto& [k, v] : m.timings_us) {
+    std::snprintf(line, sizeof(line), " %s %.0f us", k.c_str(), v);
+    os << line;
+  }
+  os << "\n";
+  if (m.warnings > 0) {
+    os << "warnings " << m.warnings << ":";
+    for (const auto& w : m.warning_messages) os << " [" << w << "]";
+    os << "\n";
+  }
+}
+
+void AddRunCommand(CLI::App& app) {
+  struct Options {
+    std::string scenario;
+    std::string paradigm;
+    std::uint64_t seed = 1;
+    std::string out;
+    std::vector<std::string> sets;
+    double duration_s = 0.0;
+    bool quiet = false;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("run", "Run one episode of a scenario and write DIR/metrics.json");
+  cmd->add_option("scenario", opt->scenario, "Scenario file (scenarios/*.yaml)")->required();
+  cmd->add_option("--paradigm", opt->paradigm, "asaa, rotating_velocity, yaw_planned or yaw_velocity (default: the file's)");
+  cmd->add_option("--seed", opt->seed, "Seed: the crowd, the sensors' noise and the goals")->default_val(1);
+  cmd->add_option("--out", opt->out, "Output folder (metrics.json)");
+  cmd->add_option("--set", opt->sets, "Override a parameter: key.path=value (repeatable)");
+  cmd->add_option("--duration", opt->duration_s, "Stop after this much sim time (s); 0: the task's end")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--quiet", opt->quiet, "Print nothing but errors");
+  cmd->callback([opt] {
+    const scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
+    scenarios::EpisodeOptions eo;
+    eo.paradigm = opt->paradigm;
+    eo.seed = opt->seed;
+    eo.duration_s = opt->duration_s;
+    const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
+    if (!opt->out.empty()) WriteRunOutput(opt->out, sc, m);
+    if (!opt->quiet) PrintRunSummary(m, std::cout);
+  });
+}
+
+}  // namespace asaa::tools

@@ -1,0 +1,19 @@
+#pragma once
+// What a run leaves in its folder: metrics.json and the resolved config.
+
+#include <iosfwd>
+#include <string>
+
+#include "scenarios/episode.hpp"
+#include "sim/metrics.hpp"
+
+namespace asaa::tools {
+
+/// Writes DIR/metrics.json and DIR/config.yaml (atomically, creating DIR).
+void WriteRunOutput(const std::string& dir, const scenarios::LoadedScenario& sc,
+                    const sim::RunMetrics& m);
+
+/// The one-screen summary of a run.
+void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os);
+
+}  // namespace asaa::tools
