@@ -9,6 +9,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// Wrap an angle (rad) to (-pi, pi].
 inline double WrapPi(double a) {
+  if (a > -kPi && a <= kPi) return a;        // the common case, exact
   double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;
   return w;

@@ -35,7 +35,12 @@ struct LiftedObstacle {
   double depth_m = 0.0;                          // estimated depth of the visible surface (m, along the optical axis)
 };
 
-/// Lift one box. T_WC: camera link pose (C is FLU, x along the optical axis) at
+/// Lift one box: median depth in a window at the box centre (the visible front
+/// surface), pinhole back-projection, radius from the box's angular width
+/// (tangent rays: sin(alpha) = r / range of the axis), height from its top and
+/// bottom rows; the centre is the front point pushed back by r along the ray.
+/// The vertical geometry assumes the optical axis roughly horizontal (the head
+/// only yaws). A box cut by the image border gives a truncated cylinder. T_WC: camera link pose (C is FLU, x along the optical axis) at
 /// the image's capture time. nullopt when the window has too little valid depth.
 /// stamp_s of the result is depth.stamp_s; the caller may overwrite it with T'.
 std::optional<LiftedObstacle> LiftDetection(const BoundingBox& box, const DepthImage& depth,

@@ -76,7 +76,10 @@ Eigen::Vector3d FlightController::AttitudeRates(const Eigen::Quaterniond& q_WB,
   // error quaternion from q to qd, sin(angle/2)-scaled axis
   const Eigen::Quaterniond qe = Canonical(q.inverse() * qd);
   const Eigen::Vector3d eq = 2.0 * qe.vec();
-  Eigen::Vector3d w_sp = eq.cwiseProduct(P.att_p);
+  // as PX4: the yaw error is already weighted, so yaw uses the roll gain
+  Eigen::Vector3d gain = P.att_p;
+  gain.z() = P.att_p.x();
+  Eigen::Vector3d w_sp = eq.cwiseProduct(gain);
   // yaw rate feed-forward about z_W, expressed in B
   w_sp += (q.inverse() * Eigen::Vector3d::UnitZ()) * yaw_rate_ff_rad_s;
   for (int i = 0; i < 3; ++i) w_sp[i] = std::clamp(w_sp[i], -P.rate_max_rad_s[i], P.rate_max_rad_s[i]);

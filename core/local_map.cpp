@@ -23,7 +23,11 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
     }                                                                                 \
   } while (0)
 
-int FloorToInt(double x) { return static_cast<int>(std::floor(x)); }
+// floor without a libm call (x within int range)
+inline int FloorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return x < static_cast<double>(i) ? i - 1 : i;
+}
 
 // endpoint key: 21 bits per axis, offset so negative indices pack
 uint64_t PackKey(const Eigen::Vector3i& i) {
@@ -95,6 +99,9 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
   row_out_.assign(n_, 0.f);
   env_v_.assign(n_, 0);
   env_z_.assign(n_ + 1, 0.f);
+  row_near_.assign(n_, 0.f);
+  off_x_.assign(n_, 0);
+  off_y_.assign(n_, 0);
 }
 
 Eigen::Vector3i LocalMap::IndexOf(const Eigen::Vector3d& p_W) const {
@@ -271,44 +278,86 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
   const bool end_inside = ContainsIndex(end);
   const Eigen::Vector3i last = end_inside ? end : clamp_floor(s + t1 * dir);
 
-  auto mark = [&](const Eigen::Vector3i& i, uint8_t bit) {
-    const size_t st = Storage(i);
-    if (flags_[st] == 0) touched_.push_back(static_cast<uint32_t>(st));
-    flags_[st] |= bit;
-  };
-
   // 3-D DDA (Amanatides-Woo), stepping only along axes that still differ from
-  // `last` so it ends exactly there after |last - c|_1 steps
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_max, t_delta;
+  // `last` so it ends exactly there after |last - c|_1 steps; an axis that is
+  // done has t_max = +inf, a degenerate one (dir ~ 0, left by clamping) a
+  // huge finite value so it goes last
+  constexpr double kDone = std::numeric_limits<double>::infinity();
+  constexpr double kLate = 1e300;
+  int step[3], rem[3], pos[3];
+  double t_max[3], t_delta[3];
   for (int a = 0; a < 3; ++a) {
     step[a] = last[a] > c[a] ? 1 : (last[a] < c[a] ? -1 : 0);
-    if (step[a] == 0 || std::abs(dir[a]) < 1e-12) {
-      t_max[a] = std::numeric_limits<double>::infinity();
-      t_delta[a] = std::numeric_limits<double>::infinity();
+    rem[a] = std::abs(last[a] - c[a]);
+    pos[a] = c[a] & mask_;
+    if (step[a] == 0) {
+      t_max[a] = kDone;
+      t_delta[a] = 0.0;
+    } else if (std::abs(dir[a]) < 1e-12) {
+      t_max[a] = kLate;
+      t_delta[a] = 0.0;
     } else {
       const double boundary = c[a] + (step[a] > 0 ? 1.0 : 0.0);
       t_max[a] = std::max(0.0, (boundary - s[a]) / dir[a]);
       t_delta[a] = 1.0 / std::abs(dir[a]);
     }
   }
-  int steps = (last - c).cwiseAbs().sum();
+  const int l1 = log2_, l2 = 2 * log2_;
+  uint8_t* flags = flags_.data();
+  size_t st = static_cast<size_t>(pos[0]) | (static_cast<size_t>(pos[1]) << l1) | (static_cast<size_t>(pos[2]) << l2);
+  int steps = rem[0] + rem[1] + rem[2];
   while (steps > 0) {
-    mark(c, 1);
-    int a = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 3; ++k) {
-      if (c[k] == last[k]) continue;
-      if (a < 0 || t_max[k] < best) {
-        a = k;
-        best = t_max[k];
-      }
-    }
-    c[a] += step[a];
-    t_max[a] += t_delta[a];
+    if (flags[st] == 0) touched_.push_back(static_cast<uint32_t>(st));
+    flags[st] |= 1;
+    const int a = t_max[0] <= t_max[1] ? (t_max[0] <= t_max[2] ? 0 : 2) : (t_max[1] <= t_max[2] ? 1 : 2);
+    pos[a] = (pos[a] + step[a]) & mask_;
+    t_max[a] = --rem[a] == 0 ? kDone : t_max[a] + t_delta[a];
+    st = static_cast<size_t>(pos[0]) | (static_cast<size_t>(pos[1]) << l1) | (static_cast<size_t>(pos[2]) << l2);
     --steps;
   }
-  mark(c, (end_inside && hit) ? 2 : 1);
+  if (flags[st] == 0) touched_.push_back(static_cast<uint32_t>(st));
+  flags[st] |= (end_inside && hit) ? 2 : 1;
+}
+
+// slot of key in the endpoint hash, inserted (and listed) when new
+size_t LocalMap::EndpointSlot(uint64_t key) {
+  if (2 * (endpoints_.size() + 1) > hash_keys_.size()) GrowEndpointHash();
+  const size_t cap = hash_keys_.size();
+  size_t slot = HashKey(key) & (cap - 1);
+  while (hash_stamp_[slot] == hash_gen_ && hash_keys_[slot] != key) slot = (slot + 1) & (cap - 1);
+  if (hash_stamp_[slot] != hash_gen_) {
+    hash_stamp_[slot] = hash_gen_;
+    hash_keys_[slot] = key;
+    hash_hit_[slot] = 0;
+    endpoints_.push_back(static_cast<uint32_t>(slot));
+  }
+  return slot;
+}
+
+// double the endpoint hash, keeping this generation's entries in their order
+void LocalMap::GrowEndpointHash() {
+  std::vector<uint64_t> keys;
+  std::vector<uint8_t> hits;
+  keys.reserve(endpoints_.size());
+  hits.reserve(endpoints_.size());
+  for (const uint32_t s : endpoints_) {
+    keys.push_back(hash_keys_[s]);
+    hits.push_back(hash_hit_[s]);
+  }
+  const size_t cap = 2 * hash_keys_.size();
+  hash_keys_.assign(cap, 0);
+  hash_stamp_.assign(cap, 0);
+  hash_hit_.assign(cap, 0);
+  hash_gen_ = 1;
+  endpoints_.clear();
+  for (size_t k = 0; k < keys.size(); ++k) {
+    size_t slot = HashKey(keys[k]) & (cap - 1);
+    while (hash_stamp_[slot] == hash_gen_) slot = (slot + 1) & (cap - 1);
+    hash_stamp_[slot] = hash_gen_;
+    hash_keys_[slot] = keys[k];
+    hash_hit_[slot] = hits[k];
+    endpoints_.push_back(static_cast<uint32_t>(slot));
+  }
 }
 
 void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
@@ -318,16 +367,13 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     throw std::invalid_argument("LocalMap::InsertDepth: depth_m has " + std::to_string(depth.depth_m.size()) +
                                 " values, expected width x height = " + std::to_string(K.width * K.height));
 
-  // size the endpoint hash for this image (load factor <= 1/2)
-  size_t cap = 1024;
-  while (cap < 2 * depth.depth_m.size()) cap <<= 1;
-  if (hash_keys_.size() < cap) {
-    hash_keys_.assign(cap, 0);
-    hash_stamp_.assign(cap, 0);
-    hash_hit_.assign(cap, 0);
+  // a new generation empties the endpoint hash
+  if (hash_keys_.empty()) {
+    hash_keys_.assign(size_t{1} << 14, 0);
+    hash_stamp_.assign(hash_keys_.size(), 0);
+    hash_hit_.assign(hash_keys_.size(), 0);
     hash_gen_ = 0;
   }
-  cap = hash_keys_.size();
   if (++hash_gen_ == 0) {
     std::fill(hash_stamp_.begin(), hash_stamp_.end(), 0);
     hash_gen_ = 1;
@@ -340,14 +386,16 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   const double inv_res = 1.0 / params_.resolution_m;
   const double min_r2 = params_.min_range_m * params_.min_range_m;
   const double max_r2 = params_.max_range_m * params_.max_range_m;
-  const double inv_fx = 1.0 / K.fx, inv_fy = 1.0 / K.fy;
+  constexpr size_t kNoSlot = ~size_t{0};
+  uint64_t last_key = 0;
+  size_t last_slot = kNoSlot;
   for (int v = 0; v < K.height; ++v) {
-    const double ry = -(v + 0.5 - K.cy) * inv_fy;
     const float* row = depth.depth_m.data() + static_cast<size_t>(v) * K.width;
     for (int u = 0; u < K.width; ++u) {
       const double dep = row[u];
       if (!(dep > 0.0) || !std::isfinite(dep)) continue;
-      Eigen::Vector3d p_C(dep, -(u + 0.5 - K.cx) * inv_fx * dep, ry * dep);
+      // pixel centres at (u + 0.5, v + 0.5): the image origin is the top-left pixel's corner
+      Eigen::Vector3d p_C = K.BackProject(u + 0.5, v + 0.5, dep);
       const double r2 = p_C.squaredNorm();
       if (r2 < min_r2) continue;
       bool hit = true;
@@ -368,14 +416,12 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
       const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
                                 FloorToInt(p_W.z() * inv_res));
       const uint64_t key = PackKey(idx);
-      size_t slot = HashKey(key) & (cap - 1);
-      while (hash_stamp_[slot] == hash_gen_ && hash_keys_[slot] != key) slot = (slot + 1) & (cap - 1);
-      if (hash_stamp_[slot] != hash_gen_) {
-        hash_stamp_[slot] = hash_gen_;
-        hash_keys_[slot] = key;
-        hash_hit_[slot] = 0;
-        endpoints_.push_back(static_cast<uint32_t>(slot));
+      // neighbouring pixels mostly share the previous pixel's voxel
+      if (key != last_key || last_slot == kNoSlot) {
+        last_key = key;
+        last_slot = EndpointSlot(key);
       }
+      const size_t slot = last_slot;
       hash_hit_[slot] |= hit ? 1 : 0;
     }
   }
@@ -469,81 +515,127 @@ void LocalMap::EnvelopePass(int n, int out_lo, int out_hi, float* out) {
   }
 }
 
+// separable exact EDF over the output box r: a binary pass along z (rows of x
+// processed together, so memory is walked contiguously), then lower-envelope
+// passes along y and x; inputs reach trunc_vox_ beyond r (farther ones cannot
+// be nearer than the truncation)
 void LocalMap::UpdateBox(const Box& r) {
   const Eigen::Vector3i win_lo = origin_;
   const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
   const Eigen::Vector3i g = Eigen::Vector3i::Constant(trunc_vox_);
-  const Eigen::Vector3i plo = (r.lo - g).cwiseMax(win_lo);  // inputs reach
+  const Eigen::Vector3i plo = (r.lo - g).cwiseMax(win_lo);
   const Eigen::Vector3i phi = (r.hi + g).cwiseMin(win_hi);
-  const int big = 4 * n_ + 4;
-
-  // pass x on the binary occupancy: nearest occupied along the row
-  for (int z = plo.z(); z <= phi.z(); ++z)
-    for (int y = plo.y(); y <= phi.y(); ++y) {
-      const size_t base = Storage(0, y, z);
-      const int nx = phi.x() - plo.x() + 1;
-      int* last = env_v_.data();  // forward distance scratch
-      int prev = -big;
-      for (int j = 0; j < nx; ++j) {
-        if (Occupied(base | static_cast<size_t>((plo.x() + j) & mask_))) prev = j;
-        last[j] = j - prev;
-      }
-      int next = big;
-      for (int j = nx - 1; j >= 0; --j) {
-        if (Occupied(base | static_cast<size_t>((plo.x() + j) & mask_))) next = j;
-        const int x = plo.x() + j;
-        if (x < r.lo.x() || x > r.hi.x()) continue;
-        const int dmin = std::min(last[j], next - j);
-        const float d2 = static_cast<float>(dmin) * static_cast<float>(dmin);
-        tmp2_[base | static_cast<size_t>(x & mask_)] = d2 < trunc2_vox_ ? d2 : kInf;
-      }
-    }
-
-  // pass y (in place in tmp2_)
   const size_t sy = size_t{1} << log2_;
   const size_t sz = size_t{1} << (2 * log2_);
+  const int big = 4 * n_ + 4;
+  auto sx_of = [&](int x) { return static_cast<size_t>(x & mask_); };
+  auto sy_of = [&](int y) { return static_cast<size_t>(y & mask_) * sy; };
+  auto sz_of = [&](int z) { return static_cast<size_t>(z & mask_) * sz; };
+
+  // storage offsets of the input reach along each axis
+  int* xoff = off_x_.data();
+  int* yoff = off_y_.data();
+  for (int x = plo.x(); x <= phi.x(); ++x) xoff[x - plo.x()] = static_cast<int>(sx_of(x));
+  for (int y = plo.y(); y <= phi.y(); ++y) yoff[y - plo.y()] = static_cast<int>(sy_of(y));
+  // the x reach as at most two contiguous storage runs [run_lo, run_hi)
+  int runs[2][3];  // storage start, storage end, offset into the reach
+  int nruns = 0;
   {
-    const int ny = phi.y() - plo.y() + 1;
-    for (int z = plo.z(); z <= phi.z(); ++z)
-      for (int x = r.lo.x(); x <= r.hi.x(); ++x) {
-        const size_t base = static_cast<size_t>(x & mask_) | (static_cast<size_t>(z & mask_) * sz);
-        bool any = false;
-        for (int j = 0; j < ny; ++j) {
-          const float fv = tmp2_[base | (static_cast<size_t>((plo.y() + j) & mask_) * sy)];
-          row_f_[j] = fv;
-          any = any || fv < trunc2_vox_;
-        }
-        if (!any) {
-          for (int y = r.lo.y(); y <= r.hi.y(); ++y) tmp2_[base | (static_cast<size_t>(y & mask_) * sy)] = kInf;
-          continue;
-        }
-        EnvelopePass(ny, r.lo.y() - plo.y(), r.hi.y() - plo.y(), row_out_.data());
-        for (int y = r.lo.y(); y <= r.hi.y(); ++y)
-          tmp2_[base | (static_cast<size_t>(y & mask_) * sy)] = row_out_[y - r.lo.y()];
-      }
+    const int s0 = static_cast<int>(sx_of(plo.x()));
+    const int len = phi.x() - plo.x() + 1;
+    const int first = std::min(len, n_ - s0);
+    runs[nruns][0] = s0;
+    runs[nruns][1] = s0 + first;
+    runs[nruns++][2] = 0;
+    if (first < len) {
+      runs[nruns][0] = 0;
+      runs[nruns][1] = len - first;
+      runs[nruns++][2] = first;
+    }
   }
 
-  // pass z into the field
-  {
-    const int nz = phi.z() - plo.z() + 1;
-    for (int y = r.lo.y(); y <= r.hi.y(); ++y)
-      for (int x = r.lo.x(); x <= r.hi.x(); ++x) {
-        const size_t base = static_cast<size_t>(x & mask_) | (static_cast<size_t>(y & mask_) * sy);
-        bool any = false;
-        for (int j = 0; j < nz; ++j) {
-          const float fv = tmp2_[base | (static_cast<size_t>((plo.z() + j) & mask_) * sz)];
-          row_f_[j] = fv;
-          any = any || fv < trunc2_vox_;
-        }
-        if (!any) {
-          for (int z = r.lo.z(); z <= r.hi.z(); ++z) edt2_[base | (static_cast<size_t>(z & mask_) * sz)] = kInf;
-          continue;
-        }
-        EnvelopePass(nz, r.lo.z() - plo.z(), r.hi.z() - plo.z(), row_out_.data());
-        for (int z = r.lo.z(); z <= r.hi.z(); ++z)
-          edt2_[base | (static_cast<size_t>(z & mask_) * sz)] = row_out_[z - r.lo.z()];
+  // pass z on the binary occupancy, for (x, y) in the input reach, z in r:
+  // distance to the nearest occupied voxel along z (forward, then backward),
+  // rows of x processed together so memory is walked contiguously
+  float* near = row_near_.data();  // (N) per x: last / next occupied z
+  const float thr = threshold_;
+  const float fbig = static_cast<float>(big);
+  const float t2 = trunc2_vox_;
+  for (int y = plo.y(); y <= phi.y(); ++y) {
+    const size_t by = sy_of(y);
+    std::fill(near, near + (phi.x() - plo.x() + 1), -fbig);
+    for (int z = plo.z(); z <= phi.z(); ++z) {
+      const size_t b = by | sz_of(z);
+      const bool out = z >= r.lo.z() && z <= r.hi.z();
+      const float zf = static_cast<float>(z - plo.z());
+      for (int k = 0; k < nruns; ++k) {
+        const float* lo = log_odds_.data() + b + runs[k][0];
+        float* dst = tmp2_.data() + b + runs[k][0];
+        float* nr = near + runs[k][2];
+        const int len = runs[k][1] - runs[k][0];
+        for (int j = 0; j < len; ++j) nr[j] = lo[j] > thr ? zf : nr[j];
+        if (out)
+          for (int j = 0; j < len; ++j) dst[j] = zf - nr[j];  // forward distance
       }
+    }
+    std::fill(near, near + (phi.x() - plo.x() + 1), fbig);
+    for (int z = phi.z(); z >= plo.z(); --z) {
+      const size_t b = by | sz_of(z);
+      const bool out = z >= r.lo.z() && z <= r.hi.z();
+      const float zf = static_cast<float>(z - plo.z());
+      for (int k = 0; k < nruns; ++k) {
+        const float* lo = log_odds_.data() + b + runs[k][0];
+        float* dst = tmp2_.data() + b + runs[k][0];
+        float* nr = near + runs[k][2];
+        const int len = runs[k][1] - runs[k][0];
+        for (int j = 0; j < len; ++j) nr[j] = lo[j] > thr ? zf : nr[j];
+        if (out)
+          for (int j = 0; j < len; ++j) {
+            const float d = std::min(dst[j], nr[j] - zf);
+            const float d2 = d * d;
+            dst[j] = d2 < t2 ? d2 : kInf;
+          }
+      }
+    }
   }
+
+  // pass y (in place in tmp2_), for x in the input reach, z in r
+  const int ny = phi.y() - plo.y() + 1;
+  for (int z = r.lo.z(); z <= r.hi.z(); ++z)
+    for (int x = plo.x(); x <= phi.x(); ++x) {
+      const size_t base = sx_of(x) | sz_of(z);
+      bool any = false;
+      for (int j = 0; j < ny; ++j) {
+        const float fv = tmp2_[base + yoff[j]];
+        row_f_[j] = fv;
+        any = any || fv < trunc2_vox_;
+      }
+      if (!any) {
+        for (int y = r.lo.y(); y <= r.hi.y(); ++y) tmp2_[base + yoff[y - plo.y()]] = kInf;
+        continue;
+      }
+      EnvelopePass(ny, r.lo.y() - plo.y(), r.hi.y() - plo.y(), row_out_.data());
+      for (int y = r.lo.y(); y <= r.hi.y(); ++y) tmp2_[base + yoff[y - plo.y()]] = row_out_[y - r.lo.y()];
+    }
+
+  // pass x into the field, for (y, z) in r
+  const int nx = phi.x() - plo.x() + 1;
+  for (int z = r.lo.z(); z <= r.hi.z(); ++z)
+    for (int y = r.lo.y(); y <= r.hi.y(); ++y) {
+      const size_t base = sy_of(y) | sz_of(z);
+      bool any = false;
+      for (int j = 0; j < nx; ++j) {
+        const float fv = tmp2_[base + xoff[j]];
+        row_f_[j] = fv;
+        any = any || fv < trunc2_vox_;
+      }
+      if (!any) {
+        for (int x = r.lo.x(); x <= r.hi.x(); ++x) edt2_[base + xoff[x - plo.x()]] = kInf;
+        continue;
+      }
+      EnvelopePass(nx, r.lo.x() - plo.x(), r.hi.x() - plo.x(), row_out_.data());
+      for (int x = r.lo.x(); x <= r.hi.x(); ++x) edt2_[base + xoff[x - plo.x()]] = row_out_[x - r.lo.x()];
+    }
 }
 
 void LocalMap::UpdateDistanceField() {
@@ -562,6 +654,18 @@ void LocalMap::RecomputeDistanceField() {
   r.hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
   dirty_ = Box();
   UpdateBox(r);
+}
+
+std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePrediction>& obstacles, double t,
+                                                const MapParams& params) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  boxes.reserve(obstacles.size());
+  const Eigen::Vector3d half = 0.5 * params.clear_box_m;
+  for (const auto& o : obstacles) {
+    const Eigen::Vector3d c = o.CentreAt(t);
+    boxes.emplace_back(c - half, c + half);
+  }
+  return boxes;
 }
 
 }  // namespace asaa::core

@@ -8,7 +8,8 @@
 // Occupancy is a clamped log-odds per voxel (0 = unknown, > threshold =
 // occupied). The distance field holds, per voxel, the squared distance (in
 // voxels^2) from its centre to the nearest occupied voxel centre, exact
-// (Felzenszwalb-Huttenlocher lower envelopes along x, y, z), truncated.
+// (a binary pass along z, then Felzenszwalb-Huttenlocher lower envelopes
+// along y and x), truncated, recomputed over the changed region only.
 
 #include <cstdint>
 #include <functional>
@@ -18,6 +19,7 @@
 #include <Eigen/Geometry>
 
 #include "core/messages.hpp"
+#include "core/obstacle.hpp"
 #include "core/serialize.hpp"
 #include "core/static_distance.hpp"
 
@@ -133,6 +135,8 @@ class LocalMap : public StaticDistance {
   void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit);
   void UpdateBox(const Box& region);
   void EnvelopePass(int n, int out_lo, int out_hi, float* out);
+  size_t EndpointSlot(uint64_t key);
+  void GrowEndpointHash();
 
   // parameters and derived constants
   MapParams params_;
@@ -162,6 +166,13 @@ class LocalMap : public StaticDistance {
   std::vector<float> row_out_;       // (N)
   std::vector<int> env_v_;           // (N) envelope parabola apexes
   std::vector<float> env_z_;         // (N + 1) envelope breakpoints
+  std::vector<float> row_near_;      // (N) last / next occupied z per x
+  std::vector<int> off_x_, off_y_;   // (N) storage offsets along x, y
 };
+
+/// Boxes of size params.clear_box_m centred on each tracked obstacle's
+/// predicted centre at time t (s), for LocalMap::InsertDepth (Sec. III-E).
+[[nodiscard]] std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePrediction>& obstacles,
+                                                              double t, const MapParams& params);
 
 }  // namespace asaa::core

@@ -78,10 +78,11 @@ MixerResult Mix(const Eigen::Vector4d& thrust_torque, const VehicleParams& v) {
   MinimizeSaturation(roll_scale, &u, 0.0, 1.0, false, &sat);
   MinimizeSaturation(pitch_scale, &u, 0.0, 1.0, false, &sat);
 
-  // yaw last: cut yaw to unsaturate (some headroom above full thrust), then
-  // reduce thrust only
+  // yaw last: cut yaw to unsaturate, then reduce thrust only. PX4 lets yaw
+  // use up to 1.15 here and then lowers thrust, which can clip roll/pitch; we
+  // keep [0, 1] so that roll and pitch are never traded for yaw
   u += tz * yaw_scale;
-  MinimizeSaturation(yaw_scale, &u, 0.0, 1.15, false, &sat);
+  MinimizeSaturation(yaw_scale, &u, 0.0, 1.0, false, &sat);
   MinimizeSaturation(thrust_scale, &u, 0.0, 1.0, true, &sat);
 
   // clip to the rotor range and report what the rotors deliver

@@ -9,17 +9,21 @@
 
 namespace asaa::core {
 
+/// Which end components of a primitive are fixed (true) or free (false),
+/// per axis x, y, z (MotionPrimitive::EndMask).
+struct PrimitiveEndMask {
+  std::array<bool, 3> pos{true, true, true};
+  std::array<bool, 3> vel{true, true, true};
+  std::array<bool, 3> acc{true, true, true};
+};
+
 /// One primitive: three independent per-axis quintics (minimum integral of
 /// squared jerk) over [0, T], each end component of position, velocity and
 /// acceleration fixed or free. Time t is relative to the primitive's start.
 class MotionPrimitive {
  public:
   /// Which end components are fixed (true) or free (false), per axis x, y, z.
-  struct EndMask {
-    std::array<bool, 3> pos{true, true, true};
-    std::array<bool, 3> vel{true, true, true};
-    std::array<bool, 3> acc{true, true, true};
-  };
+  using EndMask = PrimitiveEndMask;
   enum class Feasibility { kFeasible, kInfeasible, kIndeterminable };
 
   /// A zero-length primitive that stays at the origin.

@@ -46,8 +46,13 @@ double SquaredMahalanobis(const Eigen::Vector3d& centre_W, const Eigen::Matrix3d
   return delta.dot(info_W * delta);
 }
 
-void BuildCache(double t0_s, double dt_s, int steps, const std::vector<ObstaclePrediction>& obs,
-                DynamicCache* c) {
+// time at which the covariance is taken for absolute time t_s
+double CovTime(const PlannerParams& P, double t0_s, double t_s) {
+  return P.covariance_growth_cap_s > 0.0 ? std::min(t_s, t0_s + P.covariance_growth_cap_s) : t_s;
+}
+
+void BuildCache(const PlannerParams& P, double t0_s, double dt_s, int steps,
+                const std::vector<ObstaclePrediction>& obs, DynamicCache* c) {
   c->t0_s = t0_s;
   c->dt_s = dt_s;
   c->steps = steps;
@@ -58,7 +63,7 @@ void BuildCache(double t0_s, double dt_s, int steps, const std::vector<ObstacleP
       const double t = t0_s + k * dt_s;
       const size_t idx = j * static_cast<size_t>(steps) + static_cast<size_t>(k);
       c->centre_W[idx] = obs[j].CentreAt(t);
-      c->info_W[idx] = InverseCovariance(obs[j], t);
+      c->info_W[idx] = InverseCovariance(obs[j], CovTime(P, t0_s, t));
     }
   }
 }
@@ -70,8 +75,9 @@ int NumSteps(double T, double dt) {
 }  // namespace
 
 double SquaredMahalanobisToCylinder(const ObstaclePrediction& o, const Eigen::Vector3d& p_W,
-                                    double t_s) {
-  return SquaredMahalanobis(o.CentreAt(t_s), InverseCovariance(o, t_s), o.radius_m, o.height_m,
+                                    double t_s, double cov_t_s) {
+  const double tc = std::isnan(cov_t_s) ? t_s : cov_t_s;
+  return SquaredMahalanobis(o.CentreAt(t_s), InverseCovariance(o, tc), o.radius_m, o.height_m,
                             p_W);
 }
 
@@ -134,7 +140,8 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
         dm = SquaredMahalanobis(cache.centre_W[idx], cache.info_W[idx], o.radius_m, o.height_m,
                                 s[k]);
       } else {
-        dm = SquaredMahalanobisToCylinder(o, s[k], cache.t0_s + t_rel);
+        dm = SquaredMahalanobisToCylinder(o, s[k], cache.t0_s + t_rel,
+                                          CovTime(P, cache.t0_s, cache.t0_s + t_rel));
       }
       if (k > 0 && !(dm > P.d_min_dynamic || dm >= dm_prev)) return kPlanDynamic;
       dm_prev = dm;
@@ -148,8 +155,8 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
 int PathPlanner::CheckPrimitive(double t0_s, const MotionPrimitive& m, const StaticDistance& map,
                                 const std::vector<ObstaclePrediction>& obstacles) const {
   DynamicCache cache;
-  BuildCache(t0_s, params_.check_dt_s, NumSteps(m.Duration(), params_.check_dt_s) + 1, obstacles,
-             &cache);
+  BuildCache(params_, t0_s, params_.check_dt_s,
+             NumSteps(m.Duration(), params_.check_dt_s) + 1, obstacles, &cache);
   std::vector<Eigen::Vector3d> samples;
   return CheckWithCache(params_, m, map, obstacles, cache, &samples);
 }
@@ -212,7 +219,7 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
   const double v_avg_min = 0.5 * P.speed_mps;
   const double t_max = std::max(P.l_vis_m / v_avg_min, P.min_duration_s);
   DynamicCache cache;
-  BuildCache(t_s, P.check_dt_s, NumSteps(t_max, P.check_dt_s) + 1, obstacles, &cache);
+  BuildCache(P, t_s, P.check_dt_s, NumSteps(t_max, P.check_dt_s) + 1, obstacles, &cache);
 
   result.candidates.reserve(raw.size());
   for (int idx : order) {

@@ -4,6 +4,7 @@
 // one that passes the static and dynamic collision checks
 // (eq:collision free_discrete) wins.
 
+#include <cmath>
 #include <optional>
 #include <vector>
 
@@ -28,6 +29,10 @@ struct PlannerParams {
   double d_min_static_m = 0.5;      // static D_min, eq:collision free_discrete (m)
   double d_min_dynamic = 0.65;      // squared Mahalanobis threshold, eq:MDistance (-)
   double check_dt_s = 0.05;         // sampling interval of the check (s)
+  // the growth of eq:Sigma stops this long after the planning time (s); <= 0: never
+  // (the paper). Ours: 0.25 t^4 sigma_a^2 is a 3 m std at 2 s for sigma_a = 1.5, so
+  // a primitive from hover (T = 2 s) would be rejected near anyone within ~2.7 m
+  double covariance_growth_cap_s = 1.0;
   double k_goal = 1.0;              // weight of (angle to the goal)^2 (1/rad^2)
   double k_change = 0.5;            // weight of (angle to the last choice)^2 (1/rad^2)
   double goal_tolerance_m = 0.3;    // below this the goal counts as reached (m)
@@ -51,6 +56,7 @@ struct PlannerParams {
     a->Visit("d_min_static_m", &d_min_static_m, Check().NonNegative());
     a->Visit("d_min_dynamic", &d_min_dynamic, Check().NonNegative());
     a->Visit("check_dt_s", &check_dt_s, Check().Positive());
+    a->Visit("covariance_growth_cap_s", &covariance_growth_cap_s, Check());
     a->Visit("k_goal", &k_goal, Check().NonNegative());
     a->Visit("k_change", &k_change, Check().NonNegative());
     a->Visit("goal_tolerance_m", &goal_tolerance_m, Check().NonNegative());
@@ -103,8 +109,10 @@ struct PlanResult {
 /// Squared Mahalanobis distance (eq:MDistance) from p_W to the obstacle's
 /// cylinder at absolute time t_s, with the height rule and the radial
 /// correction of eq:Corrected_delt_p (0 inside the cylinder).
+/// The covariance is taken at cov_t_s (the planner passes the capped time;
+/// NaN: at t_s).
 double SquaredMahalanobisToCylinder(const ObstaclePrediction& o, const Eigen::Vector3d& p_W,
-                                    double t_s);
+                                    double t_s, double cov_t_s = std::nan(""));
 
 /// Plans at 20 Hz or so. State kept between calls: the direction of the last
 /// chosen candidate (for the change cost); it is set by Plan() when a path is

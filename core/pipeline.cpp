@@ -303,6 +303,7 @@ RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
     sp.yaw_rad = yaw_limiter_.StepAngle(gaze_target_, dt_s);
     sp.yaw_rate_rad_s = yaw_limiter_.Rate();
   }
+  debug_.setpoint = sp;
   const RotorCommand cmd = controller_.Update(dt_s, state_, sp);
   timings_.control_us += MicrosSince(t0);
   ++timings_.control_n;

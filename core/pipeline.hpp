@@ -86,6 +86,7 @@ struct PipelineDebug {
   std::vector<ObstaclePrediction> obstacles;  // predictions at the last planning call
   double gaze_target_yaw_W = 0.0;  // last gaze plan, world yaw (rad)
   double camera_yaw_W = 0.0;       // estimated camera yaw (rad)
+  FlightSetpoint setpoint;         // the last setpoint sent to the flight controller
   int depth_frames = 0;
   int detections_frames = 0;
   int sync_failures = 0;           // images or detections dropped for lack of synced pose

@@ -2,6 +2,7 @@
 // Sense update degree (SUD, paper Sec. III-C): per world-frame yaw direction,
 // the log-odds that everything along it was observed lately.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +21,12 @@ struct SudParams {
   double l_min = 0.0;                 // lower bound, eq:update (-)
   double l_max = 1.0;                 // upper bound, eq:update (-)
   double depth_range_m = 10.0;        // L_h, valid depth distance of the camera (m)
+  // which directions get l_hit: "half_fov" is eq:hit as printed (every d_i with
+  // |d_i - xi_0| <= theta_h / 2); "nearest" only the direction nearest the camera
+  // axis. With theta_h >= 2 delta (80 deg vs 22.5 deg) "half_fov" saturates the
+  // axis' neighbours too, and then lambda5 delta^2 > lambda4 stops all scanning
+  // (see the gaze tests); "nearest" gives the behaviour of paper Sec. III-B.
+  std::string hit_rule = "half_fov";
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -31,6 +38,7 @@ struct SudParams {
     a->Visit("l_min", &l_min, Check());
     a->Visit("l_max", &l_max, Check());
     a->Visit("depth_range_m", &depth_range_m, Check().Positive());
+    a->Visit("hit_rule", &hit_rule, Check().OneOf({"half_fov", "nearest"}));
   }
 };
 
@@ -64,6 +72,7 @@ class Sud {
   double step_ = 0.0;  // 2 pi / N (rad), equals delta when it divides 2 pi
   std::vector<double> values_;  // (N)
   std::vector<double> cos_, sin_;  // (N) unit direction vectors
+  bool nearest_ = false;           // hit_rule == "nearest"
 };
 
 }  // namespace asaa::core

@@ -1,6 +1,7 @@
 #include "core/tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -47,35 +48,56 @@ void Tracker::Predict(Track* tr, double t) const {
 void Tracker::Update(double t, const std::vector<LiftedObstacle>& detections) {
   for (auto& tr : tracks_) Predict(&tr, t);
 
-  // gated squared Mahalanobis distances, tracks x detections
+  // squared Mahalanobis distances, tracks x detections
   const double r2 = params_.meas_sigma_m * params_.meas_sigma_m;
   const auto nt = static_cast<Eigen::Index>(tracks_.size());
   const auto nd = static_cast<Eigen::Index>(detections.size());
   const double kInf = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd cost(nt, nd);
-  std::vector<Eigen::LLT<Eigen::Matrix3d>> S_llt;
-  S_llt.reserve(tracks_.size());
+  Eigen::MatrixXd d2(nt, nd);
   for (Eigen::Index i = 0; i < nt; ++i) {
     const Track& tr = tracks_[static_cast<std::size_t>(i)];
-    const Eigen::Matrix3d S = tr.PositionCovariance() + r2 * Eigen::Matrix3d::Identity();
-    S_llt.emplace_back(S);
+    const Eigen::LLT<Eigen::Matrix3d> S_llt(tr.PositionCovariance() + r2 * Eigen::Matrix3d::Identity());
     const Eigen::Vector3d p = tr.Position();
     for (Eigen::Index j = 0; j < nd; ++j) {
       const Eigen::Vector3d y = detections[static_cast<std::size_t>(j)].p_W - p;
-      const double d2 = y.dot(S_llt.back().solve(y));
-      cost(i, j) = d2 <= params_.gate_chi2 ? d2 : kInf;
+      d2(i, j) = y.dot(S_llt.solve(y));  // NaN for a non-finite detection: infeasible
     }
   }
-  const std::vector<int> match = SolveAssignment(cost);
+
+  // first pass: Hungarian on the gated distances
+  std::vector<int> match = SolveAssignment(d2, std::nextafter(params_.gate_chi2, kInf));  // d2 <= gate is feasible
+  std::vector<char> det_used(detections.size(), 0);
+  for (int j : match)
+    if (j >= 0) det_used[static_cast<std::size_t>(j)] = 1;
+  // second pass: leftovers against leftovers with the wider gate
+  if (params_.second_gate_chi2 > params_.gate_chi2) {
+    Eigen::MatrixXd c2 = Eigen::MatrixXd::Constant(nt, nd, kInf);
+    bool any = false;
+    for (Eigen::Index i = 0; i < nt; ++i) {
+      if (match[static_cast<std::size_t>(i)] >= 0) continue;
+      for (Eigen::Index j = 0; j < nd; ++j) {
+        if (det_used[static_cast<std::size_t>(j)] || d2(i, j) > params_.second_gate_chi2) continue;
+        c2(i, j) = d2(i, j);
+        any = true;
+      }
+    }
+    if (any) {
+      const std::vector<int> m2 = SolveAssignment(c2);
+      for (Eigen::Index i = 0; i < nt; ++i) {
+        const int j = m2[static_cast<std::size_t>(i)];
+        if (j < 0) continue;
+        match[static_cast<std::size_t>(i)] = j;
+        det_used[static_cast<std::size_t>(j)] = 1;
+      }
+    }
+  }
 
   // Kalman update of matched tracks (H picks the positions)
-  std::vector<char> det_used(detections.size(), 0);
   for (Eigen::Index i = 0; i < nt; ++i) {
     const int j = match[static_cast<std::size_t>(i)];
     if (j < 0) continue;
     Track& tr = tracks_[static_cast<std::size_t>(i)];
     const LiftedObstacle& det = detections[static_cast<std::size_t>(j)];
-    det_used[static_cast<std::size_t>(j)] = 1;
     Eigen::Matrix<double, 6, 3> PHt;  // P H^T
     for (int c = 0; c < 3; ++c) PHt.col(c) = tr.P.col(2 * c);
     const Eigen::Vector3d y = det.p_W - tr.Position();
@@ -100,6 +122,7 @@ void Tracker::Update(double t, const std::vector<LiftedObstacle>& detections) {
   for (std::size_t j = 0; j < detections.size(); ++j) {
     if (det_used[j]) continue;
     const LiftedObstacle& det = detections[j];
+    if (!det.p_W.allFinite()) continue;  // never seed a track with NaN
     Track tr;
     tr.id = next_id_++;
     tr.hits = 1;

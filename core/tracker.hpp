@@ -18,6 +18,10 @@ struct TrackerParams {
   double meas_sigma_m = 0.15;       // position measurement sigma per axis (m)
   double init_vel_sigma_mps = 1.5;  // velocity sigma of a new track per axis (m/s)
   double gate_chi2 = 11.34;         // gate on the squared Mahalanobis distance (3 dof, 99%) (-)
+  // second pass between the tracks and detections left over by the first: a
+  // wider gate (3 dof, 99.99%) so that a 1-in-100 noisy detection updates its
+  // track instead of spawning a duplicate; 0 disables the pass
+  double second_gate_chi2 = 21.1;
   int confirm_hits = 2;             // associated detections before a track is confirmed (-)
   double tentative_timeout_s = 0.5; // a tentative track unseen this long is deleted (s)
   double predict_timeout_s = 2.0;   // not given to the planner after this long unseen, Sec. V-B (s)
@@ -29,6 +33,7 @@ struct TrackerParams {
     a->Visit("meas_sigma_m", &meas_sigma_m, Check().Positive());
     a->Visit("init_vel_sigma_mps", &init_vel_sigma_mps, Check().Positive());
     a->Visit("gate_chi2", &gate_chi2, Check().Positive());
+    a->Visit("second_gate_chi2", &second_gate_chi2, Check().NonNegative());
     a->Visit("confirm_hits", &confirm_hits, Check().AtLeast(1));
     a->Visit("tentative_timeout_s", &tentative_timeout_s, Check().Positive());
     a->Visit("predict_timeout_s", &predict_timeout_s, Check().Positive());

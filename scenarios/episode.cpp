@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <map>
+#include <set>
 #include <stdexcept>
 
 #include "core/angles.hpp"
@@ -136,6 +138,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   std::deque<SafeState> safe;
   safe.push_back({0.0, task.start_W, start_yaw});
   std::map<int, std::pair<double, double>> fov_time;  // id -> (in range, in FOV) seconds
+  std::set<int> confirmed_ids;  // tracks the robot ever confirmed
   double hover_s = 0.0;
   Eigen::Vector3d p_prev = task.start_W;
   bool reached = false;
@@ -143,7 +146,12 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   while (loop.Time() < end_s - 0.5 * dt) {
     loop.Step();
     const double t = loop.Time();
-    const sim::QuadState& q = loop.world().Quad();
+    if (cfg.debug.fault != "none" && t >= cfg.debug.fault_at_s) {
+      if (cfg.debug.fault == "abort") std::abort();
+      if (cfg.debug.fault == "throw") throw std::runtime_error("injected fault (debug.fault=throw)");
+    }
+    sim::QuadState q = loop.world().Quad();
+    if (cfg.debug.fault == "nan" && t >= cfg.debug.fault_at_s) q.p_WB.x() = std::nan("");
     ts.collision_now = ts.crash_now = false;
 
     // guard the numbers
@@ -203,6 +211,9 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
 
     // time each nearby pedestrian spends inside the camera's horizontal FOV
     if (loop.StepIndex() % fov_every == 0) {
+      for (const core::Track& tr : loop.robot().tracker().Tracks()) {
+        if (tr.confirmed) confirmed_ids.insert(tr.id);
+      }
       const double cam_yaw = YawOf(q.q_WH);
       const double period = fov_every * dt;
       for (const sim::PedestrianState& p : loop.world().Pedestrians()) {
@@ -249,7 +260,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   const core::PipelineDebug& dbg = loop.robot().debug();
   m.depth_frames = dbg.depth_frames;
   m.detection_frames = dbg.detections_frames;
-  m.tracks_confirmed = loop.robot().tracker().ConfirmedCount();
+  m.tracks_confirmed = static_cast<int>(confirmed_ids.size());
   if (dbg.sync_failures > 0) {
     m.Warn(std::to_string(dbg.sync_failures) + " sensor messages dropped for lack of a synced pose");
   }

@@ -53,6 +53,18 @@ struct TaskConfig {
   }
 };
 
+/// Fault injection, for testing how sweeps record failed runs.
+struct DebugConfig {
+  std::string fault = "none";  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite)
+  double fault_at_s = 0.1;     // sim time of the fault (s)
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("fault", &fault, Check().OneOf({"none", "abort", "throw", "nan"}));
+    a->Visit("fault_at_s", &fault_at_s, Check().NonNegative());
+  }
+};
+
 /// A whole scenario file. `world` names the world file (relative to the
 /// repository root); the world's own keys are overridden with `--set world.KEY=...`.
 struct ScenarioConfig {
@@ -62,6 +74,7 @@ struct ScenarioConfig {
   sim::SensorParams sensors;
   sim::PhysicsParams physics;
   core::VehicleParams vehicle;
+  DebugConfig debug;
 
   ScenarioConfig() {
     robot.time_sync.image_delay_s = sensors.camera.capture_delay_s;  // the robot's calibrated T_delay
@@ -91,6 +104,7 @@ struct ScenarioConfig {
     a->Visit("encoder", &sensors.encoder);
     a->Visit("physics", &physics);
     a->Visit("vehicle", &vehicle);
+    a->Visit("debug", &debug);
   }
 };
 

@@ -8,6 +8,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/physics.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sensors.cmake)
 # asaa_sim_loop: the multi-rate closed loop, metrics, video
 include(${CMAKE_CURRENT_SOURCE_DIR}/loop.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/video.cmake)  # asaa_sim_video: episode videos and stills
 
 add_library(asaa_sim INTERFACE)
-target_link_libraries(asaa_sim INTERFACE asaa_sim_loop asaa_sim_sensors asaa_sim_physics asaa_config)
+target_link_libraries(asaa_sim INTERFACE asaa_sim_video asaa_sim_loop asaa_sim_sensors asaa_sim_physics asaa_config)

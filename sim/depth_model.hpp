@@ -17,7 +17,9 @@ class DepthModel {
  public:
   DepthModel(const StereoParams& params, const core::CameraIntrinsics& K);
 
-  /// Noisy depth (0: no depth) from the truth frame. v_cam_rot_rad_s is the
+  /// Noisy depth (0: no depth) from the truth frame. Per-pixel normal noise
+  /// comes from a 65536-bin quantile table (16 bits of the rng per sample,
+  /// tails cut at 4.3 sigma) for speed; deterministic given the rng. v_cam_rot_rad_s is the
   /// camera's yaw rate (xi_dot + psi_dot); a pixel at depth z moves at
   /// |v_cam| = z |omega| relative to the camera (eq:relative velocity).
   void Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::mt19937_64* rng,

@@ -38,7 +38,7 @@ struct PhysicsParams {
   double ped_repulsion_A_N = 2.0;       // pedestrian-pedestrian strength A (N/kg = m/s^2)
   double ped_repulsion_B_m = 0.3;       // pedestrian-pedestrian range B (m)
   double ped_anisotropy = 0.5;          // weight of interactions from behind, lambda (-)
-  double ped_body_k = 60.0;             // body compression force per m of overlap (N/(kg m))
+  double ped_body_k = 1500.0;           // body compression per m of overlap (N/(kg m)), 1.2e5/80
   double ped_wall_A_N = 5.0;            // wall/obstacle strength (N/kg)
   double ped_wall_B_m = 0.2;            // wall/obstacle range (m)
   double ped_interaction_range_m = 4.0; // interactions ignored beyond this distance (m)

@@ -76,7 +76,7 @@ Quadrotor::~Quadrotor() {
   delete static_cast<dJointFeedback*>(feedback_);
 }
 
-void Quadrotor::Reset(const Eigen::Vector3d& p_WB, double yaw_rad) {
+void Quadrotor::Reset(const Eigen::Vector3d& p_WB, double yaw_rad, const Eigen::Vector3d& v_WB) {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()));
   // detach the hinge before moving the bodies, then re-attach at the new pose
   dJointAttach(hinge_, nullptr, nullptr);
@@ -91,7 +91,10 @@ void Quadrotor::Reset(const Eigen::Vector3d& p_WB, double yaw_rad) {
     dBodySetForce(b, 0, 0, 0);
     dBodySetTorque(b, 0, 0, 0);
   }
-  dJointAttach(hinge_, body_, head_);
+  // body1 = head, body2 = body: the hinge angle is the head's rotation relative to the body
+  dJointAttach(hinge_, head_, body_);
+  dBodySetLinearVel(body_, v_WB.x(), v_WB.y(), v_WB.z());
+  dBodySetLinearVel(head_, v_WB.x(), v_WB.y(), v_WB.z());
   dJointSetHingeAnchor(hinge_, p_WH.x(), p_WH.y(), p_WH.z());
   const Eigen::Vector3d z = q * Eigen::Vector3d::UnitZ();
   dJointSetHingeAxis(hinge_, z.x(), z.y(), z.z());
@@ -166,7 +169,7 @@ Eigen::Vector3d Quadrotor::PointVelocity(const Eigen::Vector3d& p_W) const {
 }
 
 Eigen::Vector3d Quadrotor::HingeTorqueOnBody() const {
-  return ToEigen(static_cast<const dJointFeedback*>(feedback_)->t1);
+  return ToEigen(static_cast<const dJointFeedback*>(feedback_)->t2);
 }
 
 void Quadrotor::RefreshState() {

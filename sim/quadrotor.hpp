@@ -37,8 +37,10 @@ class Quadrotor {
   /// One dWorldStep of dt; refreshes State().
   void Integrate(double dt);
 
-  /// Hover at rest at p_WB with the given yaw, head at hinge angle 0.
-  void Reset(const Eigen::Vector3d& p_WB, double yaw_rad);
+  /// Hover at p_WB with the given yaw, head at hinge angle 0, moving at v_WB
+  /// (default at rest), rotors at the hover speed.
+  void Reset(const Eigen::Vector3d& p_WB, double yaw_rad,
+             const Eigen::Vector3d& v_WB = Eigen::Vector3d::Zero());
   /// Yaw paradigms: the hinge is held at 0 (stops) and the motor is ignored.
   void SetHeadLocked(bool locked);
   [[nodiscard]] bool HeadLocked() const { return head_locked_; }

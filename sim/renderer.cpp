@@ -58,7 +58,8 @@ constexpr double kPi = 3.14159265358979323846;
   X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                          \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                      \
   X(PFNGLCLEARBUFFERIVPROC, ClearBufferiv)                      \
-  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)          \
+  X(PFNGLMULTIDRAWARRAYSPROC, MultiDrawArrays)
 
 using PfnViewport = void (*)(GLint, GLint, GLsizei, GLsizei);
 using PfnEnable = void (*)(GLenum);
@@ -284,7 +285,32 @@ void AddQuad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Ve
          MakeVtx(d, n, col, inst, tex), n, out);
 }
 
-void BuildStatic(const WorldConfig& world, std::vector<Vtx>* out) {
+// a contiguous run of static vertices (one ground tile or one object) and
+// its bounding sphere, for frustum culling
+struct Range {
+  GLint first = 0;
+  GLsizei count = 0;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  double r = 0.0;
+};
+
+void CloseRange(const std::vector<Vtx>& v, size_t first, std::vector<Range>* ranges) {
+  if (v.size() == first) return;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  for (size_t i = first; i < v.size(); ++i) {
+    const Eigen::Vector3d p(v[i].p[0], v[i].p[1], v[i].p[2]);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  Range r;
+  r.first = static_cast<GLint>(first);
+  r.count = static_cast<GLsizei>(v.size() - first);
+  r.c = 0.5 * (lo + hi);
+  r.r = 0.5 * (hi - lo).norm() + 1e-3;
+  ranges->push_back(r);
+}
+
+void BuildStatic(const WorldConfig& world, std::vector<Vtx>* out, std::vector<Range>* ranges) {
   // ground: tiles of at most 4 m so that interpolation stays well conditioned
   const Eigen::Vector2d lo = world.bounds.min, hi = world.bounds.max;
   if (hi.x() > lo.x() && hi.y() > lo.y()) {
@@ -295,13 +321,16 @@ void BuildStatic(const WorldConfig& world, std::vector<Vtx>* out) {
     for (int i = 0; i < nx; ++i) {
       for (int j = 0; j < ny; ++j) {
         const double x0 = lo.x() + i * dx, y0 = lo.y() + j * dy;
+        const size_t first = out->size();
         AddQuad({x0, y0, 0}, {x0 + dx, y0, 0}, {x0 + dx, y0 + dy, 0}, {x0, y0 + dy, 0}, up,
                 world.ground_color, kInstanceGround, kGroundTexture, out);
+        CloseRange(*out, first, ranges);
       }
     }
   }
   for (size_t k = 0; k < world.objects.size(); ++k) {
     const ObjectConfig& o = world.objects[k];
+    const size_t first = out->size();
     const int inst = StaticInstance(static_cast<int>(k));
     const double yaw = o.yaw_deg * kPi / 180.0;
     const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -352,6 +381,7 @@ void BuildStatic(const WorldConfig& world, std::vector<Vtx>* out) {
                MakeVtx(p01, -up, o.color, inst, o.texture), -up, out);
       }
     }
+    CloseRange(*out, first, ranges);
   }
 }
 
@@ -498,6 +528,16 @@ struct Renderer::Impl {
   GLuint rb_depth_f = 0, rb_inst = 0, rb_zbuf = 0, rb_rgba = 0;
   int static_count = 0, cyl_count = 0, sph_count = 0;
   int n_cyl_inst = 0, n_sph_inst = 0;
+  std::vector<Range> ranges;
+  std::vector<GLint> firsts;
+  std::vector<GLsizei> counts;
+  // pedestrians of SetPedestrians: parts, bounding spheres
+  struct PedEntry {
+    Eigen::Vector3d c;
+    double r;
+    std::vector<PartInst> cyl, sph;
+  };
+  std::vector<PedEntry> peds;
   std::vector<PartInst> inst_scratch;
   std::vector<uint8_t> rgba_scratch;
 
@@ -527,15 +567,49 @@ struct Renderer::Impl {
     gl.UniformMatrix4fv(mvp_loc, 1, GL_FALSE, mvp.data());
     gl.Uniform4f(row_loc, static_cast<float>(T_CW(0, 0)), static_cast<float>(T_CW(0, 1)),
                  static_cast<float>(T_CW(0, 2)), static_cast<float>(T_CW(0, 3)));
+    // frustum culling of bounding spheres (conservative)
+    const double au = std::atan(std::max(K.cx, K.width - K.cx) / K.fx);
+    const double av = std::atan(std::max(K.cy, K.height - K.cy) / K.fy);
+    const double cu = std::cos(au), su = std::sin(au), cv = std::cos(av), sv = std::sin(av);
+    auto visible = [&](const Eigen::Vector3d& c_W, double r) {
+      const Eigen::Vector3d c = T_CW * c_W;
+      if (c.x() < near_m - r || c.x() > far_m + r) return false;
+      if (std::abs(c.y()) * cu - c.x() * su > r) return false;
+      if (std::abs(c.z()) * cv - c.x() * sv > r) return false;
+      return true;
+    };
     // static geometry: identity part transform through the generic attributes
     gl.VertexAttrib3f(5, 0.f, 0.f, 0.f);
     gl.VertexAttrib3f(6, 1.f, 0.f, 0.f);
     gl.VertexAttrib3f(7, 0.f, 1.f, 0.f);
     gl.VertexAttrib3f(8, 0.f, 0.f, 1.f);
+    firsts.clear();
+    counts.clear();
+    for (const Range& rg : ranges) {
+      if (!visible(rg.c, rg.r)) continue;
+      if (!firsts.empty() && firsts.back() + counts.back() == rg.first) {
+        counts.back() += rg.count;  // merge adjacent runs
+      } else {
+        firsts.push_back(rg.first);
+        counts.push_back(rg.count);
+      }
+    }
     gl.BindVertexArray(vao_static);
-    if (static_count > 0) gl.DrawArrays(GL_TRIANGLES, 0, static_count);
-    if (n_cyl_inst + n_sph_inst > 0) {
+    if (!firsts.empty())
+      gl.MultiDrawArrays(GL_TRIANGLES, firsts.data(), counts.data(), static_cast<GLsizei>(firsts.size()));
+    // pedestrians: visible ones into the instance buffer, cylinders then spheres
+    inst_scratch.clear();
+    for (const PedEntry& e : peds)
+      if (visible(e.c, e.r)) inst_scratch.insert(inst_scratch.end(), e.cyl.begin(), e.cyl.end());
+    n_cyl_inst = static_cast<int>(inst_scratch.size());
+    for (const PedEntry& e : peds)
+      if (visible(e.c, e.r)) inst_scratch.insert(inst_scratch.end(), e.sph.begin(), e.sph.end());
+    n_sph_inst = static_cast<int>(inst_scratch.size()) - n_cyl_inst;
+    if (!inst_scratch.empty()) {
       gl.BindVertexArray(vao_ped);
+      gl.BindBuffer(GL_ARRAY_BUFFER, vbo_inst);
+      gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst_scratch.size() * sizeof(PartInst)),
+                    inst_scratch.data(), GL_STREAM_DRAW);
       if (n_cyl_inst > 0) {
         SetInstancePointers(0);
         gl.DrawArraysInstanced(GL_TRIANGLES, 0, cyl_count, n_cyl_inst);
@@ -598,7 +672,7 @@ Renderer::Renderer(const WorldConfig& world, int width, int height, int threads,
 
   // static scene
   std::vector<Vtx> verts;
-  BuildStatic(world, &verts);
+  BuildStatic(world, &verts, &m.ranges);
   m.static_count = static_cast<int>(verts.size());
   gl.GenVertexArrays(1, &m.vao_static);
   gl.BindVertexArray(m.vao_static);
@@ -704,37 +778,28 @@ void Renderer::SetPedestrians(const std::vector<PedestrianState>& peds) {
     out->inst = inst;
     out->tex = kPedestrianTexture;
   };
-  size_t n_sph = 0;
-  for (const auto& ped : peds) {
-    for (const auto& p : PedestrianParts(ped))
-      if (p.shape == BodyPart::Shape::kSphere) ++n_sph;
-  }
-  std::vector<PartInst>& all = m.inst_scratch;
-  size_t n_cyl = 0;
-  for (const auto& ped : peds) {
-    for (const auto& p : PedestrianParts(ped))
-      if (p.shape == BodyPart::Shape::kCylinder) ++n_cyl;
-  }
-  all.resize(n_cyl + n_sph);
-  size_t ic = 0, is = n_cyl;
-  for (const auto& ped : peds) {
+  m.peds.resize(peds.size());  // entries keep their capacity across frames
+  const Eigen::Vector3d skin(0.85, 0.65, 0.5);
+  for (size_t k = 0; k < peds.size(); ++k) {
+    const PedestrianState& ped = peds[k];
+    Impl::PedEntry& e = m.peds[k];
+    e.c = Eigen::Vector3d(ped.p_W.x(), ped.p_W.y(), 0.5 * ped.height_m);
+    e.r = std::hypot(ped.radius_m, 0.5 * ped.height_m) + 0.05;
+    e.cyl.clear();
+    e.sph.clear();
     const Eigen::Vector3d col = PedColor(ped.id);
     const int inst = PedestrianInstance(ped.id);
     for (const auto& p : PedestrianParts(ped)) {
+      PartInst pi{};
       if (p.shape == BodyPart::Shape::kCylinder) {
-        fill(p, col, inst, &all[ic++]);
+        fill(p, col, inst, &pi);
+        e.cyl.push_back(pi);
       } else {
-        const Eigen::Vector3d skin(0.85, 0.65, 0.5);
-        fill(p, skin, inst, &all[is++]);
+        fill(p, skin, inst, &pi);
+        e.sph.push_back(pi);
       }
     }
   }
-  m.n_cyl_inst = static_cast<int>(n_cyl);
-  m.n_sph_inst = static_cast<int>(n_sph);
-  m.MakeCurrent();
-  m.gl.BindBuffer(GL_ARRAY_BUFFER, m.vbo_inst);
-  m.gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(all.size() * sizeof(PartInst)),
-                  all.empty() ? nullptr : all.data(), GL_STREAM_DRAW);
 }
 
 void Renderer::RenderDepthId(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,

@@ -137,7 +137,11 @@ double World::ClearancePedestrian() const {
 }
 
 void World::ResetQuad(const Eigen::Vector3d& p_WB, double yaw_rad) {
-  quad_.Reset(p_WB, yaw_rad);
+  ResetQuad(p_WB, yaw_rad, Eigen::Vector3d::Zero());
+}
+
+void World::ResetQuad(const Eigen::Vector3d& p_WB, double yaw_rad, const Eigen::Vector3d& v_WB) {
+  quad_.Reset(p_WB, yaw_rad, v_WB);
   collision_.SetRobotPose(quad_.State().p_WB, quad_.State().q_WB);
   clearance_step_static_ = clearance_step_ped_ = -1;
 }

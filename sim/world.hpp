@@ -62,6 +62,8 @@ class World {
   [[nodiscard]] double ClearancePedestrian() const;
   /// Hover at rest at p_WB with the given yaw (after a crash).
   void ResetQuad(const Eigen::Vector3d& p_WB, double yaw_rad);
+  /// Same, moving at v_WB (tests, scripted starts).
+  void ResetQuad(const Eigen::Vector3d& p_WB, double yaw_rad, const Eigen::Vector3d& v_WB);
   /// Yaw paradigms: hinge locked at 0.
   void SetHeadLocked(bool locked);
 

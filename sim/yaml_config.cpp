@@ -458,11 +458,20 @@ std::string FormatDouble(double v) {
   if (std::isnan(v)) return ".nan";
   if (std::isinf(v)) return v > 0 ? ".inf" : "-.inf";
   char buf[64];
-  for (int p = 1; p <= 17; ++p) {
-    std::snprintf(buf, sizeof(buf), "%.*g", p, v);
+  int p = 1;  // shortest number of significant digits that round-trips
+  for (; p <= 17; ++p) {
+    std::snprintf(buf, sizeof(buf), "%.*e", p - 1, v);
     if (std::strtod(buf, nullptr) == v) break;
   }
   std::string s = buf;
+  const int exponent = std::atoi(s.c_str() + s.find('e') + 1);
+  if (exponent > -5 && exponent < 16) {  // plain positional notation, e.g. 10.0, 0.001
+    std::snprintf(buf, sizeof(buf), "%.*f", std::max(p - 1 - exponent, 0), v);
+    if (std::strtod(buf, nullptr) == v) s = buf;
+  } else {
+    std::snprintf(buf, sizeof(buf), "%.*g", p, v);  // 8.54858e-06, 1e+21
+    s = buf;
+  }
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s;
 }
@@ -520,6 +529,9 @@ void YamlTree::ApplySets(const std::vector<std::string>& sets) {
       const Step& s = steps[i];
       const bool last = i + 1 == steps.size();
       const std::string here = detail::StepText(so_far, s);
+      // a missing intermediate node becomes a list when the next step is an index
+      const YAML::NodeType::value next_kind =
+          !last && steps[i + 1].is_index ? YAML::NodeType::Sequence : YAML::NodeType::Map;
       if (!s.is_index) {
         if (!node.IsMap()) {
           throw ConfigError(head + (so_far.empty() ? std::string("document") : so_far) + ": is " +
@@ -531,7 +543,7 @@ void YamlTree::ApplySets(const std::vector<std::string>& sets) {
           if (last) {
             child = value;  // replaces the value inside the tree
           } else if (child.IsNull()) {
-            YAML::Node m(YAML::NodeType::Map);
+            YAML::Node m(next_kind);
             detail::SetOrigin(&m, origin);
             child = m;
           }
@@ -541,7 +553,7 @@ void YamlTree::ApplySets(const std::vector<std::string>& sets) {
           if (last) {
             child = value;
           } else {
-            child = YAML::Node(YAML::NodeType::Map);
+            child = YAML::Node(next_kind);
             detail::SetOrigin(&child, origin);
           }
           node[k] = child;
@@ -559,7 +571,7 @@ void YamlTree::ApplySets(const std::vector<std::string>& sets) {
         }
         YAML::Node child;
         if (s.index == size) {  // append
-          child = last ? value : YAML::Node(YAML::NodeType::Map);
+          child = last ? value : YAML::Node(next_kind);
           if (!last) detail::SetOrigin(&child, origin);
           node.push_back(child);
         } else {

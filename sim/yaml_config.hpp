@@ -247,7 +247,15 @@ class LoadArchive {
       using E = typename T::value_type;
       const std::size_t n = c.ListSize(detail::Plural<E>());
       T out(n);
-      for (std::size_t i = 0; i < n; ++i) Read(c.Element(i), &out[i], check);
+      for (std::size_t i = 0; i < n; ++i) {
+        if constexpr (std::is_same_v<E, bool>) {  // std::vector<bool> has no bool&
+          bool b = false;
+          Read(c.Element(i), &b, check);
+          out[i] = b;
+        } else {
+          Read(c.Element(i), &out[i], check);
+        }
+      }
       *field = std::move(out);
     } else {
       static_assert(detail::HasSerialize<T>::value,

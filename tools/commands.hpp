@@ -12,5 +12,9 @@ namespace asaa::tools {
 
 /// `asaa config check|dump FILE [--kind K] [--set key=value ...]`.
 void AddConfigCommand(CLI::App& app);
+/// `asaa run SCENARIO --paradigm P --seed N --out DIR [--set ...]`.
+void AddRunCommand(CLI::App& app);
+/// `asaa bench [--json FILE]`.
+void AddBenchCommand(CLI::App& app);
 
 }  // namespace asaa::tools

@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("asaa ") + ASAA_GIT_REVISION);
   app.require_subcommand(1);
   asaa::tools::AddConfigCommand(app);
+  asaa::tools::AddRunCommand(app);
+  asaa::tools::AddBenchCommand(app);
   try {
     app.parse(argc, argv);  // subcommand callbacks run inside parse
   } catch (const CLI::ParseError& e) {

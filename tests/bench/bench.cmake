@@ -1,2 +1,6 @@
 # tests/bench/bench.cmake: asaa_test(...) / asaa_bench(...) entries
 asaa_bench(bench_map SOURCES ${CMAKE_CURRENT_LIST_DIR}/map_bench.cpp LIBS asaa_core_map)
+asaa_bench(bench_sense SOURCES ${CMAKE_CURRENT_LIST_DIR}/sense_bench.cpp LIBS asaa_core_sense)
+asaa_bench(bench_render SOURCES ${CMAKE_CURRENT_LIST_DIR}/render_bench.cpp LIBS asaa_sim_sensors)
+asaa_bench(bench_physics SOURCES ${CMAKE_CURRENT_LIST_DIR}/physics_bench.cpp LIBS asaa_sim_physics asaa_config)
+asaa_bench(bench_avoid SOURCES ${CMAKE_CURRENT_LIST_DIR}/avoid_bench.cpp LIBS asaa_core_avoid)

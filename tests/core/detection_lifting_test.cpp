@@ -1,7 +1,9 @@
 #include "core/detection_lifting.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -63,7 +65,9 @@ Eigen::Isometry3d CameraPose(double yaw, const Eigen::Vector3d& p) {
 
 TEST(DetectionLifting, SyntheticCylinderWithinTolerance) {
   const Eigen::Isometry3d T_WC = CameraPose(0.6, Eigen::Vector3d(1.0, -2.0, 1.4));
-  for (double range : {2.5, 4.0, 6.0}) {
+  double max_pos = 0.0, max_size = 0.0;
+  // nearer than 3 m, the 64 deg vertical FOV cuts the feet off
+  for (double range : {3.0, 4.5, 7.0}) {
     for (double bearing : {-0.4, 0.0, 0.3}) {
       Cylinder cyl;
       const double a = 0.6 + bearing;
@@ -76,11 +80,16 @@ TEST(DetectionLifting, SyntheticCylinderWithinTolerance) {
       const auto lifted = LiftDetection(box, img, T_WC, LiftingParams{});
       ASSERT_TRUE(lifted.has_value()) << range << " " << bearing;
       EXPECT_LT((lifted->p_W - cyl.centre_W).norm(), 0.02) << range << " " << bearing;
+      max_pos = std::max(max_pos, (lifted->p_W - cyl.centre_W).norm());
+      max_size = std::max({max_size, std::abs(2.0 * (lifted->radius_m - cyl.radius)),
+                           std::abs(lifted->height_m - cyl.height)});
       EXPECT_NEAR(2.0 * lifted->radius_m, 2.0 * cyl.radius, 0.05) << range << " " << bearing;
       EXPECT_NEAR(lifted->height_m, cyl.height, 0.05) << range << " " << bearing;
       EXPECT_DOUBLE_EQ(lifted->stamp_s, 3.0);
     }
   }
+  RecordProperty("max_position_error_m", std::to_string(max_pos));
+  RecordProperty("max_size_error_m", std::to_string(max_size));
 }
 
 TEST(DetectionLifting, MedianResistsBackgroundLeakage) {

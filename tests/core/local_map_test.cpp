@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 #include <stdexcept>
 #include <tuple>
 #include <vector>
@@ -201,6 +202,64 @@ TEST(LocalMapTest, RotatedAndTranslatedCameraHitsWhereTheGeometrySays) {
   ASSERT_FALSE(occ.empty());
   for (const auto& i : occ) ASSERT_EQ(i.y(), static_cast<int>(std::floor(2.0 / p.resolution_m))) << i.transpose();
   EXPECT_TRUE(map.IsOccupied({0.5, 2.0, 1.0}));
+}
+
+TEST(LocalMapTest, OneFrameMarksExactlyTheEndpointVoxelsOccupied) {
+  // random depths: many distinct end voxels (the endpoint hash grows)
+  std::mt19937_64 rng(22);
+  std::uniform_real_distribution<double> dep(0.1, 7.0);
+  std::vector<double> depths(320 * 240);
+  for (auto& d : depths) d = dep(rng);
+  const DepthImage img = MakeDepth(320, 240, 1.5, [&](int u, int v) { return depths[v * 320 + u]; });
+  MapParams p;
+  LocalMap map(p);
+  map.Recenter({1.5, 0.3, -0.2});
+  Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+  T_WC.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, -0.5, 1.0).normalized()).toRotationMatrix();
+  T_WC.translation() = Eigen::Vector3d(0.1, -0.2, 0.3);
+  map.InsertDepth(img, T_WC, {});
+  // the expected hits, computed independently
+  std::set<std::tuple<int, int, int>> hits;
+  for (int v = 0; v < 240; ++v)
+    for (int u = 0; u < 320; ++u) {
+      const Eigen::Vector3d p_C = img.K.BackProject(u + 0.5, v + 0.5, img.At(u, v));
+      const double r = p_C.norm();
+      if (r < p.min_range_m || r > p.max_range_m) continue;
+      const Eigen::Vector3i i = map.IndexOf(T_WC * p_C);
+      if (map.ContainsIndex(i)) hits.insert({i.x(), i.y(), i.z()});
+    }
+  ASSERT_GT(hits.size(), 20000u);
+  std::set<std::tuple<int, int, int>> occ;
+  for (const auto& i : Occupied(map)) occ.insert({i.x(), i.y(), i.z()});
+  EXPECT_EQ(occ, hits);
+  for (const auto& h : hits)
+    ASSERT_FLOAT_EQ(map.LogOdds({std::get<0>(h), std::get<1>(h), std::get<2>(h)}), static_cast<float>(p.log_odds_hit));
+}
+
+TEST(LocalMapTest, CameraOutsideTheMapStillMapsWhatItSees) {
+  MapParams p;
+  LocalMap map(p);
+  map.Recenter({0.0, 0.0, 0.0});  // covers [-3.84, 3.84)
+  Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+  T_WC.translation() = Eigen::Vector3d(-4.5, 0.05, 0.05);
+  const DepthImage img = MakeDepth(32, 24, 0.5, [](int, int) { return 4.9; });  // wall at x = 0.4
+  map.InsertDepth(img, T_WC, {});
+  EXPECT_TRUE(map.IsOccupied({0.4, 0.05, 0.05}));
+  EXPECT_LT(map.LogOdds(map.IndexOf({-3.8, 0.05, 0.05})), 0.f);
+  EXPECT_LT(map.LogOdds(map.IndexOf({0.2, 0.05, 0.05})), 0.f);
+  EXPECT_EQ(map.LogOdds(map.IndexOf({0.6, 0.05, 0.05})), 0.f);
+}
+
+TEST(LocalMapTest, ExclusionBoxesAreCentredOnThePredictedObstacles) {
+  MapParams p;
+  ObstaclePrediction o;
+  o.stamp_s = 1.0;
+  o.p_W = Eigen::Vector3d(1.0, 2.0, 0.9);
+  o.v_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+  const auto boxes = ExclusionBoxes({o}, 1.5, p);
+  ASSERT_EQ(boxes.size(), 1u);
+  EXPECT_TRUE(boxes[0].min().isApprox(Eigen::Vector3d(1.2, 1.7, -0.3)));
+  EXPECT_TRUE(boxes[0].max().isApprox(Eigen::Vector3d(1.8, 2.3, 2.1)));
 }
 
 TEST(LocalMapTest, OutsideTheMapDistanceReturnsFalse) {

@@ -1,7 +1,10 @@
 #include "core/tracker.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
+#include <string>
 #include <random>
 #include <vector>
 
@@ -74,6 +77,7 @@ TEST(Tracker, NeesInsideTheChiSquareBand) {
   const double hi = Chi2Quantile(6.0 * runs, 1.959964) / runs;
   for (int k : checkpoints) {
     const double mean = nees_sum[k] / runs;
+    RecordProperty("nees_frame_" + std::to_string(k), std::to_string(mean));
     EXPECT_GT(mean, lo) << "frame " << k;
     EXPECT_LT(mean, hi) << "frame " << k;
   }
@@ -152,7 +156,7 @@ TEST(Tracker, LifeCycleAndPredictions) {
   EXPECT_TRUE(pred[0].CentreAt(t).isApprox(pred[0].p_W + pred[0].v_W * 1.0));
   EXPECT_GT(pred[0].CovarianceAt(t)(0, 0), pred[0].P_W(0, 0));
   // unseen: predicted for 2 s, kept until 5 s, then deleted
-  for (int k = 1; k <= 60; ++k) tracker.Update(0.1 + 0.1 * k, {});
+  for (int k = 1; k <= 49; ++k) tracker.Update(0.1 + 0.1 * k, {});
   EXPECT_EQ(tracker.Predictions(2.05).size(), 1u);
   EXPECT_TRUE(tracker.Predictions(2.2).empty());
   EXPECT_EQ(tracker.Tracks().size(), 1u);
@@ -172,6 +176,18 @@ TEST(Tracker, FarDetectionSpawnsANewTrack) {
   tracker.Update(0.7, {Det(0.7, {0, 0, 0.9})});
   ASSERT_EQ(tracker.Tracks().size(), 1u);
   EXPECT_EQ(tracker.Tracks()[0].id, 0);
+}
+
+TEST(Tracker, NonFiniteDetectionsAreIgnored) {
+  Tracker tracker(TrackerParams{});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  tracker.Update(0.0, {Det(0.0, {nan, 0, 0.9})});
+  EXPECT_TRUE(tracker.Tracks().empty());
+  tracker.Update(0.1, {Det(0.1, {1, 0, 0.9})});
+  tracker.Update(0.2, {Det(0.2, {nan, 0, 0.9}), Det(0.2, {1, 0, 0.9})});
+  ASSERT_EQ(tracker.Tracks().size(), 1u);
+  EXPECT_TRUE(tracker.Tracks()[0].x.allFinite());
+  EXPECT_EQ(tracker.Tracks()[0].hits, 2);
 }
 
 }  // namespace

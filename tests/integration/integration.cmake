@@ -1,1 +1,5 @@
-# tests/integration/integration.cmake: asaa_test(...) / asaa_bench(...) entries
+# tests/integration: closed-loop tests on the real engines
+asaa_test(closed_loop_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/closed_loop_test.cpp
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration)
+asaa_test(honesty_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/honesty_test.cpp
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration)

@@ -28,7 +28,12 @@ set_tests_properties(cli_config_dump PROPERTIES PASS_REGULAR_EXPRESSION "density
 add_test(NAME cli_config_unknown_kind
   COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/good_world.yaml)
 set_tests_properties(cli_config_unknown_kind PROPERTIES PASS_REGULAR_EXPRESSION "cannot infer the config kind")
-# the exit code itself: 2 on bad input
+# the exit codes themselves: 2 on bad input and on bad usage
 add_test(NAME cli_config_exit_code
-  COMMAND ${CMAKE_COMMAND} -E env $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/bad_world.yaml --kind world)
-set_tests_properties(cli_config_exit_code PROPERTIES WILL_FAIL TRUE)
+  COMMAND sh -c [["$0" config check "$1" --kind world; test $? -eq 2]]
+          $<TARGET_FILE:asaa> ${ASAA_CONFIG_FIXTURES}/bad_world.yaml)
+add_test(NAME cli_usage_exit_code
+  COMMAND sh -c [["$0" config check --no-such-option; test $? -eq 2]] $<TARGET_FILE:asaa>)
+add_test(NAME cli_config_check_inferred_kind
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/worlds/tiny.yaml)
+set_tests_properties(cli_config_check_inferred_kind PROPERTIES PASS_REGULAR_EXPRESSION "tiny\\.yaml: ok \\(world\\)")

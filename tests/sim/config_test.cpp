@@ -4,6 +4,8 @@
 #include "sim/yaml_config.hpp"
 
 #include <array>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -67,6 +69,7 @@ struct Top {
   std::array<double, 3> arr{1.0, 2.0, 3.0};
   std::vector<Eigen::Vector2d> pts;
   std::vector<std::string> tags;
+  std::vector<bool> flags;
   template <class A>
   void Serialize(A* a) {
     a->Visit("name", &name, Check().Required());
@@ -77,6 +80,7 @@ struct Top {
     a->Visit("arr", &arr);
     a->Visit("pts", &pts);
     a->Visit("tags", &tags);
+    a->Visit("flags", &flags);
   }
 };
 
@@ -375,6 +379,7 @@ TEST(ConfigDump, RoundTripTestStruct) {
   t.weights = {};
   t.pts = {Eigen::Vector2d(1e-7, 2.0)};
   t.tags = {"", "null", "true", "1.5"};
+  t.flags = {true, false, true};
   const std::string once = DumpYaml(t);
   const Top back = LoadYamlString<Top>(once, "dump.yaml");
   EXPECT_EQ(DumpYaml(back), once);
@@ -390,6 +395,7 @@ TEST(ConfigDump, RoundTripTestStruct) {
   EXPECT_TRUE(back.weights.empty());
   EXPECT_EQ(back.pts, t.pts);
   EXPECT_EQ(back.tags, t.tags);
+  EXPECT_EQ(back.flags, t.flags);
   EXPECT_THAT(once, HasSubstr("lambda1: 0.1\n"));
   EXPECT_THAT(once, HasSubstr("gain: 5.0\n"));
 }
@@ -444,6 +450,14 @@ TEST(ConfigDump, FormatDoubleIsShortestExact) {
   EXPECT_EQ(detail::FormatDouble(-0.0), "-0.0");
   EXPECT_EQ(detail::FormatDouble(8.54858e-06), "8.54858e-06");
   EXPECT_EQ(detail::FormatDouble(1e21), "1e+21");
+  EXPECT_EQ(detail::FormatDouble(10.0), "10.0");
+  EXPECT_EQ(detail::FormatDouble(-1234.5), "-1234.5");
+  EXPECT_EQ(detail::FormatDouble(0.00025), "0.00025");
+  EXPECT_EQ(detail::FormatDouble(0.0), "0.0");
+  EXPECT_EQ(detail::FormatDouble(123456789012345.6), "123456789012345.6");
+  for (double x : {0.1 + 0.2, 1e-300, 5e-324, 1.7976931348623157e308, 2.0 / 3.0, -7.0e15, 0.0977}) {
+    EXPECT_EQ(std::strtod(detail::FormatDouble(x).c_str(), nullptr), x) << detail::FormatDouble(x);
+  }
   const double third = 1.0 / 3.0;
   EXPECT_EQ(std::strtod(detail::FormatDouble(third).c_str(), nullptr), third);
 }

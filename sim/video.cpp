@@ -1,0 +1,708 @@
+#include "sim/video.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+#include <stdexcept>
+#include <utility>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/pipeline.hpp"
+#include "scenarios/episode.hpp"
+#include "sim/loop.hpp"
+#include "sim/renderer.hpp"
+#include "sim/sensors.hpp"
+
+namespace asaa::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTickEps = 1e-6;      // slack on the frame and still times (s)
+constexpr double kTrailS = 3.0;        // trail length (s)
+constexpr double kFadeAfterS = 0.5;    // tracks unseen this long are faded (s)
+constexpr double kPredictAheadS = 1.0; // second predicted position (s)
+constexpr int kShift = 4;              // sub-pixel bits of the drawing calls
+constexpr double kScale = 1 << kShift;
+
+double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+double WrapPi(double a) {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a < 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+cv::Point ToPt(const Eigen::Vector2d& uv) {
+  // pixel centres are at integer + 0.5 in the pinhole convention
+  return {static_cast<int>(std::lround((uv.x() - 0.5) * kScale)),
+          static_cast<int>(std::lround((uv.y() - 0.5) * kScale))};
+}
+
+// projects a world polyline; returns false when any point is behind the view
+bool ProjectAll(const ViewCamera& view, const std::vector<Eigen::Vector3d>& pts_W,
+                std::vector<cv::Point>* out) {
+  out->clear();
+  Eigen::Vector2d uv;
+  for (const auto& p : pts_W) {
+    if (!view.Project(p, &uv)) return false;
+    // keep far-off points inside what the fixed-point drawing code accepts
+    if (std::abs(uv.x()) > 1e5 || std::abs(uv.y()) > 1e5) return false;
+    out->push_back(ToPt(uv));
+  }
+  return true;
+}
+
+// the bounding box (pixels) of fixed-point points, grown by pad, clipped to the image
+cv::Rect BoundsOf(const std::vector<std::vector<cv::Point>>& polys, int pad, const cv::Size& size) {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -(1 << 30), y1 = -(1 << 30);
+  for (const auto& poly : polys) {
+    for (const auto& p : poly) {
+      x0 = std::min(x0, p.x >> kShift);
+      y0 = std::min(y0, p.y >> kShift);
+      x1 = std::max(x1, (p.x >> kShift) + 1);
+      y1 = std::max(y1, (p.y >> kShift) + 1);
+    }
+  }
+  if (x1 < x0) return {};
+  const cv::Rect r(x0 - pad, y0 - pad, x1 - x0 + 2 * pad, y1 - y0 + 2 * pad);
+  return r & cv::Rect(0, 0, size.width, size.height);
+}
+
+// draws with draw(layer, offset) into a copy of roi and blends it in with alpha
+void Blend(cv::Mat* bgr, const cv::Rect& roi, double alpha,
+           const std::function<void(cv::Mat&, const cv::Point&)>& draw) {
+  if (roi.area() <= 0) return;
+  cv::Mat dst = (*bgr)(roi);
+  cv::Mat layer = dst.clone();
+  draw(layer, cv::Point(static_cast<int>(-roi.x * kScale), static_cast<int>(-roi.y * kScale)));
+  cv::addWeighted(layer, alpha, dst, 1.0 - alpha, 0.0, dst);
+}
+
+std::vector<cv::Point> Offset(const std::vector<cv::Point>& pts, const cv::Point& off) {
+  std::vector<cv::Point> out(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) out[i] = pts[i] + off;
+  return out;
+}
+
+// a horizontal circle of radius r around c_W
+std::vector<Eigen::Vector3d> Circle(const Eigen::Vector3d& c_W, double r, int n = 48) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * kPi * i / n;
+    pts.push_back(c_W + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0));
+  }
+  return pts;
+}
+
+// the 2-sigma ellipse of a horizontal covariance, in the plane z = z_W
+std::vector<Eigen::Vector3d> Ellipse2Sigma(const Eigen::Vector2d& c, const Eigen::Matrix2d& cov,
+                                           double z_W, int n = 64) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (cov + cov.transpose()));
+  const Eigen::Vector2d sd = es.eigenvalues().cwiseMax(1e-8).cwiseSqrt();
+  const Eigen::Matrix2d V = es.eigenvectors();
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * kPi * i / n;
+    const Eigen::Vector2d q = c + V * Eigen::Vector2d(2.0 * sd(0) * std::cos(a), 2.0 * sd(1) * std::sin(a));
+    pts.emplace_back(q.x(), q.y(), z_W);
+  }
+  return pts;
+}
+
+// red (0) -> yellow (0.5) -> green (1), BGR
+cv::Scalar SudColor(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  const double r = v < 0.5 ? 255.0 : 255.0 * (1.0 - v) * 2.0;
+  const double g = v < 0.5 ? 255.0 * v * 2.0 : 255.0;
+  return {40.0, g, r};
+}
+
+void DrawSudRing(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (s.sud_values.empty() || s.sud_values.size() != s.sud_dirs_rad.size()) return;
+  const double r_in = 0.55, r_out = 0.8;  // (m)
+  const double half = 0.5 * (s.sud_step_rad > 0.0 ? s.sud_step_rad : 2.0 * kPi / s.sud_values.size());
+  const double gap = std::min(0.04, 0.2 * half);  // (rad) between sectors
+  std::vector<std::vector<cv::Point>> polys;
+  std::vector<cv::Scalar> colors;
+  const int arc_n = 6;
+  for (size_t i = 0; i < s.sud_values.size(); ++i) {
+    std::vector<Eigen::Vector3d> pts;
+    const double a0 = s.sud_dirs_rad[i] - half + gap, a1 = s.sud_dirs_rad[i] + half - gap;
+    for (int k = 0; k <= arc_n; ++k) {
+      const double a = a0 + (a1 - a0) * k / arc_n;
+      pts.push_back(s.p_WB + Eigen::Vector3d(r_out * std::cos(a), r_out * std::sin(a), 0.0));
+    }
+    for (int k = arc_n; k >= 0; --k) {
+      const double a = a0 + (a1 - a0) * k / arc_n;
+      pts.push_back(s.p_WB + Eigen::Vector3d(r_in * std::cos(a), r_in * std::sin(a), 0.0));
+    }
+    std::vector<cv::Point> px;
+    if (!ProjectAll(view, pts, &px)) continue;
+    polys.push_back(px);
+    colors.push_back(SudColor(s.sud_values[i]));
+  }
+  Blend(bgr, BoundsOf(polys, 2, bgr->size()), 0.75, [&](cv::Mat& m, const cv::Point& off) {
+    for (size_t i = 0; i < polys.size(); ++i) {
+      const std::vector<std::vector<cv::Point>> one{Offset(polys[i], off)};
+      cv::fillPoly(m, one, colors[i], cv::LINE_AA, kShift);
+    }
+  });
+}
+
+void DrawWedge(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  std::vector<Eigen::Vector3d> pts{s.p_WC};
+  const int n = 24;
+  for (int k = 0; k <= n; ++k) {
+    const double a = s.head_yaw_W_rad - 0.5 * s.hfov_rad + s.hfov_rad * k / n;
+    pts.push_back(s.p_WC + s.fov_length_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0));
+  }
+  std::vector<cv::Point> px;
+  if (!ProjectAll(view, pts, &px)) return;
+  const std::vector<std::vector<cv::Point>> polys{px};
+  Blend(bgr, BoundsOf(polys, 3, bgr->size()), 0.35, [&](cv::Mat& m, const cv::Point& off) {
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{Offset(px, off)}, OverlayColors::Wedge(),
+                 cv::LINE_AA, kShift);
+  });
+  cv::polylines(*bgr, polys, true, OverlayColors::Wedge(), 1, cv::LINE_AA, kShift);
+}
+
+void DrawTrail(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  const size_t n = s.trail_W.size();
+  Eigen::Vector2d a, b;
+  for (size_t i = 1; i < n; ++i) {
+    if (!view.Project(s.trail_W[i - 1], &a) || !view.Project(s.trail_W[i], &b)) continue;
+    const double w = static_cast<double>(i) / static_cast<double>(n);  // newer: brighter
+    const cv::Scalar c(255.0 * (0.3 + 0.7 * w), 255.0 * (0.3 + 0.7 * w), 255.0 * (0.3 + 0.7 * w));
+    cv::line(*bgr, ToPt(a), ToPt(b), c, 2, cv::LINE_AA, kShift);
+  }
+}
+
+void DrawCandidates(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  std::vector<std::pair<std::vector<cv::Point>, cv::Scalar>> lines;
+  for (const auto& c : s.candidates) {
+    std::vector<cv::Point> px;
+    if (!ProjectAll(view, {s.candidates_from_W, c.end_W}, &px)) continue;
+    cv::Scalar col(150, 150, 150);
+    if (c.status == OverlayCandidate::Status::kSafe) col = cv::Scalar(60, 220, 60);
+    if (c.status == OverlayCandidate::Status::kUnsafe) col = cv::Scalar(60, 60, 230);
+    lines.emplace_back(px, col);
+  }
+  std::vector<std::vector<cv::Point>> all;
+  for (const auto& l : lines) all.push_back(l.first);
+  Blend(bgr, BoundsOf(all, 3, bgr->size()), 0.5, [&](cv::Mat& m, const cv::Point& off) {
+    for (const auto& l : lines) {
+      cv::line(m, l.first[0] + off, l.first[1] + off, l.second, 1, cv::LINE_AA, kShift);
+      cv::circle(m, l.first[1] + off, static_cast<int>(2 * kScale), l.second, cv::FILLED,
+                 cv::LINE_AA, kShift);
+    }
+  });
+}
+
+void DrawChosen(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (s.chosen_W.size() < 2) return;
+  std::vector<cv::Point> px;
+  if (!ProjectAll(view, s.chosen_W, &px)) return;
+  cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{px}, false, cv::Scalar(0, 0, 0), 5,
+                cv::LINE_AA, kShift);
+  cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{px}, false, OverlayColors::Chosen(), 3,
+                cv::LINE_AA, kShift);
+}
+
+void DrawGoal(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (!s.has_goal) return;
+  std::vector<cv::Point> ring, ground, stem;
+  const Eigen::Vector3d g0(s.goal_W.x(), s.goal_W.y(), 0.0);
+  if (ProjectAll(view, Circle(g0, 0.3), &ground)) {
+    cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{ground}, true, OverlayColors::Goal(), 1,
+                  cv::LINE_AA, kShift);
+  }
+  if (ProjectAll(view, {g0, s.goal_W}, &stem)) {
+    cv::line(*bgr, stem[0], stem[1], OverlayColors::Goal(), 1, cv::LINE_AA, kShift);
+  }
+  if (ProjectAll(view, Circle(s.goal_W, 0.2), &ring)) {
+    cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{ring}, OverlayColors::Goal(), cv::LINE_AA,
+                 kShift);
+    cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{ring}, true, cv::Scalar(255, 255, 255), 2,
+                  cv::LINE_AA, kShift);
+  }
+}
+
+void DrawTracks(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  for (const auto& tr : s.tracks) {
+    const double z = tr.ground_z_m;
+    std::vector<cv::Point> foot, now, next, arrow;
+    const bool ok_foot =
+        ProjectAll(view, Circle(Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z), tr.radius_m), &foot);
+    const bool ok_now = ProjectAll(view, Ellipse2Sigma(tr.p_now_W.head<2>(), tr.cov_now, z), &now);
+    const bool ok_next = ProjectAll(view, Ellipse2Sigma(tr.p_next_W.head<2>(), tr.cov_next, z), &next);
+    const bool ok_arrow =
+        ProjectAll(view, {Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z),
+                          Eigen::Vector3d(tr.p_next_W.x(), tr.p_next_W.y(), z)}, &arrow);
+    auto draw = [&](cv::Mat& m, const cv::Point& off, bool grey) {
+      const cv::Scalar c_now = grey ? cv::Scalar(170, 170, 170) : OverlayColors::EllipseNow();
+      const cv::Scalar c_next = grey ? cv::Scalar(140, 140, 140) : OverlayColors::EllipseNext();
+      const cv::Scalar c_foot = grey ? cv::Scalar(120, 120, 120) : cv::Scalar(255, 255, 255);
+      if (ok_next) cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(next, off)}, true, c_next, 1, cv::LINE_AA, kShift);
+      if (ok_arrow) cv::arrowedLine(m, arrow[0] + off, arrow[1] + off, c_next, 1, cv::LINE_AA, kShift, 0.2);
+      if (ok_foot) cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(foot, off)}, true, c_foot, 1, cv::LINE_AA, kShift);
+      if (ok_now) cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(now, off)}, true, c_now, 2, cv::LINE_AA, kShift);
+    };
+    if (tr.faded) {
+      std::vector<std::vector<cv::Point>> all{foot, now, next, arrow};
+      Blend(bgr, BoundsOf(all, 4, bgr->size()), 0.4,
+            [&](cv::Mat& m, const cv::Point& off) { draw(m, off, true); });
+    } else {
+      draw(*bgr, cv::Point(0, 0), false);
+    }
+  }
+}
+
+void DrawRobot(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  // a shadow stem to the ground, four arms and rotor discs, a heading tick
+  std::vector<cv::Point> stem;
+  if (ProjectAll(view, {Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0), s.p_WB}, &stem)) {
+    cv::line(*bgr, stem[0], stem[1], cv::Scalar(40, 40, 40), 1, cv::LINE_AA, kShift);
+    cv::circle(*bgr, stem[0], static_cast<int>(3 * kScale), cv::Scalar(40, 40, 40), cv::FILLED,
+               cv::LINE_AA, kShift);
+  }
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(s.body_yaw_rad).toRotationMatrix();
+  const std::array<Eigen::Vector2d, 4> rotors{Eigen::Vector2d(0.13, -0.22), Eigen::Vector2d(-0.13, 0.20),
+                                              Eigen::Vector2d(0.13, 0.22), Eigen::Vector2d(-0.13, -0.20)};
+  Eigen::Vector2d c;
+  if (!view.Project(s.p_WB, &c)) return;
+  for (const auto& r : rotors) {
+    const Eigen::Vector2d q = s.p_WB.head<2>() + R * r;
+    std::vector<cv::Point> disc;
+    const Eigen::Vector3d q3(q.x(), q.y(), s.p_WB.z());
+    std::vector<cv::Point> arm;
+    if (ProjectAll(view, {s.p_WB, q3}, &arm)) {
+      cv::line(*bgr, arm[0], arm[1], cv::Scalar(20, 20, 20), 3, cv::LINE_AA, kShift);
+    }
+    if (ProjectAll(view, Circle(q3, 0.09, 16), &disc)) {
+      cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{disc}, cv::Scalar(210, 210, 210),
+                   cv::LINE_AA, kShift);
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{disc}, true, cv::Scalar(20, 20, 20), 1,
+                    cv::LINE_AA, kShift);
+    }
+  }
+  cv::circle(*bgr, ToPt(c), static_cast<int>(4 * kScale), cv::Scalar(0, 80, 255), cv::FILLED,
+             cv::LINE_AA, kShift);
+}
+
+void DrawInset(const OverlayState& s, cv::Mat* bgr) {
+  if (s.depth_width <= 0 || s.depth_height <= 0 ||
+      s.depth_m.size() != static_cast<size_t>(s.depth_width) * s.depth_height) {
+    return;
+  }
+  const int margin = std::max(4, bgr->cols / 128);
+  const int w = std::max(16, bgr->cols / 4);
+  const int h = std::max(12, w * s.depth_height / s.depth_width);
+  if (w + 2 * margin > bgr->cols || h + 2 * margin > bgr->rows) return;
+  // near: warm, far: cold; no depth: black
+  cv::Mat gray(s.depth_height, s.depth_width, CV_8UC1);
+  cv::Mat invalid(s.depth_height, s.depth_width, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < s.depth_height; ++v) {
+    for (int u = 0; u < s.depth_width; ++u) {
+      const float d = s.depth_m[static_cast<size_t>(v) * s.depth_width + u];
+      const bool ok = std::isfinite(d) && d > 0.0f;
+      const double x = ok ? std::clamp(1.0 - d / s.max_depth_m, 0.0, 1.0) : 0.0;
+      gray.at<uint8_t>(v, u) = static_cast<uint8_t>(std::lround(255.0 * x));
+      invalid.at<uint8_t>(v, u) = ok ? 0 : 255;
+    }
+  }
+  cv::Mat color;
+  cv::applyColorMap(gray, color, cv::COLORMAP_TURBO);
+  color.setTo(cv::Scalar(0, 0, 0), invalid);
+  const cv::Rect roi(bgr->cols - margin - w, margin, w, h);
+  cv::Mat dst = (*bgr)(roi);
+  cv::resize(color, dst, dst.size(), 0.0, 0.0, cv::INTER_NEAREST);
+  const double sx = static_cast<double>(w) / s.depth_width, sy = static_cast<double>(h) / s.depth_height;
+  for (const auto& b : s.boxes) {
+    const cv::Point p0(static_cast<int>(std::lround(b.u_min * sx)), static_cast<int>(std::lround(b.v_min * sy)));
+    const cv::Point p1(static_cast<int>(std::lround(b.u_max * sx)), static_cast<int>(std::lround(b.v_max * sy)));
+    cv::rectangle(dst, p0, p1, cv::Scalar(255, 255, 255), 2, cv::LINE_8);
+    cv::rectangle(dst, p0, p1, OverlayColors::EllipseNow(), 1, cv::LINE_8);
+  }
+  cv::rectangle(*bgr, roi, cv::Scalar(255, 255, 255), 1);
+  const double fs = 0.4 * bgr->rows / 720.0 + 0.1;
+  cv::putText(*bgr, "depth + detections", cv::Point(roi.x + 4, roi.y + roi.height + static_cast<int>(16 * fs / 0.5)),
+              cv::FONT_HERSHEY_SIMPLEX, fs, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+void DrawStatus(const OverlayState& s, cv::Mat* bgr) {
+  char line[256];
+  std::snprintf(line, sizeof(line), "t %.1f s   %s   %.2f m/s   collisions %d   crashes %d", s.t_s,
+                s.paradigm.c_str(), s.speed_mps, s.collisions, s.crashes);
+  const double fs = 0.7 * bgr->rows / 720.0;
+  const int thick = std::max(1, static_cast<int>(std::lround(2.0 * bgr->rows / 720.0)));
+  int base = 0;
+  const cv::Size ts = cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, fs, thick, &base);
+  const int pad = std::max(3, bgr->rows / 90);
+  const cv::Rect bar(0, bgr->rows - ts.height - base - 2 * pad, std::min(bgr->cols, ts.width + 2 * pad),
+                     ts.height + base + 2 * pad);
+  Blend(bgr, bar & cv::Rect(0, 0, bgr->cols, bgr->rows), 0.6, [&](cv::Mat& m, const cv::Point&) {
+    m.setTo(cv::Scalar(0, 0, 0));
+  });
+  cv::putText(*bgr, line, cv::Point(pad, bgr->rows - pad - base), cv::FONT_HERSHEY_SIMPLEX, fs,
+              cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
+}
+
+void DrawFlash(const OverlayState& s, cv::Mat* bgr) {
+  const bool crash = s.since_crash_s >= 0.0 && s.since_crash_s < s.flash_s;
+  const bool coll = s.since_collision_s >= 0.0 && s.since_collision_s < s.flash_s;
+  if (!crash && !coll) return;
+  const int t = std::max(4, bgr->rows / 60);
+  cv::rectangle(*bgr, cv::Rect(0, 0, bgr->cols, bgr->rows),
+                crash ? OverlayColors::Crash() : OverlayColors::Collision(), 2 * t);
+}
+
+}  // namespace
+
+bool ViewCamera::Project(const Eigen::Vector3d& p_W, Eigen::Vector2d* uv) const {
+  const Eigen::Vector3d p_C = T_WC.inverse() * p_W;
+  if (p_C.x() < 0.05) return false;
+  return K.Project(p_C, uv);
+}
+
+ViewCamera LookAtCamera(const Eigen::Vector3d& eye_W, const Eigen::Vector3d& target_W,
+                        const Eigen::Vector3d& up_W, int width, int height, double hfov_rad) {
+  // C is FLU: x forward, y left = up x forward, z = x cross y
+  const Eigen::Vector3d x = (target_W - eye_W).normalized();
+  Eigen::Vector3d y = up_W.cross(x);
+  if (y.norm() < 1e-9) y = Eigen::Vector3d::UnitZ().cross(x);
+  if (y.norm() < 1e-9) y = Eigen::Vector3d::UnitY();
+  y.normalize();
+  const Eigen::Vector3d z = x.cross(y);
+  ViewCamera v;
+  v.T_WC.linear().col(0) = x;
+  v.T_WC.linear().col(1) = y;
+  v.T_WC.linear().col(2) = z;
+  v.T_WC.translation() = eye_W;
+  v.K = core::CameraIntrinsics::FromFov(width, height, hfov_rad);
+  return v;
+}
+
+void DrawWorldOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (bgr->type() != CV_8UC3) throw std::invalid_argument("video: overlays need a CV_8UC3 image");
+  DrawSudRing(s, view, bgr);
+  DrawWedge(s, view, bgr);
+  DrawTrail(s, view, bgr);
+  DrawCandidates(s, view, bgr);
+  DrawChosen(s, view, bgr);
+  DrawTracks(s, view, bgr);
+  DrawGoal(s, view, bgr);
+  DrawRobot(s, view, bgr);
+}
+
+void DrawScreenOverlays(const OverlayState& s, cv::Mat* bgr) {
+  if (bgr->type() != CV_8UC3) throw std::invalid_argument("video: overlays need a CV_8UC3 image");
+  DrawInset(s, bgr);
+  DrawStatus(s, bgr);
+  DrawFlash(s, bgr);
+}
+
+void DrawFrameOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  DrawWorldOverlays(s, view, bgr);
+  DrawScreenOverlays(s, bgr);
+}
+
+std::string StillFileName(double t_s) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "still_%.1f.png", t_s);
+  return buf;
+}
+
+std::string VideoLinksMarkdown(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  const fs::path dir(run_dir);
+  if (!fs::is_directory(dir)) return "";
+  // links relative to the folder that holds the run folder (where the report is)
+  const fs::path name = fs::path(run_dir).lexically_normal().filename().empty()
+                            ? fs::path(run_dir).lexically_normal().parent_path().filename()
+                            : fs::path(run_dir).lexically_normal().filename();
+  std::vector<std::pair<double, std::string>> stills;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("still_", 0) == 0 && f.size() > 10 && f.substr(f.size() - 4) == ".png") {
+      stills.emplace_back(std::atof(f.substr(6, f.size() - 10).c_str()), f);
+    }
+  }
+  std::sort(stills.begin(), stills.end());
+  std::ostringstream os;
+  if (fs::exists(dir / "video.mp4")) os << "[video](" << (name / "video.mp4").generic_string() << ")";
+  for (const auto& [t, f] : stills) {
+    if (os.tellp() > 0) os << "  ";
+    char label[64];
+    std::snprintf(label, sizeof(label), "still at %.1f s", t);
+    os << "![" << label << "](" << (name / f).generic_string() << ")";
+  }
+  return os.str();
+}
+
+struct VideoRecorder::Writer {
+  cv::VideoWriter vw;
+};
+
+VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& options)
+    : world_(world), opt_(options) {
+  namespace fs = std::filesystem;
+  if (opt_.width < 16 || opt_.height < 16 || opt_.width > 7680 || opt_.height > 4320 ||
+      opt_.width % 2 != 0 || opt_.height % 2 != 0) {
+    throw std::invalid_argument("video: size " + std::to_string(opt_.width) + "x" +
+                                std::to_string(opt_.height) +
+                                " not supported: width and height must be even, 16..7680 x 16..4320");
+  }
+  if (!(opt_.fps > 0.0 && opt_.fps <= 240.0)) {
+    throw std::invalid_argument("video: fps must be in (0, 240]");
+  }
+  if (opt_.view != "chase" && opt_.view != "birdseye") {
+    throw std::invalid_argument("video: view \"" + opt_.view + "\" unknown: expected chase or birdseye");
+  }
+  stills_sorted_ = opt_.stills;
+  std::sort(stills_sorted_.begin(), stills_sorted_.end());
+  if (opt_.still_dir.empty()) {
+    opt_.still_dir = opt_.path.empty() ? std::string(".") : fs::path(opt_.path).parent_path().string();
+    if (opt_.still_dir.empty()) opt_.still_dir = ".";
+  }
+  auto make_dir = [](const fs::path& d) {
+    std::error_code ec;
+    if (!d.empty()) fs::create_directories(d, ec);
+    if (ec) throw std::runtime_error("video: cannot create folder " + d.string() + ": " + ec.message());
+  };
+  if (!stills_sorted_.empty()) make_dir(opt_.still_dir);
+
+  if (!opt_.path.empty()) {
+    make_dir(fs::path(opt_.path).parent_path());
+    writer_ = std::make_unique<Writer>();
+    const cv::Size size(opt_.width, opt_.height);
+    for (const char* cc : {"avc1", "H264", "X264"}) {
+      if (writer_->vw.open(opt_.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]),
+                           opt_.fps, size, true)) {
+        codec_ = cc;
+        break;
+      }
+    }
+    if (codec_.empty()) {
+      if (writer_->vw.open(opt_.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+                           opt_.fps, size, true)) {
+        codec_ = "mp4v";
+        warnings_.push_back("video: no H.264 encoder in OpenCV's ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
+      }
+    }
+    if (codec_.empty()) {
+      throw std::runtime_error("video: cannot open " + opt_.path +
+                               " for writing with OpenCV's FFMPEG backend (tried avc1, H264, X264, "
+                               "mp4v); check that the folder is writable and OpenCV has ffmpeg");
+    }
+  }
+  renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, 1, 0.1, 300.0);
+}
+
+VideoRecorder::~VideoRecorder() { Finish(); }
+
+void VideoRecorder::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  if (writer_) writer_->vw.release();
+}
+
+OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const scenarios::TaskState& task) {
+  OverlayState s;
+  const World& world = loop.world();
+  const core::Pipeline& robot = loop.robot();
+  const core::PipelineDebug& dbg = robot.debug();
+  const double t = loop.Time();
+  s.t_s = t;
+  s.paradigm = core::ToString(robot.paradigm());
+
+  // robot (truth)
+  const QuadState& q = world.Quad();
+  s.p_WB = q.p_WB;
+  s.body_yaw_rad = YawOf(q.q_WB.normalized().toRotationMatrix());
+  const Eigen::Isometry3d T_WC = CameraPoseFromQuad(q, world.Vehicle());
+  s.p_WC = T_WC.translation();
+  s.head_yaw_W_rad = YawOf(T_WC.linear());
+  s.hfov_rad = loop.sensors().Intrinsics().HorizontalFov();
+  s.speed_mps = q.v_WB.norm();
+  for (const auto& tp : trail_) s.trail_W.push_back(tp.second);
+
+  // planner: chosen primitive bright, the others faint
+  const core::PlanResult& plan = dbg.last_plan;
+  s.candidates_from_W = s.p_WB;
+  if (plan.has_path && plan.chosen >= 0) {
+    const double T = plan.primitive.Duration();
+    const int n = std::max(2, static_cast<int>(std::ceil(T / 0.05)) + 1);
+    for (int i = 0; i < n; ++i) s.chosen_W.push_back(plan.primitive.Position(T * i / (n - 1)));
+    s.candidates_from_W = plan.primitive.Position(0.0);
+  }
+  for (size_t i = 0; i < plan.candidates.size(); ++i) {
+    if (static_cast<int>(i) == plan.chosen) continue;
+    const core::PlanCandidate& c = plan.candidates[i];
+    OverlayCandidate oc;
+    oc.end_W = c.end_W;
+    oc.status = !c.checked ? OverlayCandidate::Status::kUnchecked
+                           : (c.safe ? OverlayCandidate::Status::kSafe : OverlayCandidate::Status::kUnsafe);
+    s.candidates.push_back(oc);
+  }
+  s.has_goal = true;
+  s.goal_W = task.goal_W;
+
+  // tracker: every confirmed track, predicted as the planner predicts (eq:Sigma)
+  const double q_acc = robot.tracker().params().accel_sigma_mps2 * robot.tracker().params().accel_sigma_mps2;
+  for (const core::Track& tr : robot.tracker().Tracks()) {
+    if (!tr.confirmed) continue;
+    core::ObstaclePrediction o;
+    o.stamp_s = tr.last_update_s;
+    o.p_W = tr.Position();
+    o.v_W = tr.Velocity();
+    o.P_W = tr.PositionCovariance();
+    o.accel_var = Eigen::Vector3d::Constant(q_acc);
+    OverlayTrack ot;
+    ot.id = tr.id;
+    ot.p_now_W = o.CentreAt(t);
+    ot.p_next_W = o.CentreAt(t + kPredictAheadS);
+    ot.cov_now = o.CovarianceAt(t).topLeftCorner<2, 2>();
+    ot.cov_next = o.CovarianceAt(t + kPredictAheadS).topLeftCorner<2, 2>();
+    ot.radius_m = tr.radius_m > 0.0 ? tr.radius_m : 0.25;
+    ot.ground_z_m = 0.0;
+    ot.faded = t - tr.last_seen_s > kFadeAfterS;
+    s.tracks.push_back(ot);
+  }
+
+  // SUD, normalised to [0, 1]
+  const core::Sud& sud = robot.sud();
+  const double lo = sud.params().l_min, hi = sud.params().l_max;
+  for (int i = 0; i < sud.Size(); ++i) {
+    const double v = sud.Values()[static_cast<size_t>(i)];
+    s.sud_values.push_back(hi > lo ? (v - lo) / (hi - lo) : v);
+    s.sud_dirs_rad.push_back(sud.Direction(i));
+  }
+  s.sud_step_rad = sud.Size() > 0 ? 2.0 * kPi / sud.Size() : 0.0;
+
+  // inset: the noisy depth the robot got last, or the truth frame before that
+  if (last_depth_w_ > 0) {
+    s.depth_width = last_depth_w_;
+    s.depth_height = last_depth_h_;
+    s.depth_m = last_depth_;
+  } else if (loop.sensors().LastFrame().width > 0) {
+    const DepthIdFrame& f = loop.sensors().LastFrame();
+    s.depth_width = f.width;
+    s.depth_height = f.height;
+    s.depth_m = f.depth_m;
+  }
+  s.boxes = last_boxes_;
+  s.max_depth_m = loop.sensors().Params().stereo.max_depth_m;
+
+  s.collisions = collisions_;
+  s.crashes = crashes_;
+  s.since_collision_s = collisions_ > 0 ? t - last_collision_s_ : -1.0;
+  s.since_crash_s = crashes_ > 0 ? t - last_crash_s_ : -1.0;
+  return s;
+}
+
+ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
+  const double hfov = 70.0 * kPi / 180.0;
+  const Eigen::Vector2d lo = world_.bounds.min, hi = world_.bounds.max;
+  if (opt_.view == "birdseye") {
+    // the whole world when it fits under 20 m of height, else follow the robot
+    const double vfov = 2.0 * std::atan(std::tan(0.5 * hfov) * opt_.height / opt_.width);
+    const Eigen::Vector2d half = 0.5 * (hi - lo);
+    const double h_fit = 1.05 * std::max(half.x() / std::tan(0.5 * hfov), half.y() / std::tan(0.5 * vfov));
+    Eigen::Vector3d centre(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.0);
+    double h = h_fit;
+    if (h_fit > 20.0) {
+      h = 12.0;
+      const double dt = view_init_ ? std::max(0.0, s.t_s - view_t_s_) : 0.0;
+      const double a = view_init_ ? 1.0 - std::exp(-dt / 0.5) : 1.0;
+      view_focus_W_ += a * (Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0) - view_focus_W_);
+      view_init_ = true;
+      view_t_s_ = s.t_s;
+      centre = view_focus_W_;
+    }
+    return LookAtCamera(centre + Eigen::Vector3d(0.0, 0.0, h), centre, Eigen::Vector3d::UnitY(),
+                        opt_.width, opt_.height, hfov);
+  }
+  // chase: behind the robot along its (smoothed) body yaw, high above, looking down at it
+  const double dt = view_init_ ? std::max(0.0, s.t_s - view_t_s_) : 0.0;
+  if (!view_init_) {
+    view_focus_W_ = s.p_WB;
+    view_yaw_rad_ = s.body_yaw_rad;
+  } else {
+    const double a_p = 1.0 - std::exp(-dt / 0.4);
+    const double a_y = 1.0 - std::exp(-dt / 1.5);
+    view_focus_W_ += a_p * (s.p_WB - view_focus_W_);
+    view_yaw_rad_ = WrapPi(view_yaw_rad_ + a_y * WrapPi(s.body_yaw_rad - view_yaw_rad_));
+  }
+  view_init_ = true;
+  view_t_s_ = s.t_s;
+  const Eigen::Vector3d fwd(std::cos(view_yaw_rad_), std::sin(view_yaw_rad_), 0.0);
+  const Eigen::Vector3d target = view_focus_W_ + 1.0 * fwd - Eigen::Vector3d(0.0, 0.0, 0.4);
+  const Eigen::Vector3d eye = view_focus_W_ - 4.5 * fwd + Eigen::Vector3d(0.0, 0.0, 5.5);
+  return LookAtCamera(eye, target, Eigen::Vector3d::UnitZ(), opt_.width, opt_.height, hfov);
+}
+
+cv::Mat VideoRecorder::Compose(const ClosedLoop& loop, const OverlayState& s) {
+  const ViewCamera view = ViewFor(s);
+  renderer_->SetPedestrians(loop.world().Pedestrians());
+  renderer_->RenderColor(view.T_WC, view.K, &rgb_);
+  cv::Mat frame;
+  cv::cvtColor(cv::Mat(opt_.height, opt_.width, CV_8UC3, rgb_.data()), frame, cv::COLOR_RGB2BGR);
+  DrawFrameOverlays(s, view, &frame);
+  return frame;
+}
+
+void VideoRecorder::OnStep(const ClosedLoop& loop, const scenarios::TaskState& task) {
+  if (finished_) return;
+  const double t = loop.Time();
+
+  // per-step bookkeeping: events, newest depth image and boxes
+  if (task.collision_now) {
+    ++collisions_;
+    last_collision_s_ = t;
+  }
+  if (task.crash_now) {
+    ++crashes_;
+    last_crash_s_ = t;
+    trail_.clear();  // the robot was put back: no line across the jump
+  }
+  const SensorOutbox& out = loop.StepMessages();
+  if (!out.depth_images.empty()) {
+    const core::DepthImage& d = out.depth_images.back();
+    last_depth_ = d.depth_m;
+    last_depth_w_ = d.K.width;
+    last_depth_h_ = d.K.height;
+  }
+  if (!out.detections.empty()) last_boxes_ = out.detections.back().boxes;
+  if (trail_.empty() || t - trail_.back().first >= 1.0 / 30.0 - kTickEps) {
+    trail_.emplace_back(t, loop.world().Quad().p_WB);
+    while (trail_.front().first < t - kTrailS) trail_.pop_front();
+  }
+
+  const bool tick = writer_ && t + kTickEps >= static_cast<double>(next_tick_) / opt_.fps;
+  const bool still = next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_];
+  if (!tick && !still) return;
+
+  const OverlayState s = Capture(loop, task);
+  const cv::Mat frame = Compose(loop, s);
+  if (tick) {
+    writer_->vw.write(frame);
+    ++frames_;
+    while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
+  }
+  while (next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_]) {
+    const std::string path =
+        (std::filesystem::path(opt_.still_dir) / StillFileName(stills_sorted_[next_still_])).string();
+    if (!cv::imwrite(path, frame)) throw std::runtime_error("video: cannot write " + path);
+    stills_written_.push_back(path);
+    ++next_still_;
+  }
+}
+
+}  // namespace asaa::sim

@@ -1,0 +1,154 @@
+// Closed-loop integration tests: the real ODE model, the real Bullet world,
+// depth rendered by OSMesa, the full robot stack.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/pipeline.hpp"
+#include "scenarios/episode.hpp"
+
+namespace asaa {
+namespace {
+
+using scenarios::EpisodeOptions;
+using scenarios::LoadScenario;
+using scenarios::RunEpisode;
+
+const std::vector<std::string>& Paradigms() { return core::ParadigmNames(); }
+
+// the trajectory of every pedestrian, sampled each 0.1 s
+using Crowd = std::vector<std::vector<double>>;
+
+TEST(ClosedLoop, EveryScenarioAndParadigmRunsHalfASecond) {
+  for (const std::string file : {"scenarios/street.yaml", "scenarios/arena.yaml"}) {
+    const auto sc = LoadScenario(file);
+    for (const std::string& p : Paradigms()) {
+      EpisodeOptions o;
+      o.paradigm = p;
+      o.seed = 3;
+      o.duration_s = 0.5;
+      const sim::RunMetrics m = RunEpisode(sc, o);
+      EXPECT_EQ(m.status, "ok") << file << " " << p << ": " << m.failure_reason;
+      EXPECT_NEAR(m.sim_time_s, 0.5, 1e-9) << file << " " << p;
+      EXPECT_GT(m.depth_frames, 10) << file << " " << p;
+      EXPECT_EQ(m.crashes, 0) << file << " " << p;
+    }
+  }
+}
+
+TEST(ClosedLoop, AsaaReachesTheGoalOfAnEmptyStreetWithoutCollision) {
+  const auto sc = LoadScenario("scenarios/street.yaml",
+                               {"world.pedestrian_groups=[]", "task.goal_W=[24, 0, 1.5]", "task.timeout_s=60"});
+  EpisodeOptions o;
+  o.paradigm = "asaa";
+  o.seed = 1;
+  const sim::RunMetrics m = RunEpisode(sc, o);
+  EXPECT_EQ(m.status, "ok") << m.failure_reason;
+  EXPECT_EQ(m.goals_reached, 1);
+  EXPECT_EQ(m.collisions, 0);
+  EXPECT_EQ(m.crashes, 0);
+  EXPECT_GT(m.mean_speed_mps, 0.5);
+}
+
+TEST(ClosedLoop, NoParadigmCollidesAmongStaticObstacles) {
+  // the arena's pillars and boxes, no dynamic obstacles, five seeds
+  const auto sc = LoadScenario("scenarios/arena.yaml",
+                               {"world.pedestrian_groups=[]", "task.goal_changes=3", "task.timeout_s=40"});
+  for (const std::string& p : Paradigms()) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      EpisodeOptions o;
+      o.paradigm = p;
+      o.seed = seed;
+      const sim::RunMetrics m = RunEpisode(sc, o);
+      EXPECT_EQ(m.collisions + m.crashes, 0) << p << " seed " << seed;
+      EXPECT_GE(m.goal_changes, 1) << p << " seed " << seed;
+    }
+  }
+}
+
+TEST(ClosedLoop, PedestriansAreIdenticalAcrossParadigms) {
+  const auto sc = LoadScenario("scenarios/street.yaml");
+  std::vector<Crowd> crowds;
+  for (const std::string& p : Paradigms()) {
+    Crowd crowd;
+    EpisodeOptions o;
+    o.paradigm = p;
+    o.seed = 5;
+    o.duration_s = 3.0;
+    o.observer = [&crowd](const sim::ClosedLoop& loop, const scenarios::TaskState&) {
+      if (loop.StepIndex() % 100 != 0) return;
+      std::vector<double> s;
+      for (const sim::PedestrianState& ped : loop.world().Pedestrians()) {
+        s.push_back(ped.id);
+        s.push_back(ped.p_W.x());
+        s.push_back(ped.p_W.y());
+      }
+      crowd.push_back(s);
+    };
+    RunEpisode(sc, o);
+    crowds.push_back(crowd);
+  }
+  ASSERT_FALSE(crowds[0].empty());
+  for (std::size_t i = 1; i < crowds.size(); ++i) {
+    EXPECT_EQ(crowds[i], crowds[0]) << Paradigms()[i];  // bit-identical
+  }
+}
+
+TEST(ClosedLoop, SameSeedGivesIdenticalMetrics) {
+  const auto sc = LoadScenario("scenarios/arena.yaml");
+  EpisodeOptions o;
+  o.paradigm = "asaa";
+  o.seed = 2;
+  o.duration_s = 4.0;
+  const std::string a = RunEpisode(sc, o).ToJsonWithoutWallClock();
+  const std::string b = RunEpisode(sc, o).ToJsonWithoutWallClock();
+  EXPECT_EQ(a, b);
+  o.seed = 3;
+  const sim::RunMetrics c = RunEpisode(sc, o);
+  EXPECT_EQ(c.status, "ok");
+}
+
+// RMS distance between the robot and its setpoint after an abrupt 90 deg goal change
+double TrackingErrorAfterGoalChange(const std::string& paradigm) {
+  const auto sc = LoadScenario("scenarios/street.yaml",
+                               {"world.pedestrian_groups=[]", "world.objects=[]",
+                                "task.start_W=[10, 0, 1.5]", "task.goal_W=[30, 0, 1.5]"});
+  double sum_sq = 0.0;
+  int n = 0;
+  EpisodeOptions o;
+  o.paradigm = paradigm;
+  o.seed = 1;
+  o.duration_s = 9.0;
+  o.observer = [&](const sim::ClosedLoop& loop, const scenarios::TaskState&) {
+    auto& l = const_cast<sim::ClosedLoop&>(loop);
+    const double t = loop.Time();
+    if (std::abs(t - 4.0) < 0.5e-3) {
+      const Eigen::Vector3d p = loop.world().Quad().p_WB;
+      l.robot().SetGoal(p + Eigen::Vector3d(0.0, 15.0, 0.0));  // 90 deg to the left
+    }
+    if (t > 4.0 && t < 9.0) {
+      const Eigen::Vector3d e = loop.world().Quad().p_WB - loop.robot().debug().setpoint.p_W;
+      sum_sq += e.squaredNorm();
+      ++n;
+    }
+  };
+  const sim::RunMetrics m = RunEpisode(sc, o);
+  EXPECT_EQ(m.collisions + m.crashes, 0) << paradigm;
+  return n > 0 ? std::sqrt(sum_sq / n) : 0.0;
+}
+
+TEST(ClosedLoop, YawingToLookCostsTrackingAccuracy) {
+  // paper Sec. III-A: yawing the body couples into the flight; a light head does not
+  const double asaa = TrackingErrorAfterGoalChange("asaa");
+  const double yaw_velocity = TrackingErrorAfterGoalChange("yaw_velocity");
+  RecordProperty("rms_asaa_m", std::to_string(asaa));
+  RecordProperty("rms_yaw_velocity_m", std::to_string(yaw_velocity));
+  EXPECT_GT(yaw_velocity, 1.2 * asaa) << "asaa " << asaa << " m, yaw_velocity " << yaw_velocity << " m";
+}
+
+}  // namespace
+}  // namespace asaa

@@ -1,0 +1,305 @@
+#include "sim/video.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "scenarios/episode.hpp"
+#include "sim/loop.hpp"
+
+namespace asaa::sim {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// a top-down camera 10 m above the origin: world +x right, +y up in the image
+ViewCamera TopDown(int w = 320, int h = 240) {
+  return LookAtCamera(Eigen::Vector3d(0.0, 0.0, 10.0), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(),
+                      w, h, 60.0 * kPi / 180.0);
+}
+
+// the point of the plane z = z_W that pixel (col, row) sees (pixel centre)
+Eigen::Vector3d OnPlane(const ViewCamera& v, int col, int row, double z_W) {
+  const Eigen::Vector3d d_C(1.0, -(col + 0.5 - v.K.cx) / v.K.fx, -(row + 0.5 - v.K.cy) / v.K.fy);
+  const Eigen::Vector3d d_W = v.T_WC.linear() * d_C;
+  const Eigen::Vector3d o = v.T_WC.translation();
+  return o + d_W * ((z_W - o.z()) / d_W.z());
+}
+
+bool Near(const cv::Vec3b& px, const cv::Scalar& c, int tol) {
+  return std::abs(px[0] - c[0]) + std::abs(px[1] - c[1]) + std::abs(px[2] - c[2]) <= tol;
+}
+
+OverlayState RobotAt(const Eigen::Vector3d& p, double head_yaw) {
+  OverlayState s;
+  s.p_WB = p;
+  s.p_WC = p;
+  s.head_yaw_W_rad = head_yaw;
+  s.hfov_rad = 80.0 * kPi / 180.0;
+  s.fov_length_m = 2.0;
+  return s;
+}
+
+TEST(ViewCameraTest, LookAtTopDownMapsWorldAxesToImageAxes) {
+  const ViewCamera v = TopDown();
+  Eigen::Vector2d o, x, y;
+  ASSERT_TRUE(v.Project(Eigen::Vector3d::Zero(), &o));
+  ASSERT_TRUE(v.Project(Eigen::Vector3d::UnitX(), &x));
+  ASSERT_TRUE(v.Project(Eigen::Vector3d::UnitY(), &y));
+  EXPECT_NEAR(o.x(), 160.0, 1e-9);
+  EXPECT_NEAR(o.y(), 120.0, 1e-9);
+  EXPECT_GT(x.x(), o.x() + 10.0);  // +x to the right
+  EXPECT_NEAR(x.y(), o.y(), 1e-9);
+  EXPECT_LT(y.y(), o.y() - 10.0);  // +y up
+  EXPECT_NEAR(y.x(), o.x(), 1e-9);
+  EXPECT_FALSE(v.Project(Eigen::Vector3d(0.0, 0.0, 12.0), &o));  // behind
+}
+
+// the FOV wedge lies in the direction of the head yaw, within the FOV
+TEST(OverlayTest, FovWedgePixelsLieAlongTheHeadYaw) {
+  const ViewCamera v = TopDown();
+  for (double yaw : {0.0, 1.0, 2.5, -2.0, kPi / 2.0}) {
+    const OverlayState s = RobotAt(Eigen::Vector3d(0.0, 0.0, 1.0), yaw);
+    cv::Mat img(240, 320, CV_8UC3, cv::Scalar(0, 0, 0));
+    DrawWorldOverlays(s, v, &img);
+    Eigen::Vector2d c;
+    ASSERT_TRUE(v.Project(s.p_WC, &c));
+    int wedge = 0;
+    double sx = 0.0, sy = 0.0;
+    for (int r = 0; r < img.rows; ++r) {
+      for (int col = 0; col < img.cols; ++col) {
+        const cv::Vec3b px = img.at<cv::Vec3b>(r, col);
+        if (px[0] == 0 && px[1] == 0 && px[2] == 0) continue;
+        const double du = col + 0.5 - c.x(), dv = -(r + 0.5 - c.y());  // image up = +y
+        const double rho = std::hypot(du, dv);
+        if (rho < 16.0) continue;  // the robot marker
+        ++wedge;
+        sx += du;
+        sy += dv;
+        // within half the FOV of the head yaw (plus antialiasing at the edges)
+        const double off = std::remainder(std::atan2(dv, du) - yaw, 2.0 * kPi);
+        EXPECT_LE(std::abs(off), 0.5 * s.hfov_rad + 0.15) << "yaw " << yaw << " at " << col << "," << r;
+        EXPECT_GT(du * std::cos(yaw) + dv * std::sin(yaw), 0.0) << "yaw " << yaw;
+      }
+    }
+    EXPECT_GT(wedge, 800) << "yaw " << yaw;
+    EXPECT_NEAR(std::remainder(std::atan2(sy, sx) - yaw, 2.0 * kPi), 0.0, 0.05) << "yaw " << yaw;
+  }
+}
+
+// a tracked pedestrian's 2-sigma ellipse is drawn around its predicted centre
+TEST(OverlayTest, TrackEllipseIsDrawnAroundThePredictedCentre) {
+  const ViewCamera v = TopDown(640, 480);
+  OverlayState s = RobotAt(Eigen::Vector3d(-3.5, -2.5, 1.0), kPi);  // wedge points away
+  OverlayTrack tr;
+  tr.p_now_W = Eigen::Vector3d(1.0, 0.5, 0.9);
+  tr.p_next_W = Eigen::Vector3d(1.6, 0.5, 0.9);
+  const double a = 0.5;  // major axis direction (rad)
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(a).toRotationMatrix();
+  tr.cov_now = R * Eigen::Vector2d(0.3 * 0.3, 0.15 * 0.15).asDiagonal() * R.transpose();
+  tr.cov_next = 4.0 * tr.cov_now;
+  tr.radius_m = 0.25;
+  tr.ground_z_m = 0.0;
+  s.tracks.push_back(tr);
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  DrawWorldOverlays(s, v, &img);
+
+  const Eigen::Matrix2d inv = tr.cov_now.inverse();
+  int on_ring = 0, far = 0;
+  double min_m = 1e9, max_m = 0.0;
+  for (int r = 0; r < img.rows; ++r) {
+    for (int c = 0; c < img.cols; ++c) {
+      if (!Near(img.at<cv::Vec3b>(r, c), OverlayColors::EllipseNow(), 30)) continue;
+      const Eigen::Vector2d d = OnPlane(v, c, r, 0.0).head<2>() - tr.p_now_W.head<2>();
+      const double m = std::sqrt(d.dot(inv * d));  // Mahalanobis radius
+      min_m = std::min(min_m, m);
+      max_m = std::max(max_m, m);
+      if (m > 1.6 && m < 2.4) ++on_ring;
+      else ++far;
+    }
+  }
+  EXPECT_GT(on_ring, 100);
+  EXPECT_EQ(far, 0) << "Mahalanobis radii of ellipse pixels in [" << min_m << ", " << max_m << "]";
+}
+
+TEST(OverlayTest, FadedTracksAreNotDrawnInTheEllipseColour) {
+  const ViewCamera v = TopDown();
+  OverlayState s = RobotAt(Eigen::Vector3d(-3.5, -2.5, 1.0), kPi);
+  OverlayTrack tr;
+  tr.p_now_W = tr.p_next_W = Eigen::Vector3d(1.0, 0.5, 0.9);
+  tr.faded = true;
+  s.tracks.push_back(tr);
+  cv::Mat img(240, 320, CV_8UC3, cv::Scalar(0, 0, 0));
+  DrawWorldOverlays(s, v, &img);
+  int coloured = 0, drawn = 0;
+  for (int r = 0; r < img.rows; ++r) {
+    for (int c = 0; c < img.cols; ++c) {
+      const cv::Vec3b px = img.at<cv::Vec3b>(r, c);
+      if (Near(px, OverlayColors::EllipseNow(), 60)) ++coloured;
+      Eigen::Vector2d uv;
+      ASSERT_TRUE(v.Project(tr.p_now_W, &uv));
+      if (px != cv::Vec3b(0, 0, 0) && std::hypot(c - uv.x(), r - uv.y()) < 30.0) ++drawn;
+    }
+  }
+  EXPECT_EQ(coloured, 0);
+  EXPECT_GT(drawn, 20);  // but drawn, faintly
+}
+
+// SUD sectors: value 0 red, value 1 green, in the sector's direction
+TEST(OverlayTest, SudRingSectorsAreColouredByValueInTheirDirection) {
+  const ViewCamera v = TopDown(640, 480);
+  OverlayState s = RobotAt(Eigen::Vector3d(0.0, 0.0, 1.0), 0.0);
+  s.fov_length_m = 0.01;
+  const int n = 8;
+  for (int i = 0; i < n; ++i) {
+    s.sud_dirs_rad.push_back(2.0 * kPi * i / n);
+    s.sud_values.push_back(i == 2 ? 1.0 : 0.0);  // +y is fresh
+  }
+  s.sud_step_rad = 2.0 * kPi / n;
+  cv::Mat img(480, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  DrawWorldOverlays(s, v, &img);
+  Eigen::Vector2d up, left;
+  ASSERT_TRUE(v.Project(Eigen::Vector3d(0.0, 0.68, 1.0), &up));
+  ASSERT_TRUE(v.Project(Eigen::Vector3d(-0.68, 0.0, 1.0), &left));
+  const cv::Vec3b g = img.at<cv::Vec3b>(static_cast<int>(up.y()), static_cast<int>(up.x()));
+  const cv::Vec3b r = img.at<cv::Vec3b>(static_cast<int>(left.y()), static_cast<int>(left.x()));
+  EXPECT_GT(g[1], 150);
+  EXPECT_LT(g[2], 60);
+  EXPECT_GT(r[2], 150);
+  EXPECT_LT(r[1], 60);
+}
+
+TEST(OverlayTest, FlashBorderFollowsCollisionsAndCrashes) {
+  OverlayState s;
+  cv::Mat img(180, 320, CV_8UC3, cv::Scalar(0, 0, 0));
+  s.since_collision_s = 0.1;
+  DrawScreenOverlays(s, &img);
+  EXPECT_TRUE(Near(img.at<cv::Vec3b>(0, 160), OverlayColors::Collision(), 0));
+  img.setTo(cv::Scalar(0, 0, 0));
+  s.since_crash_s = 0.2;
+  DrawScreenOverlays(s, &img);
+  EXPECT_TRUE(Near(img.at<cv::Vec3b>(0, 160), OverlayColors::Crash(), 0));
+  img.setTo(cv::Scalar(0, 0, 0));
+  s.since_collision_s = s.since_crash_s = 0.31;
+  DrawScreenOverlays(s, &img);
+  EXPECT_TRUE(Near(img.at<cv::Vec3b>(0, 160), cv::Scalar(0, 0, 0), 0));
+}
+
+TEST(OverlayTest, DepthInsetIsTopRightWithItsBoxes) {
+  OverlayState s;
+  s.depth_width = 32;
+  s.depth_height = 24;
+  s.depth_m.assign(32 * 24, 2.0f);
+  s.depth_m[0] = 0.0f;  // no depth: black
+  core::BoundingBox b;
+  b.u_min = 8, b.v_min = 6, b.u_max = 16, b.v_max = 18;
+  s.boxes.push_back(b);
+  cv::Mat img(360, 640, CV_8UC3, cv::Scalar(0, 0, 0));
+  DrawScreenOverlays(s, &img);
+  // inset of width 640/4 = 160 at the top right, 120 high; its centre is coloured
+  const cv::Vec3b centre = img.at<cv::Vec3b>(5 + 60, 640 - 5 - 80 + 20);
+  EXPECT_NE(centre, cv::Vec3b(0, 0, 0));
+  EXPECT_EQ(img.at<cv::Vec3b>(100, 100), cv::Vec3b(0, 0, 0));  // left part untouched
+  // the box's left edge at u = 8 of 32 -> column 640 - 5 - 160 + 40
+  int box_px = 0;
+  for (int r = 5 + 30; r < 5 + 90; ++r) {
+    const cv::Vec3b px = img.at<cv::Vec3b>(r, 640 - 5 - 160 + 40);
+    if (Near(px, OverlayColors::EllipseNow(), 0) || px == cv::Vec3b(255, 255, 255)) ++box_px;
+  }
+  EXPECT_GT(box_px, 50);
+}
+
+TEST(VideoTest, StillNamesAndLinks) {
+  EXPECT_EQ(StillFileName(12.345), "still_12.3.png");
+  EXPECT_EQ(StillFileName(3.0), "still_3.0.png");
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "asaa_video_links_test" / "run_a";
+  fs::remove_all(dir.parent_path());
+  fs::create_directories(dir);
+  EXPECT_EQ(VideoLinksMarkdown(dir.string()), "");
+  std::ofstream(dir / "video.mp4") << "x";
+  std::ofstream(dir / "still_10.0.png") << "x";
+  std::ofstream(dir / "still_2.5.png") << "x";
+  EXPECT_EQ(VideoLinksMarkdown(dir.string()),
+            "[video](run_a/video.mp4)  ![still at 2.5 s](run_a/still_2.5.png)  "
+            "![still at 10.0 s](run_a/still_10.0.png)");
+  fs::remove_all(dir.parent_path());
+}
+
+TEST(VideoTest, BadOptionsAreRejectedWithAClearMessage) {
+  WorldConfig w;
+  w.name = "empty";
+  VideoOptions o;
+  o.width = 321;
+  try {
+    VideoRecorder r(w, o);
+    FAIL() << "odd width accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("must be even"));
+  }
+  o.width = 320;
+  o.view = "sideways";
+  try {
+    VideoRecorder r(w, o);
+    FAIL() << "bad view accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("expected chase or birdseye"));
+  }
+  o.view = "chase";
+  o.path = "/proc/no_such_dir/video.mp4";
+  EXPECT_ANY_THROW(VideoRecorder(w, o));
+}
+
+// the real closed loop: the file decodes with duration x 30 +- 1 frames of the
+// requested size, the still is written, and the metrics do not change
+TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "asaa_video_test";
+  fs::remove_all(dir);
+  const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
+  scenarios::EpisodeOptions eo;
+  eo.seed = 3;
+  eo.duration_s = 1.0;
+  const sim::RunMetrics plain = scenarios::RunEpisode(sc, eo);
+
+  VideoOptions vo;
+  vo.width = 320;
+  vo.height = 180;
+  vo.path = (dir / "video.mp4").string();
+  vo.stills = {0.5};
+  VideoRecorder rec(sc.world, vo);
+  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) { rec.OnStep(loop, ts); };
+  const sim::RunMetrics filmed = scenarios::RunEpisode(sc, eo);
+  rec.Finish();
+  EXPECT_EQ(filmed.ToJsonWithoutWallClock(), plain.ToJsonWithoutWallClock());
+  EXPECT_TRUE(rec.Warnings().empty()) << rec.Warnings().front();
+  EXPECT_EQ(rec.Codec(), "avc1");  // H.264 on this machine
+
+  cv::VideoCapture cap(vo.path, cv::CAP_FFMPEG);
+  ASSERT_TRUE(cap.isOpened());
+  int n = 0;
+  cv::Mat f;
+  while (cap.read(f)) {
+    EXPECT_EQ(f.cols, 320);
+    EXPECT_EQ(f.rows, 180);
+    ++n;
+  }
+  EXPECT_NEAR(n, 30, 1);
+  EXPECT_EQ(n, rec.FramesWritten());
+  const cv::Mat still = cv::imread((dir / "still_0.5.png").string());
+  ASSERT_FALSE(still.empty());
+  EXPECT_EQ(still.cols, 320);
+  EXPECT_EQ(still.rows, 180);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace asaa::sim

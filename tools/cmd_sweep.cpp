@@ -1,0 +1,63 @@
+// `asaa sweep EXPERIMENT.yaml --jobs N --out DIR [--resume] [--shard K/N]`
+// and `asaa merge --out DIR SHARD_DIR...`: batch runs, one child process
+// each (see tools/sweep.hpp for the folder layout).
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "tools/commands.hpp"
+#include "tools/sweep.hpp"
+
+namespace asaa::tools {
+
+void AddSweepCommand(CLI::App& app) {
+  struct Options {
+    std::string experiment;
+    std::string out;
+    int jobs = 0;
+    bool resume = false;
+    std::string shard;
+    std::vector<std::string> sets;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Run every episode of an experiment, each in its own process, into DIR/runs and DIR/summary.csv");
+  cmd->add_option("experiment", opt->experiment, "Experiment file (experiments/*.yaml)")->required();
+  cmd->add_option("--out", opt->out, "Output folder (default: results/<experiment name>)");
+  cmd->add_option("--jobs,-j", opt->jobs, "Runs at a time (default: the experiment's `jobs`)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_flag("--resume", opt->resume, "Keep finished runs in DIR, redo unfinished ones");
+  cmd->add_option("--shard", opt->shard,
+                  "Run only slice K of N (runs i with i % N == K-1); join shard folders with `asaa merge`");
+  cmd->add_option("--set", opt->sets, "Override a parameter of every run: key.path=value (repeatable)");
+  cmd->callback([opt] {
+    const ExperimentConfig e = LoadExperiment(opt->experiment);
+    const SweepPlan plan = PlanSweep(e, opt->experiment, opt->sets);
+    SweepOptions so;
+    so.out_dir = opt->out.empty() ? "results/" + e.name : opt->out;
+    so.jobs = opt->jobs;
+    so.resume = opt->resume;
+    if (!opt->shard.empty()) ParseShard(opt->shard, &so.shard_index, &so.shard_count);
+    so.progress = &std::cerr;
+    RunSweep(plan, so);
+  });
+}
+
+void AddMergeCommand(CLI::App& app) {
+  struct Options {
+    std::string out;
+    std::vector<std::string> shards;
+  };
+  auto opt = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand(
+      "merge", "Join the folders of `asaa sweep --shard K/N` runs into one sweep folder with summary.csv");
+  cmd->add_option("--out", opt->out, "The merged sweep folder")->required();
+  cmd->add_option("shards", opt->shards, "Shard output folders")->required();
+  cmd->callback([opt] { MergeSweeps(opt->out, opt->shards, std::cerr); });
+}
+
+}  // namespace asaa::tools

@@ -1,0 +1,388 @@
+#include "tools/report.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "sim/metrics.hpp"
+
+#ifndef ASAA_SOURCE_DIR
+#define ASAA_SOURCE_DIR ""
+#endif
+
+namespace asaa::tools {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The runs of one scenario x variant x paradigm, in summary order.
+struct Group {
+  std::string scenario, variant, paradigm;
+  std::vector<const SummaryRow*> rows;  // all runs
+  [[nodiscard]] std::vector<const SummaryRow*> Ok() const {
+    std::vector<const SummaryRow*> ok;
+    for (const SummaryRow* r : rows) {
+      if (!r->Failed()) ok.push_back(r);
+    }
+    return ok;
+  }
+  [[nodiscard]] int FailedCount() const {
+    return static_cast<int>(rows.size() - Ok().size());
+  }
+};
+
+std::vector<Group> GroupRows(const std::vector<SummaryRow>& rows) {
+  std::vector<Group> groups;
+  for (const SummaryRow& r : rows) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
+      return g.scenario == r.scenario && g.variant == r.variant && g.paradigm == r.paradigm;
+    });
+    if (it == groups.end()) {
+      groups.push_back(Group{r.scenario, r.variant, r.paradigm, {}});
+      it = groups.end() - 1;
+    }
+    it->rows.push_back(&r);
+  }
+  return groups;
+}
+
+std::string Fixed(double v, int digits) {
+  if (std::isnan(v)) return "n/a";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  std::string s = buf;
+  if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s = s.substr(1);  // no "-0.00"
+  return s;
+}
+
+std::string FormatInterval(const Interval& iv, int digits) {
+  if (!iv.defined) return "n/a";
+  return Fixed(iv.estimate, digits) + " [" + Fixed(iv.lo, digits) + ", " + Fixed(iv.hi, digits) + "]";
+}
+
+std::string Percent(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%+.0f%%", 100.0 * v);
+  std::string s = buf;
+  if (s == "-0%" || s == "+0%") s = "0%";
+  return s;
+}
+
+std::string FormatChange(const Interval& iv) {
+  if (!iv.defined) return iv.n == 0 ? "n/a (no pairs)" : "n/a (reference total 0)";
+  return Percent(iv.estimate) + " [" + Percent(iv.lo) + ", " + Percent(iv.hi) + "]";
+}
+
+std::vector<double> Column(const std::vector<const SummaryRow*>& rows, const std::string& col) {
+  std::vector<double> v;
+  for (const SummaryRow* r : rows) v.push_back(r->Number(col));
+  return v;
+}
+
+/// A seed per table cell (FNV-1a of its name), so each interval is
+/// reproducible on its own, whatever else the sweep holds.
+BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& key) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (char c : key) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  BootstrapOptions o = base;
+  o.seed = base.seed ^ h;
+  return o;
+}
+
+std::string CellKey(const Group& g, const std::string& metric) {
+  return g.scenario + "/" + g.variant + "/" + g.paradigm + "/" + metric;
+}
+
+/// Paired columns of two groups: the seeds where both ran without failing.
+void Pair(const Group& a, const Group& ref, const std::string& col, std::vector<double>* va,
+          std::vector<double>* vr) {
+  std::map<int, double> r;
+  for (const SummaryRow* x : ref.Ok()) r[x->seed] = x->Number(col);
+  for (const SummaryRow* x : a.Ok()) {
+    const auto it = r.find(x->seed);
+    if (it == r.end()) continue;
+    va->push_back(x->Number(col));
+    vr->push_back(it->second);
+  }
+}
+
+double Total(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) {
+    if (std::isfinite(x)) s += x;
+  }
+  return s;
+}
+
+/// Runs a program with the sweep's stdout/stderr; its exit code, 127 when
+/// it cannot start, 128 + signal when killed.
+int RunProgram(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  std::cout.flush();
+  std::cerr.flush();
+  const pid_t pid = ::fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    ::execvp(args[0], args.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return 127;
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 127;
+}
+
+}  // namespace
+
+const std::vector<ReportMetric>& ReportMetrics() {
+  static const std::vector<ReportMetric> m = {
+      {"collisions", "collisions", true, true},
+      {"collisions_moving", "collisions while moving", true, true},
+      {"crashes", "crashes", true, true},
+      {"mean_speed_mps", "mean speed (m/s)", false, true},
+      {"goals_reached", "goals reached", true, false},
+      {"min_clearance_pedestrian_m", "min clearance to pedestrians (m)", false, false},
+      {"min_clearance_static_m", "min clearance to static (m)", false, false},
+      {"hover_fraction", "hovering (fraction of time)", false, false},
+      {"pedestrian_fov_fraction", "pedestrians in FOV (fraction)", false, false},
+      {"distance_m", "distance (m)", false, false},
+      {"sim_time_s", "sim time (s)", false, false},
+  };
+  return m;
+}
+
+std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOptions& options,
+                           const std::vector<std::string>& figures, const std::vector<std::string>& media,
+                           const std::string& wall_clock_csv) {
+  std::ostringstream md;
+  const std::vector<Group> groups = GroupRows(rows);
+  int failed = 0;
+  for (const SummaryRow& r : rows) failed += r.Failed() ? 1 : 0;
+  const BootstrapOptions& bo = options.bootstrap;
+  md << "# Sweep report\n\n";
+  md << rows.size() << " runs, " << failed << " failed. Each cell: the mean per run over the runs "
+     << "that did not fail, with its " << Fixed(100.0 * bo.level, 0)
+     << "% percentile bootstrap interval over runs (" << bo.resamples << " resamples, seed " << bo.seed
+     << "); event counts also give the total in parentheses. Made by `asaa report` from summary.csv.\n";
+
+  // scenario x variant sections, in first-appearance order
+  std::vector<std::pair<std::string, std::string>> sections;
+  std::set<std::string> variants;
+  for (const Group& g : groups) {
+    variants.insert(g.variant);
+    const auto key = std::make_pair(g.scenario, g.variant);
+    if (std::find(sections.begin(), sections.end(), key) == sections.end()) sections.push_back(key);
+  }
+  const bool show_variant = variants.size() > 1;
+  const auto& metrics = ReportMetrics();
+  for (const auto& [scenario, variant] : sections) {
+    md << "\n## " << scenario;
+    if (show_variant) md << ", variant `" << variant << "`";
+    md << "\n\n";
+    std::vector<const Group*> sg;
+    for (const Group& g : groups) {
+      if (g.scenario == scenario && g.variant == variant) sg.push_back(&g);
+    }
+    // main table: the paper's metrics; then the others
+    for (int part = 0; part < 2; ++part) {
+      std::vector<const ReportMetric*> cols;
+      for (const ReportMetric& m : metrics) {
+        const bool main = m.paired || m.column == "goals_reached";
+        if ((part == 0) == main) cols.push_back(&m);
+      }
+      md << "| paradigm | runs | failed |";
+      for (const ReportMetric* m : cols) md << " " << m->label << " |";
+      md << "\n|---|---:|---:|";
+      for (std::size_t i = 0; i < cols.size(); ++i) md << "---:|";
+      md << "\n";
+      for (const Group* g : sg) {
+        const auto ok = g->Ok();
+        md << "| " << g->paradigm << " | " << g->rows.size() << " | " << g->FailedCount() << " |";
+        for (const ReportMetric* m : cols) {
+          const std::vector<double> v = Column(ok, m->column);
+          const Interval iv = BootstrapMean(v, CellOptions(bo, CellKey(*g, m->column)));
+          md << " " << FormatInterval(iv, 2);
+          if (m->count && iv.defined) md << " (" << Fixed(Total(v), 0) << ")";
+          md << " |";
+        }
+        md << "\n";
+      }
+      md << "\n";
+    }
+    // paired changes against the reference paradigm
+    const auto ref = std::find_if(sg.begin(), sg.end(),
+                                  [&](const Group* g) { return g->paradigm == options.reference_paradigm; });
+    if (ref == sg.end()) {
+      md << "No `" << options.reference_paradigm << "` runs here: no paired changes.\n";
+      continue;
+    }
+    md << "Change against `" << options.reference_paradigm
+       << "` on the same seeds (sum over the paired seeds / the reference's sum - 1; interval by a paired "
+       << "bootstrap over seeds):\n\n";
+    std::vector<const ReportMetric*> cols;
+    for (const ReportMetric& m : metrics) {
+      if (m.paired) cols.push_back(&m);
+    }
+    md << "| paradigm | pairs |";
+    for (const ReportMetric* m : cols) md << " " << m->label << " |";
+    md << "\n|---|---:|";
+    for (std::size_t i = 0; i < cols.size(); ++i) md << "---:|";
+    md << "\n";
+    for (const Group* g : sg) {
+      if (g == *ref) continue;
+      int pairs = 0;
+      std::string cells;
+      for (const ReportMetric* m : cols) {
+        std::vector<double> a, r;
+        Pair(*g, **ref, m->column, &a, &r);
+        const Interval iv = PairedRelativeChange(a, r, CellOptions(bo, CellKey(*g, m->column) + "/paired"));
+        pairs = std::max(pairs, iv.n);
+        cells += " " + FormatChange(iv) + " |";
+      }
+      md << "| " << g->paradigm << " | " << pairs << " |" << cells << "\n";
+    }
+  }
+
+  // failed runs
+  bool any_failed = false;
+  for (const SummaryRow& r : rows) {
+    if (!r.Failed()) continue;
+    if (!any_failed) md << "\n## Failed runs\n\n";
+    any_failed = true;
+    const auto it = r.values.find("failure_reason");
+    md << "- `" << r.run_id << "`: " << (it == r.values.end() ? "" : it->second) << "\n";
+  }
+
+  if (!figures.empty()) {
+    md << "\n## Figures\n\n";
+    for (const std::string& f : figures) md << "![" << fs::path(f).stem().string() << "](" << f << ")\n\n";
+  }
+  // hook: videos (runs/<id>/video.mp4) and stills (runs/<id>/*.png) when runs made them
+  if (!media.empty()) {
+    md << "\n## Videos and stills\n\n";
+    for (const std::string& m : media) md << "- [" << m << "](" << m << ")\n";
+  }
+
+  // wall clock (not reproducible, so last and optional)
+  if (!wall_clock_csv.empty()) {
+    const auto table = ParseCsv(wall_clock_csv);
+    double wall = 0.0, peak = 0.0, rtf_sum = 0.0;
+    int n = 0, rtf_n = 0;
+    for (std::size_t i = 1; i < table.size(); ++i) {
+      if (table[i].size() < 5) continue;
+      ++n;
+      wall += std::atof(table[i][3].c_str());
+      peak = std::max(peak, std::atof(table[i][4].c_str()));
+      const double rtf = std::atof(table[i][2].c_str());
+      if (rtf > 0.0) {
+        rtf_sum += rtf;
+        ++rtf_n;
+      }
+    }
+    if (n > 0) {
+      md << "\n## Compute\n\n" << n << " runs, " << Fixed(wall, 0) << " s of run time in total (summed over "
+         << "processes), mean real-time factor " << Fixed(rtf_n ? rtf_sum / rtf_n : NAN, 1)
+         << "x, peak memory of a run " << Fixed(peak, 0) << " MB (from wall_clock.csv).\n";
+    }
+  }
+  return md.str();
+}
+
+std::string FigureStatsCsv(const std::vector<SummaryRow>& rows, const BootstrapOptions& options) {
+  std::string csv = "scenario,variant,paradigm,metric,label,mean,lo,hi,n\n";
+  for (const Group& g : GroupRows(rows)) {
+    const auto ok = g.Ok();
+    for (const ReportMetric& m : ReportMetrics()) {
+      if (!m.paired) continue;
+      const Interval iv = BootstrapMean(Column(ok, m.column), CellOptions(options, CellKey(g, m.column)));
+      csv += CsvField(g.scenario) + "," + CsvField(g.variant) + "," + g.paradigm + "," + m.column + "," +
+             CsvField(m.label) + "," + (iv.defined ? sim::FormatDouble(iv.estimate) : "") + "," +
+             (iv.defined ? sim::FormatDouble(iv.lo) : "") + "," + (iv.defined ? sim::FormatDouble(iv.hi) : "") +
+             "," + std::to_string(iv.n) + "\n";
+    }
+  }
+  return csv;
+}
+
+std::string FindFiguresScript() {
+  std::vector<fs::path> candidates;
+  if (std::string(ASAA_SOURCE_DIR).size() > 0) {
+    candidates.push_back(fs::path(ASAA_SOURCE_DIR) / "tools" / "report_figures.py");
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "tools" / "report_figures.py");
+  for (const fs::path& p : candidates) {
+    if (fs::exists(p)) return p.string();
+  }
+  return "";
+}
+
+std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log) {
+  const std::vector<SummaryRow> rows = ReadSummary(dir + "/summary.csv");
+  std::vector<std::string> figures;
+  if (options.figures) {
+    fs::create_directories(dir + "/figures");
+    sim::WriteFileAtomic(dir + "/figures/stats.csv", FigureStatsCsv(rows, options.bootstrap));
+    const std::string script = options.figures_script.empty() ? FindFiguresScript() : options.figures_script;
+    if (script.empty()) {
+      log << "report: tools/report_figures.py not found: no figures\n";
+    } else {
+      const int rc = RunProgram({"python3", script, dir});
+      if (rc == 127) {
+        log << "report: python3 is not installed: no figures (apt-get install python3-matplotlib)\n";
+      } else if (rc == 3) {
+        log << "report: python3-matplotlib is not installed: no figures (apt-get install python3-matplotlib)\n";
+      } else if (rc != 0) {
+        log << "report: " << script << " failed (exit " << rc << "): no figures\n";
+      }
+    }
+    std::vector<std::string> pngs;
+    if (fs::exists(dir + "/figures")) {
+      for (const auto& e : fs::directory_iterator(dir + "/figures")) {
+        if (e.path().extension() == ".png") pngs.push_back("figures/" + e.path().filename().string());
+      }
+    }
+    std::sort(pngs.begin(), pngs.end());
+    figures = pngs;
+  }
+  std::vector<std::string> media;
+  for (const SummaryRow& r : rows) {
+    const fs::path run = fs::path(dir) / "runs" / r.run_id;
+    if (!fs::exists(run)) continue;
+    std::vector<std::string> here;
+    for (const auto& e : fs::directory_iterator(run)) {
+      const std::string ext = e.path().extension().string();
+      if (ext == ".mp4" || ext == ".png") here.push_back("runs/" + r.run_id + "/" + e.path().filename().string());
+    }
+    std::sort(here.begin(), here.end());
+    media.insert(media.end(), here.begin(), here.end());
+  }
+  std::string wall;
+  if (fs::exists(dir + "/wall_clock.csv")) wall = ReadTextFile(dir + "/wall_clock.csv");
+  const std::string path = dir + "/summary.md";
+  sim::WriteFileAtomic(path, ReportMarkdown(rows, options, figures, media, wall));
+  return path;
+}
+
+}  // namespace asaa::tools

@@ -1,0 +1,43 @@
+#pragma once
+// Statistics of a sweep: percentile bootstrap confidence intervals of a mean
+// and of the paired relative change between two paradigms on the same seeds.
+// Seeded and deterministic (std::mt19937_64, indices by modulo-free
+// rejection, so the same seed gives the same interval on every platform).
+
+#include <cstdint>
+#include <vector>
+
+namespace asaa::tools {
+
+struct BootstrapOptions {
+  int resamples = 4000;      // bootstrap resamples (-)
+  double level = 0.95;       // confidence level (-)
+  std::uint64_t seed = 1;    // of the resampling
+};
+
+/// A point estimate with its percentile interval.
+struct Interval {
+  double estimate = 0.0;
+  double lo = 0.0;
+  double hi = 0.0;
+  int n = 0;             // sample size (pairs for a paired change)
+  bool defined = false;  // false: empty sample, or a zero baseline total
+};
+
+/// Linear-interpolated quantile (type 7) of a sorted sample, q in [0, 1].
+double SortedQuantile(const std::vector<double>& sorted, double q);
+
+/// The mean of x and its percentile bootstrap interval (resampling x with
+/// replacement). Non-finite values are left out.
+Interval BootstrapMean(const std::vector<double>& x, const BootstrapOptions& options = {});
+
+/// The paired relative change of `treatment` against `baseline` on the same
+/// seeds (element i of both from seed i): sum(t) / sum(b) - 1 (-0.83 is
+/// "-83%"), with the interval of a paired bootstrap over seeds (pairs
+/// resampled together; resamples with a zero baseline sum are redrawn).
+/// Undefined when the baseline sums to zero. Pairs with a non-finite member
+/// are left out.
+Interval PairedRelativeChange(const std::vector<double>& treatment, const std::vector<double>& baseline,
+                              const BootstrapOptions& options = {});
+
+}  // namespace asaa::tools
