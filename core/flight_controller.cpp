@@ -117,8 +117,10 @@ RotorCommand FlightController::Update(double dt_s, const PoseStamped& state,
 
   // velocity PID -> acceleration setpoint
   const Eigen::Vector3d e_v = v_sp - state.v_WB;
-  Eigen::Vector3d a_sp = sp.a_W + P.vel_p.cwiseProduct(e_v) + vel_int_ -
-                         P.vel_d.cwiseProduct(acc_lpf_W_);
+  // D on the velocity error's derivative, with the feed-forward acceleration
+  // as the setpoint's derivative (so D does not fight the feed-forward)
+  Eigen::Vector3d a_sp = sp.a_W + P.vel_p.cwiseProduct(e_v) + vel_int_ +
+                         P.vel_d.cwiseProduct(sp.a_W - acc_lpf_W_);
   LimitXy(&a_sp, P.acc_max_xy_mps2);
   a_sp.z() = std::clamp(a_sp.z(), -P.acc_max_down_mps2, P.acc_max_up_mps2);
   // integrate unless the thrust was limited (anti-windup)

@@ -27,7 +27,7 @@ struct FlightControllerParams {
   Eigen::Vector3d pos_p{0.95, 0.95, 1.0};     // position gain, x y z (1/s)
   Eigen::Vector3d vel_p{1.8, 1.8, 4.0};       // velocity P (1/s)
   Eigen::Vector3d vel_i{0.2, 0.2, 2.0};       // velocity I (1/s^2)
-  Eigen::Vector3d vel_d{0.2, 0.2, 0.0};       // velocity D on the measured acceleration (-)
+  Eigen::Vector3d vel_d{0.2, 0.2, 0.0};       // velocity D on (a_ff - measured acceleration) (-)
   Eigen::Vector3d vel_i_limit_mps2{2.0, 2.0, 3.0};  // integrator bound (m/s^2)
   double vel_d_lpf_hz = 5.0;                  // low-pass of the measured acceleration (Hz)
   double vel_max_xy_mps = 4.0;                // horizontal velocity setpoint limit (m/s)

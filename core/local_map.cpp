@@ -608,7 +608,7 @@ void LocalMap::UpdateBox(const Box& r) {
       for (int j = 0; j < ny; ++j) {
         const float fv = tmp2_[base + yoff[j]];
         row_f_[j] = fv;
-        any = any || fv < trunc2_vox_;
+        any |= fv < trunc2_vox_;
       }
       if (!any) {
         for (int y = r.lo.y(); y <= r.hi.y(); ++y) tmp2_[base + yoff[y - plo.y()]] = kInf;
@@ -627,7 +627,7 @@ void LocalMap::UpdateBox(const Box& r) {
       for (int j = 0; j < nx; ++j) {
         const float fv = tmp2_[base + xoff[j]];
         row_f_[j] = fv;
-        any = any || fv < trunc2_vox_;
+        any |= fv < trunc2_vox_;
       }
       if (!any) {
         for (int x = r.lo.x(); x <= r.hi.x(); ++x) edt2_[base + xoff[x - plo.x()]] = kInf;

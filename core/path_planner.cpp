@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <numeric>
 #include <stdexcept>
 
@@ -171,6 +170,7 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
   // goal direction l1 (eq:smaple region2); undefined at the goal: keep the last one
   const Eigen::Vector3d l1 = goal_W - s.p_W;
   const double d_goal = l1.norm();
+  result.goal_reached = d_goal <= P.goal_tolerance_m;
   Eigen::Vector3d u1 = Eigen::Vector3d::UnitX();
   if (d_goal > 1e-9) {
     u1 = l1 / d_goal;
@@ -205,7 +205,9 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
       r.l2 = l2;
       r.yaw = yaw;
       r.angle = AngleBetween(u1, l2);
-      const double change = last_dir_W_ ? AngleBetween(*last_dir_W_, l2) : 0.0;
+      // no change cost once at the goal: an overshoot must be able to turn back
+      const double change =
+          (last_dir_W_ && !result.goal_reached) ? AngleBetween(*last_dir_W_, l2) : 0.0;
       r.cost = P.k_goal * r.angle * r.angle + P.k_change * change * change;
       raw.push_back(r);
     }

@@ -24,7 +24,7 @@ struct PlannerParams {
   int num_yaw_samples = 21;  // directions spread over [-theta_val, theta_val] around the goal bearing (-)
   std::vector<double> elevation_offsets_m = {0.0, 0.4, -0.4};  // end height offsets (m)
   double speed_mps = 1.5;           // cruise speed: end velocity and duration estimate (m/s)
-  double min_duration_s = 0.3;      // shortest primitive (s)
+  double min_duration_s = 1.0;      // shortest primitive; short hops need it for the body-rate limit (s)
   bool end_velocity_toward_goal = true;  // end velocity toward the goal (else along the candidate) (-)
   double d_min_static_m = 0.5;      // static D_min, eq:collision free_discrete (m)
   double d_min_dynamic = 0.65;      // squared Mahalanobis threshold, eq:MDistance (-)
@@ -34,8 +34,8 @@ struct PlannerParams {
   // a primitive from hover (T = 2 s) would be rejected near anyone within ~2.7 m
   double covariance_growth_cap_s = 1.0;
   double k_goal = 1.0;              // weight of (angle to the goal)^2 (1/rad^2)
-  double k_change = 0.5;            // weight of (angle to the last choice)^2 (1/rad^2)
-  double goal_tolerance_m = 0.3;    // below this the goal counts as reached (m)
+  double k_change = 0.5;            // weight of (angle to the last choice)^2, off within goal_tolerance_m (1/rad^2)
+  double goal_tolerance_m = 0.3;    // within this the goal counts as reached, PlanResult::goal_reached (m)
   double z_min_m = 0.5;             // altitude band, lower (m)
   double z_max_m = 3.0;             // altitude band, upper (m)
   bool check_feasibility = true;    // run the input feasibility test (-)
@@ -103,6 +103,7 @@ struct PlanResult {
   double t0_s = 0.0;          // absolute start time of the primitive (s)
   std::vector<PlanCandidate> candidates;  // in cost order
   int chosen = -1;            // index into candidates, -1 if none
+  bool goal_reached = false;  // the robot is within goal_tolerance_m of the goal
 };
 
 /// Distance terms of one check, exposed for tests and the visualisation.
@@ -141,7 +142,7 @@ class PathPlanner {
  private:
   PlannerParams params_;
   std::optional<Eigen::Vector3d> last_dir_W_;
-  // scratch buffers, reused between calls (no state carried)
+  // scratch buffer, reused between calls (carries no state)
   std::vector<Eigen::Vector3d> samples_;
 };
 

@@ -21,12 +21,15 @@ struct SudParams {
   double l_min = 0.0;                 // lower bound, eq:update (-)
   double l_max = 1.0;                 // upper bound, eq:update (-)
   double depth_range_m = 10.0;        // L_h, valid depth distance of the camera (m)
-  // which directions get l_hit: "half_fov" is eq:hit as printed (every d_i with
-  // |d_i - xi_0| <= theta_h / 2); "nearest" only the direction nearest the camera
-  // axis. With theta_h >= 2 delta (80 deg vs 22.5 deg) "half_fov" saturates the
-  // axis' neighbours too, and then lambda5 delta^2 > lambda4 stops all scanning
-  // (see the gaze tests); "nearest" gives the behaviour of paper Sec. III-B.
-  std::string hit_rule = "half_fov";
+  // which directions get l_hit (eq:hit): "nearest" only the direction nearest
+  // the camera axis; "half_fov" every d_i with |d_i - xi_0| <= theta_h / 2, as
+  // printed. With theta_h >= 2 delta (80 deg against 22.5 deg) "half_fov"
+  // saturates the axis' neighbours too; one step then costs lambda5 delta^2 =
+  // 0.062 while f4 saves at most lambda4 = 0.1, only if the neighbour's U is
+  // below 0.38: the camera stares instead of scanning, and at speed settles
+  // with d_v just outside the FOV (tests/core/gaze_planner_test.cpp). "nearest"
+  // gives the behaviour the paper describes in Sec. III-B, hence the default.
+  std::string hit_rule = "nearest";
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -53,6 +56,7 @@ class Sud {
   void Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad);
 
   /// U(yaw): value of the direction nearest to yaw_W (no interpolation), eq:f1.
+  /// Ties between two directions go to the higher index (std::lround).
   [[nodiscard]] double U(double yaw_W) const { return values_[static_cast<std::size_t>(Index(yaw_W))]; }
   /// Index of the direction nearest to yaw_W.
   [[nodiscard]] int Index(double yaw_W) const;

@@ -30,7 +30,8 @@ struct PhysicsParams {
   double contact_hysteresis_s = 0.05;   // contact absent this long ends an episode (s)
   double event_window_s = 0.1;          // an event is released this long after its
                                         // episode began (or when it ends) (s)
-  double rotor_radius_m = 0.08;         // collision disc radius of each rotor (m)
+  double rotor_radius_m = 0.05;         // collision disc radius of each rotor (m); 0.59 m
+                                        // tip to tip over the diagonal, 0.36 x 0.54 m footprint
   CrashParams crash;
   // social force model (Helbing & Molnar 1995; body force from Helbing et al. 2000),
   // forces per unit mass

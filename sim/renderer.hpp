@@ -6,7 +6,8 @@
 // Threads: llvmpipe reads LP_NUM_THREADS once, when the first context of the
 // process is created. The Renderer sets it from `threads` only when it is not
 // already set, so the first Renderer (or the environment) decides for the
-// whole process.
+// whole process. Each Renderer owns its OSMesa context and makes it current
+// before every call: several may coexist; use each from one thread at a time.
 
 #include <cstdint>
 #include <memory>

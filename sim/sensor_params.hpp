@@ -16,7 +16,8 @@ struct CameraParams {
   double capture_delay_s = 0.03;  // driver stamps at arrival = capture + delay (s)
   double near_m = 0.05;           // near clip plane (m)
   double far_m = 30.0;            // far clip plane (m)
-  int render_threads = 1;         // llvmpipe threads (LP_NUM_THREADS, process-wide) (-)
+  int render_threads = 1;         // llvmpipe threads: sets LP_NUM_THREADS if unset, before the
+                                  // process's first context (process-wide); 0: leave it (-)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -108,7 +109,8 @@ struct PoseSensorParams {
   double rate_hz = 100.0;           // pose estimate stream (Hz), Sec. IV-B
   double position_sigma_m = 0.0;    // white position noise (m)
   double yaw_sigma_rad = 0.0;       // white yaw noise (rad)
-  double autopilot_rate_hz = 500.0;  // the flight controller's own state estimate (Hz)
+  double autopilot_rate_hz = 500.0;  // the flight controller's own state estimate (Hz),
+                                     // same noise as the pose stream
 
   template <typename Archive>
   void Serialize(Archive* a) {

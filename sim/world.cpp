@@ -90,13 +90,22 @@ void World::ProcessContacts() {
     }
     Episode& e = it->second;
     e.last_contact_s = t_s_;
+    const double speed_limit = c->kind == ContactKind::kGround ? physics_.crash.ground_speed_mps
+                                                                : physics_.crash.speed_mps;
+    const bool severe_now = approach[key] > speed_limit || tilt_deg > physics_.crash.tilt_deg;
+    CollisionEvent& ev = e.event;
     if (!e.released) {
-      CollisionEvent& ev = e.event;
       ev.normal_speed_mps = std::max(ev.normal_speed_mps, approach[key]);
       ev.penetration_m = std::max(ev.penetration_m, c->penetration_m);
-      const double speed_limit = c->kind == ContactKind::kGround ? physics_.crash.ground_speed_mps
-                                                                  : physics_.crash.speed_mps;
-      if (ev.normal_speed_mps > speed_limit || tilt_deg > physics_.crash.tilt_deg) ev.severe = true;
+      if (severe_now) ev.severe = true;
+    } else if (severe_now && !ev.severe && !e.escalated) {
+      CollisionEvent up = ev;
+      up.normal_speed_mps = std::max(ev.normal_speed_mps, approach[key]);
+      up.penetration_m = std::max(ev.penetration_m, c->penetration_m);
+      up.severe = true;
+      up.escalation = true;
+      released_.push_back(up);
+      e.escalated = true;
     }
   }
   for (auto it = episodes_.begin(); it != episodes_.end();) {

@@ -31,6 +31,8 @@ struct CollisionEvent {
   double normal_speed_mps = 0.0;  // max relative approach speed along the normal (m/s)
   double penetration_m = 0.0;     // max penetration so far (m)
   bool severe = false;            // a crash (CrashParams)
+  bool escalation = false;        // true: an episode already reported as not severe became
+                                  // severe later (count it as a crash, not as a new collision)
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // first contact point (m)
 };
 
@@ -53,6 +55,9 @@ class World {
   /// Episodes begun since the last call, one event per episode. An event is
   /// released event_window_s after its episode began, or when it ends if
   /// sooner, with the maxima (speed, penetration, severity) over that window.
+  /// An episode reported as not severe that turns severe later (tilt beyond
+  /// the limit while still in contact) gives one more event with
+  /// escalation = true: a crash, not another collision.
   std::vector<CollisionEvent> TakeNewEvents();
   /// True while any contact episode is open.
   [[nodiscard]] bool InContact() const { return !episodes_.empty(); }
@@ -79,6 +84,7 @@ class World {
     double last_contact_s = 0.0;
     CollisionEvent event;
     bool released = false;
+    bool escalated = false;
   };
   void ProcessContacts();
 

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 
+#include "scenarios/episode.hpp"
 #include "sim/world_config.hpp"
 
 namespace asaa::tools {
@@ -9,6 +10,11 @@ namespace asaa::tools {
 const std::vector<ConfigKind>& ConfigKinds() {
   static const std::vector<ConfigKind> kinds = {
       MakeConfigKind<sim::WorldConfig>("world"),
+      // a scenario is checked with the world it names; its dump keeps `world` as a path
+      MakeConfigKind<scenarios::ScenarioConfig>(
+          "scenario", [](const std::string& path, const ConfigSets& sets) {
+            return scenarios::LoadScenario(path, sets).config;
+          }),
       // scenario / experiment: added by their owners, one line each
   };
   return kinds;

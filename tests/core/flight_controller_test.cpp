@@ -171,6 +171,7 @@ double TrackingErrorWhileYawing(double yaw_rate) {
   FlightController fc(FlightControllerParams{}, v);
   TinyQuad quad(v);
   quad.p = Eigen::Vector3d(0, 0, 1.5);
+  quad.vel = Eigen::Vector3d(0.9, 0.8, 0);  // on the weave from the start
   const double dt = 0.001;
   RotorCommand cmd;
   cmd.omega_rad_s.fill(v.HoverOmega());
@@ -197,7 +198,7 @@ double TrackingErrorWhileYawing(double yaw_rate) {
 TEST(FlightController, YawingWhileFlyingCostsTracking) {
   const double still = TrackingErrorWhileYawing(0.0);
   const double yawing = TrackingErrorWhileYawing(1.2);
-  EXPECT_LT(still, 0.1);
+  EXPECT_LT(still, 0.2);  // the lag of the cascade on a 2 rad/s weave
   EXPECT_GT(yawing, still);
   EXPECT_LT(yawing, 0.5);  // but it stays controlled
 }

@@ -181,11 +181,7 @@ LoopLog RunLoop(const std::string& planner_name, const GazeParams& gp, const Sud
   return log;
 }
 
-SudParams Nearest() {
-  SudParams s;
-  s.hit_rule = "nearest";
-  return s;
-}
+SudParams Nearest() { return SudParams{}; }  // the default hit rule
 
 GazeParams Domain(const std::string& d) {
   GazeParams g;
@@ -215,13 +211,30 @@ TEST(GazeClosedLoop, HoveringScansAllDirectionsWithin20s) {
   }
 }
 
-// a finding, not a wish: with eq:hit as printed and an 80 deg FOV, the three
+// a finding: with eq:hit as printed ("half_fov") and an 80 deg FOV, the three
 // directions in view saturate together, one step of delta costs lambda5
 // delta^2 = 0.062 while f4 can save at most lambda4 = 0.1 only if the
-// neighbour's U is below 0.38: the camera stares. Hence SudParams::hit_rule.
+// neighbour's U is below 0.38: the camera stares. Hence SudParams::hit_rule
+// defaults to "nearest".
 TEST(GazeClosedLoop, HalfFovHitRuleStaresWithTheTableCoefficients) {
-  const LoopLog log = RunLoop("multi_objective", Domain("limited"), SudParams{}, World{}, 20.0);
+  SudParams half_fov;
+  half_fov.hit_rule = "half_fov";
+  const LoopLog log = RunLoop("multi_objective", Domain("limited"), half_fov, World{}, 20.0);
   EXPECT_EQ(Covered(log), 3);
+  // and at 1.5 m/s with the goal to the side it settles with d_v outside the FOV
+  World w;
+  w.v_W = Eigen::Vector2d(1.5, 0.0);
+  w.has_goal = true;
+  w.goal_dir_W = kPi / 2;
+  const LoopLog fast = RunLoop("multi_objective", Domain("limited"), half_fov, w, 20.0);
+  int in = 0, n = 0;
+  for (std::size_t k = 0; k < fast.t.size(); ++k) {
+    if (fast.t[k] < 2.0) continue;
+    in += std::abs(fast.cam_yaw[k]) <= 0.5 * kFov ? 1 : 0;
+    ++n;
+  }
+  RecordProperty("half_fov_flight_dir_in_view", std::to_string(static_cast<double>(in) / n));
+  EXPECT_LT(static_cast<double>(in) / n, 0.5);
 }
 
 // hovering with a goal: the camera rotates in a band around the goal direction

@@ -119,6 +119,11 @@ TEST(PathPlanner, StopsAtAGoalWithinVisibleDistance) {
   const double T = r.primitive.Duration();
   EXPECT_NEAR((r.primitive.Position(T) - goal).norm(), 0.0, 1e-9);
   EXPECT_NEAR(r.primitive.Velocity(T).norm(), 0.0, 1e-9);
+  EXPECT_FALSE(r.goal_reached);
+  const PlanResult at = planner.Plan(0.0, Hover(goal + Eigen::Vector3d(0.1, 0, 0)), goal, world, {});
+  EXPECT_TRUE(at.goal_reached);
+  ASSERT_TRUE(at.has_path);
+  EXPECT_NEAR((at.primitive.Position(at.primitive.Duration()) - goal).norm(), 0.0, 1e-9);
 }
 
 TEST(PathPlanner, WallGoesAround) {
@@ -144,21 +149,27 @@ TEST(PathPlanner, WallGoesAround) {
   }
 }
 
+// with our capped covariance growth and with the paper's uncapped eq:Sigma
 TEST(PathPlanner, PedestrianCrossingKeepsMahalanobisAboveThreshold) {
-  PlannerParams P;
-  PathPlanner planner(P);
-  BoxWorld world;
-  const Eigen::Vector3d p(0, 0, 1.5), goal(10, 0, 1.5);
-  // walking across the straight path from the right
-  const std::vector<ObstaclePrediction> peds = {
-      Pedestrian(Eigen::Vector3d(1.8, -1.6, 0), Eigen::Vector3d(0, 1.2, 0), 0.0)};
-  const PlanResult r = planner.Plan(0.0, Hover(p), goal, world, peds);
-  ASSERT_TRUE(r.has_path);
-  EXPECT_EQ(r.candidates[0].reason, kPlanDynamic);
-  EXPECT_GT(r.chosen, 0);
-  for (const auto& [t, q] : Samples(r, P.check_dt_s)) {
-    if (t == 0.0) continue;
-    EXPECT_GT(SquaredMahalanobisToCylinder(peds[0], q, t, CovT(P, t)), P.d_min_dynamic) << "t " << t;
+  for (double cap : {1.0, 0.0}) {
+    PlannerParams P;
+    P.covariance_growth_cap_s = cap;
+    PathPlanner planner(P);
+    BoxWorld world;
+    const Eigen::Vector3d p(0, 0, 1.5), goal(10, 0, 1.5);
+    // walking across the straight path from the right
+    const std::vector<ObstaclePrediction> peds = {
+        Pedestrian(Eigen::Vector3d(1.8, -1.6, 0), Eigen::Vector3d(0, 1.2, 0), 0.0)};
+    const PlanResult r = planner.Plan(0.0, Hover(p), goal, world, peds);
+    ASSERT_TRUE(r.has_path) << cap;
+    EXPECT_EQ(r.candidates[0].reason, kPlanDynamic) << cap;
+    EXPECT_GT(r.chosen, 0);
+    for (const auto& [t, q] : Samples(r, P.check_dt_s)) {
+      if (t == 0.0) continue;
+      const double tc = cap > 0.0 ? std::min(t, cap) : t;
+      EXPECT_GT(SquaredMahalanobisToCylinder(peds[0], q, t, tc), P.d_min_dynamic)
+          << "t " << t << " cap " << cap;
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -53,8 +54,14 @@ TEST(Sud, IncrementsMatchHandComputation) {
   EXPECT_EQ(sud.U(2 * kPi / 8), 0.0);  // clamped at l_min
 }
 
-TEST(Sud, HitRegionIsHalfFovAroundTheCamera) {
-  Sud sud(SudParams{});
+SudParams HalfFov() {
+  SudParams p;
+  p.hit_rule = "half_fov";
+  return p;
+}
+
+TEST(Sud, HalfFovHitRegionAroundTheCamera) {
+  Sud sud(HalfFov());
   sud.Update(Eigen::Vector3d::Zero(), 0.0, kFov);
   // 80 deg: d = -22.5, 0, 22.5 deg are within 40 deg; 45 deg is not
   for (int i = 0; i < sud.Size(); ++i) {
@@ -62,11 +69,30 @@ TEST(Sud, HitRegionIsHalfFovAroundTheCamera) {
     EXPECT_DOUBLE_EQ(sud.Values()[static_cast<std::size_t>(i)], in ? 0.4 : 0.0) << i;
   }
   // the hit test wraps around pi
-  Sud s2(SudParams{});
+  Sud s2(HalfFov());
   s2.Update(Eigen::Vector3d::Zero(), -kPi + 0.1, kFov);
   EXPECT_DOUBLE_EQ(s2.U(kPi), 0.4);
   EXPECT_DOUBLE_EQ(s2.U(kPi - kPi / 8), 0.4);
   EXPECT_DOUBLE_EQ(s2.U(-kPi + kPi / 8), 0.4);
+}
+
+TEST(Sud, NearestHitRuleCreditsOnlyTheAxisDirection) {
+  Sud sud(SudParams{});  // default "nearest"
+  sud.Update(Eigen::Vector3d::Zero(), 0.3, kFov);  // nearest direction: pi/8
+  for (int i = 0; i < sud.Size(); ++i)
+    EXPECT_DOUBLE_EQ(sud.Values()[static_cast<std::size_t>(i)], i == 1 ? 0.4 : 0.0) << i;
+  Sud s2(SudParams{});
+  s2.Update(Eigen::Vector3d::Zero(), -kPi + 0.1, kFov);
+  EXPECT_DOUBLE_EQ(s2.U(kPi), 0.4);
+  EXPECT_DOUBLE_EQ(s2.U(kPi - kPi / 8), 0.0);
+  // the hand-computed increment of eq:L for both rules at the axis direction
+  const Eigen::Vector3d dp(0.02, 0.01, -0.01);
+  const double want = -(0.02 * std::cos(kPi / 8) + 0.01 * std::sin(kPi / 8)) / 10.0 - 1.2 * 0.01 + 0.4;
+  EXPECT_NEAR(Sud(SudParams{}).Increment(1, dp, 0.3, kFov), want, 1e-12);
+  EXPECT_NEAR(Sud(HalfFov()).Increment(1, dp, 0.3, kFov), want, 1e-12);
+  // a neighbour inside the FOV: a miss for "nearest", a hit for "half_fov"
+  EXPECT_NEAR(Sud(SudParams{}).Increment(0, dp, 0.3, kFov), -0.02 / 10.0 - 1.2 * 0.01 - 0.05, 1e-12);
+  EXPECT_NEAR(Sud(HalfFov()).Increment(0, dp, 0.3, kFov), -0.02 / 10.0 - 1.2 * 0.01 + 0.4, 1e-12);
 }
 
 TEST(Sud, SaturatesAndDecays) {
@@ -80,7 +106,7 @@ TEST(Sud, SaturatesAndDecays) {
 }
 
 TEST(Sud, BoundsHoldOverRandomUpdates) {
-  SudParams p;
+  for (const SudParams& p : {SudParams{}, HalfFov()}) {
   Sud sud(p);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> dp(-0.5, 0.5), yaw(-10.0, 10.0), fov(0.1, 3.0);
@@ -92,6 +118,7 @@ TEST(Sud, BoundsHoldOverRandomUpdates) {
       ASSERT_TRUE(std::isfinite(v));
     }
   }
+  }
 }
 
 TEST(Sud, RejectsBadParameters) {
@@ -101,6 +128,14 @@ TEST(Sud, RejectsBadParameters) {
   p = SudParams{};
   p.l_min = 2.0;
   EXPECT_THROW(Sud{p}, std::invalid_argument);
+  p = SudParams{};
+  p.hit_rule = "all";
+  try {
+    Sud s{p};
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("\"half_fov\", \"nearest\""), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

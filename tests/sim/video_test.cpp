@@ -1,6 +1,8 @@
 #include "sim/video.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -301,5 +303,34 @@ TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   fs::remove_all(dir);
 }
 
+}  // namespace
+}  // namespace asaa::sim
+
+namespace asaa::sim {
+namespace {
+// TEMPORARY demo (removed before hand-off)
+TEST(VideoDemo, DISABLED_Arena) {
+  const char* dir = std::getenv("DEMO_DIR");
+  const char* dur = std::getenv("DEMO_DUR");
+  const char* view = std::getenv("DEMO_VIEW");
+  const char* seed = std::getenv("DEMO_SEED");
+  const auto sc = scenarios::LoadScenario(std::getenv("DEMO_SCEN") ? std::getenv("DEMO_SCEN") : "scenarios/arena.yaml");
+  scenarios::EpisodeOptions eo;
+  eo.seed = seed ? std::atoi(seed) : 1;
+  eo.duration_s = dur ? std::atof(dur) : 10.0;
+  const sim::RunMetrics plain = scenarios::RunEpisode(sc, eo);
+  VideoOptions vo;
+  vo.path = std::string(dir) + "/video.mp4";
+  if (view) vo.view = view;
+  for (double t = 1.0; t < eo.duration_s; t += 1.0) vo.stills.push_back(t);
+  VideoRecorder rec(sc.world, vo);
+  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) { rec.OnStep(loop, ts); };
+  const sim::RunMetrics filmed = scenarios::RunEpisode(sc, eo);
+  rec.Finish();
+  std::printf("rtf plain %.2f filmed %.2f wall %.2f %.2f frames %d codec %s same %d collisions %d crashes %d\n",
+              plain.real_time_factor, filmed.real_time_factor, plain.wall_time_s, filmed.wall_time_s,
+              rec.FramesWritten(), rec.Codec().c_str(),
+              int(filmed.ToJsonWithoutWallClock() == plain.ToJsonWithoutWallClock()), plain.collisions, plain.crashes);
+}
 }  // namespace
 }  // namespace asaa::sim

@@ -244,6 +244,36 @@ TEST(World, SeveralWorldsInOneProcessAndThreadsAreDeterministic) {
   EXPECT_NE(a, c);
 }
 
+TEST(World, TippingOverOnTheGroundEscalatesToACrash) {
+  PhysicsParams physics;
+  core::VehicleParams vehicle;
+  World world(WallWorld(), physics, vehicle, 1);
+  world.ResetQuad(Eigen::Vector3d(-3.0, 0.0, 0.1), 0.0, Eigen::Vector3d(0, 0, -0.3));
+  std::vector<CollisionEvent> events;
+  core::RotorCommand off;
+  for (int k = 0; k < 1000; ++k) {  // a soft landing, rotors off
+    world.Step(off, core::HeadCommand{});
+    for (const auto& e : world.TakeNewEvents()) events.push_back(e);
+  }
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, "ground");
+  EXPECT_FALSE(events[0].severe);
+  EXPECT_FALSE(events[0].escalation);
+  // the rotors on the right side at full speed: the robot rolls over on the ground
+  core::RotorCommand tip;
+  for (int i = 0; i < 4; ++i) tip.omega_rad_s[i] = vehicle.rotor_y_m[i] < 0 ? vehicle.omega_max_rad_s : 0.0;
+  for (int k = 0; k < 400; ++k) {
+    world.Step(tip, core::HeadCommand{});
+    for (const auto& e : world.TakeNewEvents()) events.push_back(e);
+    if (Tilt(world.Quad()) > 80.0 * kPi / 180.0) tip = off;
+  }
+  ASSERT_GE(events.size(), 2u);
+  EXPECT_EQ(events[1].kind, "ground");
+  EXPECT_TRUE(events[1].severe);
+  EXPECT_TRUE(events[1].escalation);
+  EXPECT_EQ(events[1].t_s, events[0].t_s);
+}
+
 TEST(World, TheCrowdDoesNotDependOnTheRobot) {
   const auto street = config::LoadYamlFile<WorldConfig>(std::string(ASAA_SOURCE_DIR) + "/worlds/street.yaml");
   PhysicsParams physics;
@@ -279,6 +309,23 @@ TEST(WorldFiles, BothWorldsLoad) {
     World world(w, physics, core::VehicleParams{}, 1);
     EXPECT_GT(world.Pedestrians().size(), 0u) << f;
   }
+}
+
+TEST(WorldFiles, StreetEndsAreFreeForStartAndGoal) {
+  const auto w = config::LoadYamlFile<WorldConfig>(std::string(ASAA_SOURCE_DIR) + "/worlds/street.yaml");
+  PhysicsParams physics;
+  core::VehicleParams vehicle;
+  CollisionWorld cw(w, vehicle, physics);
+  // the middle lane (|y| < 2) of the first and last 3 m holds no static object
+  for (const double x : {0.5, 1.5, 2.5, 47.5, 48.5, 49.5}) {
+    for (const double y : {-1.5, 0.0, 1.5}) {
+      cw.SetRobotPose(Eigen::Vector3d(x, y, 1.5), Eigen::Quaterniond::Identity());
+      EXPECT_GT(cw.StaticClearance(), 0.5) << x << " " << y;
+    }
+  }
+  int pedestrians = 0;
+  for (const auto& g : w.pedestrian_groups) pedestrians += g.count;
+  EXPECT_EQ(pedestrians, 30);
 }
 
 TEST(WorldFiles, ATypoFailsWithFileLineKey) {

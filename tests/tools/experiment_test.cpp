@@ -1,0 +1,269 @@
+// Experiment files: strict loading with file:line:col errors, seeds, grid
+// and variants, run ids, run order and shards; the report and regress logic
+// on synthetic rows.
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "sim/yaml_config.hpp"
+#include "tools/regress.hpp"
+#include "tools/report.hpp"
+#include "tools/sweep.hpp"
+
+namespace asaa::tools {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
+
+std::string TempFile(const std::string& name, const std::string& text) {
+  const std::string dir = testing::TempDir() + "/asaa_experiment_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string LoadError(const std::string& name, const std::string& text) {
+  const std::string path = TempFile(name, text);
+  try {
+    const ExperimentConfig e = LoadExperiment(path);
+    (void)PlanSweep(e, path);
+  } catch (const config::ConfigError& err) {
+    return err.what();
+  }
+  return "";
+}
+
+const char* kGood = R"(name: tiny
+scenarios:
+  - file: scenarios/street.yaml
+    seeds: {first: 3, count: 2}
+    sets: ["task.timeout_s=1"]
+  - file: scenarios/arena.yaml
+    seeds: [7]
+paradigms: [asaa, yaw_velocity]
+grid:
+  - key: camera.fov_deg
+    values: [60, 80]
+)";
+
+TEST(Experiment, LoadsAndPlansInOrder) {
+  const std::string path = TempFile("good.yaml", kGood);
+  const ExperimentConfig e = LoadExperiment(path);
+  EXPECT_EQ(e.name, "tiny");
+  EXPECT_EQ(e.scenarios[0].seeds.values, (std::vector<int>{3, 4}));
+  const SweepPlan plan = PlanSweep(e, path);
+  // 2 street seeds + 1 arena seed, x 2 paradigms x 2 variants
+  ASSERT_EQ(plan.runs.size(), 12u);
+  EXPECT_EQ(plan.runs[0].id, "street__asaa__camera.fov_deg=60__s3");
+  EXPECT_EQ(plan.runs[1].id, "street__asaa__camera.fov_deg=60__s4");
+  EXPECT_EQ(plan.runs[2].id, "street__yaw_velocity__camera.fov_deg=60__s3");
+  EXPECT_EQ(plan.runs[4].id, "street__asaa__camera.fov_deg=80__s3");
+  EXPECT_EQ(plan.runs[8].id, "arena__asaa__camera.fov_deg=60__s7");
+  EXPECT_EQ(plan.runs[0].scenario_type, "street");
+  EXPECT_EQ(plan.runs[0].sets, (std::vector<std::string>{"task.timeout_s=1", "camera.fov_deg=60"}));
+  // the same crowd config for both paradigms of a variant, another for another variant
+  EXPECT_EQ(plan.runs[0].config_hash, plan.runs[2].config_hash);
+  EXPECT_NE(plan.runs[0].config_hash, plan.runs[4].config_hash);
+  std::set<std::string> ids;
+  for (const PlannedRun& r : plan.runs) ids.insert(r.id);
+  EXPECT_EQ(ids.size(), plan.runs.size());
+}
+
+TEST(Experiment, ShardsPartitionTheRuns) {
+  const std::string path = TempFile("good.yaml", kGood);
+  const SweepPlan plan = PlanSweep(LoadExperiment(path), path);
+  std::multiset<std::string> all;
+  for (int k = 1; k <= 5; ++k) {
+    for (const PlannedRun& r : ShardRuns(plan.runs, k, 5)) all.insert(r.id);
+  }
+  EXPECT_EQ(all.size(), plan.runs.size());
+  EXPECT_EQ(std::set<std::string>(all.begin(), all.end()).size(), plan.runs.size());
+  int k = 0, n = 0;
+  ParseShard("2/4", &k, &n);
+  EXPECT_EQ(k, 2);
+  EXPECT_EQ(n, 4);
+  EXPECT_THROW(ParseShard("5/4", &k, &n), std::invalid_argument);
+  EXPECT_THROW(ParseShard("0/4", &k, &n), std::invalid_argument);
+  EXPECT_THROW(ParseShard("x", &k, &n), std::invalid_argument);
+}
+
+TEST(Experiment, VariantsTimesGrid) {
+  const std::string path = TempFile("v.yaml", R"(name: v
+scenarios: [{file: scenarios/street.yaml, seeds: [1]}]
+variants:
+  - {name: no_sync, sets: ["use_time_sync=false"]}
+  - {name: plain}
+grid: [{key: world.density_scale, values: [0.5, 2]}]
+)");
+  const std::vector<ExperimentVariant> v = ExpandVariants(LoadExperiment(path));
+  ASSERT_EQ(v.size(), 4u);
+  EXPECT_EQ(v[0].name, "no_sync,world.density_scale=0.5");
+  EXPECT_EQ(v[1].name, "no_sync,world.density_scale=2");
+  EXPECT_EQ(v[2].name, "plain,world.density_scale=0.5");
+  EXPECT_EQ(v[0].sets, (std::vector<std::string>{"use_time_sync=false", "world.density_scale=0.5"}));
+}
+
+TEST(Experiment, ErrorsNameFileLineAndColumn) {
+  std::string e = LoadError("unknown.yaml", "name: x\nscenarios: []\nseedz: 3\n");
+  EXPECT_THAT(e, MatchesRegex(".*unknown\\.yaml:3:1: seedz: .*"));
+  e = LoadError("type.yaml", "name: x\njobs: many\nscenarios: [{file: scenarios/street.yaml, seeds: [1]}]\n");
+  EXPECT_THAT(e, MatchesRegex(".*type\\.yaml:2:7: jobs: expected an integer.*"));
+  e = LoadError("seeds.yaml", "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: lots\n");
+  EXPECT_THAT(e, MatchesRegex(".*seeds\\.yaml:4:12: scenarios\\[0\\]\\.seeds: expected a list of integers or a map "
+                              "\\{first, count\\}.*"));
+  e = LoadError("range.yaml", "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: {first: 1}\n");
+  EXPECT_THAT(e, HasSubstr("range.yaml:4:12: scenarios[0].seeds.count: missing required key"));
+  e = LoadError("dup.yaml", "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: [1, 2, 1]\n");
+  EXPECT_THAT(e, HasSubstr("dup.yaml:4:12: scenarios[0].seeds: seed 1 listed twice"));
+  e = LoadError("empty.yaml", "name: x\nscenarios: []\n");
+  EXPECT_THAT(e, HasSubstr("empty.yaml:2:12: scenarios: expected at least one scenario"));
+  e = LoadError("paradigm.yaml",
+                "name: x\nscenarios: [{file: scenarios/street.yaml, seeds: [1]}]\nparadigms: [asaa, owl]\n");
+  EXPECT_THAT(e, HasSubstr("paradigm.yaml:3:19: paradigms[1]: expected one of"));
+  e = LoadError("vname.yaml",
+                "name: x\nscenarios: [{file: scenarios/street.yaml, seeds: [1]}]\nvariants:\n  - name: a/b\n");
+  EXPECT_THAT(e, HasSubstr("vname.yaml:4:11: variants[0].name: may hold only"));
+  e = LoadError("noname.yaml", "scenarios: [{file: scenarios/street.yaml, seeds: [1]}]\n");
+  EXPECT_THAT(e, HasSubstr("name: missing required key"));
+  e = LoadError("malformed.yaml", "name: x\nscenarios: [\n");
+  EXPECT_THAT(e, MatchesRegex(".*malformed\\.yaml:[0-9]+:[0-9]+: malformed YAML.*"));
+}
+
+TEST(Experiment, BadOverridePointsAtItsLine) {
+  std::string e = LoadError("set.yaml", R"(name: x
+scenarios: [{file: scenarios/street.yaml, seeds: [1]}]
+variants:
+  - name: bad
+    sets: ["gaze.lambda1=0", "gaze.lambda9=0"]
+)");
+  EXPECT_THAT(e, HasSubstr("set.yaml:5:30: "));
+  EXPECT_THAT(e, HasSubstr("--set gaze.lambda9=0: "));
+  EXPECT_THAT(e, HasSubstr("lambda9"));
+  e = LoadError("range_set.yaml", R"(name: x
+scenarios: [{file: scenarios/street.yaml, seeds: [1]}]
+grid: [{key: camera.fov_deg, values: [60, 500]}]
+)");
+  EXPECT_THAT(e, HasSubstr("range_set.yaml:3:43: grid[0].values[1]: "));
+  EXPECT_THAT(e, HasSubstr("camera.fov_deg"));
+  e = LoadError("file.yaml", "name: x\nscenarios: [{file: scenarios/nope.yaml, seeds: [1]}]\n");
+  EXPECT_THAT(e, HasSubstr("file.yaml:2:20: scenarios[0].file: scenarios/nope.yaml: cannot open file"));
+  e = LoadError("noeq.yaml", "name: x\nsets: [oops]\nscenarios: [{file: scenarios/street.yaml, seeds: [1]}]\n");
+  EXPECT_THAT(e, HasSubstr("noeq.yaml:2:8: sets[0]: expected key.path=value"));
+}
+
+TEST(Experiment, CommittedFilesLoad) {
+  for (const char* f : {"experiments/paper.yaml", "experiments/quick.yaml", "experiments/ci.yaml",
+                        "experiments/ablations.yaml"}) {
+    SCOPED_TRACE(f);
+    const std::string path = std::string(ASAA_SOURCE_DIR) + "/" + f;
+    const SweepPlan plan = PlanSweep(LoadExperiment(path), path);
+    EXPECT_FALSE(plan.runs.empty());
+  }
+  const std::string paper = std::string(ASAA_SOURCE_DIR) + "/experiments/paper.yaml";
+  const SweepPlan plan = PlanSweep(LoadExperiment(paper), paper);
+  int street_asaa = 0, arena_asaa = 0;
+  for (const PlannedRun& r : plan.runs) {
+    street_asaa += r.scenario == "street" && r.paradigm == "asaa";
+    arena_asaa += r.scenario == "arena" && r.paradigm == "asaa";
+  }
+  EXPECT_GE(street_asaa, 12);  // the paper's 12 runs per paradigm
+  EXPECT_EQ(arena_asaa, 4);    // x 25 goal changes = 100
+}
+
+SummaryRow Row(const std::string& id, const std::string& status, double collisions, double moving,
+               double crashes, double speed) {
+  SummaryRow r;
+  r.run_id = id;
+  std::string v;
+  EXPECT_TRUE(ParseRunId(id, &r.scenario, &r.paradigm, &v, &r.seed));
+  r.variant = v;
+  r.values = {{"status", status},
+              {"collisions", std::to_string(collisions)},
+              {"collisions_moving", std::to_string(moving)},
+              {"crashes", std::to_string(crashes)},
+              {"mean_speed_mps", std::to_string(speed)},
+              {"failure_reason", status == "failed" ? "exit status 3" : ""}};
+  return r;
+}
+
+TEST(Report, PairedChangeAgainstYawVelocity) {
+  std::vector<SummaryRow> rows;
+  for (int s = 1; s <= 4; ++s) {
+    rows.push_back(Row("street__asaa__base__s" + std::to_string(s), "ok", 1, 1, 0, 1.5));
+    rows.push_back(Row("street__yaw_velocity__base__s" + std::to_string(s), "ok", 4, 2, 1, 1.0));
+  }
+  rows.push_back(Row("street__asaa__base__s5", "failed", 0, 0, 0, 0));
+  ReportOptions o;
+  const std::string md = ReportMarkdown(rows, o);
+  EXPECT_THAT(md, HasSubstr("## street"));
+  EXPECT_THAT(md, HasSubstr("| asaa | 5 | 1 | 1.00 [1.00, 1.00] (4) | 1.00 [1.00, 1.00] (4) |"));
+  // collisions -75%, moving -50%, crashes -100%, speed +50%, exact since each pair has the same ratio
+  EXPECT_THAT(md, HasSubstr("| asaa | 4 | -75% [-75%, -75%] | -50% [-50%, -50%] | -100% [-100%, -100%] | "
+                            "+50% [+50%, +50%] |"));
+  EXPECT_THAT(md, HasSubstr("`street__asaa__base__s5`: exit status 3"));
+  EXPECT_EQ(md, ReportMarkdown(rows, o));  // deterministic
+}
+
+TEST(Regress, ToleranceAndVerdicts) {
+  std::map<std::string, RegressSums> base, now;
+  base["street/asaa"] = RegressSums{2, 0, 4, 2, 0};
+  now["street/asaa"] = RegressSums{2, 0, 6, 5, 0};
+  RegressTolerance tol;  // abs 2, rel 0.5
+  std::vector<RegressLine> lines = CompareToBaseline(now, base, tol);
+  auto find = [&](const std::string& m) {
+    for (const RegressLine& l : lines) {
+      if (l.metric == m) return l;
+    }
+    return RegressLine{};
+  };
+  EXPECT_FALSE(find("collisions").regression);  // 6 <= 4 + max(2, 2)
+  EXPECT_EQ(find("collisions").allowed, 6.0);
+  EXPECT_TRUE(find("collisions_moving").regression);  // 5 > 2 + 2
+  EXPECT_EQ(find("collisions_moving").verdict, "REGRESSION");
+  now["street/asaa"].failed = 1;
+  lines = CompareToBaseline(now, base, tol);
+  EXPECT_TRUE(find("failed").regression);
+  now.erase("street/asaa");
+  now["street/yaw_velocity"] = RegressSums{2, 0, 0, 0, 0};
+  lines = CompareToBaseline(now, base, tol);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_TRUE(lines[0].regression);
+  EXPECT_TRUE(lines[1].regression);
+}
+
+TEST(Regress, BaselineRoundTrips) {
+  std::map<std::string, RegressSums> sums;
+  sums["street/asaa"] = RegressSums{3, 0, 5, 2, 1};
+  sums["arena/no_sync/yaw_velocity"] = RegressSums{1, 1, 0, 0, 0};
+  const std::string path = TempFile("baseline.json", BaselineJson("x", sums));
+  const auto back = ReadBaseline(path);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back.at("street/asaa").collisions, 5.0);
+  EXPECT_EQ(back.at("street/asaa").crashes, 1.0);
+  EXPECT_EQ(back.at("arena/no_sync/yaw_velocity").failed, 1);
+  const std::string bad = TempFile("bad_baseline.json", "{\"street/asaa/colisions\": 3}\n");
+  try {
+    ReadBaseline(bad);
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("unknown key \"street/asaa/colisions\""));
+  }
+}
+
+TEST(Csv, QuotesAndParsesBack) {
+  const std::string text = "a," + CsvField("x,y") + "," + CsvField("say \"hi\"\nbye") + "\n1,2,3\n";
+  const auto rows = ParseCsv(text);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"a", "x,y", "say \"hi\"\nbye"}));
+  EXPECT_EQ(rows[1], (std::vector<std::string>{"1", "2", "3"}));
+}
+
+}  // namespace
+}  // namespace asaa::tools

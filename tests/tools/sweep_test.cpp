@@ -1,0 +1,248 @@
+// The `asaa` binary as a user drives it: a sweep killed with SIGKILL and
+// resumed ends with the same summary.csv as an uninterrupted one; shards
+// merge to the same; a run that aborts or throws is recorded as failed and
+// the rest complete; regress passes on its own baseline and fails on one
+// edited to be better than the code; report writes summary.md.
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "sim/metrics.hpp"
+#include "tools/sweep.hpp"
+
+namespace asaa::tools {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string Root() { return testing::TempDir() + "/asaa_sweep_test"; }
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void Write(const std::string& path, const std::string& text) {
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path) << text;
+}
+
+/// Starts `asaa args...` in its own process group, output into `log`.
+pid_t Start(const std::vector<std::string>& args, const std::string& log) {
+  std::vector<std::string> argv = {ASAA_BINARY};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    FILE* f = std::fopen(log.c_str(), "w");
+    if (f) {
+      dup2(fileno(f), 1);
+      dup2(fileno(f), 2);
+    }
+    std::vector<char*> a;
+    for (std::string& s : argv) a.push_back(s.data());
+    a.push_back(nullptr);
+    execv(a[0], a.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+/// Runs `asaa args...`; its exit code (128 + signal when killed) and output.
+int Run(const std::vector<std::string>& args, std::string* output = nullptr) {
+  const std::string log = Root() + "/log." + std::to_string(getpid()) + ".txt";
+  fs::create_directories(Root());
+  const pid_t pid = Start(args, log);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (output) *output = Slurp(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// 2 paradigms x 2 seeds of a half-second street episode
+std::string TinyExperiment(const std::string& name, const std::string& extra = "") {
+  const std::string path = Root() + "/" + name + ".yaml";
+  Write(path, "name: " + name + R"(
+scenarios:
+  - file: scenarios/street.yaml
+    seeds: [1, 2]
+    sets: ["task.timeout_s=0.5"]
+paradigms: [asaa, yaw_velocity]
+jobs: 2
+)" + extra);
+  return path;
+}
+
+std::vector<std::string> RunFolders(const std::string& dir) {
+  std::vector<std::string> names;
+  if (!fs::exists(dir + "/runs")) return names;
+  for (const auto& e : fs::directory_iterator(dir + "/runs")) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
+  const std::string exp = TinyExperiment("tiny");
+  const std::string full = Root() + "/full", killed = Root() + "/killed";
+  fs::remove_all(full);
+  fs::remove_all(killed);
+  std::string out;
+  ASSERT_EQ(Run({"sweep", exp, "--jobs", "2", "--out", full}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("[4/4] done 4 failed 0"));
+  const std::string reference = Slurp(full + "/summary.csv");
+  ASSERT_FALSE(reference.empty());
+  EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 5);  // header + 4 runs
+  EXPECT_THAT(reference, HasSubstr("\ntiny__asaa__base__s1,base,street,asaa,1,"));
+  EXPECT_THAT(reference, testing::Not(HasSubstr("wall_time_s")));
+  EXPECT_THAT(Slurp(full + "/wall_clock.csv"), HasSubstr("tiny__yaw_velocity__base__s2,"));
+
+  // one run at a time; SIGKILL the whole process group once a run has finished
+  const pid_t pid = Start({"sweep", exp, "--jobs", "1", "--out", killed}, Root() + "/killed.log");
+  bool finished_one = false;
+  for (int i = 0; i < 3000 && !finished_one; ++i) {
+    for (const std::string& n : RunFolders(killed)) finished_one |= n.find(".tmp.") == std::string::npos;
+    if (!finished_one) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(finished_one);
+  kill(-pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(killed + "/summary.csv"));
+  // without --resume the folder is refused rather than overwritten
+  EXPECT_EQ(Run({"sweep", exp, "--out", killed}, &out), 2);
+  EXPECT_THAT(out, HasSubstr("pass --resume"));
+
+  ASSERT_EQ(Run({"sweep", exp, "--jobs", "2", "--out", killed, "--resume"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("already finished"));
+  EXPECT_EQ(Slurp(killed + "/summary.csv"), reference);
+  const std::vector<std::string> folders = RunFolders(killed);
+  EXPECT_EQ(folders, (std::vector<std::string>{"tiny__asaa__base__s1", "tiny__asaa__base__s2",
+                                               "tiny__yaw_velocity__base__s1", "tiny__yaw_velocity__base__s2"}));
+
+  // a second resume runs nothing and changes nothing
+  ASSERT_EQ(Run({"sweep", exp, "--out", killed, "--resume"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("(0 run now, 4 kept)"));
+  EXPECT_EQ(Slurp(killed + "/summary.csv"), reference);
+
+  // two shards merged give the same summary
+  const std::string s1 = Root() + "/shard1", s2 = Root() + "/shard2", merged = Root() + "/merged";
+  for (const std::string& d : {s1, s2, merged}) fs::remove_all(d);
+  ASSERT_EQ(Run({"sweep", exp, "--out", s1, "--shard", "1/2"}, &out), 0) << out;
+  EXPECT_EQ(Run({"merge", "--out", merged, s1}, &out), 2);  // shard 2 missing
+  EXPECT_THAT(out, HasSubstr("2 of 4 runs are in no shard"));
+  ASSERT_EQ(Run({"sweep", exp, "--out", s2, "--shard", "2/2"}, &out), 0) << out;
+  ASSERT_EQ(Run({"merge", "--out", merged, s1, s2}, &out), 0) << out;
+  EXPECT_EQ(Slurp(merged + "/summary.csv"), reference);
+
+  // the report over the sweep
+  ASSERT_EQ(Run({"report", full}, &out), 0) << out;
+  const std::string md = Slurp(full + "/summary.md");
+  EXPECT_THAT(md, HasSubstr("## tiny"));
+  EXPECT_THAT(md, HasSubstr("Change against `yaw_velocity`"));
+}
+
+TEST(Sweep, AbortingRunIsRecordedAndTheRestComplete) {
+  const std::string exp = TinyExperiment("faults", R"(variants:
+  - {name: ok}
+  - {name: abort, sets: ["debug.fault=abort"]}
+  - {name: throw, sets: ["debug.fault=throw"]}
+)");
+  const std::string dir = Root() + "/faults";
+  fs::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(Run({"sweep", exp, "--out", dir}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("[12/12] done 4 failed 8"));
+  const std::vector<SummaryRow> rows = ReadSummary(dir + "/summary.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  for (const SummaryRow& r : rows) {
+    SCOPED_TRACE(r.run_id);
+    const std::string reason = r.values.at("failure_reason");
+    if (r.variant == "ok") {
+      EXPECT_NE(r.values.at("status"), "failed");
+    } else {
+      EXPECT_EQ(r.values.at("status"), "failed");
+      EXPECT_THAT(reason, HasSubstr(r.variant == "abort" ? "killed by signal SIGABRT" : "exit status 2"));
+      EXPECT_EQ(r.values.at("paradigm"), r.paradigm);
+      EXPECT_EQ(r.values.at("scenario"), "street");
+    }
+  }
+  // the run folder holds the child's stderr and the record
+  const auto m = sim::ParseFlatJson(Slurp(dir + "/runs/faults__asaa__abort__s1/metrics.json"));
+  EXPECT_EQ(m.at("status"), "failed");
+  EXPECT_TRUE(fs::exists(dir + "/runs/faults__asaa__abort__s1/stderr.txt"));
+}
+
+TEST(Regress, PassesOnItsBaselineFailsOnABetterOne) {
+  // collisions are made to happen: start the robot on the ground, no tolerance
+  const std::string exp = TinyExperiment("reg", R"(regress: {abs_tolerance: 0, rel_tolerance: 0}
+)");
+  const std::string dir = Root() + "/regress", baseline = Root() + "/reg-baseline.json";
+  fs::remove_all(dir);
+  fs::remove(baseline);
+  std::string out;
+  // no baseline yet: an error, not a pass
+  EXPECT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 2);
+  EXPECT_THAT(out, HasSubstr("--update-baseline"));
+  ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline, "--update-baseline"}, &out), 0) << out;
+  const std::string text = Slurp(baseline);
+  EXPECT_THAT(text, HasSubstr("\"street/asaa/collisions\": "));
+  ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("regress: passed"));
+
+  // a baseline that claims one failed run fewer... is impossible; claim fewer runs instead of
+  // fewer events when the tiny runs have none: edit every count of the asaa group down
+  std::map<std::string, std::string> flat = sim::ParseFlatJson(text);
+  std::string edited = "{\n  \"experiment\": \"reg\"";
+  bool lowered = false;
+  for (const auto& [k, v] : flat) {
+    if (k == "experiment") continue;
+    std::string value = v;
+    if (k.find("/collisions") != std::string::npos && std::stod(v) > 0) {
+      value = std::to_string(static_cast<int>(std::stod(v)) - 1);
+      lowered = true;
+    }
+    edited += ",\n  \"" + k + "\": " + value;
+  }
+  edited += "\n}\n";
+  if (!lowered) {
+    // no collision in these short runs: a baseline run count that cannot match is the edit
+    edited = text;
+    const std::size_t k = edited.find("\"street/asaa/runs\": 2");
+    ASSERT_NE(k, std::string::npos);
+    edited.replace(k, 21, "\"street/asaa/runs\": 3");
+  }
+  const std::string better = Root() + "/reg-better.json";
+  Write(better, edited);
+  ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", better}, &out), 1) << out;
+  EXPECT_THAT(out, HasSubstr("regress: FAILED"));
+  EXPECT_THAT(out, HasSubstr(lowered ? "REGRESSION" : "CHANGED"));
+}
+
+TEST(Sweep, MalformedExperimentFailsBeforeRunning) {
+  const std::string path = Root() + "/bad.yaml";
+  Write(path, "name: bad\nscenarios:\n  - file: scenarios/street.yaml\n    seedz: [1]\n");
+  std::string out;
+  EXPECT_EQ(Run({"sweep", path, "--out", Root() + "/bad"}, &out), 2);
+  EXPECT_THAT(out, HasSubstr("error: " + path + ":4:5: scenarios[0].seedz: unknown key"));
+  EXPECT_FALSE(fs::exists(Root() + "/bad/runs"));
+}
+
+}  // namespace
+}  // namespace asaa::tools

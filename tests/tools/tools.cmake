@@ -1,0 +1,10 @@
+# tests/tools: experiment files, sweeps (kill + resume, failures, shards),
+# bootstrap statistics, report and regress.
+asaa_test(tools_stats_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/stats_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/stats.cpp)
+target_include_directories(tools_stats_test PRIVATE ${PROJECT_SOURCE_DIR})
+asaa_test(tools_experiment_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/experiment_test.cpp LIBS asaa_tools)
+# drives the built `asaa` binary (sweep, merge, report, regress as a user would)
+asaa_test(tools_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_test.cpp LIBS asaa_tools TIMEOUT 600)
+target_compile_definitions(tools_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
+add_dependencies(tools_sweep_test asaa)
