@@ -144,12 +144,8 @@ void Pipeline::OnDepth(const DepthImage& image) {
 
   // map: recentre, insert with tracked pedestrians boxed out, distance field
   const auto t_map = Clock::now();
-  std::vector<Eigen::AlignedBox3d> exclusion_W;
-  for (const ObstaclePrediction& o : tracker_.Predictions(t_capture)) {
-    const Eigen::Vector3d c = o.CentreAt(t_capture);
-    const Eigen::Vector3d half = 0.5 * params_.map.clear_box_m;
-    exclusion_W.emplace_back(c - half, c + half);
-  }
+  const std::vector<Eigen::AlignedBox3d> exclusion_W =
+      ExclusionBoxes(tracker_.Predictions(t_capture), t_capture, params_.map);
   map_.Recenter(pose.p_WB);
   map_.InsertDepth(image, T_WC, exclusion_W);
   map_.UpdateDistanceField();

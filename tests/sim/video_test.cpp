@@ -334,3 +334,41 @@ TEST(VideoDemo, DISABLED_Arena) {
 }
 }  // namespace
 }  // namespace asaa::sim
+
+#include <chrono>
+#include <opencv2/imgproc.hpp>
+#include "sim/renderer.hpp"
+namespace asaa::sim {
+namespace {
+// TEMPORARY timing (removed before hand-off)
+TEST(VideoDemo, DISABLED_Timing) {
+  const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
+  Renderer r0(sc.world, 320, 240, 1);
+  Renderer r(sc.world, 1280, 720, 1, 0.1, 300.0);
+  const ViewCamera v = LookAtCamera(Eigen::Vector3d(-5, -5, 6), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 1280, 720, 1.2);
+  std::vector<uint8_t> rgb;
+  auto now = [] { return std::chrono::steady_clock::now(); };
+  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  auto t0 = now();
+  for (int i = 0; i < 20; ++i) r.RenderColor(v.T_WC, v.K, &rgb);
+  auto t1 = now();
+  cv::Mat frame;
+  for (int i = 0; i < 20; ++i) cv::cvtColor(cv::Mat(720, 1280, CV_8UC3, rgb.data()), frame, cv::COLOR_RGB2BGR);
+  auto t2 = now();
+  OverlayState s = RobotAt(Eigen::Vector3d(0, 0, 1.2), 0.5);
+  for (int i = 0; i < 16; ++i) { s.sud_values.push_back(0.5); s.sud_dirs_rad.push_back(i * kPi / 8); }
+  s.sud_step_rad = kPi / 8;
+  for (int i = 0; i < 60; ++i) s.candidates.push_back({Eigen::Vector3d(std::cos(i * 0.05), std::sin(i * 0.05), 1.2), OverlayCandidate::Status::kUnsafe});
+  for (int i = 0; i < 4; ++i) { OverlayTrack t; t.p_now_W = Eigen::Vector3d(i, 1, 0.8); t.p_next_W = t.p_now_W; t.cov_next = Eigen::Matrix2d::Identity(); s.tracks.push_back(t);}
+  s.depth_width = 320; s.depth_height = 240; s.depth_m.assign(320 * 240, 3.0f);
+  cv::Mat f2;
+  for (int i = 0; i < 20; ++i) { f2 = frame.clone(); DrawFrameOverlays(s, v, &f2); }
+  auto t3 = now();
+  cv::VideoWriter w("/tmp/timing.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 30, cv::Size(1280, 720));
+  for (int i = 0; i < 20; ++i) w.write(f2);
+  w.release();
+  auto t4 = now();
+  std::printf("render %.1f ms  cvt %.1f  overlays %.1f  encode %.1f\n", ms(t0, t1) / 20, ms(t1, t2) / 20, ms(t2, t3) / 20, ms(t3, t4) / 20);
+}
+}  // namespace
+}  // namespace asaa::sim
