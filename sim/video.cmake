@@ -7,4 +7,4 @@ target_include_directories(asaa_sim_video PUBLIC ${PROJECT_SOURCE_DIR})
 asaa_target_defaults(asaa_sim_video)
 target_link_libraries(asaa_sim_video
   PUBLIC asaa_sim_loop asaa_sim_sensors OpenCV::core
-  PRIVATE OpenCV::imgproc OpenCV::videoio OpenCV::imgcodecs)
+  PRIVATE OpenCV::imgproc OpenCV::videoio OpenCV::imgcodecs Threads::Threads)

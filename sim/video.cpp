@@ -3,11 +3,15 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <filesystem>
 #include <functional>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <utility>
 
 #include <Eigen/Eigenvalues>
@@ -25,11 +29,12 @@ namespace asaa::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kTickEps = 1e-6;      // slack on the frame and still times (s)
-constexpr double kTrailS = 3.0;        // trail length (s)
-constexpr double kFadeAfterS = 0.5;    // tracks unseen this long are faded (s)
-constexpr double kPredictAheadS = 1.0; // second predicted position (s)
-constexpr int kShift = 4;              // sub-pixel bits of the drawing calls
+constexpr double kTickEps = 1e-6;       // slack on the frame and still times (s)
+constexpr double kTrailS = 3.0;         // trail length (s)
+constexpr double kFadeAfterS = 0.5;     // tracks unseen this long are faded (s)
+constexpr double kPredictAheadS = 1.0;  // second predicted position (s)
+constexpr double kMaxEllipseM = 2.5;    // largest 2-sigma semi-axis drawn (m)
+constexpr int kShift = 4;               // sub-pixel bits of the drawing calls
 constexpr double kScale = 1 << kShift;
 
 double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
@@ -111,7 +116,8 @@ std::vector<Eigen::Vector3d> Ellipse2Sigma(const Eigen::Vector2d& c, const Eigen
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < n; ++i) {
     const double a = 2.0 * kPi * i / n;
-    const Eigen::Vector2d q = c + V * Eigen::Vector2d(2.0 * sd(0) * std::cos(a), 2.0 * sd(1) * std::sin(a));
+    const Eigen::Vector2d q =
+        c + V * Eigen::Vector2d(2.0 * sd(0) * std::cos(a), 2.0 * sd(1) * std::sin(a));
     pts.emplace_back(q.x(), q.y(), z_W);
   }
   return pts;
@@ -128,7 +134,8 @@ cv::Scalar SudColor(double v) {
 void DrawSudRing(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
   if (s.sud_values.empty() || s.sud_values.size() != s.sud_dirs_rad.size()) return;
   const double r_in = 0.55, r_out = 0.8;  // (m)
-  const double half = 0.5 * (s.sud_step_rad > 0.0 ? s.sud_step_rad : 2.0 * kPi / s.sud_values.size());
+  const double half =
+      0.5 * (s.sud_step_rad > 0.0 ? s.sud_step_rad : 2.0 * kPi / s.sud_values.size());
   const double gap = std::min(0.04, 0.2 * half);  // (rad) between sectors
   std::vector<std::vector<cv::Point>> polys;
   std::vector<cv::Scalar> colors;
@@ -228,10 +235,10 @@ void DrawGoal(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
     cv::line(*bgr, stem[0], stem[1], OverlayColors::Goal(), 1, cv::LINE_AA, kShift);
   }
   if (ProjectAll(view, Circle(s.goal_W, 0.2), &ring)) {
-    cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{ring}, OverlayColors::Goal(), cv::LINE_AA,
-                 kShift);
-    cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{ring}, true, cv::Scalar(255, 255, 255), 2,
-                  cv::LINE_AA, kShift);
+    cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{ring}, OverlayColors::Goal(),
+                 cv::LINE_AA, kShift);
+    cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{ring}, true, cv::Scalar(255, 255, 255),
+                  2, cv::LINE_AA, kShift);
   }
 }
 
@@ -239,29 +246,52 @@ void DrawTracks(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
   for (const auto& tr : s.tracks) {
     const double z = tr.ground_z_m;
     std::vector<cv::Point> foot, now, next, arrow;
-    const bool ok_foot =
-        ProjectAll(view, Circle(Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z), tr.radius_m), &foot);
-    const bool ok_now = ProjectAll(view, Ellipse2Sigma(tr.p_now_W.head<2>(), tr.cov_now, z), &now);
-    const bool ok_next = ProjectAll(view, Ellipse2Sigma(tr.p_next_W.head<2>(), tr.cov_next, z), &next);
-    const bool ok_arrow =
-        ProjectAll(view, {Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z),
-                          Eigen::Vector3d(tr.p_next_W.x(), tr.p_next_W.y(), z)}, &arrow);
-    auto draw = [&](cv::Mat& m, const cv::Point& off, bool grey) {
-      const cv::Scalar c_now = grey ? cv::Scalar(170, 170, 170) : OverlayColors::EllipseNow();
-      const cv::Scalar c_next = grey ? cv::Scalar(140, 140, 140) : OverlayColors::EllipseNext();
-      const cv::Scalar c_foot = grey ? cv::Scalar(120, 120, 120) : cv::Scalar(255, 255, 255);
-      if (ok_next) cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(next, off)}, true, c_next, 1, cv::LINE_AA, kShift);
-      if (ok_arrow) cv::arrowedLine(m, arrow[0] + off, arrow[1] + off, c_next, 1, cv::LINE_AA, kShift, 0.2);
-      if (ok_foot) cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(foot, off)}, true, c_foot, 1, cv::LINE_AA, kShift);
-      if (ok_now) cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(now, off)}, true, c_now, 2, cv::LINE_AA, kShift);
+    const bool ok_foot = ProjectAll(
+        view, Circle(Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z), tr.radius_m), &foot);
+    // ellipses wider than kMaxEllipseM (long-unseen tracks) say nothing useful: left out
+    auto small = [](const Eigen::Matrix2d& P) {
+      return 2.0 * std::sqrt(std::max(
+                       0.0, 0.5 * (P.trace() + std::hypot(P(0, 0) - P(1, 1), 2.0 * P(0, 1))))) <=
+             kMaxEllipseM;
     };
+    const bool ok_now = small(tr.cov_now) &&
+                        ProjectAll(view, Ellipse2Sigma(tr.p_now_W.head<2>(), tr.cov_now, z), &now);
+    const bool ok_next =
+        small(tr.cov_next) &&
+        ProjectAll(view, Ellipse2Sigma(tr.p_next_W.head<2>(), tr.cov_next, z), &next);
+    const bool ok_arrow = ProjectAll(view,
+                                     {Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z),
+                                      Eigen::Vector3d(tr.p_next_W.x(), tr.p_next_W.y(), z)},
+                                     &arrow);
+    const cv::Scalar c_foot_grey(120, 120, 120), c_now_grey(170, 170, 170);
     if (tr.faded) {
-      std::vector<std::vector<cv::Point>> all{foot, now, next, arrow};
-      Blend(bgr, BoundsOf(all, 4, bgr->size()), 0.4,
-            [&](cv::Mat& m, const cv::Point& off) { draw(m, off, true); });
-    } else {
-      draw(*bgr, cv::Point(0, 0), false);
+      // not seen lately: footprint and current ellipse only, grey and faint
+      Blend(bgr, BoundsOf({foot, now}, 4, bgr->size()), 0.45,
+            [&](cv::Mat& m, const cv::Point& off) {
+              if (ok_foot)
+                cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(foot, off)}, true,
+                              c_foot_grey, 1, cv::LINE_AA, kShift);
+              if (ok_now)
+                cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(now, off)}, true,
+                              c_now_grey, 2, cv::LINE_AA, kShift);
+            });
+      continue;
     }
+    // +1 s: translucent ellipse and an arrow from now
+    Blend(bgr, BoundsOf({next, arrow}, 4, bgr->size()), 0.5, [&](cv::Mat& m, const cv::Point& off) {
+      if (ok_next)
+        cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(next, off)}, true,
+                      OverlayColors::EllipseNext(), 1, cv::LINE_AA, kShift);
+      if (ok_arrow)
+        cv::arrowedLine(m, arrow[0] + off, arrow[1] + off, OverlayColors::EllipseNext(), 2,
+                        cv::LINE_AA, kShift, 0.25);
+    });
+    if (ok_foot)
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{foot}, true,
+                    cv::Scalar(255, 255, 255), 1, cv::LINE_AA, kShift);
+    if (ok_now)
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{now}, true,
+                    OverlayColors::EllipseNow(), 2, cv::LINE_AA, kShift);
   }
 }
 
@@ -274,8 +304,9 @@ void DrawRobot(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
                cv::LINE_AA, kShift);
   }
   const Eigen::Matrix2d R = Eigen::Rotation2Dd(s.body_yaw_rad).toRotationMatrix();
-  const std::array<Eigen::Vector2d, 4> rotors{Eigen::Vector2d(0.13, -0.22), Eigen::Vector2d(-0.13, 0.20),
-                                              Eigen::Vector2d(0.13, 0.22), Eigen::Vector2d(-0.13, -0.20)};
+  const std::array<Eigen::Vector2d, 4> rotors{
+      Eigen::Vector2d(0.13, -0.22), Eigen::Vector2d(-0.13, 0.20), Eigen::Vector2d(0.13, 0.22),
+      Eigen::Vector2d(-0.13, -0.20)};
   Eigen::Vector2d c;
   if (!view.Project(s.p_WB, &c)) return;
   for (const auto& r : rotors) {
@@ -289,8 +320,8 @@ void DrawRobot(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
     if (ProjectAll(view, Circle(q3, 0.09, 16), &disc)) {
       cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{disc}, cv::Scalar(210, 210, 210),
                    cv::LINE_AA, kShift);
-      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{disc}, true, cv::Scalar(20, 20, 20), 1,
-                    cv::LINE_AA, kShift);
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{disc}, true, cv::Scalar(20, 20, 20),
+                    1, cv::LINE_AA, kShift);
     }
   }
   cv::circle(*bgr, ToPt(c), static_cast<int>(4 * kScale), cv::Scalar(0, 80, 255), cv::FILLED,
@@ -324,16 +355,20 @@ void DrawInset(const OverlayState& s, cv::Mat* bgr) {
   const cv::Rect roi(bgr->cols - margin - w, margin, w, h);
   cv::Mat dst = (*bgr)(roi);
   cv::resize(color, dst, dst.size(), 0.0, 0.0, cv::INTER_NEAREST);
-  const double sx = static_cast<double>(w) / s.depth_width, sy = static_cast<double>(h) / s.depth_height;
+  const double sx = static_cast<double>(w) / s.depth_width,
+               sy = static_cast<double>(h) / s.depth_height;
   for (const auto& b : s.boxes) {
-    const cv::Point p0(static_cast<int>(std::lround(b.u_min * sx)), static_cast<int>(std::lround(b.v_min * sy)));
-    const cv::Point p1(static_cast<int>(std::lround(b.u_max * sx)), static_cast<int>(std::lround(b.v_max * sy)));
+    const cv::Point p0(static_cast<int>(std::lround(b.u_min * sx)),
+                       static_cast<int>(std::lround(b.v_min * sy)));
+    const cv::Point p1(static_cast<int>(std::lround(b.u_max * sx)),
+                       static_cast<int>(std::lround(b.v_max * sy)));
     cv::rectangle(dst, p0, p1, cv::Scalar(255, 255, 255), 2, cv::LINE_8);
     cv::rectangle(dst, p0, p1, OverlayColors::EllipseNow(), 1, cv::LINE_8);
   }
   cv::rectangle(*bgr, roi, cv::Scalar(255, 255, 255), 1);
   const double fs = 0.4 * bgr->rows / 720.0 + 0.1;
-  cv::putText(*bgr, "depth + detections", cv::Point(roi.x + 4, roi.y + roi.height + static_cast<int>(16 * fs / 0.5)),
+  cv::putText(*bgr, "depth + detections",
+              cv::Point(roi.x + 4, roi.y + roi.height + static_cast<int>(16 * fs / 0.5)),
               cv::FONT_HERSHEY_SIMPLEX, fs, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
 }
 
@@ -346,13 +381,65 @@ void DrawStatus(const OverlayState& s, cv::Mat* bgr) {
   int base = 0;
   const cv::Size ts = cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, fs, thick, &base);
   const int pad = std::max(3, bgr->rows / 90);
-  const cv::Rect bar(0, bgr->rows - ts.height - base - 2 * pad, std::min(bgr->cols, ts.width + 2 * pad),
-                     ts.height + base + 2 * pad);
-  Blend(bgr, bar & cv::Rect(0, 0, bgr->cols, bgr->rows), 0.6, [&](cv::Mat& m, const cv::Point&) {
-    m.setTo(cv::Scalar(0, 0, 0));
-  });
+  const cv::Rect bar(0, bgr->rows - ts.height - base - 2 * pad,
+                     std::min(bgr->cols, ts.width + 2 * pad), ts.height + base + 2 * pad);
+  Blend(bgr, bar & cv::Rect(0, 0, bgr->cols, bgr->rows), 0.6,
+        [&](cv::Mat& m, const cv::Point&) { m.setTo(cv::Scalar(0, 0, 0)); });
   cv::putText(*bgr, line, cv::Point(pad, bgr->rows - pad - base), cv::FONT_HERSHEY_SIMPLEX, fs,
               cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
+}
+
+void DrawLegend(const OverlayState& s, cv::Mat* bgr) {
+  if (!s.legend) return;
+  const double k = bgr->rows / 720.0;
+  const double fs = 0.45 * k;
+  const int row = std::max(8, static_cast<int>(std::lround(20 * k)));
+  const int sw = std::max(8, static_cast<int>(std::lround(28 * k)));  // swatch width
+  struct Item {
+    const char* text;
+    cv::Scalar color;
+    int kind;  // 0 line, 1 filled box, 2 ring
+  };
+  const Item items[] = {
+      {"chosen primitive", OverlayColors::Chosen(), 0},
+      {"candidates: safe / unchecked / unsafe", cv::Scalar(60, 220, 60), 0},
+      {"camera FOV (true head yaw)", OverlayColors::Wedge(), 1},
+      {"track 2-sigma now / +1 s", OverlayColors::EllipseNow(), 2},
+      {"SUD: 0 (red) .. 1 (green)", SudColor(1.0), 1},
+      {"goal", OverlayColors::Goal(), 1},
+  };
+  const int n = static_cast<int>(sizeof(items) / sizeof(items[0]));
+  int width = 0, base = 0;
+  for (const Item& it : items) {
+    width = std::max(width, cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base).width);
+  }
+  const int pad = std::max(3, row / 4);
+  const cv::Rect box(bgr->cols - width - sw - 4 * pad, bgr->rows - n * row - 2 * pad,
+                     width + sw + 3 * pad, n * row + pad);
+  if (box.x < 0 || box.y < 0) return;
+  Blend(bgr, box, 0.55, [&](cv::Mat& m, const cv::Point&) { m.setTo(cv::Scalar(0, 0, 0)); });
+  for (int i = 0; i < n; ++i) {
+    const int y = box.y + pad + i * row + row / 2;
+    const int x = box.x + pad;
+    const Item& it = items[i];
+    if (it.kind == 0 && i == 1) {
+      const int third = sw / 3;
+      cv::line(*bgr, {x, y}, {x + third, y}, cv::Scalar(60, 220, 60), 2, cv::LINE_AA);
+      cv::line(*bgr, {x + third, y}, {x + 2 * third, y}, cv::Scalar(150, 150, 150), 2, cv::LINE_AA);
+      cv::line(*bgr, {x + 2 * third, y}, {x + sw, y}, cv::Scalar(60, 60, 230), 2, cv::LINE_AA);
+    } else if (it.kind == 0) {
+      cv::line(*bgr, {x, y}, {x + sw, y}, it.color, 3, cv::LINE_AA);
+    } else if (it.kind == 1) {
+      cv::rectangle(*bgr, cv::Rect(x, y - row / 3, sw, 2 * (row / 3)), it.color, cv::FILLED);
+    } else {
+      cv::ellipse(*bgr, cv::Point(x + sw / 4, y), cv::Size(sw / 4, row / 3), 0.0, 0.0, 360.0,
+                  it.color, 2, cv::LINE_AA);
+      cv::ellipse(*bgr, cv::Point(x + 3 * sw / 4, y), cv::Size(sw / 4, row / 3), 0.0, 0.0, 360.0,
+                  OverlayColors::EllipseNext(), 1, cv::LINE_AA);
+    }
+    cv::putText(*bgr, it.text, cv::Point(x + sw + pad, y + row / 4), cv::FONT_HERSHEY_SIMPLEX, fs,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
 }
 
 void DrawFlash(const OverlayState& s, cv::Mat* bgr) {
@@ -406,12 +493,24 @@ void DrawScreenOverlays(const OverlayState& s, cv::Mat* bgr) {
   if (bgr->type() != CV_8UC3) throw std::invalid_argument("video: overlays need a CV_8UC3 image");
   DrawInset(s, bgr);
   DrawStatus(s, bgr);
+  DrawLegend(s, bgr);
   DrawFlash(s, bgr);
 }
 
 void DrawFrameOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
   DrawWorldOverlays(s, view, bgr);
   DrawScreenOverlays(s, bgr);
+}
+
+void ParseVideoSize(const std::string& wxh, VideoOptions* options) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  std::istringstream is(wxh);
+  if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> rest)) {
+    throw std::invalid_argument("video size \"" + wxh + "\": expected WxH, e.g. 1280x720");
+  }
+  options->width = w;
+  options->height = h;
 }
 
 std::string StillFileName(double t_s) {
@@ -437,7 +536,8 @@ std::string VideoLinksMarkdown(const std::string& run_dir) {
   }
   std::sort(stills.begin(), stills.end());
   std::ostringstream os;
-  if (fs::exists(dir / "video.mp4")) os << "[video](" << (name / "video.mp4").generic_string() << ")";
+  if (fs::exists(dir / "video.mp4"))
+    os << "[video](" << (name / "video.mp4").generic_string() << ")";
   for (const auto& [t, f] : stills) {
     if (os.tellp() > 0) os << "  ";
     char label[64];
@@ -447,8 +547,47 @@ std::string VideoLinksMarkdown(const std::string& run_dir) {
   return os.str();
 }
 
+// encodes on a worker thread, in order, at most kQueue frames behind
 struct VideoRecorder::Writer {
+  static constexpr size_t kQueue = 4;
   cv::VideoWriter vw;
+  std::thread worker;
+  std::mutex mu;
+  std::condition_variable has_frame, has_space;
+  std::deque<cv::Mat> queue;
+  bool stop = false;
+
+  void Start() {
+    worker = std::thread([this] {
+      for (;;) {
+        cv::Mat f;
+        {
+          std::unique_lock<std::mutex> lk(mu);
+          has_frame.wait(lk, [this] { return stop || !queue.empty(); });
+          if (queue.empty()) return;
+          f = std::move(queue.front());
+          queue.pop_front();
+        }
+        has_space.notify_one();
+        vw.write(f);
+      }
+    });
+  }
+  void Push(cv::Mat f) {
+    std::unique_lock<std::mutex> lk(mu);
+    has_space.wait(lk, [this] { return queue.size() < kQueue; });
+    queue.push_back(std::move(f));
+    has_frame.notify_one();
+  }
+  void Close() {
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      stop = true;
+    }
+    has_frame.notify_one();
+    if (worker.joinable()) worker.join();
+    vw.release();
+  }
 };
 
 VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& options)
@@ -456,26 +595,29 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
   namespace fs = std::filesystem;
   if (opt_.width < 16 || opt_.height < 16 || opt_.width > 7680 || opt_.height > 4320 ||
       opt_.width % 2 != 0 || opt_.height % 2 != 0) {
-    throw std::invalid_argument("video: size " + std::to_string(opt_.width) + "x" +
-                                std::to_string(opt_.height) +
-                                " not supported: width and height must be even, 16..7680 x 16..4320");
+    throw std::invalid_argument(
+        "video: size " + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) +
+        " not supported: width and height must be even, 16..7680 x 16..4320");
   }
   if (!(opt_.fps > 0.0 && opt_.fps <= 240.0)) {
     throw std::invalid_argument("video: fps must be in (0, 240]");
   }
   if (opt_.view != "chase" && opt_.view != "birdseye") {
-    throw std::invalid_argument("video: view \"" + opt_.view + "\" unknown: expected chase or birdseye");
+    throw std::invalid_argument("video: view \"" + opt_.view +
+                                "\" unknown: expected chase or birdseye");
   }
   stills_sorted_ = opt_.stills;
   std::sort(stills_sorted_.begin(), stills_sorted_.end());
   if (opt_.still_dir.empty()) {
-    opt_.still_dir = opt_.path.empty() ? std::string(".") : fs::path(opt_.path).parent_path().string();
+    opt_.still_dir =
+        opt_.path.empty() ? std::string(".") : fs::path(opt_.path).parent_path().string();
     if (opt_.still_dir.empty()) opt_.still_dir = ".";
   }
   auto make_dir = [](const fs::path& d) {
     std::error_code ec;
     if (!d.empty()) fs::create_directories(d, ec);
-    if (ec) throw std::runtime_error("video: cannot create folder " + d.string() + ": " + ec.message());
+    if (ec)
+      throw std::runtime_error("video: cannot create folder " + d.string() + ": " + ec.message());
   };
   if (!stills_sorted_.empty()) make_dir(opt_.still_dir);
 
@@ -483,18 +625,25 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
     make_dir(fs::path(opt_.path).parent_path());
     writer_ = std::make_unique<Writer>();
     const cv::Size size(opt_.width, opt_.height);
+    // written beside the final name under a hidden one (same extension for ffmpeg)
+    const fs::path final_path(opt_.path);
+    tmp_path_ = (final_path.parent_path() /
+                 ("." + final_path.stem().string() + ".tmp" + final_path.extension().string()))
+                    .string();
     for (const char* cc : {"avc1", "H264", "X264"}) {
-      if (writer_->vw.open(opt_.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]),
-                           opt_.fps, size, true)) {
+      if (writer_->vw.open(tmp_path_, cv::CAP_FFMPEG,
+                           cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]), opt_.fps, size,
+                           true)) {
         codec_ = cc;
         break;
       }
     }
     if (codec_.empty()) {
-      if (writer_->vw.open(opt_.path, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
+      if (writer_->vw.open(tmp_path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
                            opt_.fps, size, true)) {
         codec_ = "mp4v";
-        warnings_.push_back("video: no H.264 encoder in OpenCV's ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
+        warnings_.push_back(
+            "video: no H.264 encoder in OpenCV's ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
       }
     }
     if (codec_.empty()) {
@@ -502,8 +651,10 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
                                " for writing with OpenCV's FFMPEG backend (tried avc1, H264, X264, "
                                "mp4v); check that the folder is writable and OpenCV has ffmpeg");
     }
+    writer_->Start();
   }
-  renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, 1, 0.1, 300.0);
+  // the Renderer is made at the first frame, after the loop's own: the first
+  // OSMesa context of the process fixes llvmpipe's thread count for all
 }
 
 VideoRecorder::~VideoRecorder() { Finish(); }
@@ -511,7 +662,19 @@ VideoRecorder::~VideoRecorder() { Finish(); }
 void VideoRecorder::Finish() {
   if (finished_) return;
   finished_ = true;
-  if (writer_) writer_->vw.release();
+  for (size_t i = next_still_; i < stills_sorted_.size(); ++i) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "video: no still at %.1f s: the run ended before", stills_sorted_[i]);
+    warnings_.push_back(buf);
+  }
+  if (writer_) {
+    writer_->Close();
+    std::error_code ec;
+    std::filesystem::rename(tmp_path_, opt_.path, ec);
+    if (ec)
+      warnings_.push_back("video: cannot rename " + tmp_path_ + " to " + opt_.path + ": " +
+                          ec.message());
+  }
 }
 
 OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const scenarios::TaskState& task) {
@@ -548,15 +711,17 @@ OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const scenarios::Tas
     const core::PlanCandidate& c = plan.candidates[i];
     OverlayCandidate oc;
     oc.end_W = c.end_W;
-    oc.status = !c.checked ? OverlayCandidate::Status::kUnchecked
-                           : (c.safe ? OverlayCandidate::Status::kSafe : OverlayCandidate::Status::kUnsafe);
+    oc.status =
+        !c.checked ? OverlayCandidate::Status::kUnchecked
+                   : (c.safe ? OverlayCandidate::Status::kSafe : OverlayCandidate::Status::kUnsafe);
     s.candidates.push_back(oc);
   }
   s.has_goal = true;
   s.goal_W = task.goal_W;
 
   // tracker: every confirmed track, predicted as the planner predicts (eq:Sigma)
-  const double q_acc = robot.tracker().params().accel_sigma_mps2 * robot.tracker().params().accel_sigma_mps2;
+  const double q_acc =
+      robot.tracker().params().accel_sigma_mps2 * robot.tracker().params().accel_sigma_mps2;
   for (const core::Track& tr : robot.tracker().Tracks()) {
     if (!tr.confirmed) continue;
     core::ObstaclePrediction o;
@@ -615,7 +780,8 @@ ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
     // the whole world when it fits under 20 m of height, else follow the robot
     const double vfov = 2.0 * std::atan(std::tan(0.5 * hfov) * opt_.height / opt_.width);
     const Eigen::Vector2d half = 0.5 * (hi - lo);
-    const double h_fit = 1.05 * std::max(half.x() / std::tan(0.5 * hfov), half.y() / std::tan(0.5 * vfov));
+    const double h_fit =
+        1.05 * std::max(half.x() / std::tan(0.5 * hfov), half.y() / std::tan(0.5 * vfov));
     Eigen::Vector3d centre(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.0);
     double h = h_fit;
     if (h_fit > 20.0) {
@@ -644,13 +810,15 @@ ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
   view_init_ = true;
   view_t_s_ = s.t_s;
   const Eigen::Vector3d fwd(std::cos(view_yaw_rad_), std::sin(view_yaw_rad_), 0.0);
-  const Eigen::Vector3d target = view_focus_W_ + 1.0 * fwd - Eigen::Vector3d(0.0, 0.0, 0.4);
-  const Eigen::Vector3d eye = view_focus_W_ - 4.5 * fwd + Eigen::Vector3d(0.0, 0.0, 5.5);
+  const Eigen::Vector3d target = view_focus_W_ + 1.2 * fwd - Eigen::Vector3d(0.0, 0.0, 0.5);
+  const Eigen::Vector3d eye = view_focus_W_ - 3.2 * fwd + Eigen::Vector3d(0.0, 0.0, 6.5);
   return LookAtCamera(eye, target, Eigen::Vector3d::UnitZ(), opt_.width, opt_.height, hfov);
 }
 
 cv::Mat VideoRecorder::Compose(const ClosedLoop& loop, const OverlayState& s) {
   const ViewCamera view = ViewFor(s);
+  if (!renderer_)
+    renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, 0, 0.1, 300.0);
   renderer_->SetPedestrians(loop.world().Pedestrians());
   renderer_->RenderColor(view.T_WC, view.K, &rgb_);
   cv::Mat frame;
@@ -687,20 +855,27 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const scenarios::TaskState& t
   }
 
   const bool tick = writer_ && t + kTickEps >= static_cast<double>(next_tick_) / opt_.fps;
-  const bool still = next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_];
+  const bool still =
+      next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_];
   if (!tick && !still) return;
 
   const OverlayState s = Capture(loop, task);
   const cv::Mat frame = Compose(loop, s);
   if (tick) {
-    writer_->vw.write(frame);
+    writer_->Push(frame);
     ++frames_;
     while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
   }
   while (next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_]) {
     const std::string path =
-        (std::filesystem::path(opt_.still_dir) / StillFileName(stills_sorted_[next_still_])).string();
-    if (!cv::imwrite(path, frame)) throw std::runtime_error("video: cannot write " + path);
+        (std::filesystem::path(opt_.still_dir) / StillFileName(stills_sorted_[next_still_]))
+            .string();
+    const std::string tmp = path + ".tmp.png";
+    std::error_code ec;
+    if (!cv::imwrite(tmp, frame)) throw std::runtime_error("video: cannot write " + tmp);
+    std::filesystem::rename(tmp, path, ec);
+    if (ec)
+      throw std::runtime_error("video: cannot rename " + tmp + " to " + path + ": " + ec.message());
     stills_written_.push_back(path);
     ++next_still_;
   }

@@ -7,15 +7,14 @@
 // stills on request. The recorder only reads the loop's state: recording
 // changes no metric.
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-#include <opencv2/core.hpp>
 
 #include "core/messages.hpp"
 #include "sim/world_config.hpp"
@@ -55,8 +54,8 @@ ViewCamera LookAtCamera(const Eigen::Vector3d& eye_W, const Eigen::Vector3d& tar
 /// One tracked obstacle as the video shows it.
 struct OverlayTrack {
   int id = -1;
-  Eigen::Vector3d p_now_W = Eigen::Vector3d::Zero();   // predicted centre now (m)
-  Eigen::Vector3d p_next_W = Eigen::Vector3d::Zero();  // predicted centre at +1 s (m)
+  Eigen::Vector3d p_now_W = Eigen::Vector3d::Zero();              // predicted centre now (m)
+  Eigen::Vector3d p_next_W = Eigen::Vector3d::Zero();             // predicted centre at +1 s (m)
   Eigen::Matrix2d cov_now = Eigen::Matrix2d::Identity() * 0.01;   // horizontal covariance (m^2)
   Eigen::Matrix2d cov_next = Eigen::Matrix2d::Identity() * 0.01;  // at +1 s (m^2)
   double radius_m = 0.25;
@@ -81,11 +80,11 @@ struct OverlayState {
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // camera position (m)
   double head_yaw_W_rad = 0.0;                     // true camera yaw in W (rad)
   double hfov_rad = 80.0 * 3.14159265358979323846 / 180.0;
-  double fov_length_m = 2.0;                       // wedge length (m)
+  double fov_length_m = 2.0;  // wedge length (m)
   double speed_mps = 0.0;
-  std::vector<Eigen::Vector3d> trail_W;            // last 3 s, oldest first (m)
+  std::vector<Eigen::Vector3d> trail_W;  // last 3 s, oldest first (m)
   // planner
-  std::vector<Eigen::Vector3d> chosen_W;           // chosen primitive, sampled (m)
+  std::vector<Eigen::Vector3d> chosen_W;  // chosen primitive, sampled (m)
   Eigen::Vector3d candidates_from_W = Eigen::Vector3d::Zero();
   std::vector<OverlayCandidate> candidates;
   bool has_goal = false;
@@ -107,6 +106,7 @@ struct OverlayState {
   double since_collision_s = -1.0;  // time since the last collision began (s), < 0: none
   double since_crash_s = -1.0;      // time since the last crash began (s), < 0: none
   double flash_s = 0.3;             // flash duration (s)
+  bool legend = true;               // a key to the overlays, bottom right
 };
 
 /// Colours of the overlays (BGR), exposed for tests.
@@ -130,6 +130,10 @@ void DrawScreenOverlays(const OverlayState& s, cv::Mat* bgr);
 /// Both of the above.
 void DrawFrameOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr);
 
+/// Parses "WxH" (e.g. "1280x720") into options->width, height; throws
+/// std::invalid_argument naming the expected form.
+void ParseVideoSize(const std::string& wxh, VideoOptions* options);
+
 /// File name of the still at sim time t: "still_<t with 1 decimal>.png".
 std::string StillFileName(double t_s);
 
@@ -150,7 +154,8 @@ class VideoRecorder {
   /// Called after every physics step (EpisodeOptions::observer). Renders a
   /// frame when sim time passes the next 1/fps tick or a still's time.
   void OnStep(const ClosedLoop& loop, const scenarios::TaskState& task);
-  /// Closes the file; further OnStep calls are ignored.
+  /// Closes the file (written as a hidden temporary, renamed to `path`
+  /// here); further OnStep calls are ignored.
   void Finish();
 
   [[nodiscard]] int FramesWritten() const { return frames_; }
@@ -174,9 +179,10 @@ class VideoRecorder {
   std::unique_ptr<Renderer> renderer_;
   std::unique_ptr<Writer> writer_;
   std::string codec_;
+  std::string tmp_path_;  // the file being written, renamed to opt_.path by Finish
   std::vector<std::string> warnings_;
-  std::int64_t next_tick_ = 0;     // index of the next frame tick
-  size_t next_still_ = 0;          // index into the sorted stills
+  std::int64_t next_tick_ = 0;  // index of the next frame tick
+  size_t next_still_ = 0;       // index into the sorted stills
   std::vector<double> stills_sorted_;
   std::vector<std::string> stills_written_;
   int frames_ = 0;

@@ -117,8 +117,12 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
       }
       return d;
     };
-    for (int k = 0; k < 5; ++k) tracker.Update(t += 0.066, detections(t));
-    b.tracker_ms = 1e-3 * MedianMicros(9, 200, [&](int) { tracker.Update(t += 0.066, detections(t)); });
+    auto step = [&] {
+      t += 0.066;
+      tracker.Update(t, detections(t));
+    };
+    for (int k = 0; k < 5; ++k) step();
+    b.tracker_ms = 1e-3 * MedianMicros(9, 200, [&](int) { step(); });
   }
   // map: one rendered 320x240 street depth frame into the 64^3 map plus the EDF update
   sim::Renderer renderer(sc.world, cam.width, cam.height, 1, cam.near_m, cam.far_m);

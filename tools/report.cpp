@@ -348,7 +348,10 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
     if (script.empty()) {
       log << "report: tools/report_figures.py not found: no figures\n";
     } else {
-      const int rc = RunProgram({"python3", script, dir});
+      // Debian's python3 first (python3-matplotlib belongs to it), then python3 on PATH
+      const bool debian = fs::exists("/usr/bin/python3");
+      int rc = RunProgram({debian ? "/usr/bin/python3" : "python3", script, dir});
+      if (debian && (rc == 3 || rc == 127)) rc = RunProgram({"python3", script, dir});
       if (rc == 127) {
         log << "report: python3 is not installed: no figures (apt-get install python3-matplotlib)\n";
       } else if (rc == 3) {

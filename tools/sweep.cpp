@@ -801,8 +801,14 @@ void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os) {
                 "paradigm", "runs", "failed", "collisions", "moving", "crashes", "speed m/s", "goals");
   os << line;
   for (const Group& g : groups) {
-    const double n = g.ok > 0 ? g.ok : std::numeric_limits<double>::quiet_NaN();
+    const double n = g.ok;
     std::string v = show_variant ? g.variant + std::string(wv - g.variant.size() + 1, ' ') : "";
+    if (g.ok == 0) {
+      std::snprintf(line, sizeof(line), "%-10s %s%-18s %5d %6d %10s %7s %7s %10s %6s\n", g.scenario.c_str(),
+                    v.c_str(), g.paradigm.c_str(), g.runs, g.failed, "-", "-", "-", "-", "-");
+      os << line;
+      continue;
+    }
     std::snprintf(line, sizeof(line), "%-10s %s%-18s %5d %6d %10.2f %7.2f %7.2f %10.2f %6.1f\n",
                   g.scenario.c_str(), v.c_str(), g.paradigm.c_str(), g.runs, g.failed,
                   g.collisions / n, g.moving / n, g.crashes / n, g.speed / n, g.goals / n);

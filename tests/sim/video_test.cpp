@@ -1,16 +1,16 @@
 #include "sim/video.hpp"
 
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <string>
 
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
@@ -24,8 +24,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 // a top-down camera 10 m above the origin: world +x right, +y up in the image
 ViewCamera TopDown(int w = 320, int h = 240) {
-  return LookAtCamera(Eigen::Vector3d(0.0, 0.0, 10.0), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitY(),
-                      w, h, 60.0 * kPi / 180.0);
+  return LookAtCamera(Eigen::Vector3d(0.0, 0.0, 10.0), Eigen::Vector3d::Zero(),
+                      Eigen::Vector3d::UnitY(), w, h, 60.0 * kPi / 180.0);
 }
 
 // the point of the plane z = z_W that pixel (col, row) sees (pixel centre)
@@ -88,7 +88,8 @@ TEST(OverlayTest, FovWedgePixelsLieAlongTheHeadYaw) {
         sy += dv;
         // within half the FOV of the head yaw (plus antialiasing at the edges)
         const double off = std::remainder(std::atan2(dv, du) - yaw, 2.0 * kPi);
-        EXPECT_LE(std::abs(off), 0.5 * s.hfov_rad + 0.15) << "yaw " << yaw << " at " << col << "," << r;
+        EXPECT_LE(std::abs(off), 0.5 * s.hfov_rad + 0.15)
+            << "yaw " << yaw << " at " << col << "," << r;
         EXPECT_GT(du * std::cos(yaw) + dv * std::sin(yaw), 0.0) << "yaw " << yaw;
       }
     }
@@ -124,8 +125,10 @@ TEST(OverlayTest, TrackEllipseIsDrawnAroundThePredictedCentre) {
       const double m = std::sqrt(d.dot(inv * d));  // Mahalanobis radius
       min_m = std::min(min_m, m);
       max_m = std::max(max_m, m);
-      if (m > 1.6 && m < 2.4) ++on_ring;
-      else ++far;
+      if (m > 1.6 && m < 2.4)
+        ++on_ring;
+      else
+        ++far;
     }
   }
   EXPECT_GT(on_ring, 100);
@@ -236,6 +239,21 @@ TEST(VideoTest, StillNamesAndLinks) {
   fs::remove_all(dir.parent_path());
 }
 
+TEST(VideoTest, ParsesVideoSizes) {
+  VideoOptions o;
+  ParseVideoSize("640x360", &o);
+  EXPECT_EQ(o.width, 640);
+  EXPECT_EQ(o.height, 360);
+  for (const char* bad : {"640", "640x", "x360", "640x360x2", "640*360", "wide"}) {
+    try {
+      ParseVideoSize(bad, &o);
+      FAIL() << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("expected WxH, e.g. 1280x720")) << bad;
+    }
+  }
+}
+
 TEST(VideoTest, BadOptionsAreRejectedWithAClearMessage) {
   WorldConfig w;
   w.name = "empty";
@@ -276,15 +294,19 @@ TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   vo.width = 320;
   vo.height = 180;
   vo.path = (dir / "video.mp4").string();
-  vo.stills = {0.5};
+  vo.stills = {5.0, 0.5};  // 5 s is past the end
   VideoRecorder rec(sc.world, vo);
-  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) { rec.OnStep(loop, ts); };
+  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) {
+    rec.OnStep(loop, ts);
+  };
   const sim::RunMetrics filmed = scenarios::RunEpisode(sc, eo);
   rec.Finish();
   EXPECT_EQ(filmed.ToJsonWithoutWallClock(), plain.ToJsonWithoutWallClock());
-  EXPECT_TRUE(rec.Warnings().empty()) << rec.Warnings().front();
+  ASSERT_EQ(rec.Warnings().size(), 1u);  // no H.264 fallback, one still missed
+  EXPECT_EQ(rec.Warnings()[0], "video: no still at 5.0 s: the run ended before");
   EXPECT_EQ(rec.Codec(), "avc1");  // H.264 on this machine
 
+  EXPECT_FALSE(fs::exists(dir / ".video.tmp.mp4"));
   cv::VideoCapture cap(vo.path, cv::CAP_FFMPEG);
   ASSERT_TRUE(cap.isOpened());
   int n = 0;
@@ -314,7 +336,8 @@ TEST(VideoDemo, DISABLED_Arena) {
   const char* dur = std::getenv("DEMO_DUR");
   const char* view = std::getenv("DEMO_VIEW");
   const char* seed = std::getenv("DEMO_SEED");
-  const auto sc = scenarios::LoadScenario(std::getenv("DEMO_SCEN") ? std::getenv("DEMO_SCEN") : "scenarios/arena.yaml");
+  const auto sc = scenarios::LoadScenario(std::getenv("DEMO_SCEN") ? std::getenv("DEMO_SCEN")
+                                                                   : "scenarios/arena.yaml");
   scenarios::EpisodeOptions eo;
   eo.seed = seed ? std::atoi(seed) : 1;
   eo.duration_s = dur ? std::atof(dur) : 10.0;
@@ -322,21 +345,28 @@ TEST(VideoDemo, DISABLED_Arena) {
   VideoOptions vo;
   vo.path = std::string(dir) + "/video.mp4";
   if (view) vo.view = view;
-  for (double t = 1.0; t < eo.duration_s; t += 1.0) vo.stills.push_back(t);
+  if (!std::getenv("DEMO_NOSTILLS"))
+    for (double t = 1.0; t < eo.duration_s; t += 1.0) vo.stills.push_back(t);
   VideoRecorder rec(sc.world, vo);
-  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) { rec.OnStep(loop, ts); };
+  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) {
+    rec.OnStep(loop, ts);
+  };
   const sim::RunMetrics filmed = scenarios::RunEpisode(sc, eo);
   rec.Finish();
-  std::printf("rtf plain %.2f filmed %.2f wall %.2f %.2f frames %d codec %s same %d collisions %d crashes %d\n",
-              plain.real_time_factor, filmed.real_time_factor, plain.wall_time_s, filmed.wall_time_s,
-              rec.FramesWritten(), rec.Codec().c_str(),
-              int(filmed.ToJsonWithoutWallClock() == plain.ToJsonWithoutWallClock()), plain.collisions, plain.crashes);
+  std::printf(
+      "rtf plain %.2f filmed %.2f wall %.2f %.2f frames %d codec %s same %d collisions %d crashes "
+      "%d\n",
+      plain.real_time_factor, filmed.real_time_factor, plain.wall_time_s, filmed.wall_time_s,
+      rec.FramesWritten(), rec.Codec().c_str(),
+      int(filmed.ToJsonWithoutWallClock() == plain.ToJsonWithoutWallClock()), plain.collisions,
+      plain.crashes);
 }
 }  // namespace
 }  // namespace asaa::sim
 
 #include <chrono>
 #include <opencv2/imgproc.hpp>
+
 #include "sim/renderer.hpp"
 namespace asaa::sim {
 namespace {
@@ -345,7 +375,8 @@ TEST(VideoDemo, DISABLED_Timing) {
   const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
   Renderer r0(sc.world, 320, 240, 1);
   Renderer r(sc.world, 1280, 720, 1, 0.1, 300.0);
-  const ViewCamera v = LookAtCamera(Eigen::Vector3d(-5, -5, 6), Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 1280, 720, 1.2);
+  const ViewCamera v = LookAtCamera(Eigen::Vector3d(-5, -5, 6), Eigen::Vector3d::Zero(),
+                                    Eigen::Vector3d::UnitZ(), 1280, 720, 1.2);
   std::vector<uint8_t> rgb;
   auto now = [] { return std::chrono::steady_clock::now(); };
   auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
@@ -353,22 +384,41 @@ TEST(VideoDemo, DISABLED_Timing) {
   for (int i = 0; i < 20; ++i) r.RenderColor(v.T_WC, v.K, &rgb);
   auto t1 = now();
   cv::Mat frame;
-  for (int i = 0; i < 20; ++i) cv::cvtColor(cv::Mat(720, 1280, CV_8UC3, rgb.data()), frame, cv::COLOR_RGB2BGR);
+  for (int i = 0; i < 20; ++i)
+    cv::cvtColor(cv::Mat(720, 1280, CV_8UC3, rgb.data()), frame, cv::COLOR_RGB2BGR);
   auto t2 = now();
   OverlayState s = RobotAt(Eigen::Vector3d(0, 0, 1.2), 0.5);
-  for (int i = 0; i < 16; ++i) { s.sud_values.push_back(0.5); s.sud_dirs_rad.push_back(i * kPi / 8); }
+  for (int i = 0; i < 16; ++i) {
+    s.sud_values.push_back(0.5);
+    s.sud_dirs_rad.push_back(i * kPi / 8);
+  }
   s.sud_step_rad = kPi / 8;
-  for (int i = 0; i < 60; ++i) s.candidates.push_back({Eigen::Vector3d(std::cos(i * 0.05), std::sin(i * 0.05), 1.2), OverlayCandidate::Status::kUnsafe});
-  for (int i = 0; i < 4; ++i) { OverlayTrack t; t.p_now_W = Eigen::Vector3d(i, 1, 0.8); t.p_next_W = t.p_now_W; t.cov_next = Eigen::Matrix2d::Identity(); s.tracks.push_back(t);}
-  s.depth_width = 320; s.depth_height = 240; s.depth_m.assign(320 * 240, 3.0f);
+  for (int i = 0; i < 60; ++i)
+    s.candidates.push_back({Eigen::Vector3d(std::cos(i * 0.05), std::sin(i * 0.05), 1.2),
+                            OverlayCandidate::Status::kUnsafe});
+  for (int i = 0; i < 4; ++i) {
+    OverlayTrack t;
+    t.p_now_W = Eigen::Vector3d(i, 1, 0.8);
+    t.p_next_W = t.p_now_W;
+    t.cov_next = Eigen::Matrix2d::Identity();
+    s.tracks.push_back(t);
+  }
+  s.depth_width = 320;
+  s.depth_height = 240;
+  s.depth_m.assign(320 * 240, 3.0f);
   cv::Mat f2;
-  for (int i = 0; i < 20; ++i) { f2 = frame.clone(); DrawFrameOverlays(s, v, &f2); }
+  for (int i = 0; i < 20; ++i) {
+    f2 = frame.clone();
+    DrawFrameOverlays(s, v, &f2);
+  }
   auto t3 = now();
-  cv::VideoWriter w("/tmp/timing.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'), 30, cv::Size(1280, 720));
+  cv::VideoWriter w("/tmp/timing.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
+                    30, cv::Size(1280, 720));
   for (int i = 0; i < 20; ++i) w.write(f2);
   w.release();
   auto t4 = now();
-  std::printf("render %.1f ms  cvt %.1f  overlays %.1f  encode %.1f\n", ms(t0, t1) / 20, ms(t1, t2) / 20, ms(t2, t3) / 20, ms(t3, t4) / 20);
+  std::printf("render %.1f ms  cvt %.1f  overlays %.1f  encode %.1f\n", ms(t0, t1) / 20,
+              ms(t1, t2) / 20, ms(t2, t3) / 20, ms(t3, t4) / 20);
 }
 }  // namespace
 }  // namespace asaa::sim

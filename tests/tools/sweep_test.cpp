@@ -108,9 +108,9 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   const std::string reference = Slurp(full + "/summary.csv");
   ASSERT_FALSE(reference.empty());
   EXPECT_EQ(std::count(reference.begin(), reference.end(), '\n'), 5);  // header + 4 runs
-  EXPECT_THAT(reference, HasSubstr("\ntiny__asaa__base__s1,base,street,asaa,1,"));
+  EXPECT_THAT(reference, HasSubstr("\nstreet__asaa__base__s1,base,street,asaa,1,"));
   EXPECT_THAT(reference, testing::Not(HasSubstr("wall_time_s")));
-  EXPECT_THAT(Slurp(full + "/wall_clock.csv"), HasSubstr("tiny__yaw_velocity__base__s2,"));
+  EXPECT_THAT(Slurp(full + "/wall_clock.csv"), HasSubstr("street__yaw_velocity__base__s2,"));
 
   // one run at a time; SIGKILL the whole process group once a run has finished
   const pid_t pid = Start({"sweep", exp, "--jobs", "1", "--out", killed}, Root() + "/killed.log");
@@ -133,8 +133,8 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   EXPECT_THAT(out, HasSubstr("already finished"));
   EXPECT_EQ(Slurp(killed + "/summary.csv"), reference);
   const std::vector<std::string> folders = RunFolders(killed);
-  EXPECT_EQ(folders, (std::vector<std::string>{"tiny__asaa__base__s1", "tiny__asaa__base__s2",
-                                               "tiny__yaw_velocity__base__s1", "tiny__yaw_velocity__base__s2"}));
+  EXPECT_EQ(folders, (std::vector<std::string>{"street__asaa__base__s1", "street__asaa__base__s2",
+                                               "street__yaw_velocity__base__s1", "street__yaw_velocity__base__s2"}));
 
   // a second resume runs nothing and changes nothing
   ASSERT_EQ(Run({"sweep", exp, "--out", killed, "--resume"}, &out), 0) << out;
@@ -154,7 +154,7 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   // the report over the sweep
   ASSERT_EQ(Run({"report", full}, &out), 0) << out;
   const std::string md = Slurp(full + "/summary.md");
-  EXPECT_THAT(md, HasSubstr("## tiny"));
+  EXPECT_THAT(md, HasSubstr("## street"));
   EXPECT_THAT(md, HasSubstr("Change against `yaw_velocity`"));
 }
 
@@ -184,14 +184,21 @@ TEST(Sweep, AbortingRunIsRecordedAndTheRestComplete) {
     }
   }
   // the run folder holds the child's stderr and the record
-  const auto m = sim::ParseFlatJson(Slurp(dir + "/runs/faults__asaa__abort__s1/metrics.json"));
+  const auto m = sim::ParseFlatJson(Slurp(dir + "/runs/street__asaa__abort__s1/metrics.json"));
   EXPECT_EQ(m.at("status"), "failed");
-  EXPECT_TRUE(fs::exists(dir + "/runs/faults__asaa__abort__s1/stderr.txt"));
+  EXPECT_TRUE(fs::exists(dir + "/runs/street__asaa__abort__s1/stderr.txt"));
 }
 
 TEST(Regress, PassesOnItsBaselineFailsOnABetterOne) {
-  // collisions are made to happen: start the robot on the ground, no tolerance
-  const std::string exp = TinyExperiment("reg", R"(regress: {abs_tolerance: 0, rel_tolerance: 0}
+  // collisions are made to happen (start beside a pole), and no tolerance
+  const std::string exp = Root() + "/reg.yaml";
+  Write(exp, R"(name: reg
+scenarios:
+  - file: scenarios/street.yaml
+    seeds: [1]
+    sets: ["task.timeout_s=1.5", "task.start_W=[6.0, 3.25, 1.5]"]
+paradigms: [asaa, yaw_velocity]
+regress: {abs_tolerance: 0, rel_tolerance: 0}
 )");
   const std::string dir = Root() + "/regress", baseline = Root() + "/reg-baseline.json";
   fs::remove_all(dir);
@@ -206,33 +213,26 @@ TEST(Regress, PassesOnItsBaselineFailsOnABetterOne) {
   ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("regress: passed"));
 
-  // a baseline that claims one failed run fewer... is impossible; claim fewer runs instead of
-  // fewer events when the tiny runs have none: edit every count of the asaa group down
-  std::map<std::string, std::string> flat = sim::ParseFlatJson(text);
+  // the baseline edited to one collision fewer than the code makes
   std::string edited = "{\n  \"experiment\": \"reg\"";
   bool lowered = false;
-  for (const auto& [k, v] : flat) {
+  for (const auto& [k, v] : sim::ParseFlatJson(text)) {
     if (k == "experiment") continue;
     std::string value = v;
-    if (k.find("/collisions") != std::string::npos && std::stod(v) > 0) {
+    if (k == "street/asaa/collisions") {
+      ASSERT_GT(std::stod(v), 0.0) << "the pole should be hit";
       value = std::to_string(static_cast<int>(std::stod(v)) - 1);
       lowered = true;
     }
     edited += ",\n  \"" + k + "\": " + value;
   }
   edited += "\n}\n";
-  if (!lowered) {
-    // no collision in these short runs: a baseline run count that cannot match is the edit
-    edited = text;
-    const std::size_t k = edited.find("\"street/asaa/runs\": 2");
-    ASSERT_NE(k, std::string::npos);
-    edited.replace(k, 21, "\"street/asaa/runs\": 3");
-  }
+  ASSERT_TRUE(lowered);
   const std::string better = Root() + "/reg-better.json";
   Write(better, edited);
   ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", better}, &out), 1) << out;
-  EXPECT_THAT(out, HasSubstr("regress: FAILED"));
-  EXPECT_THAT(out, HasSubstr(lowered ? "REGRESSION" : "CHANGED"));
+  EXPECT_THAT(out, HasSubstr("regress: FAILED: 1 regressions"));
+  EXPECT_THAT(out, testing::MatchesRegex("(.|\n)*street/asaa +collisions +[0-9]+ +[0-9]+ +[0-9]+ +REGRESSION(.|\n)*"));
 }
 
 TEST(Sweep, MalformedExperimentFailsBeforeRunning) {

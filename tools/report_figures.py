@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Figures of a sweep report: bar charts with 95% bootstrap error bars, like
+the paper's Figs. pedestrian_street, 201world and sim_velocity.
+
+Usage: python3 tools/report_figures.py DIR
+
+Reads DIR/figures/stats.csv (written by `asaa report`: scenario, variant,
+paradigm, metric, label, mean, lo, hi, n) and writes, per scenario (and
+variant), DIR/figures/<scenario>[__<variant>].png: collisions, collisions
+while moving, crashes and mean speed per paradigm. The statistics are
+computed once, in C++ (tools/stats.cpp); this script only draws.
+
+Exit codes: 0 done, 2 bad input, 3 matplotlib missing (Debian:
+python3-matplotlib).
+"""
+
+import csv
+import math
+import os
+import sys
+
+METRICS = ["collisions", "collisions_moving", "crashes", "mean_speed_mps"]
+PARADIGM_ORDER = ["asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"]
+COLOURS = {
+    "asaa": "#1b9e77",
+    "rotating_velocity": "#7570b3",
+    "yaw_planned": "#d95f02",
+    "yaw_velocity": "#666666",
+}
+
+
+def number(text):
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        return math.nan
+    return v if math.isfinite(v) else math.nan
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: report_figures.py DIR", file=sys.stderr)
+        return 2
+    out_dir = os.path.join(argv[1], "figures")
+    stats_path = os.path.join(out_dir, "stats.csv")
+    try:
+        with open(stats_path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        print(f"report_figures: {stats_path}: {e.strerror}", file=sys.stderr)
+        return 2
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("report_figures: matplotlib is not installed (apt-get install python3-matplotlib)",
+              file=sys.stderr)
+        return 3
+
+    # (scenario, variant) -> metric -> paradigm -> (mean, lo, hi, label)
+    panels = {}
+    order = []
+    variants = set()
+    for r in rows:
+        key = (r["scenario"], r["variant"])
+        variants.add(r["variant"])
+        if key not in panels:
+            panels[key] = {}
+            order.append(key)
+        panels[key].setdefault(r["metric"], {})[r["paradigm"]] = (
+            number(r["mean"]), number(r["lo"]), number(r["hi"]), r["label"])
+
+    for scenario, variant in order:
+        data = panels[(scenario, variant)]
+        paradigms = sorted({p for m in data.values() for p in m},
+                           key=lambda p: (PARADIGM_ORDER.index(p) if p in PARADIGM_ORDER else 99, p))
+        fig, axes = plt.subplots(1, len(METRICS), figsize=(3.2 * len(METRICS), 3.4))
+        for ax, metric in zip(axes, METRICS):
+            cells = data.get(metric, {})
+            means, err_lo, err_hi, label = [], [], [], metric
+            for p in paradigms:
+                mean, lo, hi, label = cells.get(p, (math.nan, math.nan, math.nan, metric))
+                means.append(0.0 if math.isnan(mean) else mean)
+                err_lo.append(0.0 if math.isnan(lo) else max(0.0, mean - lo))
+                err_hi.append(0.0 if math.isnan(hi) else max(0.0, hi - mean))
+            x = range(len(paradigms))
+            ax.bar(x, means, yerr=[err_lo, err_hi], capsize=4,
+                   color=[COLOURS.get(p, "#999999") for p in paradigms], edgecolor="black", linewidth=0.5)
+            ax.set_xticks(list(x))
+            ax.set_xticklabels([p.replace("_", "\n") for p in paradigms], fontsize=8)
+            ax.set_title(label + (" per run" if metric != "mean_speed_mps" else ""), fontsize=9)
+            ax.set_ylim(bottom=0.0)
+            ax.grid(axis="y", alpha=0.3)
+        title = scenario if len(variants) <= 1 else f"{scenario}, {variant}"
+        fig.suptitle(f"{title}: mean and 95% bootstrap interval", fontsize=10)
+        fig.tight_layout()
+        name = scenario if len(variants) <= 1 else f"{scenario}__{variant}"
+        name = "".join(c if c.isalnum() or c in "_-.=," else "_" for c in name)
+        tmp = os.path.join(out_dir, f".{name}.tmp.png")
+        fig.savefig(tmp, dpi=110)
+        plt.close(fig)
+        os.replace(tmp, os.path.join(out_dir, name + ".png"))  # atomic, like every output
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
