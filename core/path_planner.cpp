@@ -189,27 +189,35 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
     double angle;
   };
   std::vector<Raw> raw;
-  raw.reserve(static_cast<size_t>(ny * ne));
-  for (int e = 0; e < ne; ++e) {
-    const double dz = P.elevation_offsets_m[e];
-    for (int i = 0; i < ny; ++i) {
-      const double yaw = ny == 1 ? 0.0 : -P.theta_val_rad + 2.0 * P.theta_val_rad * i / (ny - 1);
-      const Eigen::Vector3d u = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * u1;
-      const bool direct = std::abs(yaw) < 1e-12 && dz == 0.0;
-      const double len = direct ? std::min(d_goal, P.l_vis_m) : P.l_vis_m;
-      Eigen::Vector3d l2 = len * u + Eigen::Vector3d(0.0, 0.0, dz);
-      const double n = l2.norm();
-      if (n > P.l_vis_m) l2 *= P.l_vis_m / n;  // |l2| <= l_vis
-      if (l2.norm() < 1e-9) l2 = 1e-9 * u;
-      Raw r;
-      r.l2 = l2;
-      r.yaw = yaw;
-      r.angle = AngleBetween(u1, l2);
-      // no change cost once at the goal: an overshoot must be able to turn back
-      const double change =
-          (last_dir_W_ && !result.goal_reached) ? AngleBetween(*last_dir_W_, l2) : 0.0;
-      r.cost = P.k_goal * r.angle * r.angle + P.k_change * change * change;
-      raw.push_back(r);
+  raw.reserve(static_cast<size_t>(2 * ny * ne));
+  // near the goal a second ring at the goal's distance, tried first at equal
+  // cost, so that the robot can end beside a goal it cannot end exactly at
+  std::vector<double> ring_lengths;
+  if (d_goal < P.l_vis_m && d_goal > P.goal_tolerance_m) ring_lengths.push_back(d_goal);
+  ring_lengths.push_back(P.l_vis_m);
+  for (const double ring : ring_lengths) {
+    for (int e = 0; e < ne; ++e) {
+      const double dz = P.elevation_offsets_m[e];
+      for (int i = 0; i < ny; ++i) {
+        const double yaw = ny == 1 ? 0.0 : -P.theta_val_rad + 2.0 * P.theta_val_rad * i / (ny - 1);
+        const Eigen::Vector3d u = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * u1;
+        const bool direct = std::abs(yaw) < 1e-12 && dz == 0.0;
+        if (direct && ring < P.l_vis_m) continue;  // the direct candidate of the outer ring ends at the goal
+        const double len = direct ? std::min(d_goal, P.l_vis_m) : ring;
+        Eigen::Vector3d l2 = len * u + Eigen::Vector3d(0.0, 0.0, dz);
+        const double n = l2.norm();
+        if (n > P.l_vis_m) l2 *= P.l_vis_m / n;  // |l2| <= l_vis
+        if (l2.norm() < 1e-9) l2 = 1e-9 * u;
+        Raw r;
+        r.l2 = l2;
+        r.yaw = yaw;
+        r.angle = AngleBetween(u1, l2);
+        // no change cost once at the goal: an overshoot must be able to turn back
+        const double change =
+            (last_dir_W_ && !result.goal_reached) ? AngleBetween(*last_dir_W_, l2) : 0.0;
+        r.cost = P.k_goal * r.angle * r.angle + P.k_change * change * change;
+        raw.push_back(r);
+      }
     }
   }
   std::vector<int> order(raw.size());

@@ -25,7 +25,9 @@ struct PlannerParams {
   std::vector<double> elevation_offsets_m = {0.0, 0.4, -0.4};  // end height offsets (m)
   double speed_mps = 1.5;           // cruise speed: end velocity and duration estimate (m/s)
   double min_duration_s = 1.0;      // shortest primitive; short hops need it for the body-rate limit (s)
-  bool end_velocity_toward_goal = true;  // end velocity toward the goal (else along the candidate) (-)
+  // end velocity toward the goal (the authors' code) or along the candidate (default: with
+  // theta_val = 2/3 pi, a goal-directed end velocity bends sideways candidates into walls)
+  bool end_velocity_toward_goal = false;
   double d_min_static_m = 0.5;      // static D_min, eq:collision free_discrete (m)
   double d_min_dynamic = 0.65;      // squared Mahalanobis threshold, eq:MDistance (-)
   double check_dt_s = 0.05;         // sampling interval of the check (s)

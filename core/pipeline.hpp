@@ -43,18 +43,11 @@ bool UsesServo(Paradigm p);
 /// True when the gaze target comes from the multi-objective planner.
 bool UsesMultiObjective(Paradigm p);
 
-/// Rates of the robot-side loops (Hz). Sensor rates live with the sensors.
+/// Rates of the robot-side loops (Hz); scenario files set them in `rates`.
 struct RobotRates {
   double planner_hz = 20.0;   // path planning (DESIGN)
   double control_hz = 250.0;  // position/attitude/rate cascade
   double servo_hz = 100.0;    // head servo PID
-
-  template <typename Archive>
-  void Serialize(Archive* a) {
-    a->Visit("planner_hz", &planner_hz, Check().In(1.0, 200.0));
-    a->Visit("control_hz", &control_hz, Check().In(50.0, 2000.0));
-    a->Visit("servo_hz", &servo_hz, Check().In(10.0, 2000.0));
-  }
 };
 
 /// Everything the robot stack is configured with, shared by all paradigms

@@ -8,7 +8,7 @@ task:
   type: arena
   start_W: [-2.0, -2.0, 1.2]
   start_yaw_deg: 45
-  goal_W: [2.0, 2.0, 1.2]
+  goal_W: [2.2, -2.0, 1.2]
   capture_radius_m: 0.6
   goal_changes: 25
   arena_centre_W: [0.0, 0.0]

@@ -69,6 +69,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   LoadedScenario out;
   out.path = path;
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
+  out.config.ApplyRates();
   out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets);
   out.resolved_yaml = config::DumpYaml(out.config) + "---\n" + config::DumpYaml(out.world);
   return out;

@@ -53,6 +53,37 @@ struct TaskConfig {
   }
 };
 
+/// Every rate and delay of the loop, in one place (paper Sec. IV-B and V-B
+/// values as defaults). ApplyRates() copies them into the module parameters.
+struct RatesConfig {
+  double physics_hz = 1000.0;         // fixed physics step (Hz)
+  double camera_hz = 30.0;            // depth frames (Sec. IV-B)
+  double image_delay_s = 0.03;        // capture to driver stamp (s)
+  double detector_hz = 15.0;          // detector output rate (Hz)
+  double detector_latency_s = 0.18;   // capture to detections (s, Sec. V-B)
+  double pose_hz = 100.0;             // body pose estimate (Sec. IV-B)
+  double autopilot_hz = 500.0;        // the flight controller's own state estimate (Hz)
+  double encoder_hz = 50.0;           // head angle (Sec. IV-B)
+  double planner_hz = 20.0;           // path planning (Hz)
+  double control_hz = 250.0;          // position/attitude/rate cascade (Hz)
+  double servo_hz = 100.0;            // head servo PID (Hz)
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("physics_hz", &physics_hz, Check().In(100.0, 100000.0));
+    a->Visit("camera_hz", &camera_hz, Check().In(1.0, 1000.0));
+    a->Visit("image_delay_s", &image_delay_s, Check().In(0.0, 1.0));
+    a->Visit("detector_hz", &detector_hz, Check().In(0.1, 1000.0));
+    a->Visit("detector_latency_s", &detector_latency_s, Check().In(0.0, 5.0));
+    a->Visit("pose_hz", &pose_hz, Check().In(1.0, 10000.0));
+    a->Visit("autopilot_hz", &autopilot_hz, Check().In(10.0, 10000.0));
+    a->Visit("encoder_hz", &encoder_hz, Check().In(1.0, 10000.0));
+    a->Visit("planner_hz", &planner_hz, Check().In(1.0, 200.0));
+    a->Visit("control_hz", &control_hz, Check().In(50.0, 2000.0));
+    a->Visit("servo_hz", &servo_hz, Check().In(10.0, 2000.0));
+  }
+};
+
 /// Fault injection, for testing how sweeps record failed runs.
 struct DebugConfig {
   std::string fault = "none";  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite)
@@ -70,6 +101,7 @@ struct DebugConfig {
 struct ScenarioConfig {
   std::string world;
   TaskConfig task;
+  RatesConfig rates;
   core::PipelineParams robot;
   sim::SensorParams sensors;
   sim::PhysicsParams physics;
@@ -77,7 +109,24 @@ struct ScenarioConfig {
   DebugConfig debug;
 
   ScenarioConfig() {
-    robot.time_sync.image_delay_s = sensors.camera.capture_delay_s;  // the robot's calibrated T_delay
+    ApplyRates();
+    // the robot's own calibration of T_delay (Sec. IV-B), measured equal to the truth
+    robot.time_sync.image_delay_s = rates.image_delay_s;
+  }
+
+  /// Copies `rates` into the sensor, physics and robot parameters.
+  void ApplyRates() {
+    physics.dt_s = 1.0 / rates.physics_hz;
+    sensors.camera.rate_hz = rates.camera_hz;
+    sensors.camera.capture_delay_s = rates.image_delay_s;
+    sensors.detector.rate_hz = rates.detector_hz;
+    sensors.detector.latency_s = rates.detector_latency_s;
+    sensors.pose.rate_hz = rates.pose_hz;
+    sensors.pose.autopilot_rate_hz = rates.autopilot_hz;
+    sensors.encoder.rate_hz = rates.encoder_hz;
+    robot.rates.planner_hz = rates.planner_hz;
+    robot.rates.control_hz = rates.control_hz;
+    robot.rates.servo_hz = rates.servo_hz;
   }
 
   template <typename Archive>
@@ -85,7 +134,7 @@ struct ScenarioConfig {
     a->Visit("world", &world, Check().Required());
     a->Visit("task", &task, Check().Required());
     a->Visit("paradigm", &robot.paradigm, Check().OneOf(core::ParadigmNames()));
-    a->Visit("rates", &robot.rates);
+    a->Visit("rates", &rates);
     a->Visit("sud", &robot.sud);
     a->Visit("gaze", &robot.gaze);
     a->Visit("gaze_rate_max_rad_s", &robot.gaze_rate_max_rad_s, Check().Positive());

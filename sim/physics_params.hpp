@@ -1,4 +1,5 @@
 #pragma once
+// The physics step dt_s is set from `rates.physics_hz` (scenario files).
 // Parameters of the world's physics: integration step, contact response,
 // crash thresholds and the pedestrians' social force model.
 
@@ -49,7 +50,6 @@ struct PhysicsParams {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("dt_s", &dt_s, Check().In(1e-5, 0.01));
     a->Visit("gravity_mps2", &gravity_mps2, Check().In(0.0, 100.0));
     a->Visit("contact_stiffness_Npm", &contact_stiffness_Npm, Check().Positive());
     a->Visit("contact_damping_Nspm", &contact_damping_Nspm, Check().NonNegative());

@@ -1,4 +1,7 @@
 #pragma once
+// Rates and delays (rate_hz, capture_delay_s, latency_s, autopilot_rate_hz)
+// are not read from these sections: scenario files set them in one place,
+// the `rates` section (scenarios/scenario_config.hpp).
 // Parameters of the simulated sensors: camera, stereo depth model, detector,
 // pose and encoder streams (paper Sec. IV-A, IV-B, V-B).
 
@@ -24,8 +27,6 @@ struct CameraParams {
     a->Visit("width", &width, Check().In(8, 4096));
     a->Visit("height", &height, Check().In(8, 4096));
     a->Visit("fov_deg", &fov_deg, Check().In(10.0, 170.0));
-    a->Visit("rate_hz", &rate_hz, Check().In(0.1, 1000.0));
-    a->Visit("capture_delay_s", &capture_delay_s, Check().In(0.0, 1.0));
     a->Visit("near_m", &near_m, Check().In(0.001, 10.0));
     a->Visit("far_m", &far_m, Check().In(1.0, 10000.0));
     a->Visit("render_threads", &render_threads, Check().In(0, 64));
@@ -93,8 +94,6 @@ struct DetectorParams {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("enabled", &enabled);
-    a->Visit("rate_hz", &rate_hz, Check().In(0.1, 1000.0));
-    a->Visit("latency_s", &latency_s, Check().In(0.0, 10.0));
     a->Visit("min_visible_px", &min_visible_px, Check().In(1, 1000000));
     a->Visit("jitter_px", &jitter_px, Check().In(0.0, 100.0));
     a->Visit("miss_prob_near", &miss_prob_near, Check().In(0.0, 1.0));
@@ -114,10 +113,8 @@ struct PoseSensorParams {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("rate_hz", &rate_hz, Check().In(0.1, 10000.0));
     a->Visit("position_sigma_m", &position_sigma_m, Check().In(0.0, 10.0));
     a->Visit("yaw_sigma_rad", &yaw_sigma_rad, Check().In(0.0, 3.0));
-    a->Visit("autopilot_rate_hz", &autopilot_rate_hz, Check().In(0.1, 10000.0));
   }
 };
 
@@ -127,7 +124,6 @@ struct EncoderParams {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("rate_hz", &rate_hz, Check().In(0.1, 10000.0));
     a->Visit("resolution_deg", &resolution_deg, Check().In(0.0, 10.0));
   }
 };

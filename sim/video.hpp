@@ -7,14 +7,16 @@
 // stills on request. The recorder only reads the loop's state: recording
 // changes no metric.
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <cstdint>
 #include <deque>
 #include <memory>
-#include <opencv2/core.hpp>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
 
 #include "core/messages.hpp"
 #include "sim/world_config.hpp"

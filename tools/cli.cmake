@@ -6,9 +6,13 @@ add_executable(asaa
   ${CMAKE_CURRENT_LIST_DIR}/cmd_config.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_run.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_bench.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/run_output.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/run_output.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/cmd_sweep.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/cmd_report.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/cmd_regress.cpp)
 target_include_directories(asaa PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa PRIVATE asaa_scenarios asaa_config CLI11::CLI11)
+target_link_libraries(asaa PRIVATE asaa_tools)  # sweep, merge, report, regress (tools/sweep.cmake)
 target_compile_definitions(asaa PRIVATE ASAA_GIT_REVISION="${ASAA_GIT_REVISION}")
 set_target_properties(asaa PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 asaa_target_defaults(asaa)

@@ -1,6 +1,7 @@
 // `asaa run SCENARIO.yaml --paradigm P --seed N --out DIR [--set k=v ...]`:
 // one episode, a one-screen summary, DIR/metrics.json.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -54,6 +55,7 @@ void AddRunCommand(CLI::App& app) {
     std::string out;
     std::vector<std::string> sets;
     double duration_s = 0.0;
+    std::string trace;
     bool quiet = false;
   };
   auto opt = std::make_shared<Options>();
@@ -65,6 +67,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--set", opt->sets, "Override a parameter: key.path=value (repeatable)");
   cmd->add_option("--duration", opt->duration_s, "Stop after this much sim time (s); 0: the task's end")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--trace", opt->trace, "Write a CSV of the flight (10 Hz: time, position, velocity, yaw, head, goal, path flag) to this file");
   cmd->add_flag("--quiet", opt->quiet, "Print nothing but errors");
   cmd->callback([opt] {
     const scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
@@ -72,7 +75,28 @@ void AddRunCommand(CLI::App& app) {
     eo.paradigm = opt->paradigm;
     eo.seed = opt->seed;
     eo.duration_s = opt->duration_s;
+    std::string trace = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,head_rad,goal_x_m,goal_y_m,has_path,collision,crash,rejected_static,rejected_dynamic,rejected_outside,rejected_infeasible,rejected_altitude\n";
+    if (!opt->trace.empty()) {
+      eo.observer = [&trace](const sim::ClosedLoop& loop, const scenarios::TaskState& ts) {
+        if (loop.StepIndex() % 100 != 0 && !ts.collision_now && !ts.crash_now) return;
+        const sim::QuadState& q = loop.world().Quad();
+        const Eigen::Vector3d x = q.q_WB * Eigen::Vector3d::UnitX();
+        int rejected[6] = {0, 0, 0, 0, 0, 0};
+        for (const core::PlanCandidate& c : loop.robot().debug().last_plan.candidates) {
+          if (c.checked && !c.safe && c.reason >= 1 && c.reason <= 5) ++rejected[c.reason];
+        }
+        char line[320];
+        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d\n",
+                      loop.Time(), q.p_WB.x(), q.p_WB.y(), q.p_WB.z(), q.v_WB.x(), q.v_WB.y(),
+                      q.v_WB.z(), std::atan2(x.y(), x.x()), q.head_angle_rad, ts.goal_W.x(),
+                      ts.goal_W.y(), loop.robot().debug().has_path ? 1 : 0, ts.collision_now ? 1 : 0,
+                      ts.crash_now ? 1 : 0, rejected[1], rejected[2], rejected[3], rejected[4],
+                      rejected[5]);
+        trace += line;
+      };
+    }
     const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
+    if (!opt->trace.empty()) sim::WriteFileAtomic(opt->trace, trace);
     if (!opt->out.empty()) WriteRunOutput(opt->out, sc, m);
     if (!opt->quiet) PrintRunSummary(m, std::cout);
   });

@@ -17,4 +17,13 @@ void AddRunCommand(CLI::App& app);
 /// `asaa bench [--json FILE]`.
 void AddBenchCommand(CLI::App& app);
 
+/// `asaa sweep EXPERIMENT.yaml --jobs N --out DIR [--resume] [--shard K/N]`.
+void AddSweepCommand(CLI::App& app);
+/// `asaa merge --out DIR SHARD_DIR...` (joins `sweep --shard` outputs).
+void AddMergeCommand(CLI::App& app);
+/// `asaa report DIR` (summary.md with bootstrap intervals, figures/*.png).
+void AddReportCommand(CLI::App& app);
+/// `asaa regress EXPERIMENT.yaml [--baseline F] [--update-baseline]` (exit 1: regression).
+void AddRegressCommand(CLI::App& app);
+
 }  // namespace asaa::tools

@@ -4,6 +4,7 @@
 
 #include "scenarios/episode.hpp"
 #include "sim/world_config.hpp"
+#include "tools/sweep.hpp"
 
 namespace asaa::tools {
 
@@ -15,6 +16,10 @@ const std::vector<ConfigKind>& ConfigKinds() {
           "scenario", [](const std::string& path, const ConfigSets& sets) {
             return scenarios::LoadScenario(path, sets).config;
           }),
+      // an experiment is checked with every scenario x variant it plans (overrides included)
+      MakeConfigKind<ExperimentConfig>("experiment", [](const std::string& path, const ConfigSets& sets) {
+        return PlanSweep(LoadExperiment(path, sets), path).experiment;
+      }),
       // scenario / experiment: added by their owners, one line each
   };
   return kinds;

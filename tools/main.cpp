@@ -21,6 +21,10 @@ int main(int argc, char** argv) {
   asaa::tools::AddConfigCommand(app);
   asaa::tools::AddRunCommand(app);
   asaa::tools::AddBenchCommand(app);
+  asaa::tools::AddSweepCommand(app);
+  asaa::tools::AddMergeCommand(app);
+  asaa::tools::AddReportCommand(app);
+  asaa::tools::AddRegressCommand(app);
   try {
     app.parse(argc, argv);  // subcommand callbacks run inside parse
   } catch (const CLI::ParseError& e) {

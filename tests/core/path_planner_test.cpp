@@ -173,8 +173,17 @@ TEST(PathPlanner, PedestrianCrossingKeepsMahalanobisAboveThreshold) {
   }
 }
 
+std::string Reasons(const PlanResult& r) {
+  std::string s;
+  for (const auto& c : r.candidates) s += std::to_string(c.reason);
+  return s;
+}
+
 TEST(PathPlanner, BoxedInAheadWithPedestrianPicksPosterolateral) {
   PlannerParams P;
+  // the authors' variant: from hover, an end velocity toward the goal gets away faster
+  // than eq:Sigma grows; with the default (along the candidate) this scene has no path
+  P.end_velocity_toward_goal = true;
   PathPlanner planner(P);
   BoxWorld world;
   world.Add(Eigen::Vector3d(1.0, -4.0, 0.0), Eigen::Vector3d(1.3, 4.0, 4.0));   // ahead
@@ -192,6 +201,9 @@ TEST(PathPlanner, BoxedInAheadWithPedestrianPicksPosterolateral) {
 
 TEST(PathPlanner, EscapesFromInsideDminByTheNonDecreasingRule) {
   PlannerParams P;
+  // the authors' variant: from hover, an end velocity toward the goal gets away faster
+  // than eq:Sigma grows; with the default (along the candidate) this scene has no path
+  P.end_velocity_toward_goal = true;
   PathPlanner planner(P);
   BoxWorld world;
   const Eigen::Vector3d p(0, 0, 1.5), goal(10, 0, 1.5);
@@ -200,7 +212,7 @@ TEST(PathPlanner, EscapesFromInsideDminByTheNonDecreasingRule) {
       Pedestrian(Eigen::Vector3d(0.45, 0, 0), Eigen::Vector3d::Zero(), 0.0)};
   ASSERT_LT(SquaredMahalanobisToCylinder(peds[0], p, 0.0), P.d_min_dynamic);
   const PlanResult r = planner.Plan(0.0, Hover(p), goal, world, peds);
-  ASSERT_TRUE(r.has_path);
+  ASSERT_TRUE(r.has_path) << Reasons(r);
   EXPECT_EQ(r.candidates[0].reason, kPlanDynamic);
   // the chosen primitive starts inside the threshold and never gets closer there
   const auto s = Samples(r, P.check_dt_s);

@@ -1,16 +1,14 @@
 #include "sim/video.hpp"
 
-#include <gmock/gmock.h>
-#include <gtest/gtest.h>
-
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
-#include <string>
 
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
@@ -278,6 +276,53 @@ TEST(VideoTest, BadOptionsAreRejectedWithAClearMessage) {
   EXPECT_ANY_THROW(VideoRecorder(w, o));
 }
 
+// the chase camera looks down at the robot from behind and above, and follows it
+TEST(VideoTest, ChaseViewKeepsTheRobotInTheMiddleAndFollowsItSmoothly) {
+  WorldConfig w;
+  w.name = "empty";
+  VideoOptions o;  // no file, no stills: nothing is opened or rendered
+  VideoRecorder rec(w, o);
+  OverlayState s = RobotAt(Eigen::Vector3d(1.0, 2.0, 1.2), 0.0);
+  s.body_yaw_rad = 0.7;
+  ViewCamera v = rec.ViewFor(s);
+  Eigen::Vector2d uv;
+  ASSERT_TRUE(v.Project(s.p_WB, &uv));
+  EXPECT_NEAR(uv.x(), 640.0, 1.0);
+  EXPECT_GT(uv.y(), 720.0 * 0.3);
+  EXPECT_LT(uv.y(), 720.0 * 0.7);
+  const Eigen::Vector3d eye = v.T_WC.translation();
+  EXPECT_GT(eye.z(), s.p_WB.z() + 3.0);  // high above
+  const Eigen::Vector2d back = (eye - s.p_WB).head<2>();
+  EXPECT_LT(back.dot(Eigen::Vector2d(std::cos(0.7), std::sin(0.7))), -1.0);  // behind
+  // a jump of the robot: the view moves part of the way in one frame
+  s.t_s = 1.0 / 30.0;
+  s.p_WB += Eigen::Vector3d(3.0, 0.0, 0.0);
+  const Eigen::Vector3d eye2 = rec.ViewFor(s).T_WC.translation();
+  EXPECT_GT(eye2.x() - eye.x(), 0.05);
+  EXPECT_LT(eye2.x() - eye.x(), 1.0);
+}
+
+TEST(VideoTest, BirdseyeViewShowsAllOfASmallWorld) {
+  WorldConfig w;
+  w.name = "arena";
+  w.bounds.min = Eigen::Vector2d(-3.5, -3.5);
+  w.bounds.max = Eigen::Vector2d(3.5, 3.5);
+  VideoOptions o;
+  o.view = "birdseye";
+  VideoRecorder rec(w, o);
+  const ViewCamera v = rec.ViewFor(RobotAt(Eigen::Vector3d(1.0, 1.0, 1.2), 0.0));
+  for (double x : {-3.5, 3.5}) {
+    for (double y : {-3.5, 3.5}) {
+      Eigen::Vector2d uv;
+      ASSERT_TRUE(v.Project(Eigen::Vector3d(x, y, 0.0), &uv));
+      EXPECT_GE(uv.x(), 0.0);
+      EXPECT_LE(uv.x(), 1280.0);
+      EXPECT_GE(uv.y(), 0.0);
+      EXPECT_LE(uv.y(), 720.0);
+    }
+  }
+}
+
 // the real closed loop: the file decodes with duration x 30 +- 1 frames of the
 // requested size, the still is written, and the metrics do not change
 TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
@@ -325,100 +370,5 @@ TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   fs::remove_all(dir);
 }
 
-}  // namespace
-}  // namespace asaa::sim
-
-namespace asaa::sim {
-namespace {
-// TEMPORARY demo (removed before hand-off)
-TEST(VideoDemo, DISABLED_Arena) {
-  const char* dir = std::getenv("DEMO_DIR");
-  const char* dur = std::getenv("DEMO_DUR");
-  const char* view = std::getenv("DEMO_VIEW");
-  const char* seed = std::getenv("DEMO_SEED");
-  const auto sc = scenarios::LoadScenario(std::getenv("DEMO_SCEN") ? std::getenv("DEMO_SCEN")
-                                                                   : "scenarios/arena.yaml");
-  scenarios::EpisodeOptions eo;
-  eo.seed = seed ? std::atoi(seed) : 1;
-  eo.duration_s = dur ? std::atof(dur) : 10.0;
-  const sim::RunMetrics plain = scenarios::RunEpisode(sc, eo);
-  VideoOptions vo;
-  vo.path = std::string(dir) + "/video.mp4";
-  if (view) vo.view = view;
-  if (!std::getenv("DEMO_NOSTILLS"))
-    for (double t = 1.0; t < eo.duration_s; t += 1.0) vo.stills.push_back(t);
-  VideoRecorder rec(sc.world, vo);
-  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) {
-    rec.OnStep(loop, ts);
-  };
-  const sim::RunMetrics filmed = scenarios::RunEpisode(sc, eo);
-  rec.Finish();
-  std::printf(
-      "rtf plain %.2f filmed %.2f wall %.2f %.2f frames %d codec %s same %d collisions %d crashes "
-      "%d\n",
-      plain.real_time_factor, filmed.real_time_factor, plain.wall_time_s, filmed.wall_time_s,
-      rec.FramesWritten(), rec.Codec().c_str(),
-      int(filmed.ToJsonWithoutWallClock() == plain.ToJsonWithoutWallClock()), plain.collisions,
-      plain.crashes);
-}
-}  // namespace
-}  // namespace asaa::sim
-
-#include <chrono>
-#include <opencv2/imgproc.hpp>
-
-#include "sim/renderer.hpp"
-namespace asaa::sim {
-namespace {
-// TEMPORARY timing (removed before hand-off)
-TEST(VideoDemo, DISABLED_Timing) {
-  const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
-  Renderer r0(sc.world, 320, 240, 1);
-  Renderer r(sc.world, 1280, 720, 1, 0.1, 300.0);
-  const ViewCamera v = LookAtCamera(Eigen::Vector3d(-5, -5, 6), Eigen::Vector3d::Zero(),
-                                    Eigen::Vector3d::UnitZ(), 1280, 720, 1.2);
-  std::vector<uint8_t> rgb;
-  auto now = [] { return std::chrono::steady_clock::now(); };
-  auto ms = [](auto a, auto b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
-  auto t0 = now();
-  for (int i = 0; i < 20; ++i) r.RenderColor(v.T_WC, v.K, &rgb);
-  auto t1 = now();
-  cv::Mat frame;
-  for (int i = 0; i < 20; ++i)
-    cv::cvtColor(cv::Mat(720, 1280, CV_8UC3, rgb.data()), frame, cv::COLOR_RGB2BGR);
-  auto t2 = now();
-  OverlayState s = RobotAt(Eigen::Vector3d(0, 0, 1.2), 0.5);
-  for (int i = 0; i < 16; ++i) {
-    s.sud_values.push_back(0.5);
-    s.sud_dirs_rad.push_back(i * kPi / 8);
-  }
-  s.sud_step_rad = kPi / 8;
-  for (int i = 0; i < 60; ++i)
-    s.candidates.push_back({Eigen::Vector3d(std::cos(i * 0.05), std::sin(i * 0.05), 1.2),
-                            OverlayCandidate::Status::kUnsafe});
-  for (int i = 0; i < 4; ++i) {
-    OverlayTrack t;
-    t.p_now_W = Eigen::Vector3d(i, 1, 0.8);
-    t.p_next_W = t.p_now_W;
-    t.cov_next = Eigen::Matrix2d::Identity();
-    s.tracks.push_back(t);
-  }
-  s.depth_width = 320;
-  s.depth_height = 240;
-  s.depth_m.assign(320 * 240, 3.0f);
-  cv::Mat f2;
-  for (int i = 0; i < 20; ++i) {
-    f2 = frame.clone();
-    DrawFrameOverlays(s, v, &f2);
-  }
-  auto t3 = now();
-  cv::VideoWriter w("/tmp/timing.mp4", cv::CAP_FFMPEG, cv::VideoWriter::fourcc('a', 'v', 'c', '1'),
-                    30, cv::Size(1280, 720));
-  for (int i = 0; i < 20; ++i) w.write(f2);
-  w.release();
-  auto t4 = now();
-  std::printf("render %.1f ms  cvt %.1f  overlays %.1f  encode %.1f\n", ms(t0, t1) / 20,
-              ms(t1, t2) / 20, ms(t2, t3) / 20, ms(t3, t4) / 20);
-}
 }  // namespace
 }  // namespace asaa::sim

@@ -65,7 +65,7 @@ pid_t Start(const std::vector<std::string>& args, const std::string& log) {
 }
 
 /// Runs `asaa args...`; its exit code (128 + signal when killed) and output.
-int Run(const std::vector<std::string>& args, std::string* output = nullptr) {
+int Asaa(const std::vector<std::string>& args, std::string* output = nullptr) {
   const std::string log = Root() + "/log." + std::to_string(getpid()) + ".txt";
   fs::create_directories(Root());
   const pid_t pid = Start(args, log);
@@ -103,7 +103,7 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   fs::remove_all(full);
   fs::remove_all(killed);
   std::string out;
-  ASSERT_EQ(Run({"sweep", exp, "--jobs", "2", "--out", full}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"sweep", exp, "--jobs", "2", "--out", full}, &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("[4/4] done 4 failed 0"));
   const std::string reference = Slurp(full + "/summary.csv");
   ASSERT_FALSE(reference.empty());
@@ -126,10 +126,10 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   ASSERT_TRUE(WIFSIGNALED(status));
   EXPECT_FALSE(fs::exists(killed + "/summary.csv"));
   // without --resume the folder is refused rather than overwritten
-  EXPECT_EQ(Run({"sweep", exp, "--out", killed}, &out), 2);
+  EXPECT_EQ(Asaa({"sweep", exp, "--out", killed}, &out), 2);
   EXPECT_THAT(out, HasSubstr("pass --resume"));
 
-  ASSERT_EQ(Run({"sweep", exp, "--jobs", "2", "--out", killed, "--resume"}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"sweep", exp, "--jobs", "2", "--out", killed, "--resume"}, &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("already finished"));
   EXPECT_EQ(Slurp(killed + "/summary.csv"), reference);
   const std::vector<std::string> folders = RunFolders(killed);
@@ -137,22 +137,22 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
                                                "street__yaw_velocity__base__s1", "street__yaw_velocity__base__s2"}));
 
   // a second resume runs nothing and changes nothing
-  ASSERT_EQ(Run({"sweep", exp, "--out", killed, "--resume"}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", killed, "--resume"}, &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("(0 run now, 4 kept)"));
   EXPECT_EQ(Slurp(killed + "/summary.csv"), reference);
 
   // two shards merged give the same summary
   const std::string s1 = Root() + "/shard1", s2 = Root() + "/shard2", merged = Root() + "/merged";
   for (const std::string& d : {s1, s2, merged}) fs::remove_all(d);
-  ASSERT_EQ(Run({"sweep", exp, "--out", s1, "--shard", "1/2"}, &out), 0) << out;
-  EXPECT_EQ(Run({"merge", "--out", merged, s1}, &out), 2);  // shard 2 missing
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", s1, "--shard", "1/2"}, &out), 0) << out;
+  EXPECT_EQ(Asaa({"merge", "--out", merged, s1}, &out), 2);  // shard 2 missing
   EXPECT_THAT(out, HasSubstr("2 of 4 runs are in no shard"));
-  ASSERT_EQ(Run({"sweep", exp, "--out", s2, "--shard", "2/2"}, &out), 0) << out;
-  ASSERT_EQ(Run({"merge", "--out", merged, s1, s2}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", s2, "--shard", "2/2"}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"merge", "--out", merged, s1, s2}, &out), 0) << out;
   EXPECT_EQ(Slurp(merged + "/summary.csv"), reference);
 
   // the report over the sweep
-  ASSERT_EQ(Run({"report", full}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"report", full}, &out), 0) << out;
   const std::string md = Slurp(full + "/summary.md");
   EXPECT_THAT(md, HasSubstr("## street"));
   EXPECT_THAT(md, HasSubstr("Change against `yaw_velocity`"));
@@ -167,7 +167,7 @@ TEST(Sweep, AbortingRunIsRecordedAndTheRestComplete) {
   const std::string dir = Root() + "/faults";
   fs::remove_all(dir);
   std::string out;
-  ASSERT_EQ(Run({"sweep", exp, "--out", dir}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", dir}, &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("[12/12] done 4 failed 8"));
   const std::vector<SummaryRow> rows = ReadSummary(dir + "/summary.csv");
   ASSERT_EQ(rows.size(), 12u);
@@ -205,12 +205,12 @@ regress: {abs_tolerance: 0, rel_tolerance: 0}
   fs::remove(baseline);
   std::string out;
   // no baseline yet: an error, not a pass
-  EXPECT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 2);
+  EXPECT_EQ(Asaa({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 2);
   EXPECT_THAT(out, HasSubstr("--update-baseline"));
-  ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline, "--update-baseline"}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"regress", exp, "--out", dir, "--baseline", baseline, "--update-baseline"}, &out), 0) << out;
   const std::string text = Slurp(baseline);
   EXPECT_THAT(text, HasSubstr("\"street/asaa/collisions\": "));
-  ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 0) << out;
+  ASSERT_EQ(Asaa({"regress", exp, "--out", dir, "--baseline", baseline}, &out), 0) << out;
   EXPECT_THAT(out, HasSubstr("regress: passed"));
 
   // the baseline edited to one collision fewer than the code makes
@@ -230,7 +230,7 @@ regress: {abs_tolerance: 0, rel_tolerance: 0}
   ASSERT_TRUE(lowered);
   const std::string better = Root() + "/reg-better.json";
   Write(better, edited);
-  ASSERT_EQ(Run({"regress", exp, "--out", dir, "--baseline", better}, &out), 1) << out;
+  ASSERT_EQ(Asaa({"regress", exp, "--out", dir, "--baseline", better}, &out), 1) << out;
   EXPECT_THAT(out, HasSubstr("regress: FAILED: 1 regressions"));
   EXPECT_THAT(out, testing::MatchesRegex("(.|\n)*street/asaa +collisions +[0-9]+ +[0-9]+ +[0-9]+ +REGRESSION(.|\n)*"));
 }
@@ -239,7 +239,7 @@ TEST(Sweep, MalformedExperimentFailsBeforeRunning) {
   const std::string path = Root() + "/bad.yaml";
   Write(path, "name: bad\nscenarios:\n  - file: scenarios/street.yaml\n    seedz: [1]\n");
   std::string out;
-  EXPECT_EQ(Run({"sweep", path, "--out", Root() + "/bad"}, &out), 2);
+  EXPECT_EQ(Asaa({"sweep", path, "--out", Root() + "/bad"}, &out), 2);
   EXPECT_THAT(out, HasSubstr("error: " + path + ":4:5: scenarios[0].seedz: unknown key"));
   EXPECT_FALSE(fs::exists(Root() + "/bad/runs"));
 }
