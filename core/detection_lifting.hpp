@@ -17,6 +17,12 @@ struct LiftingParams {
   double min_depth_m = 0.2;         // depths below are invalid (m)
   double max_depth_m = 10.0;        // depths above are invalid (m)
   double min_valid_fraction = 0.3;  // of the window's pixels with valid depth, else no result (-)
+  // people stand on the floor (z = 0): the cylinder spans [0, top of the box], at
+  // least min_person_height_m tall (boxes cut by the image border or occluders
+  // under-estimate it); a top outside [min, max] is not a person and is dropped
+  bool person_on_floor = true;
+  double min_person_height_m = 1.5;
+  double max_person_height_m = 2.5;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -24,6 +30,9 @@ struct LiftingParams {
     a->Visit("min_depth_m", &min_depth_m, Check().NonNegative());
     a->Visit("max_depth_m", &max_depth_m, Check().Positive());
     a->Visit("min_valid_fraction", &min_valid_fraction, Check().In(0.0, 1.0));
+    a->Visit("person_on_floor", &person_on_floor);
+    a->Visit("min_person_height_m", &min_person_height_m, Check().In(0.1, 5.0));
+    a->Visit("max_person_height_m", &max_person_height_m, Check().In(0.1, 10.0));
   }
 };
 

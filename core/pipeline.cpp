@@ -214,10 +214,16 @@ void Pipeline::OnDetections(const Detections& detections) {
   std::vector<LiftedObstacle> lifted;
   for (const BoundingBox& box : detections.boxes) {
     std::optional<LiftedObstacle> o = LiftDetection(box, match->image, match->T_WC, params_.lifting);
-    if (o) {
-      o->stamp_s = match->t_capture_s;
-      lifted.push_back(*o);
+    if (!o) continue;
+    o->stamp_s = match->t_capture_s;
+    const LiftingParams& lp = params_.lifting;
+    if (lp.person_on_floor && box.label == 0) {
+      const double top = o->p_W.z() + 0.5 * o->height_m;
+      if (top > lp.max_person_height_m || top < 0.5 * lp.min_person_height_m) continue;
+      o->height_m = std::max(top, lp.min_person_height_m);
+      o->p_W.z() = 0.5 * o->height_m;
     }
+    lifted.push_back(*o);
   }
   tracker_.Update(match->t_capture_s, lifted);
   timings_.tracker_us += MicrosSince(t0);

@@ -155,6 +155,7 @@ std::vector<ObstaclePrediction> Tracker::Predictions(double t_now) const {
   const double q = params_.accel_sigma_mps2 * params_.accel_sigma_mps2;
   for (const Track& tr : tracks_) {
     if (!tr.confirmed || t_now - tr.last_seen_s > params_.predict_timeout_s) continue;
+    if (tr.Velocity().head<2>().norm() > params_.max_speed_mps) continue;  // a wrong association
     ObstaclePrediction o;
     o.id = tr.id;
     o.stamp_s = tr.last_update_s;

@@ -26,6 +26,7 @@ struct TrackerParams {
   double tentative_timeout_s = 0.5; // a tentative track unseen this long is deleted (s)
   double predict_timeout_s = 2.0;   // not given to the planner after this long unseen, Sec. V-B (s)
   double delete_after_s = 5.0;      // deleted after this long unseen (s)
+  double max_speed_mps = 3.0;       // a track estimated faster is not given to the planner (m/s)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -38,6 +39,7 @@ struct TrackerParams {
     a->Visit("tentative_timeout_s", &tentative_timeout_s, Check().Positive());
     a->Visit("predict_timeout_s", &predict_timeout_s, Check().Positive());
     a->Visit("delete_after_s", &delete_after_s, Check().Positive());
+    a->Visit("max_speed_mps", &max_speed_mps, Check().Positive());
   }
 };
 

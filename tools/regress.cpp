@@ -158,6 +158,8 @@ void PrintRegressTable(const std::vector<RegressLine>& lines, std::ostream& os) 
                 "baseline", "now", "allowed", "verdict");
   os << buf;
   for (const RegressLine& l : lines) {
+    // the bookkeeping lines (run and failure counts) only when they say something
+    if ((l.metric == "runs" || l.metric == "failed") && l.verdict == "ok") continue;
     std::snprintf(buf, sizeof(buf), "%-*s  %-17s %8s %8s %8s  %s\n", static_cast<int>(wg), l.group.c_str(),
                   l.metric.c_str(), Num(l.baseline).c_str(), Num(l.now).c_str(), Num(l.allowed).c_str(),
                   l.verdict.c_str());
