@@ -162,9 +162,12 @@ int PathPlanner::CheckPrimitive(double t0_s, const MotionPrimitive& m, const Sta
 
 PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vector3d& goal_W,
                              const StaticDistance& map,
-                             const std::vector<ObstaclePrediction>& obstacles) {
+                             const std::vector<ObstaclePrediction>& obstacles_in) {
   const PlannerParams& P = params_;
   PlanResult result;
+  // each cylinder grown by the robot's radius, so the check is robot body to person
+  std::vector<ObstaclePrediction> obstacles = obstacles_in;
+  for (ObstaclePrediction& o : obstacles) o.radius_m += P.robot_radius_m;
   result.t0_s = t_s;
 
   // goal direction l1 (eq:smaple region2); undefined at the goal: keep the last one

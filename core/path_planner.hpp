@@ -30,6 +30,9 @@ struct PlannerParams {
   bool end_velocity_toward_goal = false;
   double d_min_static_m = 0.5;      // static D_min, eq:collision free_discrete (m)
   double d_min_dynamic = 0.65;      // squared Mahalanobis threshold, eq:MDistance (-)
+  // the robot's own radius (arms and rotors), added to each dynamic obstacle's
+  // cylinder radius in eq:Corrected_delt_p; the static D_min already covers it (m)
+  double robot_radius_m = 0.3;
   double check_dt_s = 0.05;         // sampling interval of the check (s)
   // the growth of eq:Sigma stops this long after the planning time (s); <= 0: never
   // (the paper). Ours: 0.25 t^4 sigma_a^2 is a 3 m std at 2 s for sigma_a = 1.5, so
@@ -56,6 +59,7 @@ struct PlannerParams {
     a->Visit("min_duration_s", &min_duration_s, Check().Positive());
     a->Visit("end_velocity_toward_goal", &end_velocity_toward_goal, Check());
     a->Visit("d_min_static_m", &d_min_static_m, Check().NonNegative());
+    a->Visit("robot_radius_m", &robot_radius_m, Check().In(0.0, 2.0));
     a->Visit("d_min_dynamic", &d_min_dynamic, Check().NonNegative());
     a->Visit("check_dt_s", &check_dt_s, Check().Positive());
     a->Visit("covariance_growth_cap_s", &covariance_growth_cap_s, Check());

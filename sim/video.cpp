@@ -664,7 +664,8 @@ void VideoRecorder::Finish() {
   finished_ = true;
   for (size_t i = next_still_; i < stills_sorted_.size(); ++i) {
     char buf[96];
-    std::snprintf(buf, sizeof(buf), "video: no still at %.1f s: the run ended before", stills_sorted_[i]);
+    std::snprintf(buf, sizeof(buf), "video: no still at %.1f s: the run ended before",
+                  stills_sorted_[i]);
     warnings_.push_back(buf);
   }
   if (writer_) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
 #include "sim/metrics.hpp"
+#include "sim/video.hpp"
 #include "tools/commands.hpp"
 #include "tools/run_output.hpp"
 
@@ -57,6 +59,10 @@ void AddRunCommand(CLI::App& app) {
     double duration_s = 0.0;
     std::string trace;
     bool quiet = false;
+    bool video = false;
+    std::string video_size = "1280x720";
+    std::string video_view = "chase";
+    std::vector<double> still_at;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run one episode of a scenario and write DIR/metrics.json");
@@ -69,6 +75,13 @@ void AddRunCommand(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--trace", opt->trace, "Write a CSV of the flight (10 Hz: time, position, velocity, yaw, head, goal, path flag) to this file");
   cmd->add_flag("--quiet", opt->quiet, "Print nothing but errors");
+  cmd->add_flag("--video", opt->video, "Write DIR/video.mp4 (H.264, 30 frames per second of sim time)");
+  cmd->add_option("--video-size", opt->video_size, "Video frame size WxH")->default_val("1280x720");
+  cmd->add_option("--video-view", opt->video_view, "Video view: chase or birdseye")
+      ->default_val("chase")
+      ->check(CLI::IsMember({"chase", "birdseye"}));
+  cmd->add_option("--still-at", opt->still_at, "Write DIR/still_<T>.png at sim time T (s; repeatable)")
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([opt] {
     const scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
     scenarios::EpisodeOptions eo;
@@ -95,7 +108,28 @@ void AddRunCommand(CLI::App& app) {
         trace += line;
       };
     }
-    const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
+    // video and stills: one more observer, which only reads the loop (metrics unchanged)
+    std::unique_ptr<sim::VideoRecorder> rec;
+    if (opt->video || !opt->still_at.empty()) {
+      if (opt->out.empty()) throw CLI::ValidationError("--video/--still-at", "need --out DIR");
+      sim::VideoOptions vo;
+      sim::ParseVideoSize(opt->video_size, &vo);
+      vo.view = opt->video_view;
+      if (opt->video) vo.path = (std::filesystem::path(opt->out) / "video.mp4").string();
+      vo.still_dir = opt->out;
+      vo.stills = opt->still_at;
+      rec = std::make_unique<sim::VideoRecorder>(sc.world, vo);
+      eo.observer = [inner = eo.observer, r = rec.get()](const sim::ClosedLoop& loop,
+                                                          const scenarios::TaskState& ts) {
+        if (inner) inner(loop, ts);
+        r->OnStep(loop, ts);
+      };
+    }
+    sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
+    if (rec) {
+      rec->Finish();
+      for (const std::string& w : rec->Warnings()) m.Warn(w);
+    }
     if (!opt->trace.empty()) sim::WriteFileAtomic(opt->trace, trace);
     if (!opt->out.empty()) WriteRunOutput(opt->out, sc, m);
     if (!opt->quiet) PrintRunSummary(m, std::cout);

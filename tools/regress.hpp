@@ -56,7 +56,8 @@ std::vector<RegressLine> CompareToBaseline(const std::map<std::string, RegressSu
                                            const std::map<std::string, RegressSums>& baseline,
                                            const RegressTolerance& tolerance);
 
-/// The readable table (group, metric, baseline, now, allowed, verdict).
+/// The readable table (group, metric, baseline, now, allowed, verdict); run
+/// and failure counts only where they are not ok.
 void PrintRegressTable(const std::vector<RegressLine>& lines, std::ostream& os);
 
 struct RegressOptions {

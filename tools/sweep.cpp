@@ -322,11 +322,9 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& stdout_path
   return pid;
 }
 
-std::string SelfExe() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("/proc/self/exe") : p.string();
-}
+/// The running binary as children exec it: /proc/self/exe names this
+/// process's image even when the file is rebuilt during a long sweep.
+std::string SelfExe() { return "/proc/self/exe"; }
 
 /// True when `binary run --help` mentions --video (the video feature exists).
 bool RunSupportsVideo(const std::string& binary) {

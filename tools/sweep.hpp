@@ -71,7 +71,7 @@ struct SweepOptions {
   bool resume = false;         // keep finished runs, redo the rest
   int shard_index = 1;         // K of --shard K/N
   int shard_count = 1;         // N
-  std::string binary;          // the `asaa` to run children with; empty: /proc/self/exe
+  std::string binary;          // the `asaa` to run children with; empty: /proc/self/exe (this image)
   std::ostream* progress = nullptr;  // progress lines and the table; nullptr: std::cerr
   bool print_table = true;
 };

@@ -201,6 +201,7 @@ TEST(PathPlanner, BoxedInAheadWithPedestrianPicksPosterolateral) {
 
 TEST(PathPlanner, EscapesFromInsideDminByTheNonDecreasingRule) {
   PlannerParams P;
+  P.robot_radius_m = 0.0;  // the paper's geometry: the rule on the pedestrian's own cylinder
   // the authors' variant: from hover, an end velocity toward the goal gets away faster
   // than eq:Sigma grows; with the default (along the candidate) this scene has no path
   P.end_velocity_toward_goal = true;
