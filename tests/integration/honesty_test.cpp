@@ -54,9 +54,9 @@ TEST(Honesty, WithoutDepthTheRobotHitsStaticObstacles) {
   // the same arena that every paradigm flies without a collision is not safe
   const auto sc = scenarios::LoadScenario(
       "scenarios/arena.yaml", {"world.pedestrian_groups=[]", "stereo.max_depth_m=0.4",
-                               "task.goal_changes=2", "task.timeout_s=20"});
+                               "task.goal_changes=8", "task.timeout_s=40"});
   int contacts = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     scenarios::EpisodeOptions o;
     o.paradigm = "asaa";
     o.seed = seed;

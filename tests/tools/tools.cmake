@@ -8,3 +8,9 @@ asaa_test(tools_experiment_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/experiment_tes
 asaa_test(tools_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_test.cpp LIBS asaa_tools TIMEOUT 600)
 target_compile_definitions(tools_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
 add_dependencies(tools_sweep_test asaa)
+# the CI regression sweep: collision counts per scenario x paradigm against the
+# committed baseline (exit 1 and a table when they regress)
+add_test(NAME ci_regress
+  COMMAND asaa regress experiments/ci.yaml --jobs 2 --out ${PROJECT_BINARY_DIR}/regress-ci
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(ci_regress PROPERTIES TIMEOUT 900 LABELS regress)
