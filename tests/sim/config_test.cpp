@@ -17,6 +17,8 @@
 #include "core/vehicle.hpp"
 #include "sim/world_config.hpp"
 
+#include <unistd.h>
+
 namespace asaa::config {
 namespace {
 
@@ -101,7 +103,7 @@ std::string LoadError(const std::string& text, const std::vector<std::string>& s
 
 /// A fresh directory for files of one test.
 std::string TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("asaa_config_test_" + name);
+  const auto dir = std::filesystem::temp_directory_path() / ("asaa_config_test_" + std::to_string(::getpid()) + "_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -13,6 +13,8 @@
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
 
+#include <unistd.h>
+
 namespace asaa::sim {
 namespace {
 
@@ -224,7 +226,7 @@ TEST(VideoTest, StillNamesAndLinks) {
   EXPECT_EQ(StillFileName(12.345), "still_12.3.png");
   EXPECT_EQ(StillFileName(3.0), "still_3.0.png");
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "asaa_video_links_test" / "run_a";
+  const fs::path dir = fs::temp_directory_path() / ("asaa_video_links_test_" + std::to_string(::getpid())) / "run_a";
   fs::remove_all(dir.parent_path());
   fs::create_directories(dir);
   EXPECT_EQ(VideoLinksMarkdown(dir.string()), "");
@@ -327,7 +329,7 @@ TEST(VideoTest, BirdseyeViewShowsAllOfASmallWorld) {
 // requested size, the still is written, and the metrics do not change
 TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "asaa_video_test";
+  const fs::path dir = fs::temp_directory_path() / ("asaa_video_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
   scenarios::EpisodeOptions eo;

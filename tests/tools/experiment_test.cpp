@@ -15,6 +15,8 @@
 #include "tools/report.hpp"
 #include "tools/sweep.hpp"
 
+#include <unistd.h>
+
 namespace asaa::tools {
 namespace {
 
@@ -22,7 +24,7 @@ using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 
 std::string TempFile(const std::string& name, const std::string& text) {
-  const std::string dir = testing::TempDir() + "/asaa_experiment_test";
+  const std::string dir = testing::TempDir() + "/asaa_experiment_test_" + std::to_string(::getpid());
   std::filesystem::create_directories(dir);
   const std::string path = dir + "/" + name;
   std::ofstream(path) << text;

@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-std::string Root() { return testing::TempDir() + "/asaa_sweep_test"; }
+std::string Root() { return testing::TempDir() + "/asaa_sweep_test_" + std::to_string(::getpid()); }
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
