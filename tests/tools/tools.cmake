@@ -14,3 +14,5 @@ add_test(NAME ci_regress
   COMMAND asaa regress experiments/ci.yaml --jobs 2 --out ${PROJECT_BINARY_DIR}/regress-ci
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(ci_regress PROPERTIES TIMEOUT 900 LABELS regress)
+# `config dump` of every shipped file loads back to identical structs
+asaa_test(shipped_configs_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/shipped_configs_test.cpp LIBS asaa_tools)
