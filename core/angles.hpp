@@ -1,7 +1,9 @@
 #pragma once
-// Angle helpers shared by the sense modules.
+// Angle helpers shared by the robot modules.
 
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 namespace asaa::core {
 
@@ -17,5 +19,11 @@ inline double WrapPi(double a) {
 
 /// Signed difference a - b wrapped to (-pi, pi] (rad).
 inline double AngleDiff(double a, double b) { return WrapPi(a - b); }
+
+/// Heading of a rotation: the yaw of its x axis in the xy plane (rad).
+inline double YawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
+  return std::atan2(x.y(), x.x());
+}
 
 }  // namespace asaa::core

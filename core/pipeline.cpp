@@ -16,10 +16,6 @@ double MicrosSince(Clock::time_point t0) {
   return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
 }
 
-double YawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d x_W = q * Eigen::Vector3d::UnitX();
-  return std::atan2(x_W.y(), x_W.x());
-}
 
 constexpr std::size_t kMaxStoredImages = 32;
 

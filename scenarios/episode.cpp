@@ -20,12 +20,10 @@
 namespace asaa::scenarios {
 namespace {
 
+using core::YawOf;
+
 constexpr double kPi = 3.14159265358979323846;
 
-double YawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d x = q * Eigen::Vector3d::UnitX();
-  return std::atan2(x.y(), x.x());
-}
 
 // horizontal clearance from a point to the footprint of a static object (m)
 double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
