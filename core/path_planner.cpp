@@ -190,31 +190,29 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
     double yaw;
     double cost;
     double angle;
+    int group;  // 0: the l_vis rings; k > 0: fallback ring k, tried after group k - 1
   };
   std::vector<Raw> raw;
-  raw.reserve(static_cast<size_t>(2 * ny * ne));
-  // near the goal a second ring at the goal's distance, tried first at equal
-  // cost, so that the robot can end beside a goal it cannot end exactly at
-  std::vector<double> ring_lengths;
-  if (d_goal < P.l_vis_m && d_goal > P.goal_tolerance_m) ring_lengths.push_back(d_goal);
-  ring_lengths.push_back(P.l_vis_m);
-  for (const double ring : ring_lengths) {
+  raw.reserve(static_cast<size_t>((2 + P.fallback_lengths_m.size()) * ny * ne));
+  // one ring of candidates at distance `ring` (the direct one stops at the goal)
+  auto add_ring = [&](double ring, int group) {
     for (int e = 0; e < ne; ++e) {
       const double dz = P.elevation_offsets_m[e];
       for (int i = 0; i < ny; ++i) {
         const double yaw = ny == 1 ? 0.0 : -P.theta_val_rad + 2.0 * P.theta_val_rad * i / (ny - 1);
         const Eigen::Vector3d u = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * u1;
         const bool direct = std::abs(yaw) < 1e-12 && dz == 0.0;
-        if (direct && ring < P.l_vis_m) continue;  // the direct candidate of the outer ring ends at the goal
-        const double len = direct ? std::min(d_goal, P.l_vis_m) : ring;
+        if (direct && group == 0 && ring < P.l_vis_m) continue;  // the outer ring's direct one ends at the goal
+        const double len = direct ? std::min(d_goal, ring) : ring;
         Eigen::Vector3d l2 = len * u + Eigen::Vector3d(0.0, 0.0, dz);
         const double n = l2.norm();
-        if (n > P.l_vis_m) l2 *= P.l_vis_m / n;  // |l2| <= l_vis
+        if (n > ring) l2 *= ring / n;  // |l2| <= ring <= l_vis
         if (l2.norm() < 1e-9) l2 = 1e-9 * u;
         Raw r;
         r.l2 = l2;
         r.yaw = yaw;
         r.angle = AngleBetween(u1, l2);
+        r.group = group;
         // no change cost once at the goal: an overshoot must be able to turn back
         const double change =
             (last_dir_W_ && !result.goal_reached) ? AngleBetween(*last_dir_W_, l2) : 0.0;
@@ -222,11 +220,18 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
         raw.push_back(r);
       }
     }
-  }
+  };
+  // near the goal a second ring at the goal's distance, tried first at equal
+  // cost, so that the robot can end beside a goal it cannot end exactly at
+  if (d_goal < P.l_vis_m && d_goal > P.goal_tolerance_m) add_ring(d_goal, 0);
+  add_ring(P.l_vis_m, 0);
+  for (size_t k = 0; k < P.fallback_lengths_m.size(); ++k)
+    add_ring(std::min(P.fallback_lengths_m[k], P.l_vis_m), static_cast<int>(k) + 1);
   std::vector<int> order(raw.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return raw[a].cost < raw[b].cost; });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return raw[a].group != raw[b].group ? raw[a].group < raw[b].group : raw[a].cost < raw[b].cost;
+  });
 
   // dynamic terms on the time grid, for the longest primitive possible
   const double v_avg_min = 0.5 * P.speed_mps;
@@ -242,6 +247,7 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
     c.cost = r.cost;
     c.yaw_offset_rad = r.yaw;
     c.angle_to_goal_rad = r.angle;
+    c.fallback = r.group > 0;
     result.candidates.push_back(c);
   }
   if (!result.candidates.empty() && !std::isfinite(s.p_W.sum() + s.v_W.sum() + s.a_W.sum()))
@@ -256,7 +262,8 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
     const Eigen::Vector3d to_goal = goal_W - c.end_W;
     const double speed = P.speed_mps * std::min(1.0, to_goal.norm() / P.l_vis_m);
     Eigen::Vector3d vf = Eigen::Vector3d::Zero();
-    if (speed > 1e-9) vf = speed * (P.end_velocity_toward_goal ? to_goal.normalized() : d);
+    if (speed > 1e-9 && !c.fallback)
+      vf = speed * (P.end_velocity_toward_goal ? to_goal.normalized() : d);
     // duration from the mean of the start and end speeds along the candidate
     const double v_avg = std::max(0.5 * (std::max(s.v_W.dot(d), 0.0) + vf.norm()), v_avg_min);
     const double T = std::max(len / v_avg, P.min_duration_s);

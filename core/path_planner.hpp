@@ -23,6 +23,11 @@ struct PlannerParams {
   double l_vis_m = 1.5;                     // candidate distance, eq:smaple region (m)
   int num_yaw_samples = 21;  // directions spread over [-theta_val, theta_val] around the goal bearing (-)
   std::vector<double> elevation_offsets_m = {0.0, 0.4, -0.4};  // end height offsets (m)
+  // shorter rings (each < l_vis), tried in order only when no candidate of the
+  // rings before is safe; their primitives end at rest. eq:smaple region allows
+  // any |l2| <= l_vis; the authors' fixed length gets trapped where every 1.5 m
+  // hop nears a wall or a pillar. Empty: the fixed length alone
+  std::vector<double> fallback_lengths_m = {0.75};
   double speed_mps = 1.5;           // cruise speed: end velocity and duration estimate (m/s)
   double min_duration_s = 1.0;      // shortest primitive; short hops need it for the body-rate limit (s)
   // end velocity toward the goal (the authors' code) or along the candidate (default: with
@@ -55,6 +60,7 @@ struct PlannerParams {
     a->Visit("l_vis_m", &l_vis_m, Check().Positive());
     a->Visit("num_yaw_samples", &num_yaw_samples, Check().In(1, 361));
     a->Visit("elevation_offsets_m", &elevation_offsets_m, Check().In(-5.0, 5.0));
+    a->Visit("fallback_lengths_m", &fallback_lengths_m, Check().Positive());
     a->Visit("speed_mps", &speed_mps, Check().Positive());
     a->Visit("min_duration_s", &min_duration_s, Check().Positive());
     a->Visit("end_velocity_toward_goal", &end_velocity_toward_goal, Check());
@@ -101,6 +107,7 @@ struct PlanCandidate {
   int reason = kPlanOk;    // PlanReason when rejected
   double yaw_offset_rad = 0.0;  // direction relative to the goal bearing (rad)
   double angle_to_goal_rad = 0.0;  // 3-D angle between l1 and l2, eq:smaple region2 (rad)
+  bool fallback = false;   // on a fallback ring: the primitive ends at rest
 };
 
 struct PlanResult {

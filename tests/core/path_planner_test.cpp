@@ -78,14 +78,16 @@ TEST(PathPlanner, CandidatesLieInTheSampleRegionSortedByCost) {
   BoxWorld world;
   const Eigen::Vector3d p(0, 0, 1.5), goal(10, 3, 1.5);
   const PlanResult r = planner.Plan(0.0, Hover(p), goal, world, {});
-  ASSERT_EQ(r.candidates.size(), static_cast<size_t>(P.num_yaw_samples * 3));
+  // the l_vis ring, then the fallback ring
+  ASSERT_EQ(r.candidates.size(), static_cast<size_t>(P.num_yaw_samples * 3 * 2));
   const Eigen::Vector3d l1 = goal - p;
   for (size_t i = 0; i < r.candidates.size(); ++i) {
     const Eigen::Vector3d l2 = r.candidates[i].end_W - p;
     EXPECT_LE(l2.norm(), P.l_vis_m + 1e-12);
     const double ang = std::atan2(l1.cross(l2).norm(), l1.dot(l2));
     EXPECT_LE(ang, P.theta_val_rad + 1e-9);  // eq:smaple region (boundary included)
-    if (i > 0) {
+    EXPECT_EQ(r.candidates[i].fallback, i >= r.candidates.size() / 2);
+    if (i > 0 && r.candidates[i - 1].fallback == r.candidates[i].fallback) {
       EXPECT_LE(r.candidates[i - 1].cost, r.candidates[i].cost);
     }
   }
@@ -253,8 +255,45 @@ TEST(PathPlanner, FullyBoxedHasNoPath) {
   EXPECT_FALSE(planner.last_direction_W().has_value());
 }
 
+TEST(PathPlanner, TrappedBetweenWallsAFallbackHopEndsAtRest) {
+  // walls 1.3 m around: every 1.5 m candidate ends within D_min of a wall,
+  // every 0.75 m one stays clear of them
+  BoxWorld world;
+  world.Add(Eigen::Vector3d(1.3, -3, 0), Eigen::Vector3d(1.6, 3, 4));
+  world.Add(Eigen::Vector3d(-1.6, -3, 0), Eigen::Vector3d(-1.3, 3, 4));
+  world.Add(Eigen::Vector3d(-3, 1.3, 0), Eigen::Vector3d(3, 1.6, 4));
+  world.Add(Eigen::Vector3d(-3, -1.6, 0), Eigen::Vector3d(3, -1.3, 4));
+  const Eigen::Vector3d p(0, 0, 1.5), goal(10, 0, 1.5);
+
+  PlannerParams fixed;
+  fixed.fallback_lengths_m = {};
+  const PlanResult none = PathPlanner(fixed).Plan(0.0, Hover(p), goal, world, {});
+  EXPECT_FALSE(none.has_path) << Reasons(none);
+
+  PlannerParams P;
+  ASSERT_EQ(P.fallback_lengths_m, std::vector<double>{0.75});
+  const PlanResult r = PathPlanner(P).Plan(0.0, Hover(p), goal, world, {});
+  ASSERT_TRUE(r.has_path) << Reasons(r);
+  const PlanCandidate& c = r.candidates[r.chosen];
+  EXPECT_TRUE(c.fallback);
+  EXPECT_NEAR((c.end_W - p).norm(), 0.75, 1e-9);
+  EXPECT_NEAR(c.end_W.x(), 0.75, 1e-9);  // the cheapest one: straight at the goal
+  // every l_vis candidate was tried, and rejected, before it
+  for (int i = 0; i < r.chosen; ++i) {
+    EXPECT_FALSE(r.candidates[i].fallback);
+    EXPECT_EQ(r.candidates[i].reason, kPlanStatic);
+  }
+  EXPECT_NEAR(r.primitive.Velocity(r.primitive.Duration()).norm(), 0.0, 1e-9);
+  for (const auto& [t, q] : Samples(r, P.check_dt_s)) {
+    double d = 0.0;
+    ASSERT_TRUE(world.Distance(q, &d));
+    EXPECT_GT(d, P.d_min_static_m) << "t " << t;
+  }
+}
+
 TEST(PathPlanner, OutsideTheMapIsUnsafe) {
   PlannerParams P;
+  P.fallback_lengths_m = {};  // a 0.75 m hop would stay inside
   PathPlanner planner(P);
   BoxWorld world(1.0);  // mapped cube of +-1 m: every candidate leaves it
   const PlanResult r = planner.Plan(0.0, Hover(Eigen::Vector3d(0, 0, 0.9)),
