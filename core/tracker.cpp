@@ -140,6 +140,35 @@ void Tracker::Update(double t, const std::vector<LiftedObstacle>& detections) {
     tracks_.push_back(tr);
   }
 
+  // merge tracks that describe one person: keep the one seen last, then the
+  // confirmed one, then the one with more hits, then the older one
+  if (params_.merge_distance_m > 0.0) {
+    const double m2 = params_.merge_distance_m * params_.merge_distance_m;
+    auto better = [](const Track& a, const Track& b) {
+      if (a.last_seen_s != b.last_seen_s) return a.last_seen_s > b.last_seen_s;
+      if (a.confirmed != b.confirmed) return a.confirmed;
+      if (a.hits != b.hits) return a.hits > b.hits;
+      return a.id < b.id;
+    };
+    std::vector<bool> drop(tracks_.size(), false);
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      for (std::size_t j = i + 1; j < tracks_.size() && !drop[i]; ++j) {
+        if (drop[j]) continue;
+        const Eigen::Vector2d d = tracks_[i].Position().head<2>() - tracks_[j].Position().head<2>();
+        if (d.squaredNorm() >= m2) continue;
+        if (better(tracks_[i], tracks_[j])) {
+          drop[j] = true;
+        } else {
+          drop[i] = true;
+        }
+      }
+    }
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < tracks_.size(); ++i)
+      if (!drop[i]) tracks_[k++] = tracks_[i];
+    tracks_.resize(k);
+  }
+
   // delete stale tracks
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const Track& tr) {

@@ -27,6 +27,11 @@ struct TrackerParams {
   double predict_timeout_s = 2.0;   // not given to the planner after this long unseen, Sec. V-B (s)
   double delete_after_s = 5.0;      // deleted after this long unseen (s)
   double max_speed_mps = 3.0;       // a track estimated faster is not given to the planner (m/s)
+  // two tracks whose centres are closer than this (horizontally) describe one
+  // person (two bodies cannot overlap so far): the one seen last is kept. A
+  // detection lifted off the person (depth from an occluder or the background)
+  // otherwise seeds a duplicate that coasts for predict_timeout_s; 0: off (m)
+  double merge_distance_m = 0.3;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -40,6 +45,7 @@ struct TrackerParams {
     a->Visit("predict_timeout_s", &predict_timeout_s, Check().Positive());
     a->Visit("delete_after_s", &delete_after_s, Check().Positive());
     a->Visit("max_speed_mps", &max_speed_mps, Check().Positive());
+    a->Visit("merge_distance_m", &merge_distance_m, Check().NonNegative());
   }
 };
 

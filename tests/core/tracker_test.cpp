@@ -178,6 +178,45 @@ TEST(Tracker, FarDetectionSpawnsANewTrack) {
   EXPECT_EQ(tracker.Tracks()[0].id, 0);
 }
 
+TEST(Tracker, ADuplicateOfOnePersonIsMergedAwayTwoPeopleAreNot) {
+  // a confirmed person at the origin; in one frame a second detection 0.2 m
+  // off (depth lifted from an occluder) would seed a duplicate
+  auto run = [](double merge_m) {
+    TrackerParams p;
+    p.merge_distance_m = merge_m;
+    Tracker tracker(p);
+    for (int k = 0; k < 5; ++k) tracker.Update(k * kDt, {Det(k * kDt, {0, 0, 0.9})});
+    tracker.Update(5 * kDt, {Det(5 * kDt, {0, 0, 0.9}), Det(5 * kDt, {0.2, 0.1, 0.9})});
+    return tracker;
+  };
+  const Tracker merged = run(0.3);
+  ASSERT_EQ(merged.Tracks().size(), 1u);
+  EXPECT_EQ(merged.Tracks()[0].id, 0);  // the established track is kept
+  EXPECT_EQ(merged.Tracks()[0].hits, 6);
+  EXPECT_EQ(run(0.0).Tracks().size(), 2u);  // merging off: the duplicate stays
+
+  // two people side by side, 0.6 m apart, stay two tracks
+  Tracker two(TrackerParams{});
+  for (int k = 0; k < 5; ++k)
+    two.Update(k * kDt, {Det(k * kDt, {0, 0, 0.9}), Det(k * kDt, {0, 0.6, 0.9})});
+  EXPECT_EQ(two.Predictions(5 * kDt).size(), 2u);
+
+  // a coasting duplicate gives way to the track that is being seen
+  TrackerParams p;
+  Tracker coast(p);
+  coast.Update(0.0, {Det(0.0, {0, 0, 0.9}), Det(0.0, {0, 1.0, 0.9})});
+  coast.Update(0.1, {Det(0.1, {0, 0, 0.9}), Det(0.1, {0, 1.0, 0.9})});
+  ASSERT_EQ(coast.Predictions(0.1).size(), 2u);
+  // the second person walks onto the first one's (no longer detected) spot
+  for (int k = 2; k <= 12; ++k) {
+    const double t = 0.1 * k;
+    coast.Update(t, {Det(t, {0, 1.0 - 0.1 * (k - 1), 0.9})});
+  }
+  ASSERT_EQ(coast.Tracks().size(), 1u);
+  EXPECT_EQ(coast.Tracks()[0].id, 1);
+  EXPECT_NEAR(coast.Tracks()[0].last_seen_s, 1.2, 1e-12);
+}
+
 TEST(Tracker, NonFiniteDetectionsAreIgnored) {
   Tracker tracker(TrackerParams{});
   const double nan = std::numeric_limits<double>::quiet_NaN();
