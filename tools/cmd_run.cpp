@@ -73,7 +73,7 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--set", opt->sets, "Override a parameter: key.path=value (repeatable)");
   cmd->add_option("--duration", opt->duration_s, "Stop after this much sim time (s); 0: the task's end")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--trace", opt->trace, "Write a CSV of the flight (10 Hz: time, position, velocity, yaw, head, goal, path flag) to this file");
+  cmd->add_option("--trace", opt->trace, "Write a CSV of the flight (10 Hz: time, position, velocity, yaw, head, goal, path flag, rejections, map and true clearances) to this file");
   cmd->add_flag("--quiet", opt->quiet, "Print nothing but errors");
   cmd->add_flag("--video", opt->video, "Write DIR/video.mp4 (H.264, 30 frames per second of sim time)");
   cmd->add_option("--video-size", opt->video_size, "Video frame size WxH")->default_val("1280x720");
@@ -88,7 +88,7 @@ void AddRunCommand(CLI::App& app) {
     eo.paradigm = opt->paradigm;
     eo.seed = opt->seed;
     eo.duration_s = opt->duration_s;
-    std::string trace = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,head_rad,goal_x_m,goal_y_m,has_path,collision,crash,rejected_static,rejected_dynamic,rejected_outside,rejected_infeasible,rejected_altitude\n";
+    std::string trace = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,head_rad,goal_x_m,goal_y_m,has_path,collision,crash,rejected_static,rejected_dynamic,rejected_outside,rejected_infeasible,rejected_altitude,map_clearance_m,clearance_static_m,clearance_pedestrian_m\n";
     if (!opt->trace.empty()) {
       eo.observer = [&trace](const sim::ClosedLoop& loop, const scenarios::TaskState& ts) {
         if (loop.StepIndex() % 100 != 0 && !ts.collision_now && !ts.crash_now) return;
@@ -98,13 +98,17 @@ void AddRunCommand(CLI::App& app) {
         for (const core::PlanCandidate& c : loop.robot().debug().last_plan.candidates) {
           if (c.checked && !c.safe && c.reason >= 1 && c.reason <= 5) ++rejected[c.reason];
         }
-        char line[320];
-        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d\n",
+        // what the robot's map says (truncated; -1 outside it) against the truth
+        double map_d = -1.0;
+        if (!loop.robot().map().Distance(q.p_WB, &map_d)) map_d = -1.0;
+        char line[400];
+        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
                       loop.Time(), q.p_WB.x(), q.p_WB.y(), q.p_WB.z(), q.v_WB.x(), q.v_WB.y(),
                       q.v_WB.z(), std::atan2(x.y(), x.x()), q.head_angle_rad, ts.goal_W.x(),
                       ts.goal_W.y(), loop.robot().debug().has_path ? 1 : 0, ts.collision_now ? 1 : 0,
                       ts.crash_now ? 1 : 0, rejected[1], rejected[2], rejected[3], rejected[4],
-                      rejected[5]);
+                      rejected[5], map_d, loop.world().ClearanceStatic(),
+                      loop.world().ClearancePedestrian());
         trace += line;
       };
     }
