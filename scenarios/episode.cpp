@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -55,6 +57,21 @@ std::string HashText(const std::string& text) {
   return buf;
 }
 
+namespace {
+// "FILE:LINE:COL: " of the top-level `world:` value in a scenario file
+// ("FILE: " when it is not written there, e.g. set by --set)
+std::string WorldKeyPrefix(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.rfind("world:", 0) != 0) continue;
+    const size_t col = line.find_first_not_of(' ', 6);
+    return path + ":" + std::to_string(n) + ":" + std::to_string(col == std::string::npos ? 7 : col + 1) + ": ";
+  }
+  return path + ": ";
+}
+}  // namespace
+
 LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets) {
   std::vector<std::string> scenario_sets, world_sets;
   for (const std::string& s : sets) {
@@ -68,6 +85,10 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   out.path = path;
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
   out.config.ApplyRates();
+  if (!std::filesystem::exists(out.config.world))
+    throw config::ConfigError(WorldKeyPrefix(path) + "world: cannot open file \"" + out.config.world +
+                              "\" (a relative path is taken from the working directory, " +
+                              std::filesystem::current_path().string() + ")");
   out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets);
   out.resolved_yaml = config::DumpYaml(out.config) + "---\n" + config::DumpYaml(out.world);
   return out;

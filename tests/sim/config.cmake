@@ -37,3 +37,10 @@ add_test(NAME cli_usage_exit_code
 add_test(NAME cli_config_check_inferred_kind
   COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/worlds/tiny.yaml)
 set_tests_properties(cli_config_check_inferred_kind PROPERTIES PASS_REGULAR_EXPRESSION "tiny\\.yaml: ok \\(world\\)")
+# a scenario run from another folder: the missing world is named with where it was looked for
+add_test(NAME cli_run_world_not_found
+  COMMAND sh -c [["$0" run "$1" --duration 0.1 --quiet 2>&1; echo "exit=$?"]]
+          $<TARGET_FILE:asaa> ${PROJECT_SOURCE_DIR}/scenarios/street.yaml
+  WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+set_tests_properties(cli_run_world_not_found PROPERTIES PASS_REGULAR_EXPRESSION
+  "street\\.yaml:4:8: world: cannot open file \"worlds/street\\.yaml\" \\(a relative path is taken from the working directory, [^\n]*\\).*exit=2")
