@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <functional>
@@ -15,15 +19,23 @@
 #include <utility>
 
 #include <Eigen/Eigenvalues>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
 #include "sim/renderer.hpp"
 #include "sim/sensors.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;  // NOLINT: the environment handed to ffmpeg
 
 namespace asaa::sim {
 namespace {
@@ -451,6 +463,227 @@ void DrawFlash(const OverlayState& s, cv::Mat* bgr) {
                 crash ? OverlayColors::Crash() : OverlayColors::Collision(), 2 * t);
 }
 
+// a file descriptor closed when it goes out of scope
+struct Fd {
+  int fd = -1;
+  Fd() = default;
+  explicit Fd(int f) : fd(f) {}
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  ~Fd() { Close(); }
+  void Close() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+};
+
+std::string ErrnoText(int err) { return std::strerror(err); }
+
+// starts `ffmpeg args...` with the given stdin, stdout and stderr (-1:
+// /dev/null), default SIGPIPE and no blocked signals; the child's pid. Throws
+// std::runtime_error naming tools/bootstrap when ffmpeg is not on PATH.
+pid_t SpawnFfmpeg(const std::vector<std::string>& args, int in_fd, int out_fd, int err_fd) {
+  std::vector<std::string> words = {"ffmpeg"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+
+  // redirections (the pipe ends are close-on-exec; dup2 clears that on 0..2)
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::array<std::pair<int, int>, 3> io = {
+      {{in_fd, O_RDONLY}, {out_fd, O_WRONLY}, {err_fd, O_WRONLY}}};
+  for (int target = 0; target < 3; ++target) {
+    const auto [fd, flags] = io[static_cast<size_t>(target)];
+    if (fd >= 0)
+      posix_spawn_file_actions_adddup2(&fa, fd, target);
+    else
+      posix_spawn_file_actions_addopen(&fa, target, "/dev/null", flags, 0);
+  }
+  // signals: nothing blocked, SIGPIPE at its default whatever this process does
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, pipe_set;
+  sigemptyset(&none);
+  sigemptyset(&pipe_set);
+  sigaddset(&pipe_set, SIGPIPE);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &pipe_set);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, "ffmpeg", &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc == ENOENT) {
+    throw std::runtime_error(
+        "video: the ffmpeg program is not on PATH (it encodes the MP4 videos and PNG stills); "
+        "install it with tools/bootstrap (Debian package ffmpeg)");
+  }
+  if (rc != 0) throw std::runtime_error("video: cannot start ffmpeg: " + ErrnoText(rc));
+  return pid;
+}
+
+// waits for the child; its wait status, -1 when it cannot be waited for
+int WaitChild(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return status;
+}
+
+std::string DescribeStatus(int status) {
+  if (status < 0) return "could not be waited for";
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "was killed by signal " + std::to_string(WTERMSIG(status));
+  return "ended with wait status " + std::to_string(status);
+}
+
+// writes all n bytes to fd with SIGPIPE blocked in this thread, so a reader
+// that died gives EPIPE rather than ending the process; 0 or the errno
+int WriteAll(int fd, const uint8_t* data, size_t n) {
+  sigset_t pipe_set, old;
+  sigemptyset(&pipe_set);
+  sigaddset(&pipe_set, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
+  int err = 0;
+  while (n > 0) {
+    const ssize_t k = ::write(fd, data, n);
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      err = errno;
+      break;
+    }
+    data += k;
+    n -= static_cast<size_t>(k);
+  }
+  if (err == EPIPE && !sigismember(&old, SIGPIPE)) {
+    // take the SIGPIPE now pending on this thread before unblocking it
+    const timespec zero{0, 0};
+    while (sigtimedwait(&pipe_set, nullptr, &zero) > 0) {
+    }
+  }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  return err;
+}
+
+// the encoders of this ffmpeg, as `ffmpeg -encoders` lists them
+std::string FfmpegEncoders() {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("video: cannot make a pipe: " + ErrnoText(errno));
+  Fd rd(fds[0]), wr(fds[1]);
+  const pid_t pid = SpawnFfmpeg({"-hide_banner", "-loglevel", "error", "-encoders"}, -1, wr.fd, -1);
+  wr.Close();
+  std::string list;
+  char buf[4096];
+  for (;;) {
+    const ssize_t k = ::read(rd.fd, buf, sizeof(buf));
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) break;
+    list.append(buf, static_cast<size_t>(k));
+  }
+  (void)WaitChild(pid);
+  return list;
+}
+
+// whether the list of FfmpegEncoders() has the encoder `name`
+bool HasEncoder(const std::string& list, const std::string& name) {
+  return list.find(" " + name + " ") != std::string::npos;
+}
+
+// ffmpeg reading raw BGR frames of w x h at fps from its stdin, then the
+// output options in `out_args`; its stderr goes to an unlinked temporary
+// file, read back when it fails
+class FfmpegProcess {
+ public:
+  FfmpegProcess(int w, int h, double fps, const std::vector<std::string>& out_args) {
+    // stderr file
+    std::string name = (std::filesystem::temp_directory_path() / "asaa_ffmpeg_XXXXXX").string();
+    err_.fd = ::mkostemp(name.data(), O_CLOEXEC);
+    if (err_.fd < 0)
+      throw std::runtime_error("video: cannot create a temporary file " + name + ": " +
+                               ErrnoText(errno));
+    ::unlink(name.c_str());
+    // stdin pipe and the command
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0)
+      throw std::runtime_error("video: cannot make a pipe: " + ErrnoText(errno));
+    Fd rd(fds[0]);
+    in_.fd = fds[1];
+    char size[32], rate[32];
+    std::snprintf(size, sizeof(size), "%dx%d", w, h);
+    std::snprintf(rate, sizeof(rate), "%.9g", fps);
+    std::vector<std::string> args = {
+        "-nostdin", "-hide_banner", "-nostats", "-loglevel", "error", "-y",  // quiet, overwrite
+        "-f", "rawvideo", "-pix_fmt", "bgr24", "-video_size", size,         // raw frames
+        "-framerate", rate, "-i", "-"};                                     // on stdin
+    args.insert(args.end(), out_args.begin(), out_args.end());
+    pid_ = SpawnFfmpeg(args, rd.fd, -1, err_.fd);
+    frame_bytes_ = static_cast<size_t>(w) * static_cast<size_t>(h) * 3;
+  }
+  FfmpegProcess(const FfmpegProcess&) = delete;
+  FfmpegProcess& operator=(const FfmpegProcess&) = delete;
+  ~FfmpegProcess() {
+    if (pid_ > 0) (void)Wait();
+  }
+
+  /// Sends one frame (CV_8UC3 of the size given); 0 or the errno of the
+  /// failed write (EPIPE: ffmpeg has stopped).
+  [[nodiscard]] int Write(const cv::Mat& bgr) {
+    if (bgr.type() != CV_8UC3 || bgr.total() * 3 != frame_bytes_)
+      throw std::logic_error("video: frame of the wrong type or size for ffmpeg");
+    const cv::Mat c = bgr.isContinuous() ? bgr : bgr.clone();
+    return WriteAll(in_.fd, c.data, frame_bytes_);
+  }
+
+  /// Closes ffmpeg's stdin and waits for it; empty when it exited with 0,
+  /// else what happened and the end of its stderr.
+  [[nodiscard]] std::string Wait() {
+    in_.Close();
+    const int status = WaitChild(pid_);
+    pid_ = -1;
+    if (status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+    return "ffmpeg " + DescribeStatus(status) + StderrTail();
+  }
+
+ private:
+  // ": <last lines of ffmpeg's stderr>", or "" when it wrote none
+  std::string StderrTail() const {
+    struct stat st {};
+    if (::fstat(err_.fd, &st) != 0 || st.st_size <= 0) return {};
+    constexpr off_t kTail = 1000;  // bytes
+    const off_t from = std::max<off_t>(0, st.st_size - kTail);
+    std::string text(static_cast<size_t>(st.st_size - from), '\0');
+    const ssize_t k = ::pread(err_.fd, text.data(), text.size(), from);
+    if (k <= 0) return {};
+    text.resize(static_cast<size_t>(k));
+    if (from > 0) text = "..." + text.substr(std::min(text.size(), text.find('\n') + 1));
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+    for (char& c : text) {
+      if (c == '\n') c = ' ';
+    }
+    return text.empty() ? std::string() : ": " + text;
+  }
+
+  pid_t pid_ = -1;
+  Fd in_;   // write end of ffmpeg's stdin
+  Fd err_;  // ffmpeg's stderr (unlinked file)
+  size_t frame_bytes_ = 0;
+};
+
+// writes bgr (CV_8UC3) as a PNG file at path with ffmpeg's PNG encoder
+void WritePng(const cv::Mat& bgr, const std::string& path) {
+  FfmpegProcess ff(bgr.cols, bgr.rows, 1.0,
+                   {"-frames:v", "1", "-c:v", "png", "-f", "image2", "-update", "1", path});
+  const int werr = ff.Write(bgr);
+  std::string err = ff.Wait();
+  if (err.empty() && werr != 0) err = ErrnoText(werr);
+  if (!err.empty()) throw std::runtime_error("video: cannot write " + path + ": " + err);
+}
+
 }  // namespace
 
 bool ViewCamera::Project(const Eigen::Vector3d& p_W, Eigen::Vector2d* uv) const {
@@ -547,15 +780,16 @@ std::string VideoLinksMarkdown(const std::string& run_dir) {
   return os.str();
 }
 
-// encodes on a worker thread, in order, at most kQueue frames behind
+// feeds frames to ffmpeg on a worker thread, in order, at most kQueue frames behind
 struct VideoRecorder::Writer {
   static constexpr size_t kQueue = 4;
-  cv::VideoWriter vw;
+  std::unique_ptr<FfmpegProcess> ffmpeg;
   std::thread worker;
   std::mutex mu;
   std::condition_variable has_frame, has_space;
   std::deque<cv::Mat> queue;
   bool stop = false;
+  std::atomic<int> write_errno{0};  // of the first failed write; later frames are dropped
 
   void Start() {
     worker = std::thread([this] {
@@ -569,24 +803,35 @@ struct VideoRecorder::Writer {
           queue.pop_front();
         }
         has_space.notify_one();
-        vw.write(f);
+        if (write_errno.load() != 0) continue;
+        const int err = ffmpeg->Write(f);
+        if (err != 0) write_errno.store(err);
       }
     });
   }
+  [[nodiscard]] bool Failed() const { return write_errno.load() != 0; }
   void Push(cv::Mat f) {
     std::unique_lock<std::mutex> lk(mu);
     has_space.wait(lk, [this] { return queue.size() < kQueue; });
     queue.push_back(std::move(f));
     has_frame.notify_one();
   }
-  void Close() {
+  // sends the queued frames, ends the input and waits for ffmpeg; empty on
+  // success, else what went wrong
+  [[nodiscard]] std::string Close() {
     {
       std::lock_guard<std::mutex> lk(mu);
       stop = true;
     }
     has_frame.notify_one();
     if (worker.joinable()) worker.join();
-    vw.release();
+    std::string err = ffmpeg->Wait();
+    const int werr = write_errno.load();
+    if (werr != 0) {
+      const std::string lost = "it stopped reading frames (" + ErrnoText(werr) + ")";
+      err = err.empty() ? "ffmpeg: " + lost : err + "; " + lost;
+    }
+    return err;
   }
 };
 
@@ -620,44 +865,78 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
       throw std::runtime_error("video: cannot create folder " + d.string() + ": " + ec.message());
   };
   if (!stills_sorted_.empty()) make_dir(opt_.still_dir);
-
   if (!opt_.path.empty()) {
     make_dir(fs::path(opt_.path).parent_path());
-    writer_ = std::make_unique<Writer>();
-    const cv::Size size(opt_.width, opt_.height);
     // written beside the final name under a hidden one (same extension for ffmpeg)
     const fs::path final_path(opt_.path);
     tmp_path_ = (final_path.parent_path() /
                  ("." + final_path.stem().string() + ".tmp" + final_path.extension().string()))
                     .string();
-    for (const char* cc : {"avc1", "H264", "X264"}) {
-      if (writer_->vw.open(tmp_path_, cv::CAP_FFMPEG,
-                           cv::VideoWriter::fourcc(cc[0], cc[1], cc[2], cc[3]), opt_.fps, size,
-                           true)) {
-        codec_ = cc;
-        break;
-      }
+    {
+      // fail here, not at the first frame, when the folder is not writable
+      Fd probe(::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+      if (probe.fd < 0)
+        throw std::runtime_error("video: cannot write " + tmp_path_ + ": " + ErrnoText(errno));
     }
-    if (codec_.empty()) {
-      if (writer_->vw.open(tmp_path_, cv::CAP_FFMPEG, cv::VideoWriter::fourcc('m', 'p', '4', 'v'),
-                           opt_.fps, size, true)) {
+  }
+  // no empty temporary left behind when ffmpeg is missing or does not start
+  try {
+    // ffmpeg encodes both; asked once, so a missing one fails here, not mid-run
+    const std::string encoders =
+        opt_.path.empty() && stills_sorted_.empty() ? std::string() : FfmpegEncoders();
+    if (!stills_sorted_.empty() && !HasEncoder(encoders, "png"))
+      throw std::runtime_error("video: ffmpeg has no PNG encoder (for the stills)");
+
+    if (!opt_.path.empty()) {
+      // H.264 (libx264, tag avc1) when this ffmpeg has it, else MPEG-4 Part 2 (mp4v)
+      std::vector<std::string> out_args;
+      if (HasEncoder(encoders, "libx264")) {
+        codec_ = "avc1";
+        out_args = {"-c:v", "libx264", "-preset", "veryfast"};
+      } else {
         codec_ = "mp4v";
+        out_args = {"-c:v", "mpeg4", "-q:v", "3"};
         warnings_.push_back(
-            "video: no H.264 encoder in OpenCV's ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
+            "video: no H.264 encoder (libx264) in ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
       }
+      for (const char* a : {"-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
+        out_args.emplace_back(a);
+      out_args.push_back(tmp_path_);
+      writer_ = std::make_unique<Writer>();
+      writer_->ffmpeg =
+          std::make_unique<FfmpegProcess>(opt_.width, opt_.height, opt_.fps, out_args);
+      writer_->Start();
     }
-    if (codec_.empty()) {
-      throw std::runtime_error("video: cannot open " + opt_.path +
-                               " for writing with OpenCV's FFMPEG backend (tried avc1, H264, X264, "
-                               "mp4v); check that the folder is writable and OpenCV has ffmpeg");
-    }
-    writer_->Start();
+  } catch (const std::exception&) {
+    std::error_code ec;
+    if (!tmp_path_.empty()) fs::remove(tmp_path_, ec);
+    throw;
   }
   // the Renderer is made at the first frame, after the loop's own: the first
   // OSMesa context of the process fixes llvmpipe's thread count for all
 }
 
-VideoRecorder::~VideoRecorder() { Finish(); }
+VideoRecorder::~VideoRecorder() {
+  // an error of the video shows only through an explicit Finish
+  try {
+    Finish();
+  } catch (const std::exception&) {
+  }
+}
+
+void VideoRecorder::CloseVideo() {
+  const std::unique_ptr<Writer> w = std::move(writer_);
+  const std::string err = w->Close();
+  std::error_code ec;
+  if (!err.empty()) {
+    std::filesystem::remove(tmp_path_, ec);
+    throw std::runtime_error("video: cannot write " + opt_.path + ": " + err);
+  }
+  std::filesystem::rename(tmp_path_, opt_.path, ec);
+  if (ec)
+    warnings_.push_back("video: cannot rename " + tmp_path_ + " to " + opt_.path + ": " +
+                        ec.message());
+}
 
 void VideoRecorder::Finish() {
   if (finished_) return;
@@ -668,14 +947,7 @@ void VideoRecorder::Finish() {
                   stills_sorted_[i]);
     warnings_.push_back(buf);
   }
-  if (writer_) {
-    writer_->Close();
-    std::error_code ec;
-    std::filesystem::rename(tmp_path_, opt_.path, ec);
-    if (ec)
-      warnings_.push_back("video: cannot rename " + tmp_path_ + " to " + opt_.path + ": " +
-                          ec.message());
-  }
+  if (writer_) CloseVideo();
 }
 
 OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const scenarios::TaskState& task) {
@@ -863,6 +1135,10 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const scenarios::TaskState& t
   const OverlayState s = Capture(loop, task);
   const cv::Mat frame = Compose(loop, s);
   if (tick) {
+    if (writer_->Failed()) {
+      finished_ = true;
+      CloseVideo();  // throws with ffmpeg's own message
+    }
     writer_->Push(frame);
     ++frames_;
     while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
@@ -873,7 +1149,12 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const scenarios::TaskState& t
             .string();
     const std::string tmp = path + ".tmp.png";
     std::error_code ec;
-    if (!cv::imwrite(tmp, frame)) throw std::runtime_error("video: cannot write " + tmp);
+    try {
+      WritePng(frame, tmp);
+    } catch (const std::exception&) {
+      std::filesystem::remove(tmp, ec);
+      throw;
+    }
     std::filesystem::rename(tmp, path, ec);
     if (ec)
       throw std::runtime_error("video: cannot rename " + tmp + " to " + path + ": " + ec.message());

@@ -4,8 +4,8 @@
 // style of the paper's figures (FOV wedge, trail, primitives, goal, tracks
 // with 2-sigma ellipses, SUD ring), a depth inset with the detector's boxes
 // and a status line; H.264 MP4 at 30 frames per second of sim time, PNG
-// stills on request. The recorder only reads the loop's state: recording
-// changes no metric.
+// stills on request, both encoded by the ffmpeg program (frames piped to
+// it). The recorder only reads the loop's state: recording changes no metric.
 
 #include <cstdint>
 #include <deque>
@@ -145,9 +145,9 @@ std::string VideoLinksMarkdown(const std::string& run_dir);
 
 class VideoRecorder {
  public:
-  /// Opens the video file (when options.path is set). Throws
-  /// std::invalid_argument on bad options, std::runtime_error when no
-  /// writer opens.
+  /// Starts ffmpeg on the video file (when options.path is set). Throws
+  /// std::invalid_argument on bad options, std::runtime_error when the file
+  /// cannot be written or ffmpeg is not on PATH.
   VideoRecorder(const WorldConfig& world, const VideoOptions& options);
   ~VideoRecorder();
   VideoRecorder(const VideoRecorder&) = delete;
@@ -155,14 +155,17 @@ class VideoRecorder {
 
   /// Called after every physics step (EpisodeOptions::observer). Renders a
   /// frame when sim time passes the next 1/fps tick or a still's time.
+  /// Throws std::runtime_error when ffmpeg fails (with the end of its stderr).
   void OnStep(const ClosedLoop& loop, const scenarios::TaskState& task);
   /// Closes the file (written as a hidden temporary, renamed to `path`
-  /// here); further OnStep calls are ignored.
+  /// here); further OnStep calls are ignored. Throws std::runtime_error when
+  /// ffmpeg did not exit cleanly (the temporary is removed).
   void Finish();
 
   [[nodiscard]] int FramesWritten() const { return frames_; }
   [[nodiscard]] const std::vector<std::string>& StillsWritten() const { return stills_written_; }
-  /// The fourcc in use ("avc1", ... or "mp4v"); empty without a video file.
+  /// The codec tag in use: "avc1" (H.264) or "mp4v" (MPEG-4 Part 2, when
+  /// ffmpeg has no libx264); empty without a video file.
   [[nodiscard]] const std::string& Codec() const { return codec_; }
   /// Warnings (e.g. the H.264 fallback), for metrics.json.
   [[nodiscard]] const std::vector<std::string>& Warnings() const { return warnings_; }
@@ -176,6 +179,8 @@ class VideoRecorder {
 
  private:
   struct Writer;
+  // ends ffmpeg and renames the file; throws on its failure
+  void CloseVideo();
   WorldConfig world_;
   VideoOptions opt_;
   std::unique_ptr<Renderer> renderer_;

@@ -1,4 +1,3 @@
 # tests/sim/video.cmake: episode videos (overlays on scripted states, the real arena loop)
-find_package(AsaaOpenCV REQUIRED COMPONENTS imgcodecs)  # imported targets are per directory
 asaa_test(video_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/video_test.cpp
-  LIBS asaa_sim_video asaa_scenarios OpenCV::imgcodecs OpenCV::videoio)
+  LIBS asaa_sim_video asaa_scenarios)

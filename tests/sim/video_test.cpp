@@ -1,14 +1,14 @@
 #include "sim/video.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
@@ -38,6 +38,26 @@ Eigen::Vector3d OnPlane(const ViewCamera& v, int col, int row, double z_W) {
 
 bool Near(const cv::Vec3b& px, const cv::Scalar& c, int tol) {
   return std::abs(px[0] - c[0]) + std::abs(px[1] - c[1]) + std::abs(px[2] - c[2]) <= tol;
+}
+
+// stdout of a shell command (ffprobe), without the trailing newline
+std::string Output(const std::string& cmd) {
+  std::string out;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return out;
+  char buf[512];
+  size_t k = 0;
+  while ((k = std::fread(buf, 1, sizeof(buf), p)) > 0) out.append(buf, k);
+  ::pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+// "codec,width,height,frames" of the first video stream, as ffprobe decodes it
+std::string ProbeVideo(const std::string& path) {
+  return Output("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                "stream=codec_name,width,height,nb_read_frames -of csv=p=0 '" +
+                path + "'");
 }
 
 OverlayState RobotAt(const Eigen::Vector3d& p, double head_yaw) {
@@ -278,6 +298,99 @@ TEST(VideoTest, BadOptionsAreRejectedWithAClearMessage) {
   EXPECT_ANY_THROW(VideoRecorder(w, o));
 }
 
+// PATH set to `dir` (and restored) for one test
+class ScopedPath {
+ public:
+  explicit ScopedPath(const std::string& dir) {
+    const char* old = std::getenv("PATH");
+    had_ = old != nullptr;
+    if (had_) old_ = old;
+    ::setenv("PATH", dir.c_str(), 1);
+  }
+  ScopedPath(const ScopedPath&) = delete;
+  ScopedPath& operator=(const ScopedPath&) = delete;
+  ~ScopedPath() {
+    if (had_)
+      ::setenv("PATH", old_.c_str(), 1);
+    else
+      ::unsetenv("PATH");
+  }
+
+ private:
+  bool had_ = false;
+  std::string old_;
+};
+
+TEST(VideoTest, MissingFfmpegIsAClearError) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("asaa_video_noff_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "bin");
+  WorldConfig w;
+  w.name = "empty";
+  VideoOptions o;
+  o.width = 320;
+  o.height = 180;
+  o.path = (dir / "video.mp4").string();
+  {
+    ScopedPath path((dir / "bin").string());
+    try {
+      VideoRecorder r(w, o);
+      FAIL() << "no ffmpeg accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), HasSubstr("ffmpeg program is not on PATH"));
+      EXPECT_THAT(e.what(), HasSubstr("tools/bootstrap"));
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / ".video.tmp.mp4"));
+  fs::remove_all(dir);
+}
+
+// an ffmpeg that dies at once: no SIGPIPE death, an error with its stderr,
+// the MPEG-4 fallback warning (it lists no libx264), and no file left behind
+TEST(VideoTest, FfmpegThatDiesIsReportedWithItsStderr) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("asaa_video_badff_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "bin");
+  {
+    std::ofstream f(dir / "bin" / "ffmpeg");
+    f << "#!/bin/sh\necho 'fake encoder failure' >&2\nexit 3\n";
+  }
+  fs::permissions(dir / "bin" / "ffmpeg", fs::perms::owner_all);
+  const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
+  VideoOptions vo;
+  vo.width = 320;
+  vo.height = 180;
+  vo.path = (dir / "video.mp4").string();
+  std::string what;
+  {
+    ScopedPath path((dir / "bin").string() + ":/usr/bin:/bin");
+    VideoRecorder rec(sc.world, vo);
+    EXPECT_EQ(rec.Codec(), "mp4v");
+    ASSERT_EQ(rec.Warnings().size(), 1u);
+    EXPECT_THAT(rec.Warnings()[0], HasSubstr("no H.264 encoder"));
+    scenarios::EpisodeOptions eo;
+    eo.seed = 3;
+    eo.duration_s = 0.5;
+    eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) {
+      rec.OnStep(loop, ts);
+    };
+    try {
+      (void)scenarios::RunEpisode(sc, eo);
+      rec.Finish();
+    } catch (const std::runtime_error& e) {
+      what = e.what();
+    }
+  }
+  EXPECT_THAT(what, HasSubstr("exited with status 3: fake encoder failure"));
+  EXPECT_FALSE(fs::exists(dir / "video.mp4"));
+  EXPECT_FALSE(fs::exists(dir / ".video.tmp.mp4"));
+  fs::remove_all(dir);
+}
+
 // the chase camera looks down at the robot from behind and above, and follows it
 TEST(VideoTest, ChaseViewKeepsTheRobotInTheMiddleAndFollowsItSmoothly) {
   WorldConfig w;
@@ -354,21 +467,14 @@ TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   EXPECT_EQ(rec.Codec(), "avc1");  // H.264 on this machine
 
   EXPECT_FALSE(fs::exists(dir / ".video.tmp.mp4"));
-  cv::VideoCapture cap(vo.path, cv::CAP_FFMPEG);
-  ASSERT_TRUE(cap.isOpened());
-  int n = 0;
-  cv::Mat f;
-  while (cap.read(f)) {
-    EXPECT_EQ(f.cols, 320);
-    EXPECT_EQ(f.rows, 180);
-    ++n;
-  }
-  EXPECT_NEAR(n, 30, 1);
-  EXPECT_EQ(n, rec.FramesWritten());
-  const cv::Mat still = cv::imread((dir / "still_0.5.png").string());
-  ASSERT_FALSE(still.empty());
-  EXPECT_EQ(still.cols, 320);
-  EXPECT_EQ(still.rows, 180);
+  // decoded back by ffprobe: H.264 of the requested size, one frame per tick
+  const std::string probe = ProbeVideo(vo.path);
+  EXPECT_EQ(probe, "h264,320,180," + std::to_string(rec.FramesWritten()));
+  EXPECT_NEAR(rec.FramesWritten(), 30, 1);
+  EXPECT_EQ(Output("ffprobe -v error -show_entries stream=codec_name,width,height -of csv=p=0 '" +
+                   (dir / "still_0.5.png").string() + "'"),
+            "png,320,180");
+  EXPECT_FALSE(fs::exists(dir / "still_0.5.png.tmp.png"));
   fs::remove_all(dir);
 }
 
