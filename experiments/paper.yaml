@@ -1,8 +1,9 @@
 # The paper's protocol (Sec. V-A): four paradigms on the same crowds.
 #   street: 12 seeds per paradigm, the paper's 12 runs (one seed = one crowd,
 #           the same for every paradigm, so comparisons are paired by seed);
-#   arena:  4 seeds x 25 goal changes (scenarios/arena.yaml) = the paper's
-#           100 goal changes per paradigm.
+#   arena:  10 seeds x 10 goal changes = the paper's 100 goal changes per
+#           paradigm, over 10 crowds instead of 4 x 25, so that the spread
+#           between crowds shows in the confidence intervals.
 # `tools/asaa sweep experiments/paper.yaml --jobs 2` writes results/paper/;
 # `tools/asaa report results/paper` adds summary.md and figures/.
 name: paper
@@ -11,6 +12,7 @@ scenarios:
   - file: scenarios/street.yaml
     seeds: {first: 1, count: 12}
   - file: scenarios/arena.yaml
-    seeds: {first: 1, count: 4}
+    seeds: {first: 1, count: 10}
+    sets: ["task.goal_changes=10", "task.timeout_s=150"]
 paradigms: [asaa, rotating_velocity, yaw_planned, yaw_velocity]
 jobs: 2

@@ -16,11 +16,15 @@ struct Outcome {
   std::vector<double> x;  // robot x every 0.5 s
 };
 
+// the street to x = 20 m in a 1.5x crowd; the map is blind beyond 0.3 m, so
+// pedestrians are avoided through the detector and the tracker alone (with
+// the full map the robot also keeps D_min from walkers seen as voxels, and
+// the detector makes little difference: see the closed-loop issue's note)
 Outcome Street(bool detector, std::uint64_t seed) {
   const auto sc = scenarios::LoadScenario(
       "scenarios/street.yaml",
       {std::string("detector.enabled=") + (detector ? "true" : "false"), "task.goal_W=[20, 0, 1.5]",
-       "task.timeout_s=30", "world.density_scale=1.5"});
+       "task.timeout_s=30", "world.density_scale=1.5", "map.max_range_m=0.3"});
   Outcome out;
   scenarios::EpisodeOptions o;
   o.paradigm = "asaa";
@@ -32,21 +36,23 @@ Outcome Street(bool detector, std::uint64_t seed) {
   return out;
 }
 
-TEST(Honesty, WithoutTheDetectorNothingIsTrackedAndTheFlightChanges) {
+TEST(Honesty, WithoutTheDetectorNothingIsTrackedAndTheRobotFliesIntoPeople) {
   int with = 0, without = 0;
-  for (std::uint64_t seed = 1; seed <= 2; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const Outcome on = Street(true, seed);
     const Outcome off = Street(false, seed);
     EXPECT_GT(on.m.tracks_confirmed, 5) << "seed " << seed;
     EXPECT_EQ(off.m.tracks_confirmed, 0) << "seed " << seed;  // no truth leaks into the tracker
     EXPECT_EQ(off.m.detection_frames, 0) << "seed " << seed;
     EXPECT_NE(on.x, off.x) << "seed " << seed;
-    with += on.m.collisions_pedestrian + on.m.crashes;
-    without += off.m.collisions_pedestrian + off.m.crashes;
+    // the robot's own failures: collisions while it was flying a path, and crashes
+    // (pedestrians do not see the robot and walk into it while it hovers)
+    with += on.m.collisions_moving + on.m.crashes;
+    without += off.m.collisions_moving + off.m.crashes;
   }
-  // the counts are reported, not asserted: see the closed-loop issue's note
-  RecordProperty("pedestrian_collisions_with_detector", with);
-  RecordProperty("pedestrian_collisions_without_detector", without);
+  RecordProperty("collisions_moving_and_crashes_with_detector", with);
+  RecordProperty("collisions_moving_and_crashes_without_detector", without);
+  EXPECT_LT(with, without);
 }
 
 TEST(Honesty, WithoutDepthTheRobotHitsStaticObstacles) {

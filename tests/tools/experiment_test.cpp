@@ -176,7 +176,7 @@ TEST(Experiment, CommittedFilesLoad) {
     arena_asaa += r.scenario == "arena" && r.paradigm == "asaa";
   }
   EXPECT_GE(street_asaa, 12);  // the paper's 12 runs per paradigm
-  EXPECT_EQ(arena_asaa, 4);    // x 25 goal changes = 100
+  EXPECT_EQ(arena_asaa, 10);   // x 10 goal changes (task.goal_changes=10) = 100
 }
 
 SummaryRow Row(const std::string& id, const std::string& status, double collisions, double moving,
