@@ -241,15 +241,21 @@ void CollisionWorld::SetPedestrians(const std::vector<PedestrianState>& peds) {
     m.peds[i]->setWorldTransform(t);
     m.peds[i]->setUserIndex2(p.id);
     m.ped_ids[i] = p.id;
+    m.world.updateSingleAabb(m.peds[i].get());  // the static objects never move
   }
-  m.world.updateAabbs();
 }
 
 namespace {
 
 struct RobotContactCallback : btCollisionWorld::ContactResultCallback {
   const btCollisionObject* robot = nullptr;
+  const btCollisionObject* skip = nullptr;  // an object that cannot touch the robot
   std::vector<ContactPoint>* out = nullptr;
+
+  bool needsCollision(btBroadphaseProxy* proxy) const override {
+    if (skip != nullptr && proxy->m_clientObject == skip) return false;
+    return ContactResultCallback::needsCollision(proxy);
+  }
 
   btScalar addSingleResult(btManifoldPoint& cp, const btCollisionObjectWrapper* w0, int, int,
                            const btCollisionObjectWrapper* w1, int, int) override {
@@ -273,11 +279,18 @@ struct RobotContactCallback : btCollisionWorld::ContactResultCallback {
 }  // namespace
 
 void CollisionWorld::RobotContacts(std::vector<ContactPoint>* out) const {
+  Impl& m = *impl_;
   out->clear();
   RobotContactCallback cb;
-  cb.robot = &impl_->robot;
+  cb.robot = &m.robot;
   cb.out = out;
-  impl_->world.contactTest(&impl_->robot, cb);
+  // the ground plane's box is unbounded, so the broadphase always pairs it
+  // with the robot: skip the narrowphase when the robot's box (margins
+  // included) is wholly above z = 0, where nothing can penetrate it
+  btVector3 lo, hi;
+  m.robot_shape.getAabb(m.robot.getWorldTransform(), lo, hi);
+  if (lo.z() > 0) cb.skip = m.ground.get();
+  m.world.contactTest(&m.robot, cb);
 }
 
 double CollisionWorld::StaticClearance() const {

@@ -18,8 +18,10 @@ class DepthModel {
   DepthModel(const StereoParams& params, const core::CameraIntrinsics& K);
 
   /// Noisy depth (0: no depth) from the truth frame. Per-pixel normal noise
-  /// comes from a 65536-bin quantile table (16 bits of the rng per sample,
-  /// tails cut at 4.3 sigma) for speed; deterministic given the rng. v_cam_rot_rad_s is the
+  /// is exact (ziggurat method, 32 bits per sample from a SplitMix64 stream
+  /// seeded by one draw of rng per frame), drawn only for pixels with a
+  /// return in range; deterministic given the rng. depth_out is resized to
+  /// the frame and fully written (reuse it across frames). v_cam_rot_rad_s is the
   /// camera's yaw rate (xi_dot + psi_dot); a pixel at depth z moves at
   /// |v_cam| = z |omega| relative to the camera (eq:relative velocity).
   void Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::mt19937_64* rng,
@@ -41,6 +43,9 @@ class DepthModel {
   StereoParams p_;
   core::CameraIntrinsics K_;
   double fb_;
+  // depth (m) of the quantised disparity k * disparity_quant_px for k below
+  // the size, 0 where out of range (k = 0 included); empty without quantisation
+  std::vector<float> z_of_step_;
 };
 
 }  // namespace asaa::sim

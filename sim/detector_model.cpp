@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <stdexcept>
 
 namespace asaa::sim {
 
@@ -29,17 +30,26 @@ std::vector<core::BoundingBox> DetectorModel::Detect(
   std::vector<core::BoundingBox> boxes;
   if (!p_.enabled) return boxes;
   const int w = frame.width, h = frame.height;
+  if (frame.instance.size() != static_cast<size_t>(w) * static_cast<size_t>(h))
+    throw std::invalid_argument("detector: the frame has no instance image (rendered depth only)");
   std::map<int, Blob> blobs;
   int static_px = 0;
+  const int32_t* instance = frame.instance.data();
+  int last_id = kInstanceNone;
+  Blob* last = nullptr;  // the blob of last_id: neighbours mostly share an id
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const size_t i = static_cast<size_t>(v) * w + u;
-      const int id = frame.instance[i];
+      const int id = instance[i];
       if (!IsPedestrianInstance(id)) {
         if (id >= 0) ++static_px;
         continue;
       }
-      Blob& b = blobs[id];
+      if (last == nullptr || id != last_id) {
+        last = &blobs[id];  // std::map: the reference stays valid
+        last_id = id;
+      }
+      Blob& b = *last;
       ++b.count;
       b.u_min = std::min(b.u_min, u);
       b.u_max = std::max(b.u_max, u);

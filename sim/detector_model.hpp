@@ -23,7 +23,8 @@ class DetectorModel {
   /// (box width / expected minimum width), each ratio clamped to [0, 1], the
   /// expectations from the median depth and the person's size: from `peds`
   /// when given (matched by id), else 1.75 m x 0.25 m. Truncation at the
-  /// image border counts as occlusion.
+  /// image border counts as occlusion. The frame needs its instance ids
+  /// (Renderer::RenderDepthId); throws std::invalid_argument without them.
   std::vector<core::BoundingBox> Detect(const DepthIdFrame& frame, std::mt19937_64* rng,
                                         const std::vector<PedestrianState>* peds = nullptr) const;
 

@@ -36,8 +36,8 @@ void ClosedLoop::Step() {
   const double t = world_->Time();
   const double dt = setup_.physics.dt_s;
 
-  // world -> robot: the messages that arrive now
-  outbox_.Clear();
+  // world -> robot: the messages that arrive now (the last step's are consumed)
+  sensors_->Recycle(&outbox_);
   sensors_->Step(t, world_->Quad(), world_->Pedestrians(), &outbox_);
   for (const auto& m : outbox_.poses) robot_->OnPose(m);
   for (const auto& m : outbox_.autopilot) robot_->OnAutopilotState(m);

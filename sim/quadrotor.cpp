@@ -26,6 +26,9 @@ void EnsureOdeThread() {
 
 Eigen::Vector3d ToEigen(const dReal* v) { return {v[0], v[1], v[2]}; }
 
+// fraction of the gap a first-order lag of time constant tau closes in dt
+double LagGain(double dt, double tau) { return 1.0 - std::exp(-dt / tau); }
+
 Eigen::Quaterniond ToEigenQ(const dReal* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); }
 
 void SetQuaternion(dBodyID b, const Eigen::Quaterniond& q) {
@@ -36,7 +39,10 @@ void SetQuaternion(dBodyID b, const Eigen::Quaterniond& q) {
 }  // namespace
 
 Quadrotor::Quadrotor(const core::VehicleParams& vehicle, const PhysicsParams& physics)
-    : vehicle_(vehicle), physics_(physics) {
+    : vehicle_(vehicle),
+      physics_(physics),
+      lag_gain_up_(LagGain(physics.dt_s, vehicle.tau_up_s)),
+      lag_gain_down_(LagGain(physics.dt_s, vehicle.tau_down_s)) {
   EnsureOdeThread();
   world_ = dWorldCreate();
   threading_ = dThreadingAllocateSelfThreadedImplementation();
@@ -131,8 +137,10 @@ void Quadrotor::ApplyCommands(const core::RotorCommand& rotors, const core::Head
   for (int i = 0; i < 4; ++i) {
     // first-order motor lag, exact discretisation, separate up/down constants
     const double cmd = std::clamp(rotors.omega_rad_s[i], 0.0, vehicle_.omega_max_rad_s);
-    const double tau = cmd > omega_[i] ? vehicle_.tau_up_s : vehicle_.tau_down_s;
-    omega_[i] += (cmd - omega_[i]) * (1.0 - std::exp(-dt / tau));
+    const bool up = cmd > omega_[i];
+    const double gain = dt == physics_.dt_s ? (up ? lag_gain_up_ : lag_gain_down_)
+                                            : LagGain(dt, up ? vehicle_.tau_up_s : vehicle_.tau_down_s);
+    omega_[i] += (cmd - omega_[i]) * gain;
     omega_[i] = std::clamp(omega_[i], 0.0, vehicle_.omega_max_rad_s);
     const double thrust = vehicle_.k_thrust * omega_[i] * omega_[i];
     const Eigen::Vector3d r_B(vehicle_.rotor_x_m[i], vehicle_.rotor_y_m[i], vehicle_.rotor_height_m);

@@ -57,6 +57,7 @@ class Quadrotor {
 
   core::VehicleParams vehicle_;
   PhysicsParams physics_;
+  double lag_gain_up_, lag_gain_down_;  // motor lag gains over physics_.dt_s (-)
   dxWorld* world_ = nullptr;
   dxThreadingImplementation* threading_ = nullptr;
   dxBody* body_ = nullptr;

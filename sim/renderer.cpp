@@ -6,8 +6,11 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <map>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace asaa::sim {
 
@@ -58,8 +61,8 @@ constexpr double kPi = 3.14159265358979323846;
   X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                          \
   X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                      \
   X(PFNGLCLEARBUFFERIVPROC, ClearBufferiv)                      \
-  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)          \
-  X(PFNGLMULTIDRAWARRAYSPROC, MultiDrawArrays)
+  X(PFNGLDRAWELEMENTSINSTANCEDPROC, DrawElementsInstanced)      \
+  X(PFNGLMULTIDRAWELEMENTSPROC, MultiDrawElements)
 
 using PfnViewport = void (*)(GLint, GLint, GLsizei, GLsizei);
 using PfnEnable = void (*)(GLenum);
@@ -286,13 +289,39 @@ void AddQuad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Ve
 }
 
 // a contiguous run of static vertices (one ground tile or one object) and
-// its bounding sphere, for frustum culling
+// its bounding sphere, for frustum culling; after indexing, first and count
+// are in the index buffer
 struct Range {
   GLint first = 0;
   GLsizei count = 0;
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   double r = 0.0;
 };
+
+// the triangle list soup[first, first + count) as unique vertices appended to
+// `verts` and indices appended to `idx`, same triangles in the same order
+// (llvmpipe then shades each vertex once, not once per triangle); returns
+// the index of the first new index
+template <typename V>
+size_t AppendIndexed(const std::vector<V>& soup, size_t first, size_t count, std::vector<V>* verts,
+                     std::vector<uint32_t>* idx) {
+  static_assert(std::is_trivially_copyable_v<V>, "vertices are compared bytewise");
+  auto less = [](const V& a, const V& b) { return std::memcmp(&a, &b, sizeof(V)) < 0; };
+  std::map<V, uint32_t, decltype(less)> seen(less);
+  const size_t start = idx->size();
+  for (size_t i = first; i < first + count; ++i) {
+    const auto it = seen.find(soup[i]);
+    if (it != seen.end()) {
+      idx->push_back(it->second);
+      continue;
+    }
+    const auto k = static_cast<uint32_t>(verts->size());
+    seen.emplace(soup[i], k);
+    verts->push_back(soup[i]);
+    idx->push_back(k);
+  }
+  return start;
+}
 
 void CloseRange(const std::vector<Vtx>& v, size_t first, std::vector<Range>* ranges) {
   if (v.size() == first) return;
@@ -522,15 +551,17 @@ struct Renderer::Impl {
   Eigen::Vector3d sky{0.7, 0.8, 0.95};
   GLuint prog_depth = 0, prog_color = 0;
   GLint depth_mvp = -1, depth_row = -1, color_mvp = -1, color_row = -1, color_light = -1;
-  GLuint vao_static = 0, vbo_static = 0;
-  GLuint vao_ped = 0, vbo_unit = 0, vbo_inst = 0;
+  GLuint vao_static = 0, vbo_static = 0, ebo_static = 0;
+  GLuint vao_ped = 0, vbo_unit = 0, ebo_unit = 0, vbo_inst = 0;
   GLuint fbo_depth = 0, fbo_color = 0;
   GLuint rb_depth_f = 0, rb_inst = 0, rb_zbuf = 0, rb_rgba = 0;
-  int static_count = 0, cyl_count = 0, sph_count = 0;
+  int static_triangles = 0;
+  int cyl_count = 0, sph_count = 0;  // indices of the unit cylinder, then the sphere
   int n_cyl_inst = 0, n_sph_inst = 0;
   std::vector<Range> ranges;
-  std::vector<GLint> firsts;
+  std::vector<const void*> firsts;  // byte offsets into ebo_static
   std::vector<GLsizei> counts;
+  bool id_target_on = true;  // fbo_depth draws into its instance target
   // pedestrians of SetPedestrians: parts, bounding spheres
   struct PedEntry {
     Eigen::Vector3d c;
@@ -585,18 +616,21 @@ struct Renderer::Impl {
     gl.VertexAttrib3f(8, 0.f, 0.f, 1.f);
     firsts.clear();
     counts.clear();
+    GLint merged_end = -1;  // index after the last run in firsts
     for (const Range& rg : ranges) {
       if (!visible(rg.c, rg.r)) continue;
-      if (!firsts.empty() && firsts.back() + counts.back() == rg.first) {
+      if (merged_end == rg.first) {
         counts.back() += rg.count;  // merge adjacent runs
       } else {
-        firsts.push_back(rg.first);
+        firsts.push_back(Offset(static_cast<size_t>(rg.first) * sizeof(uint32_t)));
         counts.push_back(rg.count);
       }
+      merged_end = rg.first + rg.count;
     }
     gl.BindVertexArray(vao_static);
     if (!firsts.empty())
-      gl.MultiDrawArrays(GL_TRIANGLES, firsts.data(), counts.data(), static_cast<GLsizei>(firsts.size()));
+      gl.MultiDrawElements(GL_TRIANGLES, counts.data(), GL_UNSIGNED_INT, firsts.data(),
+                           static_cast<GLsizei>(firsts.size()));
     // pedestrians: visible ones into the instance buffer, cylinders then spheres
     inst_scratch.clear();
     for (const PedEntry& e : peds)
@@ -612,11 +646,12 @@ struct Renderer::Impl {
                     inst_scratch.data(), GL_STREAM_DRAW);
       if (n_cyl_inst > 0) {
         SetInstancePointers(0);
-        gl.DrawArraysInstanced(GL_TRIANGLES, 0, cyl_count, n_cyl_inst);
+        gl.DrawElementsInstanced(GL_TRIANGLES, cyl_count, GL_UNSIGNED_INT, Offset(0), n_cyl_inst);
       }
       if (n_sph_inst > 0) {
         SetInstancePointers(static_cast<size_t>(n_cyl_inst));
-        gl.DrawArraysInstanced(GL_TRIANGLES, cyl_count, sph_count, n_sph_inst);
+        gl.DrawElementsInstanced(GL_TRIANGLES, sph_count, GL_UNSIGNED_INT,
+                                 Offset(static_cast<size_t>(cyl_count) * sizeof(uint32_t)), n_sph_inst);
       }
     }
     gl.BindVertexArray(0);
@@ -670,16 +705,26 @@ Renderer::Renderer(const WorldConfig& world, int width, int height, int threads,
   m.color_row = gl.GetUniformLocation(m.prog_color, "u_depth_row");
   m.color_light = gl.GetUniformLocation(m.prog_color, "u_light");
 
-  // static scene
-  std::vector<Vtx> verts;
-  BuildStatic(world, &verts, &m.ranges);
-  m.static_count = static_cast<int>(verts.size());
+  // static scene, indexed range by range
+  std::vector<Vtx> soup, verts;
+  std::vector<uint32_t> idx;
+  BuildStatic(world, &soup, &m.ranges);
+  m.static_triangles = static_cast<int>(soup.size() / 3);
+  for (Range& rg : m.ranges) {
+    const size_t first = AppendIndexed(soup, static_cast<size_t>(rg.first),
+                                       static_cast<size_t>(rg.count), &verts, &idx);
+    rg.first = static_cast<GLint>(first);
+  }
   gl.GenVertexArrays(1, &m.vao_static);
   gl.BindVertexArray(m.vao_static);
   gl.GenBuffers(1, &m.vbo_static);
   gl.BindBuffer(GL_ARRAY_BUFFER, m.vbo_static);
   gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vtx)),
                 verts.empty() ? nullptr : verts.data(), GL_STATIC_DRAW);
+  gl.GenBuffers(1, &m.ebo_static);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo_static);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(uint32_t)),
+                idx.empty() ? nullptr : idx.data(), GL_STATIC_DRAW);
   const GLsizei st = sizeof(Vtx);
   gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(Vtx, p)));
   gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(Vtx, n)));
@@ -689,14 +734,25 @@ Renderer::Renderer(const WorldConfig& world, int width, int height, int threads,
   for (GLuint i = 0; i < 5; ++i) gl.EnableVertexAttribArray(i);
 
   // pedestrian unit meshes and the per-part instance buffer
-  std::vector<UnitVtx> unit;
-  BuildUnitMeshes(&unit, &m.cyl_count, &m.sph_count);
+  std::vector<UnitVtx> unit_soup, unit;
+  std::vector<uint32_t> unit_idx;
+  int cyl_verts = 0, sph_verts = 0;
+  BuildUnitMeshes(&unit_soup, &cyl_verts, &sph_verts);
+  AppendIndexed(unit_soup, 0, static_cast<size_t>(cyl_verts), &unit, &unit_idx);
+  AppendIndexed(unit_soup, static_cast<size_t>(cyl_verts), static_cast<size_t>(sph_verts), &unit,
+                &unit_idx);
+  m.cyl_count = cyl_verts;  // one index per soup vertex
+  m.sph_count = sph_verts;
   gl.GenVertexArrays(1, &m.vao_ped);
   gl.BindVertexArray(m.vao_ped);
   gl.GenBuffers(1, &m.vbo_unit);
   gl.BindBuffer(GL_ARRAY_BUFFER, m.vbo_unit);
   gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.size() * sizeof(UnitVtx)),
                 unit.data(), GL_STATIC_DRAW);
+  gl.GenBuffers(1, &m.ebo_unit);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo_unit);
+  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit_idx.size() * sizeof(uint32_t)),
+                unit_idx.data(), GL_STATIC_DRAW);
   gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(UnitVtx), Offset(offsetof(UnitVtx, p)));
   gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(UnitVtx), Offset(offsetof(UnitVtx, n)));
   gl.GenBuffers(1, &m.vbo_inst);
@@ -753,8 +809,8 @@ Renderer::~Renderer() {
     gl.DeleteFramebuffers(1, &m.fbo_color);
     const GLuint rbs[4] = {m.rb_depth_f, m.rb_inst, m.rb_zbuf, m.rb_rgba};
     gl.DeleteRenderbuffers(4, rbs);
-    const GLuint bufs[3] = {m.vbo_static, m.vbo_unit, m.vbo_inst};
-    gl.DeleteBuffers(3, bufs);
+    const GLuint bufs[5] = {m.vbo_static, m.ebo_static, m.vbo_unit, m.ebo_unit, m.vbo_inst};
+    gl.DeleteBuffers(5, bufs);
     const GLuint vaos[2] = {m.vao_static, m.vao_ped};
     gl.DeleteVertexArrays(2, vaos);
     gl.DeleteProgram(m.prog_depth);
@@ -763,7 +819,7 @@ Renderer::~Renderer() {
   OSMesaDestroyContext(m.ctx);
 }
 
-int Renderer::StaticTriangles() const { return impl_->static_count / 3; }
+int Renderer::StaticTriangles() const { return impl_->static_triangles; }
 
 void Renderer::SetPedestrians(const std::vector<PedestrianState>& peds) {
   Impl& m = *impl_;
@@ -804,18 +860,35 @@ void Renderer::SetPedestrians(const std::vector<PedestrianState>& peds) {
 
 void Renderer::RenderDepthId(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
                              DepthIdFrame* out) {
+  RenderDepthPass(T_WC, K, true, out);
+}
+
+void Renderer::RenderDepth(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
+                           DepthIdFrame* out) {
+  RenderDepthPass(T_WC, K, false, out);
+}
+
+void Renderer::RenderDepthPass(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
+                               bool with_instance, DepthIdFrame* out) {
   if (K.width != width_ || K.height != height_)
     throw std::invalid_argument("renderer: intrinsics size differs from the renderer's");
   Impl& m = *impl_;
   Gl& gl = m.gl;
   m.MakeCurrent();
   gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_depth);
+  // the id target is written only when asked for (the FBO keeps the setting)
+  if (m.id_target_on != with_instance) {
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0,
+                            with_instance ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
+    gl.DrawBuffers(2, bufs);
+    m.id_target_on = with_instance;
+  }
   gl.Viewport(0, 0, width_, height_);
   const GLfloat zero[4] = {0.f, 0.f, 0.f, 0.f};
   const GLint none[4] = {kInstanceNone, 0, 0, 0};
   const GLfloat one = 1.f;
   gl.ClearBufferfv(GL_COLOR, 0, zero);
-  gl.ClearBufferiv(GL_COLOR, 1, none);
+  if (with_instance) gl.ClearBufferiv(GL_COLOR, 1, none);
   gl.ClearBufferfv(GL_DEPTH, 0, &one);
   gl.UseProgram(m.prog_depth);
   m.DrawScene(m.depth_mvp, m.depth_row, T_WC, K);
@@ -823,9 +896,13 @@ void Renderer::RenderDepthId(const Eigen::Isometry3d& T_WC, const core::CameraIn
   out->height = height_;
   const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
   out->depth_m.resize(n);
-  out->instance.resize(n);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl.ReadPixels(0, 0, width_, height_, GL_RED, GL_FLOAT, out->depth_m.data());
+  if (!with_instance) {
+    out->instance.clear();  // keeps its capacity for the next id frame
+    return;
+  }
+  out->instance.resize(n);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
   gl.ReadPixels(0, 0, width_, height_, GL_RED_INTEGER, GL_INT, out->instance.data());
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Off-screen rendering with OSMesa (llvmpipe, OpenGL 3.3 core): one pass
-// writes metric depth and an instance id per pixel; a lit, textured colour
-// pass serves the stereo mode and videos.
+// writes metric depth and an instance id per pixel (or depth alone); a lit,
+// textured colour pass serves the stereo mode and videos. Geometry is
+// indexed, so llvmpipe shades each vertex once per draw, not once per triangle.
 //
 // Threads: llvmpipe reads LP_NUM_THREADS once, when the first context of the
 // process is created. The Renderer sets it from `threads` only when it is not
@@ -31,7 +32,7 @@ inline int PedestrianInstance(int ped_id) { return kInstancePedestrianBase + ped
 inline bool IsPedestrianInstance(int instance) { return instance >= kInstancePedestrianBase; }
 
 /// Truth frame: depth along the optical axis and instance id, row-major,
-/// row 0 at the top.
+/// row 0 at the top; `instance` is empty when only depth was rendered.
 struct DepthIdFrame {
   int width = 0;
   int height = 0;
@@ -69,6 +70,10 @@ class Renderer {
   /// Depth (along x of C) and instance id in one pass, read back once.
   void RenderDepthId(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
                      DepthIdFrame* out);
+  /// The same depth without the instance id (out->instance left empty): for
+  /// captures no detector looks at.
+  void RenderDepth(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
+                   DepthIdFrame* out);
   /// Lit colour image (h x w x 3, row 0 at the top), textures by texture id.
   void RenderColor(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
                    std::vector<uint8_t>* rgb);
@@ -79,6 +84,9 @@ class Renderer {
   int StaticTriangles() const;
 
  private:
+  void RenderDepthPass(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
+                       bool with_instance, DepthIdFrame* out);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int width_;

@@ -86,16 +86,26 @@ core::PoseStamped Sensors::NoisyPose(double t, const QuadState& quad, std::mt199
 void Sensors::Capture(double t, const QuadState& quad, const std::vector<PedestrianState>& peds) {
   const Eigen::Isometry3d T_WC = CameraPoseFromQuad(quad, vehicle_);
   renderer_->SetPedestrians(peds);
-  renderer_->RenderDepthId(T_WC, K_, &frame_);
+  // the instance ids are rendered only for the captures the detector sees
+  const bool detect = p_.detector.enabled && det_.Due(t);
+  if (detect) {
+    renderer_->RenderDepthId(T_WC, K_, &frame_);
+  } else {
+    renderer_->RenderDepth(T_WC, K_, &frame_);
+  }
   last_capture_s_ = t;
   core::DepthImage img;
   img.stamp_s = t + p_.camera.capture_delay_s;
   img.K = K_;
+  if (!spare_depth_.empty()) {  // a buffer of an image already delivered and consumed
+    img.depth_m = std::move(spare_depth_.back());
+    spare_depth_.pop_back();
+  }
   const std::string& mode = p_.stereo.mode;
   if (mode == "model") {
     depth_model_.Apply(frame_, quad.w_WH.z(), &rng_depth_, &img.depth_m);
   } else if (mode == "ideal") {
-    img.depth_m = frame_.depth_m;
+    img.depth_m.assign(frame_.depth_m.begin(), frame_.depth_m.end());
     for (float& z : img.depth_m) {
       if (z < p_.stereo.min_depth_m || z > p_.stereo.max_depth_m) z = 0.0f;
     }
@@ -105,13 +115,21 @@ void Sensors::Capture(double t, const QuadState& quad, const std::vector<Pedestr
     matcher_->Compute(left_, right_, &img.depth_m);
   }
   pending_depth_.push_back(std::move(img));
-  if (p_.detector.enabled && det_.Due(t)) {
+  if (detect) {
     core::Detections d;
     d.image_stamp_s = t + p_.camera.capture_delay_s;
     d.arrival_s = t + p_.detector.latency_s;
     d.boxes = detector_.Detect(frame_, &rng_detect_, &peds);
     pending_det_.push_back(std::move(d));
   }
+}
+
+void Sensors::Recycle(SensorOutbox* out) {
+  // at most one spare per image in flight: no growth when the caller keeps none
+  for (core::DepthImage& m : out->depth_images) {
+    if (spare_depth_.size() <= pending_depth_.size()) spare_depth_.push_back(std::move(m.depth_m));
+  }
+  out->Clear();
 }
 
 void Sensors::Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,

@@ -43,15 +43,22 @@ class Sensors {
   Sensors(const Sensors&) = delete;
   Sensors& operator=(const Sensors&) = delete;
 
-  /// Called every physics step. Renders only at the camera rate; appends
+  /// Called every physics step. Renders only at the camera rate (instance
+  /// ids only at the detector's rate); appends
   /// depth at capture + capture_delay_s (stamped then, as a driver does),
   /// detections at capture + latency_s (for captures at the detector's
   /// rate, empty lists included), pose, autopilot and encoder at their rates.
   void Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
             SensorOutbox* out);
 
+  /// Clears `out` (as SensorOutbox::Clear) and keeps the pixel buffers of
+  /// its depth images for the next captures: call it instead of Clear once
+  /// the messages have been consumed, to render without reallocating.
+  void Recycle(SensorOutbox* out);
+
   const core::CameraIntrinsics& Intrinsics() const { return K_; }
-  /// The last rendered truth frame (for videos and metrics).
+  /// The last rendered truth frame (for videos and metrics); its instance
+  /// ids only at the detector's captures, else empty.
   const DepthIdFrame& LastFrame() const { return frame_; }
   /// Capture time of LastFrame(); negative before the first capture.
   double LastCaptureTime() const { return last_capture_s_; }
@@ -82,6 +89,7 @@ class Sensors {
   double last_capture_s_ = -1.0;
   std::vector<uint8_t> left_, right_;
   std::deque<core::DepthImage> pending_depth_;
+  std::vector<std::vector<float>> spare_depth_;  // buffers back from Recycle
   std::deque<core::Detections> pending_det_;
 };
 

@@ -59,10 +59,17 @@ void BM_InsertFrameAndEdfIntoEmptyMap(benchmark::State& state) {
 }
 BENCHMARK(BM_InsertFrameAndEdfIntoEmptyMap)->Unit(benchmark::kMillisecond);
 
-// steady flight: the map recentres on a moving camera each frame (0.1 m per frame)
+// steady flight: the map recentres on a moving camera each frame (0.1 m per
+// frame), with the default parameters (range 0) or exact free space and every
+// pixel back-projected (range 1)
 void BM_InsertFrameAndEdfMoving(benchmark::State& state) {
   const DepthImage img = SyntheticFrame();
-  LocalMap map{MapParams()};
+  MapParams params;
+  if (state.range(0) == 1) {
+    params.pixel_stride = 1;
+    params.ray_merge_range_m = 0.0;
+  }
+  LocalMap map{params};
   double x = 0.0;
   for (auto _ : state) {
     x += 0.1;
@@ -75,7 +82,7 @@ void BM_InsertFrameAndEdfMoving(benchmark::State& state) {
     benchmark::ClobberMemory();
   }
 }
-BENCHMARK(BM_InsertFrameAndEdfMoving)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_InsertFrameAndEdfMoving)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_InsertFrameOnly(benchmark::State& state) {
   const DepthImage img = SyntheticFrame();

@@ -1,5 +1,6 @@
 // Rendering and sensor-model benchmarks: the depth+id pass at 320x240 and
-// 640x480 on one llvmpipe thread, the sgbm stereo mode, the depth model.
+// 640x480 on one llvmpipe thread, the depth-only pass, the sgbm stereo mode,
+// the depth model and the detector.
 // Scene: the geometry of worlds/street.yaml (rebuilt here) plus 30 pedestrians.
 
 #include <cmath>
@@ -121,6 +122,23 @@ void BM_DepthIdPass(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthIdPass)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
+// the depth-only pass the sensors use at captures the detector skips
+void BM_DepthPass(benchmark::State& state) {
+  const WorldConfig world = Street();
+  Renderer r(world, 320, 240, 1);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  DepthIdFrame f;
+  int k = 0;
+  for (auto _ : state) {
+    r.SetPedestrians(Crowd(30, 0.033 * k));
+    r.RenderDepth(Camera(k), K, &f);
+    benchmark::DoNotOptimize(f.depth_m.data());
+    ++k;
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DepthPass)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+
 void BM_StereoSgbm(benchmark::State& state) {
   const int w = 320, h = 240;
   const WorldConfig world = Street();
@@ -178,5 +196,41 @@ void BM_DepthModelAndDetector(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DepthModelAndDetector)->Unit(benchmark::kMillisecond);
+
+// the depth model alone, at rest (arg 0) and turning at 1 rad/s (arg 1)
+void BM_DepthModel(benchmark::State& state) {
+  const WorldConfig world = Street();
+  Renderer r(world, 320, 240, 1);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  DepthIdFrame f;
+  r.SetPedestrians(Crowd(30, 0.0));
+  r.RenderDepthId(Camera(0), K, &f);
+  DepthModel dm(StereoParams{}, K);
+  std::mt19937_64 rng(3);
+  std::vector<float> out;
+  const double omega = static_cast<double>(state.range(0));
+  for (auto _ : state) {
+    dm.Apply(f, omega, &rng, &out);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_DepthModel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_Detector(benchmark::State& state) {
+  const WorldConfig world = Street();
+  Renderer r(world, 320, 240, 1);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  DepthIdFrame f;
+  const auto peds = Crowd(30, 0.0);
+  r.SetPedestrians(peds);
+  r.RenderDepthId(Camera(0), K, &f);
+  DetectorModel det(DetectorParams{}, K);
+  std::mt19937_64 rng(3);
+  for (auto _ : state) {
+    auto boxes = det.Detect(f, &rng, &peds);
+    benchmark::DoNotOptimize(boxes.data());
+  }
+}
+BENCHMARK(BM_Detector)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

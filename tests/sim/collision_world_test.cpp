@@ -1,6 +1,7 @@
 // The Bullet collision world: contact normals and depths, clearances, rays.
 #include "sim/collision_world.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -97,6 +98,37 @@ TEST(CollisionWorld, ContactsPushTheRobotOut) {
     EXPECT_EQ(c.other_id, 42);
     EXPECT_EQ(c.other_index, 0);
     EXPECT_LT(c.n_W.y(), -0.5);
+  }
+}
+
+TEST(CollisionWorld, GroundContactBeginsAsSoonAsTheShapeEntersTheGround) {
+  // lowered 0.5 mm at a time in several attitudes: the first step with a
+  // ground contact is less than a step deep (none is missed high up)
+  core::VehicleParams vehicle;
+  PhysicsParams physics;
+  CollisionWorld cw(OneBox(), vehicle, physics);
+  std::vector<ContactPoint> contacts;
+  const double step = 5e-4;
+  for (const Eigen::Vector3d& axis_angle :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0, -0.5, 0.2),
+        Eigen::Vector3d(1.2, 0.4, -0.7), Eigen::Vector3d(0, 3.0, 0)}) {
+    const Eigen::Quaterniond q = axis_angle.norm() > 0
+                                     ? Eigen::Quaterniond(Eigen::AngleAxisd(axis_angle.norm(), axis_angle.normalized()))
+                                     : Eigen::Quaterniond::Identity();
+    double first_depth = -1.0;
+    for (double z = 0.5; z > -0.05; z -= step) {
+      cw.SetRobotPose(Eigen::Vector3d(-3.0, -3.0, z), q);
+      cw.RobotContacts(&contacts);
+      if (contacts.empty()) continue;
+      first_depth = 0.0;
+      for (const ContactPoint& c : contacts) {
+        EXPECT_EQ(c.kind, ContactKind::kGround);
+        first_depth = std::max(first_depth, c.penetration_m);
+      }
+      break;
+    }
+    EXPECT_GE(first_depth, 0.0) << axis_angle.transpose();
+    EXPECT_LT(first_depth, step + 1e-5) << axis_angle.transpose();
   }
 }
 

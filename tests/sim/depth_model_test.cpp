@@ -61,6 +61,43 @@ TEST(DepthModel, NoiseMeanAndStdFollowTheFormulaAt2_4_8m) {
   EXPECT_NEAR(m.ExpectedSigma(8.0) / m.ExpectedSigma(2.0), 16.0, 1e-9);
 }
 
+TEST(DepthModel, DisparityNoiseIsNormalIncludingTheTails) {
+  // no quantisation, no blur: the disparity error f B / z_meas - f B / z is
+  // N(0, sigma^2); about a million samples, every bound above 4 standard errors
+  StereoParams p;
+  p.disparity_sigma_px = 0.5;
+  p.disparity_quant_px = 0.0;
+  DepthModel m(p, kK);
+  const double fb = m.FocalBaseline(), sigma = p.disparity_sigma_px;
+  const DepthIdFrame f = Flat(320, 240, 2.0f);
+  const double d_true = fb / static_cast<double>(2.0f);
+  std::mt19937_64 rng(11);
+  std::vector<float> out;
+  double s1 = 0, s2 = 0, s4 = 0;
+  long n = 0, beyond2 = 0, beyond3 = 0, beyond39 = 0;
+  for (int k = 0; k < 13; ++k) {
+    m.Apply(f, 0.0, &rng, &out);
+    for (float z : out) {
+      ASSERT_GT(z, 0.0f);  // the range is wide enough for every sample
+      const double x = (fb / static_cast<double>(z) - d_true) / sigma;
+      s1 += x;
+      s2 += x * x;
+      s4 += x * x * x * x;
+      ++n;
+      beyond2 += std::abs(x) > 2.0;
+      beyond3 += std::abs(x) > 3.0;
+      beyond39 += std::abs(x) > 3.9;
+    }
+  }
+  const double N = static_cast<double>(n);
+  EXPECT_NEAR(s1 / N, 0.0, 0.005);
+  EXPECT_NEAR(std::sqrt(s2 / N), 1.0, 0.004);
+  EXPECT_NEAR(s4 / N / ((s2 / N) * (s2 / N)), 3.0, 0.03);  // kurtosis
+  EXPECT_NEAR(beyond2 / N, 0.0455, 0.0015);
+  EXPECT_NEAR(beyond3 / N, 0.0027, 0.0003);
+  EXPECT_NEAR(beyond39 / N, 9.6e-5, 4.5e-5);  // the tails are not cut
+}
+
 TEST(DepthModel, BlurErrorIsCalibratedToThePaperPoint) {
   StereoParams p;
   p.disparity_sigma_px = 0.0;

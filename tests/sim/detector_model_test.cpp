@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "sim_test_util.hpp"
@@ -143,6 +144,21 @@ TEST(DetectorModel, FewPixelsNoBoxAndRareFalsePositives) {
     for (const auto& b : boxes) EXPECT_LT(b.score, 0.7);
   }
   EXPECT_NEAR(fp / 4000.0, 0.05, 0.015);
+}
+
+TEST(DetectorModel, ADepthOnlyFrameIsRejected) {
+  DetectorModel det(DetectorParams{}, kK);
+  DepthIdFrame f;
+  f.width = kK.width;
+  f.height = kK.height;
+  f.depth_m.assign(static_cast<size_t>(kK.width) * kK.height, 5.0f);  // no instance ids
+  std::mt19937_64 rng(1);
+  try {
+    (void)det.Detect(f, &rng);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("no instance image"));
+  }
 }
 
 }  // namespace

@@ -127,6 +127,36 @@ TEST(Renderer, PedestrianSilhouetteIdsMatchAnalyticParts) {
   for (int s : seen) EXPECT_GT(s, 150);
 }
 
+TEST(Renderer, DepthOnlyPassGivesTheSameDepthWithoutIds) {
+  const WorldConfig world = testing::TestWorld();
+  const core::VehicleParams vp;
+  const auto K = core::CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+  Renderer r(world, K.width, K.height, 1);
+  std::vector<PedestrianState> peds(2);
+  peds[0].id = 4;
+  peds[0].p_W = {2.5, 0.3};
+  peds[0].v_W = {0.0, 1.0};
+  peds[1].id = 9;
+  peds[1].p_W = {4.0, -0.8};
+  peds[1].v_W = {-1.0, 0.2};
+  r.SetPedestrians(peds);
+  DepthIdFrame with_id, depth_only;
+  // alternate the two passes, as the sensors do, so each follows the other
+  for (double yaw : {0.0, 0.9, -2.2}) {
+    const Eigen::Isometry3d T_WC = CameraPoseFromQuad(testing::QuadAt({0.2, 0.1, 1.2}, yaw, 0.0, vp), vp);
+    r.RenderDepth(T_WC, K, &depth_only);
+    r.RenderDepthId(T_WC, K, &with_id);
+    EXPECT_TRUE(depth_only.instance.empty());
+    ASSERT_EQ(with_id.instance.size(), with_id.depth_m.size());
+    EXPECT_EQ(depth_only.width, K.width);
+    EXPECT_EQ(depth_only.height, K.height);
+    EXPECT_EQ(depth_only.depth_m, with_id.depth_m) << "yaw " << yaw;  // bit for bit
+    int seen = 0;
+    for (float z : depth_only.depth_m) seen += z > 0.0f;
+    EXPECT_GT(seen, K.width * K.height / 4);
+  }
+}
+
 TEST(Renderer, ColorPassIsLitAndRowZeroIsTheTop) {
   WorldConfig world = testing::TestWorld();
   const auto K = core::CameraIntrinsics::FromFov(64, 48, 80.0 * kPi / 180.0);

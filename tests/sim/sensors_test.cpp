@@ -128,6 +128,35 @@ TEST(Sensors, DeterministicGivenTheSeed) {
   EXPECT_NE(a.all.depth_images[3].depth_m, c.all.depth_images[3].depth_m);
 }
 
+TEST(Sensors, RecyclingTheOutboxChangesNoMessage) {
+  // a loop that hands the depth buffers back (ClosedLoop does) and one that
+  // does not get the same messages
+  const SensorParams sp = SmallParams();
+  const WorldConfig world = testing::TestWorld();
+  const core::VehicleParams vp;
+  Sensors a(sp, world, vp, 4), b(sp, world, vp, 4);
+  SensorOutbox out_a, out_b;
+  const auto peds = Crowd();
+  int images = 0;
+  for (int k = 0; k <= 400; ++k) {
+    const double t = k * 1e-3;
+    QuadState q = testing::QuadAt({0, 0, 1.2}, 0.0, 0.5 * std::sin(3.0 * t), vp);
+    q.w_WH = {0, 0, 1.5 * std::cos(3.0 * t)};
+    a.Recycle(&out_a);
+    out_b.Clear();
+    a.Step(t, q, peds, &out_a);
+    b.Step(t, q, peds, &out_b);
+    ASSERT_EQ(out_a.depth_images.size(), out_b.depth_images.size());
+    for (size_t i = 0; i < out_a.depth_images.size(); ++i) {
+      EXPECT_EQ(out_a.depth_images[i].depth_m, out_b.depth_images[i].depth_m);
+      ++images;
+    }
+    ASSERT_EQ(out_a.detections.size(), out_b.detections.size());
+    EXPECT_TRUE(out_a.poses.empty() || out_a.poses[0].p_WB == out_b.poses[0].p_WB);
+  }
+  EXPECT_GT(images, 10);
+}
+
 TEST(Sensors, IdealModeReturnsTruthWithinRange) {
   SensorParams sp = SmallParams();
   sp.stereo.mode = "ideal";
