@@ -26,7 +26,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // floor without a libm call (x within int range)
 inline int FloorToInt(double x) {
   const int i = static_cast<int>(x);
-  return x < static_cast<double>(i) ? i - 1 : i;
+  return i - static_cast<int>(x < static_cast<double>(i));  // branch free: the sign varies a lot
 }
 
 // endpoint key: 21 bits per axis, offset so negative indices pack
@@ -55,21 +55,6 @@ uint64_t HashKey(uint64_t k) {  // splitmix64 finaliser
 
 }  // namespace
 
-void LocalMap::Box::Extend(const Eigen::Vector3i& i) {
-  if (Empty()) {
-    lo = hi = i;
-  } else {
-    lo = lo.cwiseMin(i);
-    hi = hi.cwiseMax(i);
-  }
-}
-
-void LocalMap::Box::Extend(const Box& b) {
-  if (b.Empty()) return;
-  Extend(b.lo);
-  Extend(b.hi);
-}
-
 LocalMap::LocalMap(const MapParams& params) : params_(params) {
   if (params.size_log2 < 2 || params.size_log2 > 9)
     throw std::invalid_argument("map.size_log2: expected an integer in [2, 9], got " +
@@ -80,6 +65,11 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
     throw std::invalid_argument("map.truncation_m: expected a number > 0");
   if (!(params.max_range_m > params.min_range_m))
     throw std::invalid_argument("map.max_range_m: expected a number > map.min_range_m");
+  if (params.pixel_stride < 1 || params.pixel_stride > 16)
+    throw std::invalid_argument("map.pixel_stride: expected an integer in [1, 16], got " +
+                                std::to_string(params.pixel_stride));
+  if (!(params.ray_merge_range_m >= 0.0))
+    throw std::invalid_argument("map.ray_merge_range_m: expected a number >= 0");
   if (!(params.log_odds_min < params.occupied_threshold && params.occupied_threshold < params.log_odds_max))
     throw std::invalid_argument(
         "map.occupied_threshold: expected a number in (map.log_odds_min, map.log_odds_max)");
@@ -87,21 +77,39 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
   n_ = 1 << log2_;
   mask_ = n_ - 1;
   const double t_vox = params.truncation_m / params.resolution_m;
-  trunc_vox_ = static_cast<int>(std::ceil(t_vox));
   trunc2_vox_ = static_cast<float>(t_vox * t_vox);
   threshold_ = static_cast<float>(params.occupied_threshold);
+  // reach: the largest offset (voxels) whose square is below the truncation
+  reach_vox_ = 0;
+  while (static_cast<float>((reach_vox_ + 1) * (reach_vox_ + 1)) < trunc2_vox_ && reach_vox_ < n_ - 1) ++reach_vox_;
+  sq_.resize(static_cast<size_t>(2 * reach_vox_ + 1));
+  for (int d = -reach_vox_; d <= reach_vox_; ++d) sq_[d + reach_vox_] = static_cast<float>(d * d);
+  // per dy^2 + dz^2 below the truncation, the largest |dx| that stays below it
+  reach_x_.assign(static_cast<size_t>(2 * reach_vox_ * reach_vox_ + 2 * reach_vox_ + 1), 0);
+  for (size_t q = 0; q < reach_x_.size(); ++q)
+    while (static_cast<float>(q + (reach_x_[q] + 1) * (reach_x_[q] + 1)) < trunc2_vox_ && reach_x_[q] < reach_vox_)
+      ++reach_x_[q];
+  // the cube of possible end voxels around the camera voxel (side^3 bits, at most 2^24)
+  const int reach_end = static_cast<int>(std::ceil(params.max_range_m / params.resolution_m)) + 2;
+  end_side_ = 2 * reach_end + 1;
+  if (static_cast<double>(end_side_) * end_side_ * end_side_ > static_cast<double>(1 << 24)) end_side_ = 0;
+  const size_t end_words = (static_cast<size_t>(end_side_) * end_side_ * end_side_ + 63) / 64;
+  end_bits_.assign(end_words, 0);
+  end_hit_bits_.assign(end_words, 0);
   const size_t cells = size_t{1} << (3 * log2_);
   log_odds_.assign(cells, 0.f);
   edt2_.assign(cells, kInf);
-  tmp2_.assign(cells, kInf);
   flags_.assign(cells, 0);
-  row_f_.assign(n_, 0.f);
-  row_out_.assign(n_, 0.f);
-  env_v_.assign(n_, 0);
-  env_z_.assign(n_ + 1, 0.f);
-  row_near_.assign(n_, 0.f);
-  off_x_.assign(n_, 0);
+  const size_t pitch = static_cast<size_t>(n_ + 2 * reach_vox_);
+  pass_z_.assign(pitch * pitch * n_, kInf);
+  pass_y_.assign(pitch * pitch * n_, kInf);
+  const size_t blocks = size_t{1} << (3 * (log2_ - kBlockLog2));
+  block_out_.assign(blocks, 0);
+  block_y_.assign(blocks, 0);
+  block_z_.assign(blocks, 0);
+  row_acc_.assign(n_, 0.f);
   off_y_.assign(n_, 0);
+  off_z_.assign(n_, 0);
 }
 
 Eigen::Vector3i LocalMap::IndexOf(const Eigen::Vector3d& p_W) const {
@@ -181,13 +189,16 @@ void LocalMap::SetOccupied(const Eigen::Vector3d& p_W, bool occupied) {
   const size_t s = Storage(i);
   const bool was = Occupied(s);
   log_odds_[s] = static_cast<float>(occupied ? params_.log_odds_max : params_.log_odds_min);
-  if (was != occupied) dirty_.Extend(i);
+  if (was != occupied) NoteChange(i, occupied);
 }
 
 void LocalMap::Clear() {
   std::fill(log_odds_.begin(), log_odds_.end(), 0.f);
   std::fill(edt2_.begin(), edt2_.end(), kInf);
-  dirty_ = Box();
+  added_.clear();
+  removed_.clear();
+  stale_.clear();
+  all_dirty_ = false;
 }
 
 void LocalMap::ForEachOccupied(const std::function<void(const Eigen::Vector3d& centre_W)>& f) const {
@@ -197,7 +208,39 @@ void LocalMap::ForEachOccupied(const std::function<void(const Eigen::Vector3d& c
         if (Occupied(Storage(x, y, z))) f(CentreOf({x, y, z}));
 }
 
-// clear every voxel whose index along `axis` is in [lo, hi] (any other index)
+// voxel i became occupied (its field reach is to be lowered) or free (the
+// voxels that had it as their nearest are to be recomputed)
+void LocalMap::NoteChange(const Eigen::Vector3i& i, bool occupied) {
+  if (all_dirty_) return;
+  std::vector<Eigen::Vector3i>& list = occupied ? added_ : removed_;
+  if (list.size() >= kMaxChanges) {
+    MarkAllDirty();
+    return;
+  }
+  list.push_back(i);
+}
+
+// the field over the index box b is to be recomputed
+void LocalMap::NoteStale(const Box& b) {
+  if (all_dirty_) return;
+  if (stale_.size() >= kMaxChanges) {
+    MarkAllDirty();
+    return;
+  }
+  stale_.push_back(b);
+}
+
+// too many changes to track one by one: the next update recomputes everything
+void LocalMap::MarkAllDirty() {
+  added_.clear();
+  removed_.clear();
+  stale_.clear();
+  all_dirty_ = true;
+}
+
+// clear (unknown, field at the cap) every voxel of the window whose index
+// along `axis` is in [lo, hi]; an occupied one counts as freed, as its leaving
+// changes the field of the voxels within reach that stay
 void LocalMap::ClearSlab(int axis, int lo, int hi) {
   const size_t cells = log_odds_.size();
   const size_t stride = size_t{1} << (axis * log2_);
@@ -205,7 +248,12 @@ void LocalMap::ClearSlab(int axis, int lo, int hi) {
     const size_t sa = static_cast<size_t>(i & mask_) * stride;
     // walk all storage cells with this coordinate along `axis`
     for (size_t base = 0; base < cells; base += stride * n_)
-      for (size_t k = 0; k < stride; ++k) log_odds_[base + sa + k] = 0.f;
+      for (size_t k = 0; k < stride; ++k) {
+        const size_t st = base + sa + k;
+        if (Occupied(st)) NoteChange(IndexOfStorage(st), false);
+        log_odds_[st] = 0.f;
+        edt2_[st] = kInf;
+      }
   }
 }
 
@@ -218,41 +266,48 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
     Clear();
     return;
   }
-  Box dirty_new;
-  const Eigen::Vector3i new_hi = new_origin + Eigen::Vector3i::Constant(n_ - 1);
+  // old indices that leave along each axis are cleared (the cells then hold
+  // the entering ones: unknown, field at the cap)
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0) continue;
-    // old indices that leave along this axis
     const int leave_lo = d[a] > 0 ? origin_[a] : origin_[a] + n_ + d[a];
     const int leave_hi = d[a] > 0 ? origin_[a] + d[a] - 1 : origin_[a] + n_ - 1;
     ClearSlab(a, leave_lo, leave_hi);
-    // new indices that enter: fresh voxels need their field
+  }
+  origin_ = new_origin;
+  // entering voxels within reach of an occupied voxel need their field: the
+  // part of each entering slab within reach of an occupied voxel of the band
+  // next to it is recomputed
+  const Eigen::Vector3i new_hi = new_origin + Eigen::Vector3i::Constant(n_ - 1);
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0) continue;
     Box enter;
     enter.lo = new_origin;
     enter.hi = new_hi;
-    enter.lo[a] = d[a] > 0 ? origin_[a] + n_ : new_origin[a];
-    enter.hi[a] = d[a] > 0 ? new_hi[a] : origin_[a] - 1;
-    dirty_new.Extend(enter);
-    // obstacles that left may have been the nearest of voxels at the new face
-    Box face;
-    face.lo = new_origin;
-    face.hi = new_hi;
-    face.lo[a] = face.hi[a] = d[a] > 0 ? new_origin[a] : new_hi[a];
-    dirty_new.Extend(face);
+    enter.lo[a] = d[a] > 0 ? new_hi[a] - d[a] + 1 : new_origin[a];
+    enter.hi[a] = d[a] > 0 ? new_hi[a] : new_origin[a] - d[a] - 1;
+    Box band = enter;
+    band.lo[a] = d[a] > 0 ? std::max(new_origin[a], enter.lo[a] - reach_vox_) : enter.hi[a] + 1;
+    band.hi[a] = d[a] > 0 ? enter.lo[a] - 1 : std::min(new_hi[a], enter.hi[a] + reach_vox_);
+    if (band.Empty()) continue;
+    for (int z = band.lo.z(); z <= band.hi.z(); ++z)
+      for (int y = band.lo.y(); y <= band.hi.y(); ++y)
+        for (int x = band.lo.x(); x <= band.hi.x(); ++x) {
+          if (!Occupied(Storage(x, y, z))) continue;
+          Box b;
+          b.lo = (Eigen::Vector3i(x, y, z) - Eigen::Vector3i::Constant(reach_vox_)).cwiseMax(enter.lo);
+          b.hi = (Eigen::Vector3i(x, y, z) + Eigen::Vector3i::Constant(reach_vox_)).cwiseMin(enter.hi);
+          if (!b.Empty()) NoteStale(b);
+        }
   }
-  // keep the pending dirty box, clipped to the new window
-  if (!dirty_.Empty()) {
-    Box kept = dirty_;
-    kept.lo = kept.lo.cwiseMax(new_origin);
-    kept.hi = kept.hi.cwiseMin(new_hi);
-    dirty_ = kept.Empty() ? Box() : kept;
-  }
-  origin_ = new_origin;
-  dirty_.Extend(dirty_new);
 }
 
-void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit) {
-  // ray from s (voxel units) to the centre of voxel `end`, clipped to the map box
+// walk the voxels of the segment from s (voxel units) to the centre of voxel
+// `end`, clipped to the map box, from the far end toward s; flag the far voxel
+// as a hit (when `hit` and it is `end`) or free, every other one free; with
+// merge_tau < 1 the walk stops at the first voxel already freed this frame
+// that it enters past line parameter merge_tau (1 at s, 0 at the end centre)
+void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit, double merge_tau) {
   const Eigen::Vector3d e = end.cast<double>().array() + 0.5;
   const Eigen::Vector3d dir = e - s;
   double t0 = 0.0, t1 = 1.0;
@@ -274,49 +329,79 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     Eigen::Vector3i i(FloorToInt(p.x()), FloorToInt(p.y()), FloorToInt(p.z()));
     return Eigen::Vector3i(i.cwiseMax(lo_i).cwiseMin(hi_i));
   };
-  Eigen::Vector3i c = clamp_floor(s + t0 * dir);
+  const Eigen::Vector3i first = clamp_floor(s + t0 * dir);  // camera side
   const bool end_inside = ContainsIndex(end);
-  const Eigen::Vector3i last = end_inside ? end : clamp_floor(s + t1 * dir);
+  const Eigen::Vector3i c = end_inside ? end : clamp_floor(s + t1 * dir);  // far side, the walk's start
 
-  // 3-D DDA (Amanatides-Woo), stepping only along axes that still differ from
-  // `last` so it ends exactly there after |last - c|_1 steps; an axis that is
-  // done has t_max = +inf, a degenerate one (dir ~ 0, left by clamping) a
-  // huge finite value so it goes last
-  constexpr double kDone = std::numeric_limits<double>::infinity();
-  constexpr double kLate = 1e300;
-  int step[3], rem[3], pos[3];
-  double t_max[3], t_delta[3];
-  for (int a = 0; a < 3; ++a) {
-    step[a] = last[a] > c[a] ? 1 : (last[a] < c[a] ? -1 : 0);
-    rem[a] = std::abs(last[a] - c[a]);
-    pos[a] = c[a] & mask_;
-    if (step[a] == 0) {
-      t_max[a] = kDone;
-      t_delta[a] = 0.0;
-    } else if (std::abs(dir[a]) < 1e-12) {
-      t_max[a] = kLate;
-      t_delta[a] = 0.0;
+  // 3-D DDA (Amanatides-Woo) on the reversed line e - tau dir, stepping only
+  // along axes that still differ from `first` so it ends exactly there after
+  // |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
+  // the walk is integer adds, compares and selects without branches: an axis
+  // whose last crossing is past has tau_next = kDone, a degenerate one (dir ~
+  // 0, left by clamping) kLate so it goes last; ties go to the highest axis,
+  // the mirror of a forward walk's order
+  constexpr int kFix = 48;
+  constexpr double kOne = static_cast<double>(int64_t{1} << kFix);
+  constexpr int64_t kDone = int64_t{1} << 62;  // beyond every real crossing (< 2^61), no overflow when advanced
+  constexpr int64_t kLate = int64_t{3} << 60;
+  ptrdiff_t inc[3];        // window-relative index increment of one step along each axis
+  int64_t tau[3];          // next crossing
+  int64_t dtau[3];         // between crossings
+  int64_t tau_last[3];     // last crossing
+  int steps = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int step = first[k] > c[k] ? 1 : (first[k] < c[k] ? -1 : 0);
+    const int rem = std::abs(first[k] - c[k]);
+    steps += rem;
+    inc[k] = step * (ptrdiff_t{1} << (k * log2_));
+    if (step == 0) {
+      tau[k] = tau_last[k] = kDone;
+      dtau[k] = 0;
+    } else if (std::abs(dir[k]) < 1e-12) {
+      tau[k] = tau_last[k] = kLate;
+      dtau[k] = 0;
     } else {
-      const double boundary = c[a] + (step[a] > 0 ? 1.0 : 0.0);
-      t_max[a] = std::max(0.0, (boundary - s[a]) / dir[a]);
-      t_delta[a] = 1.0 / std::abs(dir[a]);
+      // the reversed line moves by -dir; its next boundary toward `first`
+      const double boundary = c[k] + (step > 0 ? 1.0 : 0.0);
+      const double t = std::min(4.0, std::max(0.0, (e[k] - boundary) / dir[k]));
+      tau[k] = static_cast<int64_t>(t * kOne);
+      dtau[k] = static_cast<int64_t>(std::min(4.0, 1.0 / std::abs(dir[k])) * kOne);
+      tau_last[k] = tau[k] + (rem - 1) * dtau[k];
     }
   }
-  const int l1 = log2_, l2 = 2 * log2_;
+  const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
   uint8_t* flags = flags_.data();
-  size_t st = static_cast<size_t>(pos[0]) | (static_cast<size_t>(pos[1]) << l1) | (static_cast<size_t>(pos[2]) << l2);
-  int steps = rem[0] + rem[1] + rem[2];
-  while (steps > 0) {
-    if (flags[st] == 0) touched_.push_back(static_cast<uint32_t>(st));
-    flags[st] |= 1;
-    const int a = t_max[0] <= t_max[1] ? (t_max[0] <= t_max[2] ? 0 : 2) : (t_max[1] <= t_max[2] ? 1 : 2);
-    pos[a] = (pos[a] + step[a]) & mask_;
-    t_max[a] = --rem[a] == 0 ? kDone : t_max[a] + t_delta[a];
-    st = static_cast<size_t>(pos[0]) | (static_cast<size_t>(pos[1]) << l1) | (static_cast<size_t>(pos[2]) << l2);
-    --steps;
+  size_t st = Relative(c);
+  // room for every voxel of this ray in the touched list
+  if (n_touched_ + static_cast<size_t>(steps) + 1 > touched_.size())
+    touched_.resize(std::max(2 * touched_.size(), n_touched_ + static_cast<size_t>(steps) + 1));
+  uint32_t* touched = touched_.data();
+  size_t nt = n_touched_;
+  touched[nt] = static_cast<uint32_t>(st);
+  nt += flags[st] == 0;
+  flags[st] |= (end_inside && hit) ? kHit : kFree;
+  int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
+  for (; steps > 0; --steps) {
+    // axis of the nearest crossing, then its next crossing (or done after its last)
+    const bool c12 = u1 < u2;
+    const int64_t m12 = c12 ? u1 : u2;
+    const bool c0 = u0 < m12;
+    const int a = c0 ? 0 : (c12 ? 1 : 2);
+    const int64_t ta = c0 ? u0 : m12;
+    const int64_t next = ta + dtau[a];
+    const int64_t nv = next > tau_last[a] ? kDone : next;
+    u0 = a == 0 ? nv : u0;
+    u1 = a == 1 ? nv : u1;
+    u2 = a == 2 ? nv : u2;
+    st += inc[a];
+    const uint8_t f = flags[st];
+    // merge: stop at a voxel already freed this frame once near the camera
+    if ((f & kFree) && ta > merge_fix) break;
+    touched[nt] = static_cast<uint32_t>(st);
+    nt += f == 0;
+    flags[st] = f | kFree;
   }
-  if (flags[st] == 0) touched_.push_back(static_cast<uint32_t>(st));
-  flags[st] |= (end_inside && hit) ? 2 : 1;
+  n_touched_ = nt;
 }
 
 // slot of key in the endpoint hash, inserted (and listed) when new
@@ -386,62 +471,173 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   const double inv_res = 1.0 / params_.resolution_m;
   const double min_r2 = params_.min_range_m * params_.min_range_m;
   const double max_r2 = params_.max_range_m * params_.max_range_m;
-  constexpr size_t kNoSlot = ~size_t{0};
-  uint64_t last_key = 0;
-  size_t last_slot = kNoSlot;
-  for (int v = 0; v < K.height; ++v) {
-    const float* row = depth.depth_m.data() + static_cast<size_t>(v) * K.width;
-    for (int u = 0; u < K.width; ++u) {
-      const double dep = row[u];
-      if (!(dep > 0.0) || !std::isfinite(dep)) continue;
-      // pixel centres at (u + 0.5, v + 0.5): the image origin is the top-left pixel's corner
-      Eigen::Vector3d p_C = K.BackProject(u + 0.5, v + 0.5, dep);
-      const double r2 = p_C.squaredNorm();
-      if (r2 < min_r2) continue;
-      bool hit = true;
-      if (r2 > max_r2) {
-        p_C *= params_.max_range_m / std::sqrt(r2);
-        hit = false;
+  const int w_px = K.width, h_px = K.height;
+  // a pixel centre (u + 0.5, v + 0.5) at depth x has p_C = x (1, a_u, b_v)
+  // (CameraIntrinsics::BackProject), so p_W = p_WC + x (R_WC.col(0) +
+  // b_v R_WC.col(2) + a_u R_WC.col(1)) and |p_C|^2 = x^2 (1 + b_v^2 + a_u^2):
+  // the a_u terms per column, the b_v terms per row
+  col_x_.resize(static_cast<size_t>(w_px));
+  col_y_.resize(static_cast<size_t>(w_px));
+  col_z_.resize(static_cast<size_t>(w_px));
+  col_a2_.resize(static_cast<size_t>(w_px));
+  for (int u = 0; u < w_px; ++u) {
+    const double a = -(u + 0.5 - K.cx) / K.fx;
+    col_x_[u] = a * R_WC(0, 1);
+    col_y_[u] = a * R_WC(1, 1);
+    col_z_[u] = a * R_WC(2, 1);
+    col_a2_[u] = a * a;
+  }
+  // the end voxel key of pixel (u, v) (kHitBit set for a hit), kNoKey without one
+  constexpr uint64_t kHitBit = uint64_t{1} << 63;
+  constexpr uint64_t kNoKey = ~uint64_t{0};
+  Eigen::Vector3d row_dir = Eigen::Vector3d::Zero();
+  double row_q = 1.0;
+  auto set_row = [&](int v) {
+    const double b = -(v + 0.5 - K.cy) / K.fy;
+    row_dir = R_WC.col(0) + b * R_WC.col(2);
+    row_q = 1.0 + b * b;
+  };
+  auto pixel_key = [&](const float* row, int u) -> uint64_t {
+    const double dep = row[u];
+    if (!(dep > 0.0) || !(dep < std::numeric_limits<double>::infinity())) return kNoKey;
+    // squared range, then the point (clipped to max range: free space only)
+    const double q = row_q + col_a2_[u];
+    const double r2 = dep * dep * q;
+    if (r2 < min_r2) return kNoKey;
+    const bool hit = r2 <= max_r2;
+    double scale = dep;
+    if (!hit) scale = params_.max_range_m / std::sqrt(q);
+    const Eigen::Vector3d p_W(p_WC.x() + scale * (row_dir.x() + col_x_[u]), p_WC.y() + scale * (row_dir.y() + col_y_[u]),
+                              p_WC.z() + scale * (row_dir.z() + col_z_[u]));
+    if (hit)
+      for (const auto& box : exclusion_W)
+        if (box.contains(p_W)) return kNoKey;
+    const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
+                              FloorToInt(p_W.z() * inv_res));
+    return PackKey(idx) | (hit ? kHitBit : 0);
+  };
+  // end voxels are deduplicated in a bit set over the cube of voxels within
+  // max range of the camera (the endpoint hash for any outside it, or for all
+  // when the cube is too large)
+  const Eigen::Vector3i cam_i(FloorToInt(p_WC.x() * inv_res), FloorToInt(p_WC.y() * inv_res),
+                              FloorToInt(p_WC.z() * inv_res));
+  end_lo_ = cam_i - Eigen::Vector3i::Constant(end_side_ / 2);
+  const unsigned side = static_cast<unsigned>(end_side_);
+  uint64_t* end_bits = end_bits_.data();
+  uint64_t* hit_bits = end_hit_bits_.data();
+  ends_.clear();
+  uint64_t last_key = kNoKey;
+  size_t last_slot = 0;
+  uint32_t last_end = 0;
+  bool last_in_cube = false;
+  auto insert_key = [&](uint64_t key) {
+    if (key == kNoKey) return;
+    // neighbouring pixels mostly share the previous pixel's voxel
+    const uint64_t k = key & ~kHitBit;
+    if (k != last_key) {
+      last_key = k;
+      const Eigen::Vector3i c = UnpackKey(k) - end_lo_;
+      last_in_cube = static_cast<unsigned>(c.x()) < side && static_cast<unsigned>(c.y()) < side &&
+                     static_cast<unsigned>(c.z()) < side;
+      if (last_in_cube) {
+        last_end = static_cast<uint32_t>(c.x()) + side * (static_cast<uint32_t>(c.y()) + side * static_cast<uint32_t>(c.z()));
+        const uint64_t bit = uint64_t{1} << (last_end & 63);
+        if (!(end_bits[last_end >> 6] & bit)) {
+          end_bits[last_end >> 6] |= bit;
+          ends_.push_back(last_end);
+        }
+      } else {
+        last_slot = EndpointSlot(k);
       }
-      const Eigen::Vector3d p_W = R_WC * p_C + p_WC;
-      if (hit) {
-        bool excluded = false;
-        for (const auto& box : exclusion_W)
-          if (box.contains(p_W)) {
-            excluded = true;
-            break;
-          }
-        if (excluded) continue;
+    }
+    if (key & kHitBit) {
+      if (last_in_cube) {
+        hit_bits[last_end >> 6] |= uint64_t{1} << (last_end & 63);
+      } else {
+        hash_hit_[last_slot] = 1;
       }
-      const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
-                                FloorToInt(p_W.z() * inv_res));
-      const uint64_t key = PackKey(idx);
-      // neighbouring pixels mostly share the previous pixel's voxel
-      if (key != last_key || last_slot == kNoSlot) {
-        last_key = key;
-        last_slot = EndpointSlot(key);
+    }
+  };
+
+  // pixels on a grid of pixel_stride (plus the last row and column) are
+  // back-projected; a pixel between two grid pixels of its row (or, off the
+  // grid rows, of its column) whose keys are equal is taken to have that key
+  // (exact on a planar surface: the pixels' points lie on the segment between
+  // the two, inside the same convex voxel), any other is back-projected
+  const int stride = params_.pixel_stride;
+  row_keys_.resize(2 * static_cast<size_t>(w_px));
+  uint64_t* keys_lo = row_keys_.data();
+  uint64_t* keys_hi = keys_lo + w_px;
+  auto grid_row = [&](int v, uint64_t* keys) {
+    const float* row = depth.depth_m.data() + static_cast<size_t>(v) * w_px;
+    set_row(v);
+    keys[0] = pixel_key(row, 0);
+    insert_key(keys[0]);
+    for (int a = 0; a < w_px - 1;) {
+      const int b = std::min(a + stride, w_px - 1);
+      keys[b] = pixel_key(row, b);
+      if (keys[b] == keys[a]) {
+        std::fill(keys + a + 1, keys + b, keys[a]);
+      } else {
+        for (int u = a + 1; u < b; ++u) {
+          keys[u] = pixel_key(row, u);
+          insert_key(keys[u]);
+        }
       }
-      const size_t slot = last_slot;
-      hash_hit_[slot] |= hit ? 1 : 0;
+      insert_key(keys[b]);
+      a = b;
+    }
+  };
+  if (w_px > 0 && h_px > 0) {
+    grid_row(0, keys_lo);
+    for (int v0 = 0; v0 < h_px - 1;) {
+      const int v1 = std::min(v0 + stride, h_px - 1);
+      grid_row(v1, keys_hi);
+      for (int v = v0 + 1; v < v1; ++v) {
+        const float* row = depth.depth_m.data() + static_cast<size_t>(v) * w_px;
+        set_row(v);
+        for (int u = 0; u < w_px; ++u)
+          if (keys_lo[u] != keys_hi[u]) insert_key(pixel_key(row, u));
+      }
+      std::swap(keys_lo, keys_hi);
+      v0 = v1;
     }
   }
 
   // cast one ray per endpoint voxel, flagging free / hit voxels
-  touched_.clear();
+  n_touched_ = 0;
   const Eigen::Vector3d s_vox = p_WC * inv_res;
-  for (const uint32_t slot : endpoints_) CastRay(s_vox, UnpackKey(hash_keys_[slot]), hash_hit_[slot] != 0);
+  const double merge_vox = params_.ray_merge_range_m * inv_res;
+  auto cast = [&](const Eigen::Vector3i& end, bool hit) {
+    // the line parameter past which this ray is within the merge range of the camera
+    const double len = ((end.cast<double>().array() + 0.5).matrix() - s_vox).norm();
+    const double merge_tau = merge_vox > 0.0 ? std::max(0.0, 1.0 - merge_vox / std::max(len, 1e-9)) : 1.0;
+    CastRay(s_vox, end, hit, merge_tau);
+  };
+  for (const uint32_t e : ends_) {
+    const Eigen::Vector3i end = end_lo_ + Eigen::Vector3i(static_cast<int>(e % side), static_cast<int>((e / side) % side),
+                                                          static_cast<int>(e / (side * side)));
+    const uint64_t bit = uint64_t{1} << (e & 63);
+    cast(end, (hit_bits[e >> 6] & bit) != 0);
+    end_bits[e >> 6] &= ~bit;
+    hit_bits[e >> 6] &= ~bit;
+  }
+  for (const uint32_t slot : endpoints_) cast(UnpackKey(hash_keys_[slot]), hash_hit_[slot] != 0);
 
   // apply one log-odds update per touched voxel (hit wins over free)
   const float hit_lo = static_cast<float>(params_.log_odds_hit);
   const float miss_lo = static_cast<float>(params_.log_odds_miss);
   const float lo_min = static_cast<float>(params_.log_odds_min);
   const float lo_max = static_cast<float>(params_.log_odds_max);
-  for (const uint32_t st : touched_) {
+  for (size_t k = 0; k < n_touched_; ++k) {
+    const uint32_t r = touched_[k];
+    const Eigen::Vector3i i = IndexOfRelative(r);
+    const size_t st = Storage(i);
     const bool was = Occupied(st);
     float& l = log_odds_[st];
-    l = (flags_[st] & 2) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
-    flags_[st] = 0;
-    if (Occupied(st) != was) dirty_.Extend(IndexOfStorage(st));
+    l = (flags_[r] & kHit) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
+    flags_[r] = 0;
+    if (Occupied(st) != was) NoteChange(i, !was);
   }
 
   // voxels inside the pedestrians' boxes are set free (Sec. III-E)
@@ -462,198 +658,309 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
           const size_t st = Storage(x, y, z);
           const bool was = Occupied(st);
           log_odds_[st] = std::min(log_odds_[st], miss_lo);
-          if (was) dirty_.Extend(Eigen::Vector3i(x, y, z));
+          if (was) NoteChange(Eigen::Vector3i(x, y, z), false);
         }
   }
 }
 
-// 1-D lower envelope of parabolas (Felzenszwalb-Huttenlocher), over
-// row_f_[0, n), entries >= the truncation skipped; writes squared distances
-// for positions [out_lo, out_hi] into out[0..], +inf at or beyond truncation
-void LocalMap::EnvelopePass(int n, int out_lo, int out_hi, float* out) {
-  const float* f = row_f_.data();
-  int* v = env_v_.data();
-  float* z = env_z_.data();
-  int k = -1;
-  for (int q = 0; q < n; ++q) {
-    const float fq = f[q];
-    if (!(fq < trunc2_vox_)) continue;
-    const float hq = fq + static_cast<float>(q * q);
-    if (k < 0) {
-      k = 0;
-      v[0] = q;
-      z[0] = -kInf;
-      z[1] = kInf;
-      continue;
-    }
-    float sct;
-    while (true) {
-      const int vk = v[k];
-      sct = (hq - (f[vk] + static_cast<float>(vk * vk))) / static_cast<float>(2 * (q - vk));
-      if (sct <= z[k]) {
-        --k;  // z[0] = -inf stops this at k = 0
-      } else {
-        break;
-      }
-    }
-    ++k;
-    v[k] = q;
-    z[k] = sct;
-    z[k + 1] = kInf;
-  }
-  if (k < 0) {
-    std::fill(out, out + (out_hi - out_lo + 1), kInf);
-    return;
-  }
-  int j = 0;
-  for (int p = out_lo; p <= out_hi; ++p) {
-    const float pf = static_cast<float>(p);
-    while (z[j + 1] < pf) ++j;
-    const float dp = static_cast<float>(p - v[j]);
-    const float val = dp * dp + f[v[j]];
-    out[p - out_lo] = val < trunc2_vox_ ? val : kInf;
-  }
-}
-
-// separable exact EDF over the output box r: a binary pass along z (rows of x
-// processed together, so memory is walked contiguously), then lower-envelope
-// passes along y and x; inputs reach trunc_vox_ beyond r (farther ones cannot
-// be nearer than the truncation)
-void LocalMap::UpdateBox(const Box& r) {
-  const Eigen::Vector3i win_lo = origin_;
-  const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
-  const Eigen::Vector3i g = Eigen::Vector3i::Constant(trunc_vox_);
-  const Eigen::Vector3i plo = (r.lo - g).cwiseMax(win_lo);
-  const Eigen::Vector3i phi = (r.hi + g).cwiseMin(win_hi);
-  const size_t sy = size_t{1} << log2_;
-  const size_t sz = size_t{1} << (2 * log2_);
-  const int big = 4 * n_ + 4;
-  auto sx_of = [&](int x) { return static_cast<size_t>(x & mask_); };
-  auto sy_of = [&](int y) { return static_cast<size_t>(y & mask_) * sy; };
-  auto sz_of = [&](int z) { return static_cast<size_t>(z & mask_) * sz; };
-
-  // storage offsets of the input reach along each axis
-  int* xoff = off_x_.data();
-  int* yoff = off_y_.data();
-  for (int x = plo.x(); x <= phi.x(); ++x) xoff[x - plo.x()] = static_cast<int>(sx_of(x));
-  for (int y = plo.y(); y <= phi.y(); ++y) yoff[y - plo.y()] = static_cast<int>(sy_of(y));
-  // the x reach as at most two contiguous storage runs [run_lo, run_hi)
-  int runs[2][3];  // storage start, storage end, offset into the reach
-  int nruns = 0;
-  {
-    const int s0 = static_cast<int>(sx_of(plo.x()));
-    const int len = phi.x() - plo.x() + 1;
-    const int first = std::min(len, n_ - s0);
-    runs[nruns][0] = s0;
-    runs[nruns][1] = s0 + first;
-    runs[nruns++][2] = 0;
-    if (first < len) {
-      runs[nruns][0] = 0;
-      runs[nruns][1] = len - first;
-      runs[nruns++][2] = first;
-    }
-  }
-
-  // pass z on the binary occupancy, for (x, y) in the input reach, z in r:
-  // distance to the nearest occupied voxel along z (forward, then backward),
-  // rows of x processed together so memory is walked contiguously
-  float* near = row_near_.data();  // (N) per x: last / next occupied z
-  const float thr = threshold_;
-  const float fbig = static_cast<float>(big);
-  const float t2 = trunc2_vox_;
-  for (int y = plo.y(); y <= phi.y(); ++y) {
-    const size_t by = sy_of(y);
-    std::fill(near, near + (phi.x() - plo.x() + 1), -fbig);
-    for (int z = plo.z(); z <= phi.z(); ++z) {
-      const size_t b = by | sz_of(z);
-      const bool out = z >= r.lo.z() && z <= r.hi.z();
-      const float zf = static_cast<float>(z - plo.z());
-      for (int k = 0; k < nruns; ++k) {
-        const float* lo = log_odds_.data() + b + runs[k][0];
-        float* dst = tmp2_.data() + b + runs[k][0];
-        float* nr = near + runs[k][2];
-        const int len = runs[k][1] - runs[k][0];
-        for (int j = 0; j < len; ++j) nr[j] = lo[j] > thr ? zf : nr[j];
-        if (out)
-          for (int j = 0; j < len; ++j) dst[j] = zf - nr[j];  // forward distance
-      }
-    }
-    std::fill(near, near + (phi.x() - plo.x() + 1), fbig);
-    for (int z = phi.z(); z >= plo.z(); --z) {
-      const size_t b = by | sz_of(z);
-      const bool out = z >= r.lo.z() && z <= r.hi.z();
-      const float zf = static_cast<float>(z - plo.z());
-      for (int k = 0; k < nruns; ++k) {
-        const float* lo = log_odds_.data() + b + runs[k][0];
-        float* dst = tmp2_.data() + b + runs[k][0];
-        float* nr = near + runs[k][2];
-        const int len = runs[k][1] - runs[k][0];
-        for (int j = 0; j < len; ++j) nr[j] = lo[j] > thr ? zf : nr[j];
-        if (out)
-          for (int j = 0; j < len; ++j) {
-            const float d = std::min(dst[j], nr[j] - zf);
-            const float d2 = d * d;
-            dst[j] = d2 < t2 ? d2 : kInf;
-          }
-      }
-    }
-  }
-
-  // pass y (in place in tmp2_), for x in the input reach, z in r
-  const int ny = phi.y() - plo.y() + 1;
-  for (int z = r.lo.z(); z <= r.hi.z(); ++z)
-    for (int x = plo.x(); x <= phi.x(); ++x) {
-      const size_t base = sx_of(x) | sz_of(z);
-      bool any = false;
-      for (int j = 0; j < ny; ++j) {
-        const float fv = tmp2_[base + yoff[j]];
-        row_f_[j] = fv;
-        any |= fv < trunc2_vox_;
-      }
-      if (!any) {
-        for (int y = r.lo.y(); y <= r.hi.y(); ++y) tmp2_[base + yoff[y - plo.y()]] = kInf;
-        continue;
-      }
-      EnvelopePass(ny, r.lo.y() - plo.y(), r.hi.y() - plo.y(), row_out_.data());
-      for (int y = r.lo.y(); y <= r.hi.y(); ++y) tmp2_[base + yoff[y - plo.y()]] = row_out_[y - r.lo.y()];
-    }
-
-  // pass x into the field, for (y, z) in r
-  const int nx = phi.x() - plo.x() + 1;
-  for (int z = r.lo.z(); z <= r.hi.z(); ++z)
-    for (int y = r.lo.y(); y <= r.hi.y(); ++y) {
-      const size_t base = sy_of(y) | sz_of(z);
-      bool any = false;
-      for (int j = 0; j < nx; ++j) {
-        const float fv = tmp2_[base + xoff[j]];
-        row_f_[j] = fv;
-        any |= fv < trunc2_vox_;
-      }
-      if (!any) {
-        for (int x = r.lo.x(); x <= r.hi.x(); ++x) edt2_[base + xoff[x - plo.x()]] = kInf;
-        continue;
-      }
-      EnvelopePass(nx, r.lo.x() - plo.x(), r.hi.x() - plo.x(), row_out_.data());
-      for (int x = r.lo.x(); x <= r.hi.x(); ++x) edt2_[base + xoff[x - plo.x()]] = row_out_[x - r.lo.x()];
-    }
-}
-
 void LocalMap::UpdateDistanceField() {
-  if (dirty_.Empty()) return;
-  Box r;
-  const Eigen::Vector3i g = Eigen::Vector3i::Constant(trunc_vox_);
-  r.lo = (dirty_.lo - g).cwiseMax(origin_);
-  r.hi = (dirty_.hi + g).cwiseMin(origin_ + Eigen::Vector3i::Constant(n_ - 1));
-  dirty_ = Box();
-  if (!r.Empty()) UpdateBox(r);
+  if (!all_dirty_ && added_.empty() && removed_.empty() && stale_.empty()) return;
+  // blocks to recompute (window-relative)
+  uint8_t* om = block_out_.data();
+  const int nb = n_ >> kBlockLog2;
+  std::fill(block_out_.begin(), block_out_.end(), all_dirty_ ? 1 : 0);
+  bool any = all_dirty_;
+  const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
+  auto mark = [&](const Box& b) {
+    const Eigen::Vector3i lo = b.lo.cwiseMax(origin_) - origin_;
+    const Eigen::Vector3i hi = b.hi.cwiseMin(win_hi) - origin_;
+    if ((lo.array() > hi.array()).any()) return;
+    any = true;
+    for (int bz = lo.z() >> kBlockLog2; bz <= hi.z() >> kBlockLog2; ++bz)
+      for (int by = lo.y() >> kBlockLog2; by <= hi.y() >> kBlockLog2; ++by)
+        for (int bx = lo.x() >> kBlockLog2; bx <= hi.x() >> kBlockLog2; ++bx) om[bx + nb * (by + nb * bz)] = 1;
+  };
+  auto cube = [&](const Eigen::Vector3i& c) {
+    Box b;
+    b.lo = c - Eigen::Vector3i::Constant(reach_vox_);
+    b.hi = c + Eigen::Vector3i::Constant(reach_vox_);
+    return b;
+  };
+  // calls f(row, y, z, x_lo, x_hi, dyz) for each row (y, z) of the map within
+  // reach of c: the voxels (x_lo..x_hi, y, z), row the storage of (0, y, z), at
+  // squared distance dyz + (x - c.x)^2 below the truncation
+  auto for_reach = [&](const Eigen::Vector3i& c, auto&& f) {
+    const Eigen::Vector3i lo = (c - Eigen::Vector3i::Constant(reach_vox_)).cwiseMax(origin_);
+    const Eigen::Vector3i hi = (c + Eigen::Vector3i::Constant(reach_vox_)).cwiseMin(win_hi);
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        const int dyz = (y - c.y()) * (y - c.y()) + (z - c.z()) * (z - c.z());
+        if (!(static_cast<float>(dyz) < trunc2_vox_)) continue;
+        const int xr = reach_x_[dyz];  // largest |dx| with dyz + dx^2 below the truncation
+        const int x_lo = std::max(lo.x(), c.x() - xr), x_hi = std::min(hi.x(), c.x() + xr);
+        if (x_lo <= x_hi) f(Storage(0, y, z), y, z, x_lo, x_hi, dyz);
+      }
+  };
+  if (!all_dirty_) {
+    for (const Box& b : stale_) mark(b);
+    // a voxel that became free: recompute the blocks of the voxels that had it
+    // as a nearest obstacle (the field still holds the last update's values);
+    // many of them: the blocks within its reach
+    const bool check_removed = removed_.size() <= kMaxDirect;
+    for (const Eigen::Vector3i& c : removed_) {
+      if (ContainsIndex(c) && Occupied(Storage(c))) continue;  // occupied again
+      if (!check_removed) {
+        mark(cube(c));
+        continue;
+      }
+      for_reach(c, [&](size_t row, int y, int z, int x_lo, int x_hi, int dyz) {
+        const float dyzf = static_cast<float>(dyz);
+        // storage is contiguous along x up to the wrap
+        for (int a = x_lo; a <= x_hi;) {
+          const int b = std::min(x_hi, a + (mask_ - (a & mask_)));
+          const float* e = edt2_.data() + (row | static_cast<size_t>(a & mask_));
+          const float* q = sq_.data() + (a - c.x() + reach_vox_);
+          int nearest = 0;  // (a count, which vectorises)
+          for (int i = 0; i <= b - a; ++i) nearest += e[i] == dyzf + q[i];
+          if (nearest > 0) {
+            const int oy = (y - origin_.y()) >> kBlockLog2, oz = (z - origin_.z()) >> kBlockLog2;
+            for (int i = 0; i <= b - a; ++i)
+              if (e[i] == dyzf + q[i]) om[((a + i - origin_.x()) >> kBlockLog2) + nb * (oy + nb * oz)] = 1;
+            any = true;
+          }
+          a = b + 1;
+        }
+      });
+    }
+    // a voxel that became occupied: the field within its reach is at most the
+    // squared distance to it (exact there unless recomputed anyway); many of
+    // them: recompute the blocks within reach
+    const bool direct_added = added_.size() <= kMaxDirect;
+    for (const Eigen::Vector3i& c : added_) {
+      if (!ContainsIndex(c) || !Occupied(Storage(c))) continue;  // free again or gone
+      if (!direct_added) {
+        mark(cube(c));
+        continue;
+      }
+      for_reach(c, [&](size_t row, int, int, int x_lo, int x_hi, int dyz) {
+        const float dyzf = static_cast<float>(dyz);
+        // storage is contiguous along x up to the wrap
+        for (int a = x_lo; a <= x_hi;) {
+          const int b = std::min(x_hi, a + (mask_ - (a & mask_)));
+          float* e = edt2_.data() + (row | static_cast<size_t>(a & mask_));
+          const float* q = sq_.data() + (a - c.x() + reach_vox_);
+          for (int i = 0; i <= b - a; ++i) e[i] = std::min(e[i], dyzf + q[i]);
+          a = b + 1;
+        }
+      });
+    }
+  }
+  added_.clear();
+  removed_.clear();
+  stale_.clear();
+  all_dirty_ = false;
+  if (any) UpdateBlocks();
 }
 
 void LocalMap::RecomputeDistanceField() {
-  Box r;
-  r.lo = origin_;
-  r.hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
-  dirty_ = Box();
-  UpdateBox(r);
+  MarkAllDirty();
+  UpdateDistanceField();
+}
+
+namespace {
+
+// acc[i] = min over d in [d_lo, d_hi] of src[i + d * stride] + d^2, i in [0, len)
+void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len, float* acc) {
+  std::fill(acc, acc + len, kInf);
+  for (int d = d_lo; d <= d_hi; ++d) {
+    const float* p = src + d * stride;
+    const float c = static_cast<float>(d * d);
+    for (int i = 0; i < len; ++i) acc[i] = std::min(acc[i], p[i] + c);
+  }
+}
+
+}  // namespace
+
+// exact separable EDF over the output blocks (window-relative, kBlock^3
+// voxels each): along z from the binary occupancy, then along y and x; each
+// pass is a min over |d| <= reach of f(p + d) + d^2 (a farther term cannot be
+// below the truncation) and computes exactly the blocks the next one reads;
+// rows of consecutive blocks along x are processed together
+void LocalMap::UpdateBlocks() {
+  const int nb = n_ >> kBlockLog2;
+  const int w = reach_vox_;
+  const int kb = (w + kBlock - 1) >> kBlockLog2;  // reach in blocks
+  const uint8_t* om = block_out_.data();
+  uint8_t* ym = block_y_.data();
+  uint8_t* zm = block_z_.data();
+  auto bidx = [nb](int bx, int by, int bz) { return bx + nb * (by + nb * bz); };
+
+  // block box of the output blocks (lo, hi inclusive)
+  Eigen::Vector3i olo = Eigen::Vector3i::Constant(nb), ohi = Eigen::Vector3i::Constant(-1);
+  for (int bz = 0; bz < nb; ++bz)
+    for (int by = 0; by < nb; ++by)
+      for (int bx = 0; bx < nb; ++bx)
+        if (om[bidx(bx, by, bz)]) {
+          olo = olo.cwiseMin(Eigen::Vector3i(bx, by, bz));
+          ohi = ohi.cwiseMax(Eigen::Vector3i(bx, by, bz));
+        }
+  if (olo.x() > ohi.x()) return;
+  // y-pass blocks: output blocks grown along x; z-pass blocks: those grown along y
+  const Eigen::Vector3i ylo(std::max(0, olo.x() - kb), olo.y(), olo.z());
+  const Eigen::Vector3i yhi(std::min(nb - 1, ohi.x() + kb), ohi.y(), ohi.z());
+  const Eigen::Vector3i zlo(ylo.x(), std::max(0, olo.y() - kb), olo.z());
+  const Eigen::Vector3i zhi(yhi.x(), std::min(nb - 1, ohi.y() + kb), ohi.z());
+  std::fill(block_y_.begin(), block_y_.end(), 0);
+  std::fill(block_z_.begin(), block_z_.end(), 0);
+  for (int bz = ylo.z(); bz <= yhi.z(); ++bz)
+    for (int by = ylo.y(); by <= yhi.y(); ++by)
+      for (int bx = ylo.x(); bx <= yhi.x(); ++bx) {
+        uint8_t any = 0;
+        for (int k = std::max(0, bx - kb); k <= std::min(nb - 1, bx + kb); ++k) any |= om[bidx(k, by, bz)];
+        ym[bidx(bx, by, bz)] = any;
+      }
+  for (int bz = zlo.z(); bz <= zhi.z(); ++bz)
+    for (int by = zlo.y(); by <= zhi.y(); ++by)
+      for (int bx = zlo.x(); bx <= zhi.x(); ++bx) {
+        uint8_t any = 0;
+        for (int k = std::max(0, by - kb); k <= std::min(nb - 1, by + kb); ++k) any |= ym[bidx(bx, k, bz)];
+        zm[bidx(bx, by, bz)] = any;
+      }
+
+  // storage offsets of the window-relative indices along y and z; along x
+  // storage is contiguous from relative x = 0 up to the seam, and from it on
+  int* syo = off_y_.data();
+  int* szo = off_z_.data();
+  for (int r = 0; r < n_; ++r) {
+    syo[r] = ((origin_.y() + r) & mask_) << log2_;
+    szo[r] = ((origin_.z() + r) & mask_) << (2 * log2_);
+  }
+  const int ox = origin_.x() & mask_;
+  const int seam = (n_ - ox) & mask_;  // relative x stored at storage x = 0 (0: no seam)
+  auto sx_of = [&](int rx) { return (ox + rx) & mask_; };
+  // calls f(x_lo, x_hi) for the parts of [x_lo, x_hi) on either side of the seam
+  auto split = [&](int x_lo, int x_hi, auto&& f) {
+    if (seam > x_lo && seam < x_hi) {
+      f(x_lo, seam);
+      f(seam, x_hi);
+    } else {
+      f(x_lo, x_hi);
+    }
+  };
+  // calls f(by, bz, x_lo, x_hi) for each run of consecutive marked blocks along x in the block box
+  auto for_runs = [&](const uint8_t* m, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, auto&& f) {
+    for (int bz = lo.z(); bz <= hi.z(); ++bz)
+      for (int by = lo.y(); by <= hi.y(); ++by)
+        for (int bx = lo.x(); bx <= hi.x();) {
+          if (!m[bidx(bx, by, bz)]) {
+            ++bx;
+            continue;
+          }
+          int bx1 = bx + 1;
+          while (bx1 <= hi.x() && m[bidx(bx1, by, bz)]) ++bx1;
+          f(by, bz, bx << kBlockLog2, bx1 << kBlockLog2);
+          bx = bx1;
+        }
+  };
+  // scratch layout: x fastest, x and y padded by the reach with +inf
+  const int pitch = n_ + 2 * w;
+  const size_t slab = static_cast<size_t>(pitch) * pitch;
+  auto sidx = [&](int rx, int ry, int rz) {
+    return static_cast<size_t>(rx + w) + static_cast<size_t>(ry + w) * pitch + static_cast<size_t>(rz) * slab;
+  };
+  const float* lo = log_odds_.data();
+  float* zd = pass_z_.data();
+  float* yd = pass_y_.data();
+  float* acc = row_acc_.data();
+  const float thr = threshold_;
+  const float t2 = trunc2_vox_;
+  const float fbig = static_cast<float>(4 * n_ + 4);
+
+  // pass z on the binary occupancy: squared distance to the nearest occupied
+  // voxel along z, by a forward and a backward scan, for each run of block
+  // columns (along x) holding z-pass blocks, over the z blocks of any of them
+  for (int by = zlo.y(); by <= zhi.y(); ++by)
+    for (int bx = zlo.x(); bx <= zhi.x();) {
+      auto column_z = [&](int cx, int* z0, int* z1) {
+        *z0 = nb;
+        *z1 = -1;
+        for (int bz = zlo.z(); bz <= zhi.z(); ++bz)
+          if (zm[bidx(cx, by, bz)]) {
+            *z0 = std::min(*z0, bz);
+            *z1 = bz;
+          }
+        return *z1 >= 0;
+      };
+      int bz0 = 0, bz1 = 0;
+      if (!column_z(bx, &bz0, &bz1)) {
+        ++bx;
+        continue;
+      }
+      int bxe = bx + 1;
+      for (int c0 = 0, c1 = 0; bxe <= zhi.x() && column_z(bxe, &c0, &c1); ++bxe) {
+        bz0 = std::min(bz0, c0);
+        bz1 = std::max(bz1, c1);
+      }
+      const int z_lo = bz0 << kBlockLog2, z_hi = ((bz1 + 1) << kBlockLog2) - 1;
+      const int zs = std::max(0, z_lo - w), ze = std::min(n_ - 1, z_hi + w);
+      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry)
+        split(bx << kBlockLog2, bxe << kBlockLog2, [&](int a, int b) {
+          const int len = b - a;
+          const float* base = lo + syo[ry] + sx_of(a);
+          // forward: distance to the last occupied z
+          std::fill(acc, acc + len, -fbig);
+          for (int z = zs; z <= ze; ++z) {
+            const float* p = base + szo[z];
+            const float zf = static_cast<float>(z);
+            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
+            if (z >= z_lo && z <= z_hi) {
+              float* out = zd + sidx(a, ry, z);
+              for (int i = 0; i < len; ++i) out[i] = zf - acc[i];
+            }
+          }
+          // backward: the nearer of the two, squared, +inf at the truncation
+          std::fill(acc, acc + len, fbig);
+          for (int z = ze; z >= zs; --z) {
+            const float* p = base + szo[z];
+            const float zf = static_cast<float>(z);
+            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
+            if (z >= z_lo && z <= z_hi) {
+              float* out = zd + sidx(a, ry, z);
+              for (int i = 0; i < len; ++i) {
+                const float d = std::min(out[i], acc[i] - zf);
+                const float d2 = d * d;
+                out[i] = d2 < t2 ? d2 : kInf;
+              }
+            }
+          }
+        });
+      bx = bxe;
+    }
+
+  // pass y: min over dy of the z pass at y + dy plus dy^2
+  for_runs(ym, ylo, yhi, [&](int by, int bz, int x_lo, int x_hi) {
+    for (int rz = bz << kBlockLog2; rz < (bz + 1) << kBlockLog2; ++rz)
+      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry) {
+        const size_t at = sidx(x_lo, ry, rz);
+        MinPlusRows(zd + at, pitch, -w, w, x_hi - x_lo, acc);
+        std::copy(acc, acc + (x_hi - x_lo), yd + at);
+      }
+  });
+
+  // pass x into the field: min over dx of the y pass at x + dx plus dx^2
+  float* edt = edt2_.data();
+  for_runs(om, olo, ohi, [&](int by, int bz, int x_lo, int x_hi) {
+    for (int rz = bz << kBlockLog2; rz < (bz + 1) << kBlockLog2; ++rz)
+      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry) {
+        MinPlusRows(yd + sidx(x_lo, ry, rz), 1, -w, w, x_hi - x_lo, acc);
+        float* out = edt + (syo[ry] | szo[rz]);
+        split(x_lo, x_hi, [&](int a, int b) {
+          float* o = out + sx_of(a);
+          const float* in = acc + (a - x_lo);
+          for (int i = 0; i < b - a; ++i) o[i] = in[i] < t2 ? in[i] : kInf;
+        });
+      }
+  });
 }
 
 std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePrediction>& obstacles, double t,

@@ -7,9 +7,14 @@
 // at (i & (N - 1)) per axis, x fastest, so recentring moves no memory.
 // Occupancy is a clamped log-odds per voxel (0 = unknown, > threshold =
 // occupied). The distance field holds, per voxel, the squared distance (in
-// voxels^2) from its centre to the nearest occupied voxel centre, exact
-// (a binary pass along z, then Felzenszwalb-Huttenlocher lower envelopes
-// along y and x), truncated, recomputed over the changed region only.
+// voxels^2) from its centre to the nearest occupied voxel centre, exact and
+// truncated. It is kept up to date from the occupancy changes since the last
+// update: a voxel that became occupied lowers the field within reach
+// directly; one that became free (or left the map) has the blocks of 4^3
+// voxels that had it as their nearest recomputed, as have the voxels entering
+// the map next to occupied ones; a recomputation is separable (a binary scan
+// along z, then min-plus passes along y and x over the offsets below the
+// truncation), so the field equals a full recomputation bit for bit.
 
 #include <cstdint>
 #include <functional>
@@ -38,6 +43,19 @@ struct MapParams {
   double log_odds_max = 3.5;      // clamp (-)
   double occupied_threshold = 0.0;  // log-odds above this: occupied (-)
   Eigen::Vector3d clear_box_m{0.6, 0.6, 2.4};  // box cleared around each tracked pedestrian (m)
+  // Pixels back-projected on a grid of this step; a pixel between two grid
+  // pixels whose end voxels agree is taken to share it (exact on a planar
+  // surface), any other is back-projected. At 2 (320 px over 80 deg: 190.7 px
+  // focal length) grid pixels are 5.2 cm apart at 5 m, under half a 0.12 m
+  // voxel, so about half the pixels are back-projected and the end voxels
+  // differ from stride 1 only at features thinner than the stride (-)
+  int pixel_stride = 2;
+  // Within this distance of the camera a ray (walked from its end) stops at
+  // the first voxel already freed this frame, where hundreds of rays cross
+  // the same voxels; 0: every ray runs to the camera (exact). At 1 m a street
+  // frame frees ~0.4% fewer voxels than exact and a flight's map ~0.02%,
+  // occupancy unchanged (bounds in local_map_test), for ~20% fewer steps (m)
+  double ray_merge_range_m = 1.0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -52,6 +70,8 @@ struct MapParams {
     a->Visit("log_odds_max", &log_odds_max, Check().Positive());
     a->Visit("occupied_threshold", &occupied_threshold, Check());
     a->Visit("clear_box_m", &clear_box_m, Check().NonNegative());
+    a->Visit("pixel_stride", &pixel_stride, Check().In(1, 16));
+    a->Visit("ray_merge_range_m", &ray_merge_range_m, Check().NonNegative());
   }
 };
 
@@ -66,14 +86,17 @@ class LocalMap : public StaticDistance {
   void Recenter(const Eigen::Vector3d& p_W);
 
   /// Insert one depth frame taken from camera pose T_WC (C: FLU, x optical).
-  /// Points are voxel-downsampled, one ray per end voxel; rays beyond
-  /// max_range mark free space only; points inside any exclusion box are
-  /// dropped and the voxels inside the boxes are set free (Sec. III-E).
+  /// Points (see pixel_stride) are voxel-downsampled, one ray per end voxel,
+  /// from its centre to the camera (see ray_merge_range_m): each voxel it
+  /// crosses gets one miss per frame, the end voxel one hit instead (a hit
+  /// wins); rays beyond max_range mark free space only; points inside any
+  /// exclusion box are dropped and the voxels inside the boxes are set free
+  /// (Sec. III-E). Deterministic: the same calls give a bit-identical map.
   void InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
                    const std::vector<Eigen::AlignedBox3d>& exclusion_W);
 
-  /// Recompute the distance field over the region changed since the last
-  /// call (grown by the truncation distance).
+  /// Bring the distance field up to date with the occupancy changes since the
+  /// last call (see the file comment).
   void UpdateDistanceField();
   /// Recompute the distance field over the whole map.
   void RecomputeDistanceField();
@@ -119,8 +142,6 @@ class LocalMap : public StaticDistance {
     Eigen::Vector3i lo{1, 1, 1};
     Eigen::Vector3i hi{0, 0, 0};
     [[nodiscard]] bool Empty() const { return (lo.array() > hi.array()).any(); }
-    void Extend(const Eigen::Vector3i& i);
-    void Extend(const Box& b);
   };
 
   [[nodiscard]] size_t Storage(int ix, int iy, int iz) const {
@@ -129,21 +150,41 @@ class LocalMap : public StaticDistance {
   }
   [[nodiscard]] size_t Storage(const Eigen::Vector3i& i) const { return Storage(i.x(), i.y(), i.z()); }
   [[nodiscard]] Eigen::Vector3i IndexOfStorage(size_t s) const;
+  // window-relative index (x fastest, no wrap) of voxel index i inside the map, and back
+  [[nodiscard]] size_t Relative(const Eigen::Vector3i& i) const {
+    const Eigen::Vector3i r = i - origin_;
+    return static_cast<size_t>(r.x()) | (static_cast<size_t>(r.y()) << log2_) |
+           (static_cast<size_t>(r.z()) << (2 * log2_));
+  }
+  [[nodiscard]] Eigen::Vector3i IndexOfRelative(size_t r) const {
+    return origin_ + Eigen::Vector3i(static_cast<int>(r) & mask_, static_cast<int>(r >> log2_) & mask_,
+                                     static_cast<int>(r >> (2 * log2_)));
+  }
   [[nodiscard]] bool Occupied(size_t s) const { return log_odds_[s] > threshold_; }
   [[nodiscard]] double DistanceAt(size_t s) const;
   void ClearSlab(int axis, int lo, int hi);
-  void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit);
-  void UpdateBox(const Box& region);
-  void EnvelopePass(int n, int out_lo, int out_hi, float* out);
+  void NoteChange(const Eigen::Vector3i& i, bool occupied);
+  void NoteStale(const Box& b);
+  void MarkAllDirty();
+  void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit, double merge_tau);
+  void UpdateBlocks();
   size_t EndpointSlot(uint64_t key);
   void GrowEndpointHash();
+
+  static constexpr int kBlockLog2 = 2;  // field blocks of kBlock^3 voxels
+  static constexpr int kBlock = 1 << kBlockLog2;
+  static constexpr size_t kMaxChanges = size_t{1} << 16;  // beyond: recompute the whole field
+  static constexpr size_t kMaxDirect = 512;  // beyond: recompute the blocks within reach of each change
+
 
   // parameters and derived constants
   MapParams params_;
   int log2_ = 6;
   int n_ = 64;
   int mask_ = 63;
-  int trunc_vox_ = 7;        // ceil(truncation / res): reach of the field (voxels)
+  int reach_vox_ = 6;        // largest offset d with d^2 < trunc2_vox_: reach of the field (voxels)
+  std::vector<int> reach_x_;  // (2 reach^2 + 1) per dy^2 + dz^2: largest |dx| within reach
+  std::vector<float> sq_;     // (2 reach + 1) d^2 for d in [-reach, reach]
   float trunc2_vox_ = 44.f;  // (truncation / res)^2 (voxels^2)
   float threshold_ = 0.f;
 
@@ -151,23 +192,33 @@ class LocalMap : public StaticDistance {
   Eigen::Vector3i origin_ = Eigen::Vector3i::Zero();
   std::vector<float> log_odds_;  // (N^3), storage order
   std::vector<float> edt2_;      // (N^3), squared distance (voxels^2), +inf beyond truncation
-  Box dirty_;                    // index box whose occupancy changed since the last update
+  std::vector<Eigen::Vector3i> added_;    // voxels that became occupied since the last field update
+  std::vector<Eigen::Vector3i> removed_;  // voxels that became free (or left the map) since then
+  std::vector<Box> stale_;                // index boxes whose field is to be recomputed
+  bool all_dirty_ = false;              // the whole field is stale (too many changes)
 
   // scratch, reused between calls
-  std::vector<float> tmp2_;        // (N^3) intermediate of the separable passes
-  std::vector<uint8_t> flags_;     // (N^3) per-frame ray flags: 1 free, 2 hit
-  std::vector<uint32_t> touched_;  // storage indices with flags set
+  static constexpr uint8_t kFree = 1, kHit = 2;  // bits of flags_
+  std::vector<uint8_t> flags_;     // (N^3) window-relative, per frame: crossed by a ray, a ray's hit
+  int end_side_ = 0;               // side of the cube of end voxels around the camera (voxels), 0: none
+  Eigen::Vector3i end_lo_ = Eigen::Vector3i::Zero();  // its lowest index this frame
+  std::vector<uint64_t> end_bits_, end_hit_bits_;     // (side^3 bits) end voxel seen, with a hit
+  std::vector<uint32_t> ends_;     // cube indices of the end voxels in insertion order
+  std::vector<uint32_t> touched_;  // relative indices with flags set, first n_touched_ valid
+  size_t n_touched_ = 0;
   std::vector<uint64_t> hash_keys_;   // endpoint voxel dedupe (open addressing)
   std::vector<uint32_t> hash_stamp_;  // generation of each slot
   std::vector<uint8_t> hash_hit_;     // endpoint has a hit
   uint32_t hash_gen_ = 0;
   std::vector<uint32_t> endpoints_;  // slots in insertion order
-  std::vector<float> row_f_;         // (N) one row of the input
-  std::vector<float> row_out_;       // (N)
-  std::vector<int> env_v_;           // (N) envelope parabola apexes
-  std::vector<float> env_z_;         // (N + 1) envelope breakpoints
-  std::vector<float> row_near_;      // (N) last / next occupied z per x
-  std::vector<int> off_x_, off_y_;   // (N) storage offsets along x, y
+  std::vector<double> col_x_, col_y_, col_z_;  // (width) per image column: a_u R_WC.col(1), see InsertDepth
+  std::vector<double> col_a2_;       // (width) per image column: a_u^2
+  std::vector<uint64_t> row_keys_;   // (2 x width) end voxel keys of two grid rows
+  std::vector<float> pass_z_, pass_y_;  // ((N + 2 reach)^2 x N) results of the z and y passes,
+                                        // window-relative, x fastest, +inf padding in x and y
+  std::vector<uint8_t> block_out_, block_y_, block_z_;  // ((N / kBlock)^3) blocks each pass computes
+  std::vector<float> row_acc_;          // (N) one row of a pass
+  std::vector<int> off_y_, off_z_;      // (N) storage offsets of window-relative indices
 };
 
 /// Boxes of size params.clear_box_m centred on each tracked obstacle's

@@ -1,5 +1,6 @@
 // The truncated EDF of LocalMap against brute-force nearest-occupied search.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -68,6 +69,52 @@ void FillRandom(LocalMap* map, double density, std::mt19937_64* rng) {
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x)
         if (u(*rng) < density) map->SetOccupied(map->CentreOf(o + Eigen::Vector3i(x, y, z)), true);
+}
+
+// a 160 x 120 depth image (80 deg) of axis-aligned boxes seen from T_WC: a
+// floor, a facade and boxes
+DepthImage RenderBoxes(const Eigen::Isometry3d& T_WC) {
+  static const std::vector<Eigen::AlignedBox3d> boxes = {
+      {Eigen::Vector3d(-20.0, -20.0, -0.3), Eigen::Vector3d(40.0, 20.0, 0.0)},
+      {Eigen::Vector3d(-20.0, 2.5, 0.0), Eigen::Vector3d(40.0, 3.0, 5.0)},
+      {Eigen::Vector3d(2.0, -1.0, 0.0), Eigen::Vector3d(2.6, -0.4, 1.2)},
+      {Eigen::Vector3d(3.5, 0.5, 0.0), Eigen::Vector3d(4.0, 1.2, 2.0)},
+      {Eigen::Vector3d(6.0, -1.5, 0.0), Eigen::Vector3d(6.5, 0.0, 1.5)},
+  };
+  DepthImage img;
+  img.K = CameraIntrinsics::FromFov(160, 120, 80.0 * M_PI / 180.0);
+  img.depth_m.assign(160 * 120, 0.f);
+  const Eigen::Vector3d o = T_WC.translation();
+  for (int v = 0; v < 120; ++v)
+    for (int u = 0; u < 160; ++u) {
+      const Eigen::Vector3d dir = T_WC.linear() * img.K.BackProject(u + 0.5, v + 0.5, 1.0);
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& b : boxes) {
+        double t0 = 0.0, t1 = best;
+        for (int a = 0; a < 3; ++a) {
+          double ta = (b.min()[a] - o[a]) / dir[a], tb = (b.max()[a] - o[a]) / dir[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1) best = std::min(best, t0);
+      }
+      if (std::isfinite(best)) img.depth_m[static_cast<size_t>(v) * 160 + u] = static_cast<float>(best);
+    }
+  return img;
+}
+
+// every voxel's field of a equals b's
+void ExpectSameField(const LocalMap& a, const LocalMap& b) {
+  ASSERT_EQ(a.OriginIndex(), b.OriginIndex());
+  const int n = a.Size();
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const Eigen::Vector3i i = a.OriginIndex() + Eigen::Vector3i(x, y, z);
+        const float ea = a.SquaredDistanceVoxels(i), eb = b.SquaredDistanceVoxels(i);
+        ASSERT_TRUE(ea == eb || (std::isinf(ea) && std::isinf(eb))) << i.transpose() << ": " << ea << " " << eb;
+      }
 }
 
 TEST(DistanceFieldTest, EqualsBruteForceOnRandomGrids) {
@@ -141,6 +188,68 @@ TEST(DistanceFieldTest, IncrementalUpdateEqualsFullRecompute) {
           const float a = map.SquaredDistanceVoxels(i), b = full.SquaredDistanceVoxels(i);
           ASSERT_TRUE(a == b || (std::isinf(a) && std::isinf(b))) << i.transpose();
         }
+  }
+}
+
+TEST(DistanceFieldTest, IncrementalUpdateEqualsFullRecomputeWhileFlying) {
+  // depth frames from a camera flying and turning, the map recentred each
+  // frame (shifts of one or more voxels on every axis), a pedestrian box
+  // clearing what it covers: after each update the field is that of a full
+  // recomputation
+  for (const double truncation : {0.8, 0.35}) {
+    MapParams p;
+    p.size_log2 = 5;
+    p.truncation_m = truncation;
+    LocalMap map(p);
+    for (int k = 0; k < 40; ++k) {
+      const double t = 0.1 * k;
+      Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+      T_WC.linear() = Eigen::AngleAxisd(0.8 * std::sin(1.7 * t), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      T_WC.translation() = Eigen::Vector3d(-1.0 + 0.9 * t, 0.6 * std::sin(t), 1.2 + 0.3 * std::sin(2.3 * t));
+      const Eigen::AlignedBox3d ped(Eigen::Vector3d(2.0 + 0.2 * k, -0.3, 0.0), Eigen::Vector3d(2.6 + 0.2 * k, 0.3, 1.8));
+      map.Recenter(T_WC.translation());
+      map.InsertDepth(RenderBoxes(T_WC), T_WC, {ped});
+      LocalMap full = map;
+      map.UpdateDistanceField();
+      full.RecomputeDistanceField();
+      ExpectSameField(map, full);
+    }
+  }
+}
+
+TEST(DistanceFieldTest, IncrementalUpdateEqualsFullRecomputeAfterManyChanges) {
+  // many additions and removals between updates (each handled block-wise),
+  // voxels that flip twice, and a few of each (handled one by one)
+  std::mt19937_64 rng(14);
+  MapParams p;
+  p.size_log2 = 5;
+  LocalMap map(p);
+  map.Recenter({0.3, -0.2, 0.1});
+  std::uniform_int_distribution<int> cell(0, map.Size() - 1);
+  auto random_voxel = [&] {
+    const int x = cell(rng), y = cell(rng), z = cell(rng);
+    const Eigen::Vector3i o = map.OriginIndex();
+    return Eigen::Vector3i(o.x() + x, o.y() + y, o.z() + z);
+  };
+  for (const int changes : {2000, 700, 600, 30, 3}) {
+    for (int k = 0; k < changes; ++k) map.SetOccupied(map.CentreOf(random_voxel()), k % 3 != 0);
+    for (int k = 0; k < changes / 10; ++k) {  // flip twice
+      const Eigen::Vector3d c = map.CentreOf(random_voxel());
+      const bool was = map.IsOccupied(c);
+      map.SetOccupied(c, !was);
+      map.SetOccupied(c, was);
+    }
+    LocalMap full = map;
+    map.UpdateDistanceField();
+    full.RecomputeDistanceField();
+    ExpectSameField(map, full);
+    // then clear most of them again
+    std::vector<Eigen::Vector3i> occ = OccupiedIndices(map);
+    for (size_t k = 0; k < occ.size(); k += 2) map.SetOccupied(map.CentreOf(occ[k]), false);
+    full = map;
+    map.UpdateDistanceField();
+    full.RecomputeDistanceField();
+    ExpectSameField(map, full);
   }
 }
 

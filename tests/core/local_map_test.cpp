@@ -1,6 +1,9 @@
 // Ring buffer, ray casting, exclusion boxes and queries of LocalMap.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -33,6 +36,92 @@ std::vector<Eigen::Vector3i> Occupied(const LocalMap& map) {
   std::vector<Eigen::Vector3i> out;
   map.ForEachOccupied([&](const Eigen::Vector3d& c) { out.push_back(map.IndexOf(c)); });
   return out;
+}
+
+// a w x h depth image of axis-aligned boxes seen from T_WC (depth along x of
+// C, 0 where no box is hit): a street-like scene with a floor, facades, a far
+// wall beyond max range, boxes and a thin pole
+DepthImage RenderScene(const Eigen::Isometry3d& T_WC, int w = 320, int h = 240, double hfov_rad = 80.0 * M_PI / 180.0) {
+  static const std::vector<Eigen::AlignedBox3d> boxes = {
+      {Eigen::Vector3d(-20.0, -20.0, -0.3), Eigen::Vector3d(40.0, 20.0, 0.0)},   // floor
+      {Eigen::Vector3d(-20.0, 3.0, 0.0), Eigen::Vector3d(40.0, 3.5, 6.0)},      // facade left
+      {Eigen::Vector3d(-20.0, -3.6, 0.0), Eigen::Vector3d(40.0, -3.1, 6.0)},    // facade right
+      {Eigen::Vector3d(12.0, -20.0, 0.0), Eigen::Vector3d(12.5, 20.0, 6.0)},    // far wall
+      {Eigen::Vector3d(2.5, -1.2, 0.0), Eigen::Vector3d(3.1, -0.5, 1.1)},       // boxes
+      {Eigen::Vector3d(3.6, 0.6, 0.0), Eigen::Vector3d(4.4, 1.5, 1.7)},
+      {Eigen::Vector3d(5.0, -0.2, 0.0), Eigen::Vector3d(5.6, 0.3, 0.9)},
+      {Eigen::Vector3d(1.8, 0.9, 0.0), Eigen::Vector3d(1.85, 0.95, 2.5)},      // pole
+  };
+  DepthImage img;
+  img.K = CameraIntrinsics::FromFov(w, h, hfov_rad);
+  img.depth_m.assign(static_cast<size_t>(w) * h, 0.f);
+  const Eigen::Vector3d o = T_WC.translation();
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector3d dir = T_WC.linear() * img.K.BackProject(u + 0.5, v + 0.5, 1.0);  // x_C = 1
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& b : boxes) {
+        double t0 = 0.0, t1 = best;
+        for (int a = 0; a < 3; ++a) {
+          double ta = (b.min()[a] - o[a]) / dir[a], tb = (b.max()[a] - o[a]) / dir[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1) best = std::min(best, t0);
+      }
+      if (std::isfinite(best) && best < 30.0) img.depth_m[static_cast<size_t>(v) * w + u] = static_cast<float>(best);
+    }
+  return img;
+}
+
+// camera k of a flight along the street with the head sweeping
+Eigen::Isometry3d FlightPose(int k) {
+  const double t = k / 30.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(0.9 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(0.1 + 0.05 * std::sin(2.0 * t), Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(-1.0 + 1.5 * t, 0.4 * std::sin(0.4 * t), 1.5 + 0.1 * std::sin(t));
+  return T;
+}
+
+// per voxel of the map: unknown 0, free -1, occupied +1
+std::map<std::tuple<int, int, int>, int> States(const LocalMap& map) {
+  std::map<std::tuple<int, int, int>, int> out;
+  const Eigen::Vector3i o = map.OriginIndex();
+  const int n = map.Size();
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) {
+        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
+        const float l = map.LogOdds(i);
+        if (l != 0.f) out[{i.x(), i.y(), i.z()}] = l > map.Params().occupied_threshold ? 1 : -1;
+      }
+  return out;
+}
+
+struct StateDiff {
+  int free_a = 0, free_b = 0, occ_a = 0, occ_b = 0;  // counts in a and b
+  int free_only_a = 0, free_only_b = 0, occ_only_a = 0, occ_only_b = 0;
+};
+
+StateDiff Compare(const LocalMap& a, const LocalMap& b) {
+  const auto sa = States(a), sb = States(b);
+  StateDiff d;
+  auto state = [](const std::map<std::tuple<int, int, int>, int>& m, const std::tuple<int, int, int>& k) {
+    const auto it = m.find(k);
+    return it == m.end() ? 0 : it->second;
+  };
+  for (const auto& [k, v] : sa) {
+    (v > 0 ? d.occ_a : d.free_a)++;
+    if (state(sb, k) != v) (v > 0 ? d.occ_only_a : d.free_only_a)++;
+  }
+  for (const auto& [k, v] : sb) {
+    (v > 0 ? d.occ_b : d.free_b)++;
+    if (state(sa, k) != v) (v > 0 ? d.occ_only_b : d.free_only_b)++;
+  }
+  return d;
 }
 
 TEST(LocalMapTest, RecentringKeepsVoxelsThatStayAndClearsThoseThatEnter) {
@@ -212,6 +301,7 @@ TEST(LocalMapTest, OneFrameMarksExactlyTheEndpointVoxelsOccupied) {
   for (auto& d : depths) d = dep(rng);
   const DepthImage img = MakeDepth(320, 240, 1.5, [&](int u, int v) { return depths[v * 320 + u]; });
   MapParams p;
+  p.pixel_stride = 1;  // every pixel is a point: noise has no planar runs to skip
   LocalMap map(p);
   map.Recenter({1.5, 0.3, -0.2});
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
@@ -234,6 +324,122 @@ TEST(LocalMapTest, OneFrameMarksExactlyTheEndpointVoxelsOccupied) {
   EXPECT_EQ(occ, hits);
   for (const auto& h : hits)
     ASSERT_FLOAT_EQ(map.LogOdds({std::get<0>(h), std::get<1>(h), std::get<2>(h)}), static_cast<float>(p.log_odds_hit));
+}
+
+TEST(LocalMapTest, PixelStrideKeepsTheVoxelsOfAWall) {
+  // a wall facing the camera: the grid pixels' voxels and the skipped ones agree
+  const DepthImage img = MakeDepth(320, 240, 80.0 * M_PI / 180.0, [](int, int) { return 3.05; });
+  Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+  T_WC.translation() = Eigen::Vector3d(0.01, 0.02, 0.03);
+  MapParams p;
+  p.ray_merge_range_m = 0.0;
+  p.pixel_stride = 1;
+  LocalMap exact(p);
+  exact.Recenter({2.0, 0.0, 0.0});
+  exact.InsertDepth(img, T_WC, {});
+  ASSERT_GT(Occupied(exact).size(), 300u);
+  for (int stride : {2, 3, 4}) {
+    p.pixel_stride = stride;
+    LocalMap map(p);
+    map.Recenter({2.0, 0.0, 0.0});
+    map.InsertDepth(img, T_WC, {});
+    const StateDiff d = Compare(exact, map);
+    EXPECT_EQ(d.occ_only_a + d.occ_only_b + d.free_only_a + d.free_only_b, 0) << "stride " << stride;
+  }
+}
+
+TEST(LocalMapTest, PixelStrideChangesFewVoxelsOfAStreet) {
+  // a flight through boxes, facades and a pole: stride 2 against every pixel
+  MapParams p;
+  p.ray_merge_range_m = 0.0;
+  p.pixel_stride = 1;
+  LocalMap exact(p);
+  p.pixel_stride = 2;
+  LocalMap strided(p);
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Isometry3d T_WC = FlightPose(3 * k);
+    const DepthImage img = RenderScene(T_WC);
+    for (LocalMap* m : {&exact, &strided}) {
+      m->Recenter(T_WC.translation());
+      m->InsertDepth(img, T_WC, {});
+    }
+  }
+  const StateDiff d = Compare(exact, strided);
+  ASSERT_GT(d.occ_a, 2000);
+  ASSERT_GT(d.free_a, 20000);
+  EXPECT_LE(d.occ_only_a + d.occ_only_b, d.occ_a / 1000) << d.occ_only_a << " " << d.occ_only_b;
+  EXPECT_LE(d.free_only_a + d.free_only_b, d.free_a / 2000) << d.free_only_a << " " << d.free_only_b;
+}
+
+TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
+  MapParams p;
+  p.pixel_stride = 1;
+  p.ray_merge_range_m = 0.0;
+  LocalMap exact(p);
+  p.ray_merge_range_m = 1.0;
+  LocalMap merged(p);
+  // one frame: the same hits, a subset of the free voxels
+  {
+    const Eigen::Isometry3d T_WC = FlightPose(20);
+    const DepthImage img = RenderScene(T_WC);
+    for (LocalMap* m : {&exact, &merged}) {
+      m->Recenter(T_WC.translation());
+      m->InsertDepth(img, T_WC, {});
+    }
+    const StateDiff d = Compare(exact, merged);
+    ASSERT_GT(d.free_a, 10000);
+    EXPECT_EQ(d.occ_only_a + d.occ_only_b, 0);
+    EXPECT_EQ(d.free_only_b, 0);
+    EXPECT_LE(d.free_only_a, d.free_a / 200) << d.free_only_a;
+  }
+  // a flight: a merged ray only skips misses, so no voxel's log-odds is below
+  // the exact one, and few differ in state
+  for (int k = 1; k < 40; ++k) {
+    const Eigen::Isometry3d T_WC = FlightPose(20 + 3 * k);
+    const DepthImage img = RenderScene(T_WC);
+    for (LocalMap* m : {&exact, &merged}) {
+      m->Recenter(T_WC.translation());
+      m->InsertDepth(img, T_WC, {});
+    }
+  }
+  const Eigen::Vector3i o = exact.OriginIndex();
+  for (int z = 0; z < exact.Size(); ++z)
+    for (int y = 0; y < exact.Size(); ++y)
+      for (int x = 0; x < exact.Size(); ++x) {
+        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
+        ASSERT_GE(merged.LogOdds(i), exact.LogOdds(i)) << i.transpose();
+      }
+  const StateDiff d = Compare(exact, merged);
+  EXPECT_EQ(d.free_only_b, 0);
+  EXPECT_EQ(d.occ_only_a, 0);
+  EXPECT_LE(d.free_only_a, d.free_a / 1000) << d.free_only_a;
+  EXPECT_LE(d.occ_only_b, d.occ_a / 1000) << d.occ_only_b;
+}
+
+TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
+  MapParams p;
+  LocalMap a(p), b(p);
+  const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
+  for (int k = 0; k < 30; ++k) {
+    const Eigen::Isometry3d T_WC = FlightPose(4 * k);
+    const DepthImage img = RenderScene(T_WC);
+    for (LocalMap* m : {&a, &b}) {
+      m->Recenter(T_WC.translation());
+      m->InsertDepth(img, T_WC, {ped});
+      m->UpdateDistanceField();
+    }
+  }
+  const Eigen::Vector3i o = a.OriginIndex();
+  ASSERT_EQ(o, b.OriginIndex());
+  for (int z = 0; z < a.Size(); ++z)
+    for (int y = 0; y < a.Size(); ++y)
+      for (int x = 0; x < a.Size(); ++x) {
+        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
+        const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
+                    eb = b.SquaredDistanceVoxels(i);
+        ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
+        ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
+      }
 }
 
 TEST(LocalMapTest, CameraOutsideTheMapStillMapsWhatItSees) {
@@ -304,6 +510,17 @@ TEST(LocalMapTest, BadParametersThrow) {
   }
   p = MapParams();
   p.resolution_m = 0.0;
+  EXPECT_THROW(LocalMap{p}, std::invalid_argument);
+  p = MapParams();
+  p.pixel_stride = 0;
+  try {
+    LocalMap map(p);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("map.pixel_stride"));
+  }
+  p = MapParams();
+  p.ray_merge_range_m = -1.0;
   EXPECT_THROW(LocalMap{p}, std::invalid_argument);
   LocalMap map{MapParams()};
   DepthImage bad;
