@@ -8,15 +8,13 @@
 #include <benchmark/benchmark.h>
 
 #include "core/local_map.hpp"
+#include "tests/core/box_scene.hpp"
 
 namespace asaa::core {
 namespace {
 
 // a 320x240 frame of a wall at 5.5 m and boxes at 2-4.5 m (camera at the origin, x forward)
 DepthImage SyntheticFrame() {
-  DepthImage img;
-  img.K = CameraIntrinsics::FromFov(320, 240, 87.0 * M_PI / 180.0);
-  img.depth_m.assign(320 * 240, 0.f);
   const std::vector<Eigen::AlignedBox3d> boxes = {
       {Eigen::Vector3d(2.0, -1.5, -1.0), Eigen::Vector3d(2.6, -0.8, 1.0)},
       {Eigen::Vector3d(3.0, 0.5, -1.0), Eigen::Vector3d(3.5, 1.5, 0.6)},
@@ -24,23 +22,7 @@ DepthImage SyntheticFrame() {
       {Eigen::Vector3d(5.5, -20.0, -20.0), Eigen::Vector3d(6.0, 20.0, 20.0)},  // wall
       {Eigen::Vector3d(-20.0, -20.0, -1.3), Eigen::Vector3d(20.0, 20.0, -1.0)}, // floor
   };
-  for (int v = 0; v < 240; ++v)
-    for (int u = 0; u < 320; ++u) {
-      const Eigen::Vector3d dir = img.K.BackProject(u + 0.5, v + 0.5, 1.0);  // x = 1
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& b : boxes) {
-        double t0 = 0.0, t1 = best;
-        for (int a = 0; a < 3; ++a) {
-          double ta = b.min()[a] / dir[a], tb = b.max()[a] / dir[a];
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-        }
-        if (t0 <= t1) best = std::min(best, t0);
-      }
-      if (std::isfinite(best)) img.depth_m[static_cast<size_t>(v) * 320 + u] = static_cast<float>(best);
-    }
-  return img;
+  return testing::RenderAxisBoxes(boxes, Eigen::Isometry3d::Identity(), 320, 240, 87.0 * M_PI / 180.0);
 }
 
 // one frame into an empty 64^3 map plus the EDF update (the paper's "map building")

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "core/local_map.hpp"
+#include "tests/core/box_scene.hpp"
 
 namespace asaa::core {
 namespace {
@@ -81,27 +82,7 @@ DepthImage RenderBoxes(const Eigen::Isometry3d& T_WC) {
       {Eigen::Vector3d(3.5, 0.5, 0.0), Eigen::Vector3d(4.0, 1.2, 2.0)},
       {Eigen::Vector3d(6.0, -1.5, 0.0), Eigen::Vector3d(6.5, 0.0, 1.5)},
   };
-  DepthImage img;
-  img.K = CameraIntrinsics::FromFov(160, 120, 80.0 * M_PI / 180.0);
-  img.depth_m.assign(160 * 120, 0.f);
-  const Eigen::Vector3d o = T_WC.translation();
-  for (int v = 0; v < 120; ++v)
-    for (int u = 0; u < 160; ++u) {
-      const Eigen::Vector3d dir = T_WC.linear() * img.K.BackProject(u + 0.5, v + 0.5, 1.0);
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& b : boxes) {
-        double t0 = 0.0, t1 = best;
-        for (int a = 0; a < 3; ++a) {
-          double ta = (b.min()[a] - o[a]) / dir[a], tb = (b.max()[a] - o[a]) / dir[a];
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-        }
-        if (t0 <= t1) best = std::min(best, t0);
-      }
-      if (std::isfinite(best)) img.depth_m[static_cast<size_t>(v) * 160 + u] = static_cast<float>(best);
-    }
-  return img;
+  return testing::RenderAxisBoxes(boxes, T_WC, 160, 120, 80.0 * M_PI / 180.0);
 }
 
 // every voxel's field of a equals b's

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include "core/local_map.hpp"
+#include "tests/core/box_scene.hpp"
 
 namespace asaa::core {
 namespace {
@@ -52,27 +53,7 @@ DepthImage RenderScene(const Eigen::Isometry3d& T_WC, int w = 320, int h = 240, 
       {Eigen::Vector3d(5.0, -0.2, 0.0), Eigen::Vector3d(5.6, 0.3, 0.9)},
       {Eigen::Vector3d(1.8, 0.9, 0.0), Eigen::Vector3d(1.85, 0.95, 2.5)},      // pole
   };
-  DepthImage img;
-  img.K = CameraIntrinsics::FromFov(w, h, hfov_rad);
-  img.depth_m.assign(static_cast<size_t>(w) * h, 0.f);
-  const Eigen::Vector3d o = T_WC.translation();
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) {
-      const Eigen::Vector3d dir = T_WC.linear() * img.K.BackProject(u + 0.5, v + 0.5, 1.0);  // x_C = 1
-      double best = std::numeric_limits<double>::infinity();
-      for (const auto& b : boxes) {
-        double t0 = 0.0, t1 = best;
-        for (int a = 0; a < 3; ++a) {
-          double ta = (b.min()[a] - o[a]) / dir[a], tb = (b.max()[a] - o[a]) / dir[a];
-          if (ta > tb) std::swap(ta, tb);
-          t0 = std::max(t0, ta);
-          t1 = std::min(t1, tb);
-        }
-        if (t0 <= t1) best = std::min(best, t0);
-      }
-      if (std::isfinite(best) && best < 30.0) img.depth_m[static_cast<size_t>(v) * w + u] = static_cast<float>(best);
-    }
-  return img;
+  return testing::RenderAxisBoxes(boxes, T_WC, w, h, hfov_rad, 30.0);
 }
 
 // camera k of a flight along the street with the head sweeping
