@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -370,15 +371,12 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     }
   }
   const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
+  // the box of voxels flagged this frame
+  const Eigen::Vector3i rc = c - origin_, rf = first - origin_;
+  flag_lo_ = flag_lo_.cwiseMin(rc.cwiseMin(rf));
+  flag_hi_ = flag_hi_.cwiseMax(rc.cwiseMax(rf));
   uint8_t* flags = flags_.data();
   size_t st = Relative(c);
-  // room for every voxel of this ray in the touched list
-  if (n_touched_ + static_cast<size_t>(steps) + 1 > touched_.size())
-    touched_.resize(std::max(2 * touched_.size(), n_touched_ + static_cast<size_t>(steps) + 1));
-  uint32_t* touched = touched_.data();
-  size_t nt = n_touched_;
-  touched[nt] = static_cast<uint32_t>(st);
-  nt += flags[st] == 0;
   flags[st] |= (end_inside && hit) ? kHit : kFree;
   int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
   for (; steps > 0; --steps) {
@@ -397,11 +395,8 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     const uint8_t f = flags[st];
     // merge: stop at a voxel already freed this frame once near the camera
     if ((f & kFree) && ta > merge_fix) break;
-    touched[nt] = static_cast<uint32_t>(st);
-    nt += f == 0;
     flags[st] = f | kFree;
   }
-  n_touched_ = nt;
 }
 
 // slot of key in the endpoint hash, inserted (and listed) when new
@@ -507,7 +502,8 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     const bool hit = r2 <= max_r2;
     double scale = dep;
     if (!hit) scale = params_.max_range_m / std::sqrt(q);
-    const Eigen::Vector3d p_W(p_WC.x() + scale * (row_dir.x() + col_x_[u]), p_WC.y() + scale * (row_dir.y() + col_y_[u]),
+    const Eigen::Vector3d p_W(p_WC.x() + scale * (row_dir.x() + col_x_[u]),
+                              p_WC.y() + scale * (row_dir.y() + col_y_[u]),
                               p_WC.z() + scale * (row_dir.z() + col_z_[u]));
     if (hit)
       for (const auto& box : exclusion_W)
@@ -540,7 +536,8 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
       last_in_cube = static_cast<unsigned>(c.x()) < side && static_cast<unsigned>(c.y()) < side &&
                      static_cast<unsigned>(c.z()) < side;
       if (last_in_cube) {
-        last_end = static_cast<uint32_t>(c.x()) + side * (static_cast<uint32_t>(c.y()) + side * static_cast<uint32_t>(c.z()));
+        last_end = static_cast<uint32_t>(c.x()) +
+                   side * (static_cast<uint32_t>(c.y()) + side * static_cast<uint32_t>(c.z()));
         const uint64_t bit = uint64_t{1} << (last_end & 63);
         if (!(end_bits[last_end >> 6] & bit)) {
           end_bits[last_end >> 6] |= bit;
@@ -605,7 +602,8 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   }
 
   // cast one ray per endpoint voxel, flagging free / hit voxels
-  n_touched_ = 0;
+  flag_lo_ = Eigen::Vector3i::Constant(n_);
+  flag_hi_ = Eigen::Vector3i::Constant(-1);
   const Eigen::Vector3d s_vox = p_WC * inv_res;
   const double merge_vox = params_.ray_merge_range_m * inv_res;
   auto cast = [&](const Eigen::Vector3i& end, bool hit) {
@@ -615,8 +613,9 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     CastRay(s_vox, end, hit, merge_tau);
   };
   for (const uint32_t e : ends_) {
-    const Eigen::Vector3i end = end_lo_ + Eigen::Vector3i(static_cast<int>(e % side), static_cast<int>((e / side) % side),
-                                                          static_cast<int>(e / (side * side)));
+    const Eigen::Vector3i end =
+        end_lo_ + Eigen::Vector3i(static_cast<int>(e % side), static_cast<int>((e / side) % side),
+                                  static_cast<int>(e / (side * side)));
     const uint64_t bit = uint64_t{1} << (e & 63);
     cast(end, (hit_bits[e >> 6] & bit) != 0);
     end_bits[e >> 6] &= ~bit;
@@ -624,21 +623,35 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   }
   for (const uint32_t slot : endpoints_) cast(UnpackKey(hash_keys_[slot]), hash_hit_[slot] != 0);
 
-  // apply one log-odds update per touched voxel (hit wins over free)
+  // apply one log-odds update per flagged voxel (hit wins over free), in
+  // memory order over the box of the flags, 8 flags at a time
   const float hit_lo = static_cast<float>(params_.log_odds_hit);
   const float miss_lo = static_cast<float>(params_.log_odds_miss);
   const float lo_min = static_cast<float>(params_.log_odds_min);
   const float lo_max = static_cast<float>(params_.log_odds_max);
-  for (size_t k = 0; k < n_touched_; ++k) {
-    const uint32_t r = touched_[k];
-    const Eigen::Vector3i i = IndexOfRelative(r);
-    const size_t st = Storage(i);
-    const bool was = Occupied(st);
-    float& l = log_odds_[st];
-    l = (flags_[r] & kHit) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
-    flags_[r] = 0;
-    if (Occupied(st) != was) NoteChange(i, !was);
-  }
+  for (int rz = flag_lo_.z(); rz <= flag_hi_.z(); ++rz)
+    for (int ry = flag_lo_.y(); ry <= flag_hi_.y(); ++ry) {
+      uint8_t* row = flags_.data() + Relative(origin_ + Eigen::Vector3i(0, ry, rz));
+      const size_t syz = Storage(0, origin_.y() + ry, origin_.z() + rz);
+      for (int rx = flag_lo_.x(); rx <= flag_hi_.x(); ++rx) {
+        if (rx + 8 <= flag_hi_.x() + 1 && (rx & 7) == 0) {
+          uint64_t word = 0;
+          std::memcpy(&word, row + rx, sizeof word);
+          if (word == 0) {
+            rx += 7;
+            continue;
+          }
+        }
+        const uint8_t f = row[rx];
+        if (f == 0) continue;
+        row[rx] = 0;
+        const size_t st = syz | static_cast<size_t>((origin_.x() + rx) & mask_);
+        const bool was = Occupied(st);
+        float& l = log_odds_[st];
+        l = (f & kHit) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
+        if (Occupied(st) != was) NoteChange(origin_ + Eigen::Vector3i(rx, ry, rz), !was);
+      }
+    }
 
   // voxels inside the pedestrians' boxes are set free (Sec. III-E)
   const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
