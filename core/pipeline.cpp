@@ -148,8 +148,17 @@ void Pipeline::OnDepth(const DepthImage& image) {
   timings_.map_us += MicrosSince(t_map);
   ++timings_.map_n;
 
-  images_.push_back({image, T_WC, t_capture});
-  while (images_.size() > kMaxStoredImages) images_.pop_front();
+  // kept for lifting late detections; the oldest buffer is reused, not freed
+  if (images_.size() >= kMaxStoredImages) {
+    images_.push_back(std::move(images_.front()));
+    images_.pop_front();
+    StoredImage& s = images_.back();
+    s.image = image;  // copy into the buffer's capacity
+    s.T_WC = T_WC;
+    s.t_capture_s = t_capture;
+  } else {
+    images_.push_back({image, T_WC, t_capture});
+  }
 
   // SUD and gaze at the camera rate
   UpdateGaze(image.stamp_s, pose, head_angle);

@@ -667,7 +667,7 @@ Renderer::Renderer(const WorldConfig& world, int width, int height, int threads,
   if (!(near_m > 0.0 && far_m > near_m))
     throw std::invalid_argument("renderer: need 0 < near_m < far_m");
   // llvmpipe reads LP_NUM_THREADS when the first context is created (process-wide)
-  if (threads > 0 && std::getenv("LP_NUM_THREADS") == nullptr)
+  if (threads >= 0 && std::getenv("LP_NUM_THREADS") == nullptr)
     setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 0);
   Impl& m = *impl_;
   m.near_m = near_m;

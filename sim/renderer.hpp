@@ -5,8 +5,9 @@
 // indexed, so llvmpipe shades each vertex once per draw, not once per triangle.
 //
 // Threads: llvmpipe reads LP_NUM_THREADS once, when the first context of the
-// process is created. The Renderer sets it from `threads` only when it is not
-// already set, so the first Renderer (or the environment) decides for the
+// process is created. The Renderer sets it from `threads` (0: rasterize in the
+// calling thread, no hand-off to a worker; negative: leave it) only when it is
+// not already set, so the first Renderer (or the environment) decides for the
 // whole process. Each Renderer owns its OSMesa context and makes it current
 // before every call: several may coexist; use each from one thread at a time.
 
@@ -59,7 +60,7 @@ Eigen::Matrix4d ProjectionFromIntrinsics(const core::CameraIntrinsics& K, double
 
 class Renderer {
  public:
-  Renderer(const WorldConfig& world, int width, int height, int threads = 1,
+  Renderer(const WorldConfig& world, int width, int height, int threads = 0,
            double near_m = 0.05, double far_m = 30.0);
   ~Renderer();
   Renderer(const Renderer&) = delete;

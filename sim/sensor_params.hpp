@@ -19,8 +19,9 @@ struct CameraParams {
   double capture_delay_s = 0.03;  // driver stamps at arrival = capture + delay (s)
   double near_m = 0.05;           // near clip plane (m)
   double far_m = 30.0;            // far clip plane (m)
-  int render_threads = 1;         // llvmpipe threads: sets LP_NUM_THREADS if unset, before the
-                                  // process's first context (process-wide); 0: leave it (-)
+  int render_threads = 0;         // llvmpipe worker threads: sets LP_NUM_THREADS if unset, before
+                                  // the process's first context (process-wide); 0: rasterize in
+                                  // the calling thread, which on one core saves the hand-off (-)
 
   template <typename Archive>
   void Serialize(Archive* a) {

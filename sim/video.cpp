@@ -1091,7 +1091,7 @@ ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
 cv::Mat VideoRecorder::Compose(const ClosedLoop& loop, const OverlayState& s) {
   const ViewCamera view = ViewFor(s);
   if (!renderer_)
-    renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, 0, 0.1, 300.0);
+    renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, -1, 0.1, 300.0);
   renderer_->SetPedestrians(loop.world().Pedestrians());
   renderer_->RenderColor(view.T_WC, view.K, &rgb_);
   cv::Mat frame;

@@ -20,6 +20,7 @@
 #include "core/tracker.hpp"
 #include "scenarios/episode.hpp"
 #include "sim/metrics.hpp"
+#include "sim/pedestrians.hpp"
 #include "sim/renderer.hpp"
 #include "tools/commands.hpp"
 
@@ -125,7 +126,7 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
     b.tracker_ms = 1e-3 * MedianMicros(9, 200, [&](int) { step(); });
   }
   // map: one rendered 320x240 street depth frame into the 64^3 map plus the EDF update
-  sim::Renderer renderer(sc.world, cam.width, cam.height, 1, cam.near_m, cam.far_m);
+  sim::Renderer renderer(sc.world, cam.width, cam.height, cam.render_threads, cam.near_m, cam.far_m);
   {
     core::LocalMap map(rp.map);
     std::vector<core::DepthImage> frames;
@@ -174,12 +175,31 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
     const Eigen::Vector3d goal(30.0, 0.0, 1.5);
     b.planner_ms = 1e-3 * MedianMicros(9, 20, [&](int) { (void)planner.Plan(0.0, s, goal, map, peds); });
   }
-  // render only: depth + instance id pass of the street
+  // render only: what the loop renders, the street with its crowd (seed 1)
+  // walking, depth and instance id at the detector's rate, depth alone at the
+  // other captures; the camera flies down the street at 1 m/s
   {
+    const double dt = 1.0 / b.camera_hz;
+    const int id_every = std::max(1, static_cast<int>(std::lround(b.camera_hz / sc.config.rates.detector_hz)));
+    sim::Pedestrians crowd(sc.world, sc.config.physics, 1);
+    std::vector<std::vector<sim::PedestrianState>> snapshots;
+    for (int k = 0; k < 300; ++k) {
+      snapshots.push_back(crowd.States());
+      const sim::PhysicsParams& ph = sc.config.physics;  // stepped as the world steps it
+      const double ped_dt = ph.dt_s * ph.ped_update_every;
+      for (double t = 0.0; t < dt; t += ped_dt) crowd.Step(ped_dt);
+    }
     sim::DepthIdFrame f;
     int k = 0;
     const double us = MedianMicros(5, 100, [&](int) {
-      renderer.RenderDepthId(CameraAt(Eigen::Vector3d(5.0 + 0.1 * (k++ % 300), 0.0, 1.5), 0.0), K, &f);
+      const int i = k++ % 300;
+      renderer.SetPedestrians(snapshots[i]);
+      const Eigen::Isometry3d T_WC = CameraAt(Eigen::Vector3d(5.0 + dt * i, 0.0, 1.5), 0.0);
+      if (i % id_every == 0) {
+        renderer.RenderDepthId(T_WC, K, &f);
+      } else {
+        renderer.RenderDepth(T_WC, K, &f);
+      }
     });
     b.render_fps = 1e6 / us;
   }
@@ -219,7 +239,7 @@ void AddBenchCommand(CLI::App& app) {
                   "tracker (MOT)       0.7 ms            %8.4f ms          %6.0fx\n"
                   "map building        49.4 ms           %8.3f ms          %6.0fx\n"
                   "path planning       52.3 ms           %8.3f ms          %6.0fx\n"
-                  "render (depth+id)                     %8.0f frames/s\n"
+                  "render (street and crowd, as the loop)%8.0f frames/s\n"
                   "closed loop (street, asaa)            %8.2fx real time\n"
                   "render-only bound at %.0f Hz           %8.2fx real time (loop reaches %.0f%%)\n",
                   b.sud_us, 3.1 / b.sud_us, b.gaze_us, 19.7 / b.gaze_us, b.tracker_ms,
