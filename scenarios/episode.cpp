@@ -160,6 +160,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   std::map<int, std::pair<double, double>> fov_time;  // id -> (in range, in FOV) seconds
   std::set<int> confirmed_ids;  // tracks the robot ever confirmed
   double hover_s = 0.0;
+  double flying_s = 0.0, flying_in_fov_s = 0.0;  // time above 0.3 m/s, and with the velocity in the FOV
   Eigen::Vector3d p_prev = task.start_W;
   bool reached = false;
 
@@ -243,6 +244,11 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
         in_range += period;
         if (std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), cam_yaw)) <= 0.5 * hfov) in_fov += period;
       }
+      const Eigen::Vector2d v = q.v_WB.head<2>();
+      if (v.norm() > 0.3) {
+        flying_s += period;
+        if (std::abs(core::AngleDiff(std::atan2(v.y(), v.x()), cam_yaw)) <= 0.5 * hfov) flying_in_fov_s += period;
+      }
     }
 
     // task logic
@@ -277,6 +283,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
     ++fov_n;
   }
   m.pedestrian_fov_fraction = fov_n > 0 ? fov_sum / fov_n : 0.0;
+  m.flight_dir_fov_fraction = flying_s > 0.0 ? flying_in_fov_s / flying_s : 0.0;
   const core::PipelineDebug& dbg = loop.robot().debug();
   m.depth_frames = dbg.depth_frames;
   m.detection_frames = dbg.detections_frames;

@@ -77,6 +77,7 @@ std::vector<Field> Fields(const RunMetrics& m) {
       integer("goal_changes", m.goal_changes),
       num("hover_fraction", m.hover_fraction),
       num("pedestrian_fov_fraction", m.pedestrian_fov_fraction),
+      num("flight_dir_fov_fraction", m.flight_dir_fov_fraction),
       integer("depth_frames", m.depth_frames),
       integer("detection_frames", m.detection_frames),
       integer("tracks_confirmed", m.tracks_confirmed),

@@ -40,6 +40,7 @@ struct RunMetrics {
   double hover_fraction = 0.0;     // time hovering for lack of a path / sim time
   // perception
   double pedestrian_fov_fraction = 0.0;  // mean over pedestrians within range of the time in the FOV
+  double flight_dir_fov_fraction = 0.0;  // share of the time flying (> 0.3 m/s) with the velocity in the FOV
   int depth_frames = 0;
   int detection_frames = 0;
   int tracks_confirmed = 0;        // tracks ever confirmed

@@ -21,7 +21,7 @@
 namespace asaa::tools {
 
 void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os) {
-  char line[256];
+  char line[4096];
   os << "scenario " << m.scenario << "  paradigm " << m.paradigm << "  seed " << m.seed
      << "  status " << m.status << (m.failure_reason.empty() ? "" : " (" + m.failure_reason + ")")
      << "\n";
@@ -29,12 +29,12 @@ void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os) {
                 "sim time %.1f s  wall %.1f s  real-time factor %.1fx\n"
                 "collisions %d (moving %d; static %d, pedestrian %d)  crashes %d\n"
                 "distance %.1f m  mean speed %.2f m/s  goals reached %d  hovering %.0f%%\n"
-                "min clearance: static %.2f m, pedestrian %.2f m  pedestrians in FOV %.0f%%\n",
+                "min clearance: static %.2f m, pedestrian %.2f m  in FOV: pedestrians %.0f%%, flight direction %.0f%%\n",
                 m.sim_time_s, m.wall_time_s, m.real_time_factor, m.collisions, m.collisions_moving,
                 m.collisions_static, m.collisions_pedestrian, m.crashes, m.distance_m,
                 m.mean_speed_mps, m.goals_reached, 100.0 * m.hover_fraction,
                 m.min_clearance_static_m, m.min_clearance_pedestrian_m,
-                100.0 * m.pedestrian_fov_fraction);
+                100.0 * m.pedestrian_fov_fraction, 100.0 * m.flight_dir_fov_fraction);
   os << line;
   os << "compute (mean per call):";
   for (const auto& [k, v] : m.timings_us) {

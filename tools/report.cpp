@@ -165,6 +165,7 @@ const std::vector<ReportMetric>& ReportMetrics() {
       {"min_clearance_static_m", "min clearance to static (m)", false, false},
       {"hover_fraction", "hovering (fraction of time)", false, false},
       {"pedestrian_fov_fraction", "pedestrians in FOV (fraction)", false, false},
+      {"flight_dir_fov_fraction", "flight direction in FOV (fraction)", false, false},
       {"distance_m", "distance (m)", false, false},
       {"sim_time_s", "sim time (s)", false, false},
   };
