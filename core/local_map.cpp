@@ -90,7 +90,8 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
   for (size_t q = 0; q < reach_x_.size(); ++q)
     while (static_cast<float>(q + (reach_x_[q] + 1) * (reach_x_[q] + 1)) < trunc2_vox_ && reach_x_[q] < reach_vox_)
       ++reach_x_[q];
-  // the cube of possible end voxels around the camera voxel (side^3 bits, at most 2^24)
+  // the cube of possible end voxels around the camera voxel (side^3 bits, at
+  // most 2^24: side <= 256, a coordinate in 8 bits)
   const int reach_end = static_cast<int>(std::ceil(params.max_range_m / params.resolution_m)) + 2;
   end_side_ = 2 * reach_end + 1;
   if (static_cast<double>(end_side_) * end_side_ * end_side_ > static_cast<double>(1 << 24)) end_side_ = 0;
@@ -311,19 +312,27 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
 void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit, double merge_tau) {
   const Eigen::Vector3d e = end.cast<double>().array() + 0.5;
   const Eigen::Vector3d dir = e - s;
+  const bool end_inside = ContainsIndex(end);
+  // clip the segment to the map box: none to do with s and the end voxel's
+  // centre inside it (every axis' entry parameter is then <= 0 and its exit
+  // one >= 1, rounding included, as the centre is half a voxel inside)
+  const bool s_inside = (s.array() >= origin_.cast<double>().array()).all() &&
+                        (s.array() < (origin_.array() + n_).cast<double>()).all();
   double t0 = 0.0, t1 = 1.0;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = origin_[a], hi = origin_[a] + n_;
-    if (std::abs(dir[a]) < 1e-12) {
-      if (s[a] < lo || s[a] >= hi) return;
-      continue;
+  if (!(s_inside && end_inside)) {
+    for (int a = 0; a < 3; ++a) {
+      const double lo = origin_[a], hi = origin_[a] + n_;
+      if (std::abs(dir[a]) < 1e-12) {
+        if (s[a] < lo || s[a] >= hi) return;
+        continue;
+      }
+      double ta = (lo - s[a]) / dir[a], tb = (hi - s[a]) / dir[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
     }
-    double ta = (lo - s[a]) / dir[a], tb = (hi - s[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
+    if (t0 > t1) return;
   }
-  if (t0 > t1) return;
   const Eigen::Vector3i lo_i = origin_;
   const Eigen::Vector3i hi_i = origin_ + Eigen::Vector3i::Constant(n_ - 1);
   auto clamp_floor = [&](const Eigen::Vector3d& p) {
@@ -331,13 +340,13 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     return Eigen::Vector3i(i.cwiseMax(lo_i).cwiseMin(hi_i));
   };
   const Eigen::Vector3i first = clamp_floor(s + t0 * dir);  // camera side
-  const bool end_inside = ContainsIndex(end);
   const Eigen::Vector3i c = end_inside ? end : clamp_floor(s + t1 * dir);  // far side, the walk's start
 
   // 3-D DDA (Amanatides-Woo) on the reversed line e - tau dir, stepping only
   // along axes that still differ from `first` so it ends exactly there after
   // |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
-  // the walk is integer adds, compares and selects without branches: an axis
+  // the walk is integer adds and compares (branches, which predict well:
+  // a ray's steps follow a near-periodic pattern of axes): an axis
   // whose last crossing is past has tau_next = kDone, a degenerate one (dir ~
   // 0, left by clamping) kLate so it goes last; ties go to the highest axis,
   // the mirror of a forward walk's order
@@ -378,20 +387,28 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
   uint8_t* flags = flags_.data();
   size_t st = Relative(c);
   flags[st] |= (end_inside && hit) ? kHit : kFree;
+  const int64_t d0 = dtau[0], d1 = dtau[1], d2 = dtau[2];
+  const int64_t l0 = tau_last[0], l1 = tau_last[1], l2 = tau_last[2];
   int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
   for (; steps > 0; --steps) {
     // axis of the nearest crossing, then its next crossing (or done after its last)
-    const bool c12 = u1 < u2;
-    const int64_t m12 = c12 ? u1 : u2;
-    const bool c0 = u0 < m12;
-    const int a = c0 ? 0 : (c12 ? 1 : 2);
-    const int64_t ta = c0 ? u0 : m12;
-    const int64_t next = ta + dtau[a];
-    const int64_t nv = next > tau_last[a] ? kDone : next;
-    u0 = a == 0 ? nv : u0;
-    u1 = a == 1 ? nv : u1;
-    u2 = a == 2 ? nv : u2;
-    st += inc[a];
+    int64_t ta;
+    if (u0 < std::min(u1, u2)) {
+      ta = u0;
+      const int64_t next = u0 + d0;
+      u0 = next > l0 ? kDone : next;
+      st += inc[0];
+    } else if (u1 < u2) {
+      ta = u1;
+      const int64_t next = u1 + d1;
+      u1 = next > l1 ? kDone : next;
+      st += inc[1];
+    } else {
+      ta = u2;
+      const int64_t next = u2 + d2;
+      u2 = next > l2 ? kDone : next;
+      st += inc[2];
+    }
     const uint8_t f = flags[st];
     // merge: stop at a voxel already freed this frame once near the camera
     if ((f & kFree) && ta > merge_fix) break;
@@ -482,76 +499,175 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     col_z_[u] = a * R_WC(2, 1);
     col_a2_[u] = a * a;
   }
+  // per pixel, the depth that puts its point at max range: max_range /
+  // sqrt(1 + b_v^2 + a_u^2), which depends on the intrinsics only (kept
+  // between frames with the intrinsics it was made for)
+  const bool same_k = far_scale_.size() == static_cast<size_t>(w_px) * h_px && far_k_.width == K.width &&
+                      far_k_.height == K.height && far_k_.fx == K.fx && far_k_.fy == K.fy && far_k_.cx == K.cx &&
+                      far_k_.cy == K.cy;
+  if (!same_k) {
+    far_k_ = K;
+    far_scale_.resize(static_cast<size_t>(w_px) * h_px);
+    for (int v = 0; v < h_px; ++v) {
+      const double b = -(v + 0.5 - K.cy) / K.fy;
+      const double row_q = 1.0 + b * b;
+      for (int u = 0; u < w_px; ++u)
+        far_scale_[static_cast<size_t>(v) * w_px + u] = params_.max_range_m / std::sqrt(row_q + col_a2_[u]);
+    }
+  }
+  // exclusion boxes pruned per frame to those a hit point can lie in, each
+  // with a conservative pixel rectangle (inclusive) holding every pixel whose
+  // point can: a hit point is within max range of the camera, in front of it
+  // (x_C = depth > 0), and a box wholly in front (x_C >= kFront at every
+  // corner) projects into the hull of its corners' projections (u + 0.5 = cx
+  // - fx y_C / x_C, likewise v), widened by a pixel for rounding (the point's
+  // error, ~1e-14 m, moves it under 1e-8 px); a box reaching behind that
+  // plane keeps the whole image. A pixel tests only the boxes whose
+  // rectangle holds it, which drops exactly the points testing all would
+  struct BoxRect {
+    const Eigen::AlignedBox3d* box;
+    int u0, u1, v0, v1;
+  };
+  std::vector<BoxRect> rects;
+  {
+    constexpr double kFront = 1e-3;  // (m)
+    const double reach2 = (params_.max_range_m + 1e-6) * (params_.max_range_m + 1e-6);
+    const bool finite_k = std::isfinite(K.fx) && std::isfinite(K.fy) && std::isfinite(K.cx) &&
+                          std::isfinite(K.cy) && K.fx != 0.0 && K.fy != 0.0;
+    for (const auto& box : exclusion_W) {
+      // empty (or NaN) boxes contain nothing
+      if (!(box.min().array() <= box.max().array()).all()) continue;
+      // squared distance from the camera to the box
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double g = std::max({0.0, box.min()[a] - p_WC[a], p_WC[a] - box.max()[a]});
+        d2 += g * g;
+      }
+      if (d2 > reach2) continue;
+      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1};
+      double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
+      bool front = finite_k;
+      bool behind = true;
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? box.max().x() : box.min().x(), c & 2 ? box.max().y() : box.min().y(),
+                                     c & 4 ? box.max().z() : box.min().z());
+        const Eigen::Vector3d p_C = R_WC.transpose() * (corner - p_WC);
+        behind = behind && p_C.x() < -1e-6;
+        if (!(p_C.x() >= kFront && p_C.allFinite())) {
+          front = false;
+          continue;
+        }
+        const double uc = K.cx - K.fx * p_C.y() / p_C.x(), vc = K.cy - K.fy * p_C.z() / p_C.x();
+        u_lo = std::min(u_lo, uc);
+        u_hi = std::max(u_hi, uc);
+        v_lo = std::min(v_lo, vc);
+        v_hi = std::max(v_hi, vc);
+      }
+      if (behind) continue;  // every point of it has x_C < 0
+      if (front) {
+        // pixel u has u + 0.5 in [u_lo, u_hi], widened by a pixel
+        auto clip = [](double x, int lo, int hi) {
+          return static_cast<int>(std::min(static_cast<double>(hi), std::max(static_cast<double>(lo), x)));
+        };
+        r.u0 = clip(std::floor(u_lo - 0.5) - 1.0, -1, w_px);
+        r.u1 = clip(std::ceil(u_hi - 0.5) + 1.0, -1, w_px);
+        r.v0 = clip(std::floor(v_lo - 0.5) - 1.0, -1, h_px);
+        r.v1 = clip(std::ceil(v_hi - 0.5) + 1.0, -1, h_px);
+        r.u0 = std::max(r.u0, 0);
+        r.v0 = std::max(r.v0, 0);
+        r.u1 = std::min(r.u1, w_px - 1);
+        r.v1 = std::min(r.v1, h_px - 1);
+        if (r.u0 > r.u1 || r.v0 > r.v1) continue;
+      }
+      rects.push_back(r);
+    }
+  }
   // the end voxel key of pixel (u, v) (kHitBit set for a hit), kNoKey without one
   constexpr uint64_t kHitBit = uint64_t{1} << 63;
   constexpr uint64_t kNoKey = ~uint64_t{0};
   Eigen::Vector3d row_dir = Eigen::Vector3d::Zero();
   double row_q = 1.0;
+  const double* row_far = far_scale_.data();  // far_scale_ of the row
+  std::vector<const BoxRect*> row_rects;  // the rectangles holding the row
+  int row_u_lo = 0, row_u_hi = -1;         // the span of their columns
+  row_rects.reserve(rects.size());
   auto set_row = [&](int v) {
     const double b = -(v + 0.5 - K.cy) / K.fy;
     row_dir = R_WC.col(0) + b * R_WC.col(2);
     row_q = 1.0 + b * b;
+    row_far = far_scale_.data() + static_cast<size_t>(v) * w_px;
+    row_rects.clear();
+    row_u_lo = w_px;
+    row_u_hi = -1;
+    for (const BoxRect& r : rects)
+      if (v >= r.v0 && v <= r.v1) {
+        row_rects.push_back(&r);
+        row_u_lo = std::min(row_u_lo, r.u0);
+        row_u_hi = std::max(row_u_hi, r.u1);
+      }
   };
+  // (branch light: depth noise and dropouts make the outcome of a test at
+  // one pixel a poor guess of the next one's)
   auto pixel_key = [&](const float* row, int u) -> uint64_t {
-    const double dep = row[u];
-    if (!(dep > 0.0) || !(dep < std::numeric_limits<double>::infinity())) return kNoKey;
+    const double dep_in = row[u];
+    const bool valid = dep_in > 0.0 && dep_in < std::numeric_limits<double>::infinity();
+    const double dep = valid ? dep_in : 0.0;
     // squared range, then the point (clipped to max range: free space only)
     const double q = row_q + col_a2_[u];
     const double r2 = dep * dep * q;
-    if (r2 < min_r2) return kNoKey;
-    const bool hit = r2 <= max_r2;
+    const bool in_range = r2 <= max_r2;
+    const bool hit = valid && in_range;
     double scale = dep;
-    if (!hit) scale = params_.max_range_m / std::sqrt(q);
+    if (!in_range) scale = row_far[u];
     const Eigen::Vector3d p_W(p_WC.x() + scale * (row_dir.x() + col_x_[u]),
                               p_WC.y() + scale * (row_dir.y() + col_y_[u]),
                               p_WC.z() + scale * (row_dir.z() + col_z_[u]));
-    if (hit)
-      for (const auto& box : exclusion_W)
-        if (box.contains(p_W)) return kNoKey;
+    bool keep = valid && !(r2 < min_r2);
+    if (hit && u >= row_u_lo && u <= row_u_hi)
+      for (const BoxRect* r : row_rects)
+        if (u >= r->u0 && u <= r->u1 && r->box->contains(p_W)) keep = false;
     const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
                               FloorToInt(p_W.z() * inv_res));
-    return PackKey(idx) | (hit ? kHitBit : 0);
+    const uint64_t key = PackKey(idx) | (hit ? kHitBit : 0);
+    return keep ? key : kNoKey;
   };
   // end voxels are deduplicated in a bit set over the cube of voxels within
   // max range of the camera (the endpoint hash for any outside it, or for all
-  // when the cube is too large)
+  // when the cube is too large), listed in the order first seen
   const Eigen::Vector3i cam_i(FloorToInt(p_WC.x() * inv_res), FloorToInt(p_WC.y() * inv_res),
                               FloorToInt(p_WC.z() * inv_res));
   end_lo_ = cam_i - Eigen::Vector3i::Constant(end_side_ / 2);
   const unsigned side = static_cast<unsigned>(end_side_);
   uint64_t* end_bits = end_bits_.data();
   uint64_t* hit_bits = end_hit_bits_.data();
-  ends_.clear();
-  uint64_t last_key = kNoKey;
-  size_t last_slot = 0;
-  uint32_t last_end = 0;
-  bool last_in_cube = false;
-  auto insert_key = [&](uint64_t key) {
-    if (key == kNoKey) return;
-    // neighbouring pixels mostly share the previous pixel's voxel
-    const uint64_t k = key & ~kHitBit;
-    if (k != last_key) {
-      last_key = k;
+  // room for every distinct end voxel, plus the slot a repeated one is written to
+  const size_t ends_cap =
+      std::min(static_cast<size_t>(w_px) * h_px, static_cast<size_t>(side) * side * side + 1);
+  if (ends_.size() < ends_cap) ends_.resize(ends_cap);
+  uint32_t* ends = ends_.data();
+  size_t n_ends = 0;
+  // the keys of one row in order (branch free in the cube: a repeated key
+  // sets the bits it has set, and is listed past the end of the list)
+  auto insert_keys = [&](const uint64_t* keys, int n) {
+    for (int j = 0; j < n; ++j) {
+      const uint64_t key = keys[j];
+      if (key == kNoKey) continue;
+      const uint64_t k = key & ~kHitBit;
       const Eigen::Vector3i c = UnpackKey(k) - end_lo_;
-      last_in_cube = static_cast<unsigned>(c.x()) < side && static_cast<unsigned>(c.y()) < side &&
-                     static_cast<unsigned>(c.z()) < side;
-      if (last_in_cube) {
-        last_end = static_cast<uint32_t>(c.x()) +
-                   side * (static_cast<uint32_t>(c.y()) + side * static_cast<uint32_t>(c.z()));
-        const uint64_t bit = uint64_t{1} << (last_end & 63);
-        if (!(end_bits[last_end >> 6] & bit)) {
-          end_bits[last_end >> 6] |= bit;
-          ends_.push_back(last_end);
-        }
+      if (static_cast<unsigned>(c.x()) < side && static_cast<unsigned>(c.y()) < side &&
+          static_cast<unsigned>(c.z()) < side) {
+        const uint32_t e = static_cast<uint32_t>(c.x()) +
+                           side * (static_cast<uint32_t>(c.y()) + side * static_cast<uint32_t>(c.z()));
+        const uint64_t word = end_bits[e >> 6];
+        const uint64_t bit = uint64_t{1} << (e & 63);
+        ends[n_ends] = static_cast<uint32_t>(c.x()) | (static_cast<uint32_t>(c.y()) << 8) |
+                       (static_cast<uint32_t>(c.z()) << 16);
+        n_ends += (word & bit) == 0;
+        end_bits[e >> 6] = word | bit;
+        hit_bits[e >> 6] |= (key >> 63) << (e & 63);
       } else {
-        last_slot = EndpointSlot(k);
-      }
-    }
-    if (key & kHitBit) {
-      if (last_in_cube) {
-        hit_bits[last_end >> 6] |= uint64_t{1} << (last_end & 63);
-      } else {
-        hash_hit_[last_slot] = 1;
+        const size_t slot = EndpointSlot(k);
+        if (key & kHitBit) hash_hit_[slot] = 1;
       }
     }
   };
@@ -560,30 +676,35 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   // back-projected; a pixel between two grid pixels of its row (or, off the
   // grid rows, of its column) whose keys are equal is taken to have that key
   // (exact on a planar surface: the pixels' points lie on the segment between
-  // the two, inside the same convex voxel), any other is back-projected
+  // the two, inside the same convex voxel), any other is back-projected. The
+  // columns to back-project are listed first (branch free), then their keys
+  // computed, then the row's keys inserted in column order
   const int stride = params_.pixel_stride;
-  row_keys_.resize(2 * static_cast<size_t>(w_px));
+  row_keys_.resize(3 * static_cast<size_t>(w_px));
+  row_cols_.resize(static_cast<size_t>(w_px));
   uint64_t* keys_lo = row_keys_.data();
   uint64_t* keys_hi = keys_lo + w_px;
+  uint64_t* keys_mid = keys_hi + w_px;
+  int* cols = row_cols_.data();
   auto grid_row = [&](int v, uint64_t* keys) {
     const float* row = depth.depth_m.data() + static_cast<size_t>(v) * w_px;
     set_row(v);
-    keys[0] = pixel_key(row, 0);
-    insert_key(keys[0]);
-    for (int a = 0; a < w_px - 1;) {
+    // the grid columns, then those between two whose keys differ
+    for (int a = 0; a < w_px - 1; a += stride) keys[a] = pixel_key(row, a);
+    keys[w_px - 1] = pixel_key(row, w_px - 1);
+    int n = 0;
+    for (int a = 0; a < w_px - 1; a += stride) {
       const int b = std::min(a + stride, w_px - 1);
-      keys[b] = pixel_key(row, b);
-      if (keys[b] == keys[a]) {
-        std::fill(keys + a + 1, keys + b, keys[a]);
-      } else {
-        for (int u = a + 1; u < b; ++u) {
-          keys[u] = pixel_key(row, u);
-          insert_key(keys[u]);
-        }
+      const uint64_t ka = keys[a];
+      const bool differ = ka != keys[b];
+      for (int u = a + 1; u < b; ++u) {
+        keys[u] = ka;
+        cols[n] = u;
+        n += differ;
       }
-      insert_key(keys[b]);
-      a = b;
     }
+    for (int j = 0; j < n; ++j) keys[cols[j]] = pixel_key(row, cols[j]);
+    insert_keys(keys, w_px);
   };
   if (w_px > 0 && h_px > 0) {
     grid_row(0, keys_lo);
@@ -593,8 +714,13 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
       for (int v = v0 + 1; v < v1; ++v) {
         const float* row = depth.depth_m.data() + static_cast<size_t>(v) * w_px;
         set_row(v);
-        for (int u = 0; u < w_px; ++u)
-          if (keys_lo[u] != keys_hi[u]) insert_key(pixel_key(row, u));
+        int n = 0;
+        for (int u = 0; u < w_px; ++u) {
+          cols[n] = u;
+          n += keys_lo[u] != keys_hi[u];
+        }
+        for (int j = 0; j < n; ++j) keys_mid[j] = pixel_key(row, cols[j]);
+        insert_keys(keys_mid, n);
       }
       std::swap(keys_lo, keys_hi);
       v0 = v1;
@@ -612,10 +738,12 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     const double merge_tau = merge_vox > 0.0 ? std::max(0.0, 1.0 - merge_vox / std::max(len, 1e-9)) : 1.0;
     CastRay(s_vox, end, hit, merge_tau);
   };
-  for (const uint32_t e : ends_) {
-    const Eigen::Vector3i end =
-        end_lo_ + Eigen::Vector3i(static_cast<int>(e % side), static_cast<int>((e / side) % side),
-                                  static_cast<int>(e / (side * side)));
+  for (size_t j = 0; j < n_ends; ++j) {
+    const Eigen::Vector3i ce(static_cast<int>(ends[j] & 255), static_cast<int>((ends[j] >> 8) & 255),
+                             static_cast<int>(ends[j] >> 16));
+    const uint32_t e = static_cast<uint32_t>(ce.x()) +
+                       side * (static_cast<uint32_t>(ce.y()) + side * static_cast<uint32_t>(ce.z()));
+    const Eigen::Vector3i end = end_lo_ + ce;
     const uint64_t bit = uint64_t{1} << (e & 63);
     cast(end, (hit_bits[e >> 6] & bit) != 0);
     end_bits[e >> 6] &= ~bit;
@@ -782,10 +910,21 @@ void LocalMap::RecomputeDistanceField() {
 
 namespace {
 
-// acc[i] = min over d in [d_lo, d_hi] of src[i + d * stride] + d^2, i in [0, len)
+// acc[i] = min over d in [d_lo, d_hi] of src[i + d * stride] + d^2, i in [0, len);
+// three offsets a pass (the min of values that are never NaN nor -0 does not
+// depend on the order)
 void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len, float* acc) {
   std::fill(acc, acc + len, kInf);
-  for (int d = d_lo; d <= d_hi; ++d) {
+  int d = d_lo;
+  for (; d + 2 <= d_hi; d += 3) {
+    const float* p0 = src + d * stride;
+    const float* p1 = p0 + stride;
+    const float* p2 = p1 + stride;
+    const float c0 = static_cast<float>(d * d), c1 = static_cast<float>((d + 1) * (d + 1)),
+                c2 = static_cast<float>((d + 2) * (d + 2));
+    for (int i = 0; i < len; ++i) acc[i] = std::min(std::min(acc[i], p0[i] + c0), std::min(p1[i] + c1, p2[i] + c2));
+  }
+  for (; d <= d_hi; ++d) {
     const float* p = src + d * stride;
     const float c = static_cast<float>(d * d);
     for (int i = 0; i < len; ++i) acc[i] = std::min(acc[i], p[i] + c);

@@ -172,7 +172,9 @@ class LocalMap : public StaticDistance {
   static constexpr int kBlockLog2 = 2;  // field blocks of kBlock^3 voxels
   static constexpr int kBlock = 1 << kBlockLog2;
   static constexpr size_t kMaxChanges = size_t{1} << 16;  // beyond: recompute the whole field
-  static constexpr size_t kMaxDirect = 512;  // beyond: recompute the blocks within reach of each change
+  // beyond: recompute the blocks within reach of each change (on street frames,
+  // hundreds of changes a frame, recomputing is the cheaper from ~100 on)
+  static constexpr size_t kMaxDirect = 128;
 
 
   // parameters and derived constants
@@ -201,7 +203,8 @@ class LocalMap : public StaticDistance {
   int end_side_ = 0;               // side of the cube of end voxels around the camera (voxels), 0: none
   Eigen::Vector3i end_lo_ = Eigen::Vector3i::Zero();  // its lowest index this frame
   std::vector<uint64_t> end_bits_, end_hit_bits_;     // (side^3 bits) end voxel seen, with a hit
-  std::vector<uint32_t> ends_;     // cube indices of the end voxels in insertion order
+  std::vector<uint32_t> ends_;     // (min(width x height, side^3 + 1)) cube coordinates (8 bits each,
+                                   // x lowest) of the end voxels in insertion order
   Eigen::Vector3i flag_lo_, flag_hi_;  // window-relative box of the voxels flagged this frame
   std::vector<uint64_t> hash_keys_;   // dedupe of end voxels outside the cube (open addressing)
   std::vector<uint32_t> hash_stamp_;  // generation of each slot
@@ -210,7 +213,10 @@ class LocalMap : public StaticDistance {
   std::vector<uint32_t> endpoints_;  // slots in insertion order
   std::vector<double> col_x_, col_y_, col_z_;  // (width) per image column: a_u R_WC.col(1), see InsertDepth
   std::vector<double> col_a2_;       // (width) per image column: a_u^2
-  std::vector<uint64_t> row_keys_;   // (2 x width) end voxel keys of two grid rows
+  std::vector<double> far_scale_;    // (height x width) per pixel: the depth at max range, see InsertDepth
+  CameraIntrinsics far_k_;           // the intrinsics far_scale_ is for
+  std::vector<uint64_t> row_keys_;   // (3 x width) end voxel keys of two grid rows and one between
+  std::vector<int> row_cols_;        // (width) columns of one row to back-project
   std::vector<float> pass_z_, pass_y_;  // ((N + 2 reach)^2 x N) results of the z and y passes,
                                         // window-relative, x fastest, +inf padding in x and y
   std::vector<uint8_t> block_out_, block_y_, block_z_;  // ((N / kBlock)^3) blocks each pass computes

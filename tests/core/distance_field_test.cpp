@@ -212,7 +212,7 @@ TEST(DistanceFieldTest, IncrementalUpdateEqualsFullRecomputeAfterManyChanges) {
     const Eigen::Vector3i o = map.OriginIndex();
     return Eigen::Vector3i(o.x() + x, o.y() + y, o.z() + z);
   };
-  for (const int changes : {2000, 700, 600, 30, 3}) {
+  for (const int changes : {2000, 700, 600, 200, 100, 30, 3}) {
     for (int k = 0; k < changes; ++k) map.SetOccupied(map.CentreOf(random_voxel()), k % 3 != 0);
     for (int k = 0; k < changes / 10; ++k) {  // flip twice
       const Eigen::Vector3d c = map.CentreOf(random_voxel());

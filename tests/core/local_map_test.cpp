@@ -437,6 +437,97 @@ TEST(LocalMapTest, CameraOutsideTheMapStillMapsWhatItSees) {
   EXPECT_EQ(map.LogOdds(map.IndexOf({0.6, 0.05, 0.05})), 0.f);
 }
 
+TEST(LocalMapTest, PrunedExclusionBoxesDropExactlyThePointsInAnyBox) {
+  // random poses and fields of view, random depths filling the frustum, and
+  // random boxes in front of, beside, behind, around and beyond the camera:
+  // the occupied voxels are exactly the end voxels of the hit points in no
+  // box (each point tested against every box here), less the voxels whose
+  // centre is in a box
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  MapParams p;
+  p.pixel_stride = 1;        // every pixel is a point
+  p.ray_merge_range_m = 0.0;  // every ray to the camera
+  int dropped = 0, kept = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    const double hfov = trial % 2 == 0 ? 1.5 : 2.6;
+    Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+    T_WC.linear() = Eigen::AngleAxisd(uniform(-M_PI, M_PI), Eigen::Vector3d(uniform(-0.3, 0.3), uniform(-0.3, 0.3), 1.0)
+                                                                 .normalized())
+                        .toRotationMatrix();
+    T_WC.translation() = Eigen::Vector3d(uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5));
+    std::vector<Eigen::AlignedBox3d> boxes;
+    for (int k = 0; k < 24; ++k) {
+      // centres up to 7 m away in any direction (a few around the camera), sizes 0.1-3 m
+      const Eigen::Vector3d c = k < 3 ? T_WC.translation() + Eigen::Vector3d(uniform(-0.3, 0.3), uniform(-0.3, 0.3),
+                                                                               uniform(-0.3, 0.3))
+                                      : T_WC.translation() + Eigen::Vector3d(uniform(-7.0, 7.0), uniform(-7.0, 7.0),
+                                                                               uniform(-3.0, 3.0));
+      const Eigen::Vector3d half(uniform(0.05, 1.5), uniform(0.05, 1.5), uniform(0.05, 1.5));
+      boxes.emplace_back(c - half, c + half);
+    }
+    boxes.emplace_back();  // an empty box
+    // depths: mostly inside a box the pixel's ray crosses (so points lie in
+    // boxes up to their edges), else anywhere, a few missing
+    const CameraIntrinsics K = CameraIntrinsics::FromFov(160, 120, hfov);
+    std::vector<double> depths(160 * 120);
+    for (int v = 0; v < 120; ++v)
+      for (int u = 0; u < 160; ++u) {
+        double& d = depths[v * 160 + u];
+        d = unit(rng) < 0.05 ? 0.0 : uniform(0.1, 7.0);
+        if (unit(rng) < 0.3) continue;
+        // the depth interval of the ray inside each box (slabs), one box at random
+        const Eigen::Vector3d dir_W = T_WC.linear() * K.BackProject(u + 0.5, v + 0.5, 1.0);
+        std::vector<std::pair<double, double>> spans;
+        for (const auto& b : boxes) {
+          if (b.isEmpty()) continue;
+          double t0 = 0.1, t1 = 7.0;
+          for (int ax = 0; ax < 3; ++ax) {
+            const double o = T_WC.translation()[ax], dd = dir_W[ax];
+            double ta = (b.min()[ax] - o) / dd, tb = (b.max()[ax] - o) / dd;
+            if (ta > tb) std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+          }
+          if (t0 < t1) spans.emplace_back(t0, t1);
+        }
+        if (spans.empty()) continue;
+        const auto& sp = spans[static_cast<size_t>(unit(rng) * spans.size()) % spans.size()];
+        d = uniform(sp.first, sp.second);
+      }
+    const DepthImage img = MakeDepth(160, 120, hfov, [&](int u, int v) { return depths[v * 160 + u]; });
+    LocalMap map(p);
+    map.Recenter(T_WC.translation());
+    map.InsertDepth(img, T_WC, boxes);
+    auto in_any = [&](const Eigen::Vector3d& x) {
+      return std::any_of(boxes.begin(), boxes.end(), [&](const Eigen::AlignedBox3d& b) { return b.contains(x); });
+    };
+    std::set<std::tuple<int, int, int>> expected;
+    for (int v = 0; v < 120; ++v)
+      for (int u = 0; u < 160; ++u) {
+        if (!(img.At(u, v) > 0.f)) continue;
+        const Eigen::Vector3d p_C = img.K.BackProject(u + 0.5, v + 0.5, img.At(u, v));
+        const double r = p_C.norm();
+        if (r < p.min_range_m || r > p.max_range_m) continue;
+        const Eigen::Vector3d p_W = T_WC * p_C;
+        if (in_any(p_W)) {
+          ++dropped;
+          continue;
+        }
+        ++kept;
+        const Eigen::Vector3i i = map.IndexOf(p_W);
+        if (map.ContainsIndex(i) && !in_any(map.CentreOf(i))) expected.insert({i.x(), i.y(), i.z()});
+      }
+    std::set<std::tuple<int, int, int>> occ;
+    for (const auto& i : Occupied(map)) occ.insert({i.x(), i.y(), i.z()});
+    EXPECT_EQ(occ, expected) << "trial " << trial;
+  }
+  // the boxes hold a good share of the points
+  EXPECT_GT(dropped, 10000);
+  EXPECT_GT(kept, 10000);
+}
+
 TEST(LocalMapTest, ExclusionBoxesAreCentredOnThePredictedObstacles) {
   MapParams p;
   ObstaclePrediction o;
