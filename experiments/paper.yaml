@@ -3,7 +3,11 @@
 #           the same for every paradigm, so comparisons are paired by seed);
 #   arena:  10 seeds x 10 goal changes = the paper's 100 goal changes per
 #           paradigm, over 10 crowds instead of 4 x 25, so that the spread
-#           between crowds shows in the confidence intervals.
+#           between crowds shows in the confidence intervals. An episode
+#           ends at its 10th goal change; the 900 s timeout only guards
+#           against a robot that stays stuck (its run then reports fewer
+#           goal_changes). A shorter timeout would cut most episodes
+#           before their 10th goal (about 25 s of flight per goal here).
 # `tools/asaa sweep experiments/paper.yaml --jobs 2` writes results/paper/;
 # `tools/asaa report results/paper` adds summary.md and figures/.
 name: paper
@@ -13,6 +17,6 @@ scenarios:
     seeds: {first: 1, count: 12}
   - file: scenarios/arena.yaml
     seeds: {first: 1, count: 10}
-    sets: ["task.goal_changes=10", "task.timeout_s=150"]
+    sets: ["task.goal_changes=10", "task.timeout_s=900"]
 paradigms: [asaa, rotating_velocity, yaw_planned, yaw_velocity]
 jobs: 2
