@@ -203,14 +203,17 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
     });
     b.render_fps = 1e6 / us;
   }
-  // the closed loop: the street with asaa
+  // the closed loop: the street with asaa, the same episode three times, the
+  // median real-time factor (a shared machine's speed drifts between runs)
   {
     scenarios::EpisodeOptions eo;
     eo.paradigm = "asaa";
     eo.seed = 1;
     eo.duration_s = loop_seconds;
-    const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
-    b.real_time_factor = m.real_time_factor;
+    std::vector<double> rtf;
+    for (int r = 0; r < 3; ++r) rtf.push_back(scenarios::RunEpisode(sc, eo).real_time_factor);
+    std::sort(rtf.begin(), rtf.end());
+    b.real_time_factor = rtf[1];
     b.render_bound_ratio = b.real_time_factor / (b.render_fps / b.camera_hz);
   }
   return b;
@@ -228,7 +231,7 @@ void AddBenchCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("bench", "Per-module timings beside the paper's Table, render bound, real-time factor");
   cmd->add_option("--json", opt->json, "Also write the figures to this JSON file");
   cmd->add_option("--scenario", opt->scenario, "Scenario for the render and closed-loop figures")->default_val(opt->scenario);
-  cmd->add_option("--seconds", opt->seconds, "Sim time of the closed-loop run (s)")->default_val(20.0)->check(CLI::PositiveNumber);
+  cmd->add_option("--seconds", opt->seconds, "Sim time of each of the three closed-loop runs (s)")->default_val(20.0)->check(CLI::PositiveNumber);
   cmd->callback([opt] {
     const BenchResult b = RunBench(opt->scenario, opt->seconds);
     char buf[2048];
@@ -240,7 +243,7 @@ void AddBenchCommand(CLI::App& app) {
                   "map building        49.4 ms           %8.3f ms          %6.0fx\n"
                   "path planning       52.3 ms           %8.3f ms          %6.0fx\n"
                   "render (street and crowd, as the loop)%8.0f frames/s\n"
-                  "closed loop (street, asaa)            %8.2fx real time\n"
+                  "closed loop (street, asaa; median of 3)%7.2fx real time\n"
                   "render-only bound at %.0f Hz           %8.2fx real time (loop reaches %.0f%%)\n",
                   b.sud_us, 3.1 / b.sud_us, b.gaze_us, 19.7 / b.gaze_us, b.tracker_ms,
                   0.7 / b.tracker_ms, b.map_ms, 49.4 / b.map_ms, b.planner_ms, 52.3 / b.planner_ms,
