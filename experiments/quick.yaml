@@ -1,14 +1,14 @@
-# A quick look at the comparison (about two minutes with --jobs 2): a 20 m
-# stretch of the street with 2 crowds, and the arena with 8 goal changes.
+# A quick look at the comparison (about two minutes with --jobs 2): the whole
+# street with 3 crowds, and the arena with 2 crowds x 5 goal changes (each
+# episode ends at its 5th goal; the timeout is a guard only).
 # The README's first command: `tools/asaa sweep experiments/quick.yaml`.
 name: quick
-description: "Quick comparison: short street (2 seeds) and arena (1 seed, 8 goal changes) per paradigm"
+description: "Quick comparison: street (3 seeds) and arena (2 seeds x 5 goal changes) per paradigm"
 scenarios:
   - file: scenarios/street.yaml
-    seeds: [1, 2]
-    sets: ["task.goal_W=[20.0, 0.0, 1.5]", "task.timeout_s=60"]
+    seeds: [1, 2, 3]
   - file: scenarios/arena.yaml
-    seeds: [1]
-    sets: ["task.goal_changes=8", "task.timeout_s=120"]
+    seeds: [1, 2]
+    sets: ["task.goal_changes=5", "task.timeout_s=600"]
 paradigms: [asaa, rotating_velocity, yaw_planned, yaw_velocity]
 jobs: 2
