@@ -11,7 +11,12 @@ constexpr double kPi = 3.14159265358979323846;
 
 /// Wrap an angle (rad) to (-pi, pi].
 inline double WrapPi(double a) {
-  if (a > -kPi && a <= kPi) return a;        // the common case, exact
+  if (a > -kPi && a <= kPi) return a;  // the common case, exact
+  // one turn away: for pi < |a| <= 4 pi, a -+ 2 pi is exact (Sterbenz) and,
+  // when it lands in (-pi, pi], it is what the remainder below gives (but
+  // for the sign of a zero, which the remainder takes from a)
+  const double w1 = a > 0.0 ? a - 2.0 * kPi : a + 2.0 * kPi;
+  if (w1 > -kPi && w1 <= kPi && w1 != 0.0) return w1;
   double w = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
   if (w <= -kPi) w += 2.0 * kPi;
   return w;

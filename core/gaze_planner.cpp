@@ -50,9 +50,13 @@ struct Prepared {
   double last = 0.0;
 };
 
-Prepared Prepare(const GazeParams& p, const GazeInput& in) {
+// fills q, reusing its vectors' capacity
+void Prepare(const GazeParams& p, const GazeInput& in, Prepared* out) {
   if (in.sud == nullptr) throw std::invalid_argument("multi_objective gaze planner needs GazeInput::sud");
-  Prepared q;
+  Prepared& q = *out;
+  q.w1 = q.d_g = q.w2 = q.d_v = 0.0;
+  q.w3.clear();
+  q.d_o.clear();
   if (in.has_goal) {
     q.d_g = in.goal_dir_W;
     q.w1 = p.lambda1 * (1.0 - in.sud->U(q.d_g));  // eq:f1
@@ -70,11 +74,10 @@ Prepared Prepare(const GazeParams& p, const GazeInput& in) {
     q.d_o.push_back(std::atan2(o.p_rel_W.y(), o.p_rel_W.x()));
   }
   q.last = LastForF5(p, in);
-  return q;
 }
 
-double Cost(const GazeParams& p, const GazeInput& in, const Prepared& q, double xi) {
-  const double yaw = ToWorld(p, in, xi);
+double Cost(const GazeParams& p, bool limited, const GazeInput& in, const Prepared& q, double xi) {
+  const double yaw = limited ? in.reference_yaw_rad + xi : xi;  // ToWorld
   const double h = in.hfov_rad;
   double c = 0.0;
   // G's argument is wrapped to [-pi, pi]
@@ -90,14 +93,15 @@ double Cost(const GazeParams& p, const GazeInput& in, const Prepared& q, double 
 
 class MultiObjectivePlanner final : public GazePlanner {
  public:
-  explicit MultiObjectivePlanner(const GazeParams& p) : p_(p) { CheckDomain(p_); }
+  explicit MultiObjectivePlanner(const GazeParams& p) : p_(p), limited_(IsLimited(p)) { CheckDomain(p_); }
   GazeResult Plan(const GazeInput& in) override {
-    const Prepared q = Prepare(p_, in);
+    Prepare(p_, in, &q_);
+    const Prepared& q = q_;
     GazeResult best;
     best.cost = std::numeric_limits<double>::infinity();
     // enumeration over S in ascending order; the first minimum wins
     ForEachCandidate(in.current_rad, [&](double xi) {
-      const double c = Cost(p_, in, q, xi);
+      const double c = Cost(p_, limited_, in, q, xi);
       if (c < best.cost) {
         best.cost = c;
         best.angle_rad = xi;
@@ -111,7 +115,7 @@ class MultiObjectivePlanner final : public GazePlanner {
   template <typename F>
   void ForEachCandidate(double current_rad, F&& f) const {
     const double d = p_.resolution_rad;
-    if (IsLimited(p_)) {
+    if (limited_) {
       // S = {-pi-delta, -pi, ..., pi+delta}
       const int n = static_cast<int>(std::floor((2.0 * kPi + 2.0 * d) / d + 1e-9)) + 1;
       for (int k = 0; k < n; ++k) f(-kPi - d + k * d);
@@ -125,6 +129,8 @@ class MultiObjectivePlanner final : public GazePlanner {
 
  private:
   GazeParams p_;
+  bool limited_;
+  Prepared q_;  // scratch, reused between calls
 };
 
 class VelocityPlanner final : public GazePlanner {
@@ -179,7 +185,8 @@ std::vector<double> GazeCandidates(const GazeParams& p, double current_rad) {
 GazeCostTerms GazeCosts(const GazeParams& p, const GazeInput& in, double xi) {
   GazeParams unit = p;
   unit.lambda1 = unit.lambda2 = unit.lambda3 = unit.lambda4 = unit.lambda5 = 1.0;
-  const Prepared q = Prepare(unit, in);
+  Prepared q;
+  Prepare(unit, in, &q);
   const double yaw = ToWorld(p, in, xi);
   GazeCostTerms t;
   t.f1 = q.w1 * GazePenalty(AngleDiff(yaw, q.d_g), in.hfov_rad);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,35 @@ constexpr double kRate = 1.2;        // gaze rate limit (rad/s)
 constexpr double kDt = 1.0 / 30.0;   // planning and SUD period (s)
 
 // ---- unit properties of the cost terms
+
+// the one-turn shortcut in WrapPi gives exactly what std::remainder gives
+TEST(WrapPi, EqualsTheRemainderReferenceBitForBit) {
+  auto reference = [](double a) {
+    if (a > -kPi && a <= kPi) return a;
+    double w = std::remainder(a, 2.0 * kPi);
+    if (w <= -kPi) w += 2.0 * kPi;
+    return w;
+  };
+  std::vector<double> a;
+  for (double m : {1.0, 2.0, 3.0, 4.0, 5.0}) {
+    for (double s : {-1.0, 1.0}) {
+      double x = s * m * kPi;
+      for (int k = 0; k < 40; ++k) x = std::nextafter(x, -s * 1e9);  // walk below
+      for (int k = 0; k < 80; ++k) {
+        a.push_back(x);
+        x = std::nextafter(x, s * 1e9);
+      }
+    }
+  }
+  for (int i = -400000; i <= 400000; ++i) a.push_back(i * 3.3e-5 * 1.0000001);  // [-13.2, 13.2]
+  for (double x : {0.0, -0.0, 2.0 * kPi, -2.0 * kPi, 1e3, -1e3, 1e300, -1e300}) a.push_back(x);
+  for (const double x : a) {
+    const double got = WrapPi(x), want = reference(x);
+    ASSERT_EQ(std::memcmp(&got, &want, sizeof got), 0) << "a = " << x << ": " << got << " vs " << want;
+  }
+  EXPECT_TRUE(std::isnan(WrapPi(std::nan(""))));
+  EXPECT_TRUE(std::isnan(WrapPi(INFINITY)));
+}
 
 TEST(GazePenalty, ZeroInsideQuadraticOutside) {
   EXPECT_EQ(GazePenalty(0.0, kFov), 0.0);
