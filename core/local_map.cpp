@@ -964,20 +964,22 @@ void LocalMap::UpdateBlocks() {
   const Eigen::Vector3i zhi(yhi.x(), std::min(nb - 1, ohi.y() + kb), ohi.z());
   std::fill(block_y_.begin(), block_y_.end(), 0);
   std::fill(block_z_.begin(), block_z_.end(), 0);
-  for (int bz = ylo.z(); bz <= yhi.z(); ++bz)
-    for (int by = ylo.y(); by <= yhi.y(); ++by)
-      for (int bx = ylo.x(); bx <= yhi.x(); ++bx) {
-        uint8_t any = 0;
-        for (int k = std::max(0, bx - kb); k <= std::min(nb - 1, bx + kb); ++k) any |= om[bidx(k, by, bz)];
-        ym[bidx(bx, by, bz)] = any;
-      }
-  for (int bz = zlo.z(); bz <= zhi.z(); ++bz)
-    for (int by = zlo.y(); by <= zhi.y(); ++by)
-      for (int bx = zlo.x(); bx <= zhi.x(); ++bx) {
-        uint8_t any = 0;
-        for (int k = std::max(0, by - kb); k <= std::min(nb - 1, by + kb); ++k) any |= ym[bidx(bx, k, bz)];
-        zm[bidx(bx, by, bz)] = any;
-      }
+  // dst over [lo, hi]: src grown by kb blocks along axis (0: x, 1: y)
+  auto grow = [&](const uint8_t* src, uint8_t* dst, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                  int axis) {
+    for (int bz = lo.z(); bz <= hi.z(); ++bz)
+      for (int by = lo.y(); by <= hi.y(); ++by)
+        for (int bx = lo.x(); bx <= hi.x(); ++bx) {
+          Eigen::Vector3i b(bx, by, bz);
+          const int c = b[axis];
+          uint8_t any = 0;
+          for (b[axis] = std::max(0, c - kb); b[axis] <= std::min(nb - 1, c + kb); ++b[axis])
+            any |= src[bidx(b.x(), b.y(), b.z())];
+          dst[bidx(bx, by, bz)] = any;
+        }
+  };
+  grow(om, ym, ylo, yhi, 0);
+  grow(ym, zm, zlo, zhi, 1);
 
   // storage offsets of the window-relative indices along y and z; along x
   // storage is contiguous from relative x = 0 up to the seam, and from it on

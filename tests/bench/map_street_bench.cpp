@@ -20,6 +20,7 @@
 #include <benchmark/benchmark.h>
 
 #include "core/local_map.hpp"
+#include "tests/core/box_scene.hpp"
 #include "sim/depth_model.hpp"
 #include "sim/pedestrians.hpp"
 #include "sim/renderer.hpp"
@@ -112,15 +113,30 @@ double Checksum(const core::LocalMap& map) {
     std::memcpy(&b, &v, sizeof b);
     h = (h ^ b) * 1099511628211ULL;
   };
-  const Eigen::Vector3i o = map.OriginIndex();
-  for (int z = 0; z < map.Size(); ++z)
-    for (int y = 0; y < map.Size(); ++y)
-      for (int x = 0; x < map.Size(); ++x) {
-        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
-        mix(map.LogOdds(i));
-        mix(map.SquaredDistanceVoxels(i));
-      }
+  core::testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
+    mix(map.LogOdds(i));
+    mix(map.SquaredDistanceVoxels(i));
+  });
   return static_cast<double>(h >> 12);  // 52 bits: exact in a double
+}
+
+// the timed frames inserted by insert(frame, map), into a copy of the map
+// warmed by the first frames, once per iteration
+template <class F>
+core::LocalMap TimeFrames(benchmark::State& state, const std::vector<Frame>& frames, F&& insert) {
+  core::LocalMap warm{core::MapParams()};
+  for (int k = 0; k < kWarmFrames; ++k) Insert(frames[static_cast<size_t>(k)], &warm);
+  core::LocalMap map = warm;
+  for (auto _ : state) {
+    state.PauseTiming();
+    map = warm;
+    state.ResumeTiming();
+    for (int k = kWarmFrames; k < kWarmFrames + kTimedFrames; ++k) insert(frames[static_cast<size_t>(k)], &map);
+    benchmark::ClobberMemory();
+  }
+  state.counters["frame_time"] = benchmark::Counter(
+      kTimedFrames, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  return map;
 }
 
 // InsertDepth + UpdateDistanceField per frame, 60 frames per iteration into
@@ -129,20 +145,9 @@ void BM_StreetFramesInsertAndEdf(benchmark::State& state) {
   std::vector<Frame> frames = StreetFrames();
   if (state.range(0) == 0)
     for (Frame& f : frames) f.exclusion_W.clear();
-  core::LocalMap warm{core::MapParams()};
-  for (int k = 0; k < kWarmFrames; ++k) Insert(frames[static_cast<size_t>(k)], &warm);
-  core::LocalMap map = warm;
-  for (auto _ : state) {
-    state.PauseTiming();
-    map = warm;
-    state.ResumeTiming();
-    for (int k = kWarmFrames; k < kWarmFrames + kTimedFrames; ++k) Insert(frames[static_cast<size_t>(k)], &map);
-    benchmark::ClobberMemory();
-  }
+  const core::LocalMap map = TimeFrames(state, frames, Insert);
   size_t boxes = 0;
   for (const Frame& f : frames) boxes += f.exclusion_W.size();
-  state.counters["frame_time"] = benchmark::Counter(
-      kTimedFrames, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["boxes_per_frame"] = static_cast<double>(boxes) / static_cast<double>(frames.size());
   state.counters["checksum"] = Checksum(map);
 }
@@ -151,22 +156,10 @@ BENCHMARK(BM_StreetFramesInsertAndEdf)->Arg(1)->Arg(0)->Unit(benchmark::kMillise
 // InsertDepth alone on the same frames (the field left stale)
 void BM_StreetFramesInsertOnly(benchmark::State& state) {
   const std::vector<Frame>& frames = StreetFrames();
-  core::LocalMap warm{core::MapParams()};
-  for (int k = 0; k < kWarmFrames; ++k) Insert(frames[static_cast<size_t>(k)], &warm);
-  core::LocalMap map = warm;
-  for (auto _ : state) {
-    state.PauseTiming();
-    map = warm;
-    state.ResumeTiming();
-    for (int k = kWarmFrames; k < kWarmFrames + kTimedFrames; ++k) {
-      const Frame& f = frames[static_cast<size_t>(k)];
-      map.Recenter(f.T_WC.translation());
-      map.InsertDepth(f.depth, f.T_WC, f.exclusion_W);
-    }
-    benchmark::ClobberMemory();
-  }
-  state.counters["frame_time"] = benchmark::Counter(
-      kTimedFrames, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  TimeFrames(state, frames, [](const Frame& f, core::LocalMap* map) {
+    map->Recenter(f.T_WC.translation());
+    map->InsertDepth(f.depth, f.T_WC, f.exclusion_W);
+  });
 }
 BENCHMARK(BM_StreetFramesInsertOnly)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
 

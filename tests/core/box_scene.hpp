@@ -1,7 +1,7 @@
 #pragma once
-// Depth image of axis-aligned boxes seen from camera pose T_WC (C: FLU, x
-// optical), by slab ray casts through each pixel centre; for the map's tests
-// and benchmarks.
+// For the map's tests and benchmarks: a depth image of axis-aligned boxes
+// seen from camera pose T_WC (C: FLU, x optical), by slab ray casts through
+// each pixel centre; a walk over every voxel of a map's window.
 
 #include <algorithm>
 #include <cmath>
@@ -11,9 +11,20 @@
 
 #include <Eigen/Geometry>
 
+#include "core/local_map.hpp"
 #include "core/messages.hpp"
 
 namespace asaa::core::testing {
+
+/// f(i) for every voxel index i of the map's window, x fastest.
+template <class F>
+void ForEachWindowVoxel(const LocalMap& map, F&& f) {
+  const Eigen::Vector3i o = map.OriginIndex();
+  const int n = map.Size();
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) f(Eigen::Vector3i(o + Eigen::Vector3i(x, y, z)));
+}
 
 /// Pixels whose nearest hit is at or beyond max_depth_m stay 0 (no return).
 inline DepthImage RenderAxisBoxes(const std::vector<Eigen::AlignedBox3d>& boxes,

@@ -16,14 +16,9 @@ namespace {
 
 std::vector<Eigen::Vector3i> OccupiedIndices(const LocalMap& map) {
   std::vector<Eigen::Vector3i> occ;
-  const Eigen::Vector3i o = map.OriginIndex();
-  const int n = map.Size();
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
-        if (map.LogOdds(i) > map.Params().occupied_threshold) occ.push_back(i);
-      }
+  testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
+    if (map.LogOdds(i) > map.Params().occupied_threshold) occ.push_back(i);
+  });
   return occ;
 }
 

@@ -70,15 +70,10 @@ Eigen::Isometry3d FlightPose(int k) {
 // per voxel of the map: unknown 0, free -1, occupied +1
 std::map<std::tuple<int, int, int>, int> States(const LocalMap& map) {
   std::map<std::tuple<int, int, int>, int> out;
-  const Eigen::Vector3i o = map.OriginIndex();
-  const int n = map.Size();
-  for (int z = 0; z < n; ++z)
-    for (int y = 0; y < n; ++y)
-      for (int x = 0; x < n; ++x) {
-        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
-        const float l = map.LogOdds(i);
-        if (l != 0.f) out[{i.x(), i.y(), i.z()}] = l > map.Params().occupied_threshold ? 1 : -1;
-      }
+  testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
+    const float l = map.LogOdds(i);
+    if (l != 0.f) out[{i.x(), i.y(), i.z()}] = l > map.Params().occupied_threshold ? 1 : -1;
+  });
   return out;
 }
 
