@@ -74,12 +74,16 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
   if (!(params.log_odds_min < params.occupied_threshold && params.occupied_threshold < params.log_odds_max))
     throw std::invalid_argument(
         "map.occupied_threshold: expected a number in (map.log_odds_min, map.log_odds_max)");
+  if (!(params.log_odds_min < params.free_threshold && params.free_threshold <= params.occupied_threshold))
+    throw std::invalid_argument(
+        "map.free_threshold: expected a number in (map.log_odds_min, map.occupied_threshold]");
   log2_ = params.size_log2;
   n_ = 1 << log2_;
   mask_ = n_ - 1;
   const double t_vox = params.truncation_m / params.resolution_m;
   trunc2_vox_ = static_cast<float>(t_vox * t_vox);
   threshold_ = static_cast<float>(params.occupied_threshold);
+  free_threshold_ = static_cast<float>(params.free_threshold);
   // reach: the largest offset (voxels) whose square is below the truncation
   reach_vox_ = 0;
   while (static_cast<float>((reach_vox_ + 1) * (reach_vox_ + 1)) < trunc2_vox_ && reach_vox_ < n_ - 1) ++reach_vox_;
@@ -178,6 +182,39 @@ bool LocalMap::DistanceGradient(const Eigen::Vector3d& p_W, double* d, Eigen::Ve
     (*grad)[a] = (has_p || has_m) ? (dp - dm) / span : 0.0;
   }
   return true;
+}
+
+void LocalMap::CopyOccupancy(OccupancyBits* out) const {
+  out->origin = origin_;
+  out->size_log2 = log2_;
+  out->resolution_m = params_.resolution_m;
+  out->bits.assign((log_odds_.size() + 63) / 64, 0);
+  for (size_t s = 0; s < log_odds_.size(); ++s)
+    if (Occupied(s)) out->bits[s >> 6] |= uint64_t{1} << (s & 63);
+}
+
+bool OccupancyBits::NearOccupied(const Eigen::Vector3d& p_W, int radius_vox) const {
+  if (bits.empty()) return false;
+  const int n = 1 << size_log2, mask = n - 1;
+  const double inv = 1.0 / resolution_m;
+  const Eigen::Vector3i c(static_cast<int>(std::floor(p_W.x() * inv)), static_cast<int>(std::floor(p_W.y() * inv)),
+                          static_cast<int>(std::floor(p_W.z() * inv)));
+  for (int dz = -radius_vox; dz <= radius_vox; ++dz)
+    for (int dy = -radius_vox; dy <= radius_vox; ++dy)
+      for (int dx = -radius_vox; dx <= radius_vox; ++dx) {
+        const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
+        const Eigen::Vector3i r = i - origin;
+        if ((r.array() < 0).any() || (r.array() >= n).any()) continue;
+        const size_t s = static_cast<size_t>(i.x() & mask) | (static_cast<size_t>(i.y() & mask) << size_log2) |
+                         (static_cast<size_t>(i.z() & mask) << (2 * size_log2));
+        if ((bits[s >> 6] >> (s & 63)) & 1u) return true;
+      }
+  return false;
+}
+
+bool LocalMap::ObservedFree(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  return ContainsIndex(i) && log_odds_[Storage(i)] < free_threshold_;
 }
 
 bool LocalMap::IsOccupied(const Eigen::Vector3d& p_W) const {
@@ -798,7 +835,7 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
         for (int x = lo.x(); x <= hi.x(); ++x) {
           const size_t st = Storage(x, y, z);
           const bool was = Occupied(st);
-          log_odds_[st] = std::min(log_odds_[st], miss_lo);
+          log_odds_[st] = lo_min;  // observed free, as the authors' removePointCloud
           if (was) NoteChange(Eigen::Vector3i(x, y, z), false);
         }
   }
@@ -1123,6 +1160,7 @@ std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePredic
   boxes.reserve(obstacles.size());
   const Eigen::Vector3d half = 0.5 * params.clear_box_m;
   for (const auto& o : obstacles) {
+    if (t - o.last_seen_s > params.clear_box_max_age_s) continue;
     const Eigen::Vector3d c = o.CentreAt(t);
     boxes.emplace_back(c - half, c + half);
   }

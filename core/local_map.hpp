@@ -42,7 +42,15 @@ struct MapParams {
   double log_odds_min = -2.0;     // clamp (-)
   double log_odds_max = 3.5;      // clamp (-)
   double occupied_threshold = 0.0;  // log-odds above this: occupied (-)
-  Eigen::Vector3d clear_box_m{0.6, 0.6, 2.4};  // box cleared around each tracked pedestrian (m)
+  // log-odds below this: observed free (the planner's unknown_space rule). At
+  // log_odds_miss (default) a voxel needs a net two misses, as the authors'
+  // isFree (d < miss); 0 is unknown (-)
+  double free_threshold = -0.4;
+  Eigen::Vector3d clear_box_m{0.6, 0.6, 2.4};  // box cleared around each detected pedestrian (m)
+  // a track gets a box only if its last detection was captured at most this
+  // long before the frame being inserted: the newest detection frame (15 Hz,
+  // delivered 0.18 s after capture), not tracks seen earlier (s)
+  double clear_box_max_age_s = 0.25;
   // Pixels back-projected on a grid of this step; a pixel between two grid
   // pixels whose end voxels agree is taken to share it (exact on a planar
   // surface), any other is back-projected. At 2 (320 px over 80 deg: 190.7 px
@@ -71,10 +79,23 @@ struct MapParams {
     a->Visit("log_odds_min", &log_odds_min, Check().Below(0.0));
     a->Visit("log_odds_max", &log_odds_max, Check().Positive());
     a->Visit("occupied_threshold", &occupied_threshold, Check());
+    a->Visit("free_threshold", &free_threshold, Check());
     a->Visit("clear_box_m", &clear_box_m, Check().NonNegative());
+    a->Visit("clear_box_max_age_s", &clear_box_max_age_s, Check().NonNegative());
     a->Visit("pixel_stride", &pixel_stride, Check().In(1, 16));
     a->Visit("ray_merge_range_m", &ray_merge_range_m, Check().NonNegative());
   }
+};
+
+/// The occupied voxels of a map at one moment, one bit per voxel (storage
+/// order), for looking back at what the map held (meters, videos).
+struct OccupancyBits {
+  Eigen::Vector3i origin = Eigen::Vector3i::Zero();  // index of the lowest-corner voxel
+  int size_log2 = 0;                                 // voxels per axis = 2^size_log2
+  double resolution_m = 0.0;                         // voxel edge (m)
+  std::vector<uint64_t> bits;                        // (N^3 / 64), bit Storage(i) set: occupied
+  /// True when an occupied voxel lies within radius_vox voxels (per axis) of p_W's voxel.
+  [[nodiscard]] bool NearOccupied(const Eigen::Vector3d& p_W, int radius_vox) const;
 };
 
 /// Ring-buffer voxel map plus truncated EDF; a copyable value type.
@@ -109,6 +130,8 @@ class LocalMap : public StaticDistance {
   /// Distance as above plus its gradient (central differences of the voxel
   /// values, one-sided at the map border; zero where the field is flat).
   [[nodiscard]] bool DistanceGradient(const Eigen::Vector3d& p_W, double* d, Eigen::Vector3d* grad) const;
+  /// True when p_W is inside the map and its voxel's log-odds is below free_threshold.
+  [[nodiscard]] bool ObservedFree(const Eigen::Vector3d& p_W) const override;
   /// True when p_W is inside the map and its voxel is occupied.
   [[nodiscard]] bool IsOccupied(const Eigen::Vector3d& p_W) const;
   /// True when p_W lies in the map's box.
@@ -136,6 +159,8 @@ class LocalMap : public StaticDistance {
   /// Squared distance (voxels^2) of voxel index i (must be inside); +inf
   /// where the truncated distance is reached.
   [[nodiscard]] float SquaredDistanceVoxels(const Eigen::Vector3i& i) const;
+  /// The occupied voxels now (reuses out's buffer).
+  void CopyOccupancy(OccupancyBits* out) const;
   /// Calls f with the centre of every occupied voxel (index order, x fastest).
   void ForEachOccupied(const std::function<void(const Eigen::Vector3d& centre_W)>& f) const;
 
@@ -187,6 +212,7 @@ class LocalMap : public StaticDistance {
   std::vector<float> sq_;     // (2 reach + 1) d^2 for d in [-reach, reach]
   float trunc2_vox_ = 44.f;  // (truncation / res)^2 (voxels^2)
   float threshold_ = 0.f;
+  float free_threshold_ = -0.4f;
 
   // state
   Eigen::Vector3i origin_ = Eigen::Vector3i::Zero();
@@ -225,7 +251,10 @@ class LocalMap : public StaticDistance {
 };
 
 /// Boxes of size params.clear_box_m centred on each tracked obstacle's
-/// predicted centre at time t (s), for LocalMap::InsertDepth (Sec. III-E).
+/// predicted centre at the frame's capture time t (s), for LocalMap::InsertDepth
+/// (Sec. III-E "the voxels in the position of dynamic obstacles"): only
+/// obstacles detected within params.clear_box_max_age_s before t, so a
+/// pedestrian no longer in view does not erase the structure it passed.
 [[nodiscard]] std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePrediction>& obstacles,
                                                               double t, const MapParams& params);
 

@@ -85,6 +85,9 @@ PathPlanner::PathPlanner(const PlannerParams& params) : params_(params) {
     throw std::invalid_argument("planner: z_min_m must be below z_max_m");
   if (params_.f_min_mps2 >= params_.f_max_mps2)
     throw std::invalid_argument("planner: f_min_mps2 must be below f_max_mps2");
+  if (params_.unknown_space != "reject" && params_.unknown_space != "free")
+    throw std::invalid_argument("planner.unknown_space: expected \"reject\" or \"free\", got \"" +
+                                params_.unknown_space + "\"");
   if (params_.num_yaw_samples < 1)
     throw std::invalid_argument("planner: num_yaw_samples must be at least 1");
   if (params_.elevation_offsets_m.empty())
@@ -118,13 +121,25 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
                               P.feasibility_min_dt_s) != MotionPrimitive::Feasibility::kFeasible)
     return kPlanInfeasible;
 
-  // static obstacles, eq:collision free_discrete; outside the map is unsafe
+  // static obstacles, eq:collision free_discrete; outside the map is unsafe;
+  // the end point itself must be clear of D_min, an intermediate sample may be
+  // inside it while not getting closer
   double d_prev = 0.0;
   for (int k = 0; k <= K; ++k) {
     double d = 0.0;
     if (!map.Distance(s[k], &d)) return kPlanOutsideMap;
+    if (k == K && !(d > P.d_min_static_m)) return kPlanStatic;
     if (k > 0 && !(d > P.d_min_static_m || d >= d_prev)) return kPlanStatic;
     d_prev = d;
+  }
+
+  // never-seen space is not free, but for the robot's own volume
+  if (P.unknown_space == "reject") {
+    const Eigen::Vector3d half = 0.5 * P.self_box_m;
+    for (int k = 1; k <= K; ++k) {
+      if (((s[k] - s[0]).cwiseAbs().array() <= half.array()).all()) continue;
+      if (!map.ObservedFree(s[k])) return kPlanUnseen;
+    }
   }
 
   // every dynamic obstacle, eq:MDistance with eq:collision free_discrete
@@ -142,6 +157,7 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
         dm = SquaredMahalanobisToCylinder(o, s[k], cache.t0_s + t_rel,
                                           CovTime(P, cache.t0_s, cache.t0_s + t_rel));
       }
+      if (k == K && !(dm > P.d_min_dynamic)) return kPlanDynamic;
       if (k > 0 && !(dm > P.d_min_dynamic || dm >= dm_prev)) return kPlanDynamic;
       dm_prev = dm;
     }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,6 +35,15 @@ struct PlannerParams {
   // theta_val = 2/3 pi, a goal-directed end velocity bends sideways candidates into walls)
   bool end_velocity_toward_goal = false;
   double d_min_static_m = 0.5;      // static D_min, eq:collision free_discrete (m)
+  // "reject": every checked sample and the end point must lie in a voxel
+  // observed free (the authors' collision_checking_with_fence); "free":
+  // never-seen space counts as free (the distance field alone; ablation)
+  std::string unknown_space = "reject";
+  // box centred on the robot at planning time whose samples are exempt from
+  // the observed-free rule (not from the distance rule): the robot's own
+  // volume, never in view of its camera; the authors free a 0.6 m cube around
+  // the UAV in the map (m)
+  Eigen::Vector3d self_box_m{0.6, 0.6, 0.6};
   double d_min_dynamic = 0.65;      // squared Mahalanobis threshold, eq:MDistance (-)
   // the robot's own radius (arms and rotors), added to each dynamic obstacle's
   // cylinder radius in eq:Corrected_delt_p; the static D_min already covers it (m)
@@ -65,6 +75,8 @@ struct PlannerParams {
     a->Visit("min_duration_s", &min_duration_s, Check().Positive());
     a->Visit("end_velocity_toward_goal", &end_velocity_toward_goal, Check());
     a->Visit("d_min_static_m", &d_min_static_m, Check().NonNegative());
+    a->Visit("unknown_space", &unknown_space, Check().OneOf({"reject", "free"}));
+    a->Visit("self_box_m", &self_box_m, Check().In(0.0, 10.0));
     a->Visit("robot_radius_m", &robot_radius_m, Check().In(0.0, 2.0));
     a->Visit("d_min_dynamic", &d_min_dynamic, Check().NonNegative());
     a->Visit("check_dt_s", &check_dt_s, Check().Positive());
@@ -97,7 +109,9 @@ enum PlanReason : int {
   kPlanOutsideMap = 3,
   kPlanInfeasible = 4,
   kPlanAltitude = 5,
+  kPlanUnseen = 6,   // a sample or the end point in space not observed free
 };
+inline constexpr int kNumPlanReasons = 7;
 
 struct PlanCandidate {
   Eigen::Vector3d end_W = Eigen::Vector3d::Zero();  // end point (m)
@@ -147,7 +161,9 @@ class PathPlanner {
 
   /// The checks one candidate goes through, in this order: altitude band,
   /// input feasibility, static (eq:collision free_discrete with D_min and
-  /// "outside the map is unsafe"), then every dynamic obstacle. Returns a PlanReason.
+  /// "outside the map is unsafe"; the end point itself above D_min), observed
+  /// free (unknown_space), then every dynamic obstacle (the end point above
+  /// d_min_dynamic). Returns a PlanReason.
   [[nodiscard]] int CheckPrimitive(double t0_s, const MotionPrimitive& m,
                                    const StaticDistance& map,
                                    const std::vector<ObstaclePrediction>& obstacles) const;

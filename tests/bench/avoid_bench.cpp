@@ -40,6 +40,11 @@ class GridDistance : public StaticDistance {
     *d = d_[Index(i, j, k)];
     return true;
   }
+  // everything in the grid observed free (one more lookup, as the map's)
+  bool ObservedFree(const Eigen::Vector3d& p) const override {
+    double d = 0.0;
+    return Distance(p, &d);
+  }
 
  private:
   static constexpr int kN = 64;

@@ -529,10 +529,83 @@ TEST(LocalMapTest, ExclusionBoxesAreCentredOnThePredictedObstacles) {
   o.stamp_s = 1.0;
   o.p_W = Eigen::Vector3d(1.0, 2.0, 0.9);
   o.v_W = Eigen::Vector3d(1.0, 0.0, 0.0);
+  o.last_seen_s = 1.4;  // detected in the newest detection frame
   const auto boxes = ExclusionBoxes({o}, 1.5, p);
   ASSERT_EQ(boxes.size(), 1u);
   EXPECT_TRUE(boxes[0].min().isApprox(Eigen::Vector3d(1.2, 1.7, -0.3)));
   EXPECT_TRUE(boxes[0].max().isApprox(Eigen::Vector3d(1.8, 2.3, 2.1)));
+}
+
+TEST(LocalMapTest, ExclusionBoxesOnlyAroundTheNewestDetections) {
+  MapParams p;
+  ObstaclePrediction o;
+  o.stamp_s = 1.0;
+  o.last_seen_s = 1.0;
+  EXPECT_EQ(ExclusionBoxes({o}, 1.0 + p.clear_box_max_age_s, p).size(), 1u);
+  EXPECT_TRUE(ExclusionBoxes({o}, 1.0 + p.clear_box_max_age_s + 1e-6, p).empty());
+}
+
+TEST(LocalMapTest, APoleNextToAPersonDetectedOneSecondEarlierStaysInTheMap) {
+  // a pole at 2 m, a person was detected beside it 1 s before this frame and
+  // is not in it; a person detected in the newest detection frame would box it out
+  MapParams p;
+  const Eigen::AlignedBox3d pole(Eigen::Vector3d(1.95, -0.05, 0.0), Eigen::Vector3d(2.05, 0.05, 2.5));
+  Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+  T_WC.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
+  const DepthImage img = testing::RenderAxisBoxes({pole}, T_WC, 160, 120, 80.0 * M_PI / 180.0, 30.0);
+  ObstaclePrediction person;
+  person.stamp_s = 9.0;
+  person.last_seen_s = 9.0;
+  person.p_W = Eigen::Vector3d(2.0, 0.25, 0.875);  // beside the pole, standing still
+  const double t_frame = 10.0;
+  for (const bool recent : {false, true}) {
+    person.last_seen_s = recent ? t_frame - 0.15 : t_frame - 1.0;
+    LocalMap map(p);
+    map.Recenter(T_WC.translation());
+    for (int k = 0; k < 3; ++k) map.InsertDepth(img, T_WC, ExclusionBoxes({person}, t_frame, p));
+    EXPECT_EQ(map.IsOccupied({2.0, 0.0, 1.2}), !recent) << recent;
+  }
+}
+
+TEST(LocalMapTest, ObservedFreeNeedsTwoMissesAndNeverHoldsForUnseenSpace) {
+  MapParams p;
+  LocalMap map(p);
+  map.Recenter({1.0, 0.0, 0.0});
+  const DepthImage img = MakeDepth(64, 48, 1.2, [](int, int) { return 2.0; });
+  const Eigen::Vector3d before(1.0, 0.0, 0.0), wall(2.0, 0.0, 0.0), behind(2.5, 0.0, 0.0);
+  EXPECT_FALSE(map.ObservedFree(before));  // empty map: nothing seen
+  map.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  EXPECT_FALSE(map.ObservedFree(before));  // one miss is at the threshold, not below it
+  map.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  EXPECT_TRUE(map.ObservedFree(before));
+  EXPECT_FALSE(map.ObservedFree(wall));
+  EXPECT_FALSE(map.ObservedFree(behind));
+  EXPECT_FALSE(map.ObservedFree({100.0, 0.0, 0.0}));  // outside the map
+  // a cleared exclusion box is observed free at once (the authors' removal)
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(2.2, -0.3, -0.3), Eigen::Vector3d(2.8, 0.3, 0.3));
+  map.InsertDepth(img, Eigen::Isometry3d::Identity(), {box});
+  EXPECT_TRUE(map.ObservedFree(behind));
+  // the threshold is the key's: at 0 a single miss suffices
+  MapParams q = p;
+  q.free_threshold = 0.0;
+  LocalMap one(q);
+  one.Recenter({1.0, 0.0, 0.0});
+  one.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  EXPECT_TRUE(one.ObservedFree(before));
+}
+
+TEST(LocalMapTest, OccupancyBitsRememberWhatWasOccupied) {
+  MapParams p;
+  LocalMap map(p);
+  map.Recenter({0.0, 0.0, 0.0});
+  map.SetOccupied({1.0, 0.5, 0.2}, true);
+  OccupancyBits bits;
+  map.CopyOccupancy(&bits);
+  map.SetOccupied({1.0, 0.5, 0.2}, false);
+  EXPECT_TRUE(bits.NearOccupied({1.0, 0.5, 0.2}, 0));
+  EXPECT_TRUE(bits.NearOccupied({1.0 + p.resolution_m, 0.5, 0.2}, 1));
+  EXPECT_FALSE(bits.NearOccupied({1.0 + 2 * p.resolution_m, 0.5, 0.2}, 1));
+  EXPECT_FALSE(bits.NearOccupied({100.0, 0.5, 0.2}, 1));
 }
 
 TEST(LocalMapTest, OutsideTheMapDistanceReturnsFalse) {

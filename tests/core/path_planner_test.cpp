@@ -23,6 +23,8 @@ class BoxWorld : public StaticDistance {
   explicit BoxWorld(double half_extent_m = 20.0, double truncation_m = 0.8)
       : half_(half_extent_m), trunc_(truncation_m) {}
   void Add(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { boxes_.push_back({lo, hi}); }
+  // a region never seen: inside the mapped cube but not observed free
+  void AddUnseen(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) { unseen_.push_back({lo, hi}); }
   bool Distance(const Eigen::Vector3d& p, double* d) const override {
     if ((p.cwiseAbs().array() > half_).any()) return false;
     double best = trunc_;
@@ -33,10 +35,17 @@ class BoxWorld : public StaticDistance {
     *d = best;
     return true;
   }
+  bool ObservedFree(const Eigen::Vector3d& p) const override {
+    if ((p.cwiseAbs().array() > half_).any()) return false;
+    for (const Box& b : unseen_) {
+      if ((p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all()) return false;
+    }
+    return true;
+  }
 
  private:
   double half_, trunc_;
-  std::vector<Box> boxes_;
+  std::vector<Box> boxes_, unseen_;
 };
 
 ObstaclePrediction Pedestrian(const Eigen::Vector3d& p_xy, const Eigen::Vector3d& v, double t0) {
@@ -349,6 +358,99 @@ TEST(PathPlanner, NonFiniteStateHasNoPath) {
   s.v_W.x() = std::nan("");
   const PlanResult r = planner.Plan(0.0, s, Eigen::Vector3d(10, 0, 1.5), world, {});
   EXPECT_FALSE(r.has_path);
+}
+
+}  // namespace
+}  // namespace asaa::core
+
+namespace asaa::core {
+namespace {
+
+// a straight primitive from rest at p0 to rest at pf in T seconds
+MotionPrimitive Straight(const Eigen::Vector3d& p0, const Eigen::Vector3d& pf, double T) {
+  const Eigen::Vector3d z = Eigen::Vector3d::Zero();
+  return MotionPrimitive::Solve(p0, z, z, pf, z, z, T);
+}
+
+TEST(PathPlanner, APrimitiveIntoNeverSeenSpaceIsRejectedWithRejectAndAcceptedWithFree) {
+  BoxWorld world;
+  world.AddUnseen(Eigen::Vector3d(0.6, -0.4, 0.0), Eigen::Vector3d(3.0, 0.4, 4.0));  // ahead, never seen
+  const Eigen::Vector3d p(0, 0, 1.5), goal(10, 0, 1.5);
+  PlannerParams P;
+  ASSERT_EQ(P.unknown_space, "reject");
+  PathPlanner reject(P);
+  const PlanResult r = reject.Plan(0.0, Hover(p), goal, world, {});
+  EXPECT_EQ(r.candidates[0].reason, kPlanUnseen);
+  ASSERT_TRUE(r.has_path);  // around the unseen region
+  EXPECT_GT(r.chosen, 0);
+  const MotionPrimitive straight = Straight(p, p + Eigen::Vector3d(1.5, 0, 0), 2.0);
+  EXPECT_EQ(reject.CheckPrimitive(0.0, straight, world, {}), kPlanUnseen);
+  P.unknown_space = "free";
+  PathPlanner free_planner(P);
+  const PlanResult f = free_planner.Plan(0.0, Hover(p), goal, world, {});
+  ASSERT_TRUE(f.has_path);
+  EXPECT_EQ(f.chosen, 0);
+  EXPECT_EQ(free_planner.CheckPrimitive(0.0, straight, world, {}), kPlanOk);
+}
+
+TEST(PathPlanner, TheRobotsOwnVolumeCountsAsSeen) {
+  // everything within 0.3 m of the robot unseen (behind and beside its camera)
+  BoxWorld world;
+  world.AddUnseen(Eigen::Vector3d(-0.3, -0.3, 1.2), Eigen::Vector3d(0.3, 0.3, 1.8));
+  const Eigen::Vector3d p(0, 0, 1.5);
+  const MotionPrimitive m = Straight(p, p + Eigen::Vector3d(1.5, 0, 0), 2.0);
+  PlannerParams P;
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanOk);
+  P.self_box_m.setZero();
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanUnseen);
+  // the exemption is around the start only: the same cube 1 m ahead blocks the path
+  BoxWorld ahead;
+  ahead.AddUnseen(Eigen::Vector3d(0.7, -0.3, 1.2), Eigen::Vector3d(1.3, 0.3, 1.8));
+  EXPECT_EQ(PathPlanner(PlannerParams{}).CheckPrimitive(0.0, m, ahead, {}), kPlanUnseen);
+}
+
+TEST(PathPlanner, AnEndPointInsideDminIsRejectedEvenWhenTheDistanceGrows) {
+  // a wall 0.2 m to the right; the primitive moves away from it, not far enough
+  BoxWorld world;
+  world.Add(Eigen::Vector3d(-5.0, -2.0, 0.0), Eigen::Vector3d(5.0, -0.2, 4.0));
+  const Eigen::Vector3d p(0, 0, 1.5);
+  const MotionPrimitive m = Straight(p, p + Eigen::Vector3d(1.5, 0.1, 0), 2.0);
+  double prev = 0.0;
+  for (int k = 0; k <= 40; ++k) {
+    double d = 0.0;
+    ASSERT_TRUE(world.Distance(m.Position(0.05 * k), &d));
+    ASSERT_GE(d, prev - 1e-12) << k;  // never closer: the old rule accepted it
+    prev = d;
+  }
+  PlannerParams P;
+  ASSERT_LT(prev, P.d_min_static_m);
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanStatic);
+  // ending clear of D_min, the same start passes by the non-decreasing rule
+  const MotionPrimitive out = Straight(p, p + Eigen::Vector3d(1.2, 0.5, 0), 2.0);
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, out, world, {}), kPlanOk);
+}
+
+TEST(PathPlanner, ADynamicEndPointInsideTheThresholdIsRejectedEvenWhenItGrows) {
+  PlannerParams P;
+  P.robot_radius_m = 0.0;
+  P.covariance_growth_cap_s = 1e-9;  // the current covariance only, so distance alone decides
+  BoxWorld world;
+  const Eigen::Vector3d p(0, 0, 1.5);
+  // a standing person 0.15 m to the right; the primitive drifts away, not far enough
+  ObstaclePrediction o = Pedestrian(Eigen::Vector3d(0, -0.45, 0), Eigen::Vector3d::Zero(), 0.0);
+  o.P_W = 0.1 * Eigen::Matrix3d::Identity();
+  const MotionPrimitive m = Straight(p, p + Eigen::Vector3d(0, 0.05, 0), 2.0);
+  double prev = 0.0;
+  for (int k = 0; k <= 40; ++k) {
+    const double t = 0.05 * k;
+    const double dm = SquaredMahalanobisToCylinder(o, m.Position(t), t, 1e-9);
+    ASSERT_GE(dm, prev - 1e-12) << k;  // never closer: the old rule accepted it
+    prev = dm;
+  }
+  ASSERT_LT(prev, P.d_min_dynamic);
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {o}), kPlanDynamic);
+  const MotionPrimitive out = Straight(p, p + Eigen::Vector3d(0, 0.3, 0), 2.0);
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, out, world, {o}), kPlanOk);
 }
 
 }  // namespace
