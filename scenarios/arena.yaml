@@ -1,7 +1,8 @@
 # The owl and the rat (paper Sec. V-A): in a 6 m x 6 m arena with static and
 # dynamic obstacles, the goal escapes to a random position on the far side
 # whenever the robot comes within the capture radius. The paper counts 100
-# goal changes per paradigm; here one episode makes 25, so 4 seeds make 100.
+# goal changes per paradigm; experiments/paper.yaml runs 10 seeds x 10 goal
+# changes (task.goal_changes below is the default for a single run).
 world: worlds/arena.yaml
 paradigm: asaa
 task:

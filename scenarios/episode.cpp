@@ -8,11 +8,13 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
 
 #include "core/angles.hpp"
+#include "sim/encounter_meter.hpp"
 #include "sim/yaml_config.hpp"
 
 #ifndef ASAA_GIT_REVISION
@@ -37,6 +39,10 @@ double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
   const Eigen::Vector2d outside = q.cwiseMax(0.0);
   return outside.norm() + std::min(std::max(q.x(), q.y()), 0.0);
 }
+
+// a crash reset puts the robot at least this far from every pedestrian's
+// body axis, beyond their radius: the rotor tips (0.3 m) and a margin (m)
+constexpr double kResetClearanceM = 0.6;
 
 struct SafeState {
   double t_s;
@@ -155,6 +161,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   const double hfov = loop.sensors().Intrinsics().HorizontalFov();
   const double fov_range_m = cfg.sensors.stereo.max_depth_m;
 
+  sim::EncounterMeter meter(scenario.world, hfov, fov_range_m);
   std::deque<SafeState> safe;
   safe.push_back({0.0, task.start_W, start_yaw});
   std::map<int, std::pair<double, double>> fov_time;  // id -> (in range, in FOV) seconds
@@ -190,29 +197,39 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
     const core::PipelineDebug& dbg = loop.robot().debug();
     if (dbg.hovering_no_path) hover_s += dt;
 
-    // contact episodes
-    bool crashed = false;
-    for (const sim::CollisionEvent& e : loop.StepEvents()) {
-      if (e.severe) {
-        ++m.crashes;
-        crashed = true;
-        ts.crash_now = true;
-        continue;
-      }
-      ++m.collisions;
-      ts.collision_now = true;
-      if (dbg.has_path) ++m.collisions_moving;
-      if (e.kind == "pedestrian") {
-        ++m.collisions_pedestrian;
-      } else {
-        ++m.collisions_static;
-      }
-    }
-    if (crashed) {
-      // back to the newest safe state that is old enough; the run goes on
+    // collision encounters and crashes, with their circumstances
+    meter.OnStep(loop, loop.StepEvents());
+    ts.collision_now = meter.CollisionNow();
+    ts.crash_now = meter.CrashNow();
+    if (ts.crash_now) {
+      // back to the newest safe state that is old enough and clear of the
+      // pedestrians where they are now (else the clearest); the run goes on
       SafeState s = safe.front();
-      for (const SafeState& c : safe) {
-        if (c.t_s <= t - task.safe_state_age_s) s = c;
+      double best = -1.0;
+      for (auto it = safe.rbegin(); it != safe.rend(); ++it) {
+        if (it->t_s > t - task.safe_state_age_s && it != safe.rend() - 1) continue;
+        double clear = std::numeric_limits<double>::infinity();
+        for (const sim::PedestrianState& p : loop.world().Pedestrians())
+          clear = std::min(clear, (p.p_W - it->p_W.head<2>()).norm() - p.radius_m);
+        if (clear > best) {
+          best = clear;
+          s = *it;
+        }
+        if (clear > kResetClearanceM) break;
+      }
+      // none clear: step away from the nearest person (a reset inside a body
+      // would be thrown out by the contact spring)
+      if (best < kResetClearanceM) {
+        const sim::PedestrianState* nearest = nullptr;
+        for (const sim::PedestrianState& p : loop.world().Pedestrians()) {
+          if (nearest == nullptr || (p.p_W - s.p_W.head<2>()).norm() < (nearest->p_W - s.p_W.head<2>()).norm())
+            nearest = &p;
+        }
+        if (nearest != nullptr) {
+          Eigen::Vector2d away = s.p_W.head<2>() - nearest->p_W;
+          away = away.norm() > 1e-6 ? away.normalized() : Eigen::Vector2d::UnitX();
+          s.p_W.head<2>() += (kResetClearanceM - best) * away;
+        }
       }
       loop.ResetRobot(s.p_W, s.yaw_rad);
       p_prev = s.p_W;
@@ -271,6 +288,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   }
 
   // totals
+  meter.Finish(&m);
   m.sim_time_s = loop.Time();
   m.goal_changes = ts.goal_changes;
   m.mean_speed_mps = m.sim_time_s > 0.0 ? m.distance_m / m.sim_time_s : 0.0;

@@ -45,6 +45,8 @@ struct Field {
   bool wall_clock = false;
 };
 
+int Cause(const RunMetrics& m, const std::string& cause) { return m.CollisionsByCause(cause); }
+
 std::vector<Field> Fields(const RunMetrics& m) {
   auto num = [](const std::string& n, double v, bool wall = false) {
     return Field{n, JsonNumber(v), FormatDouble(v), wall};
@@ -69,6 +71,12 @@ std::vector<Field> Fields(const RunMetrics& m) {
       integer("collisions_static", m.collisions_static),
       integer("collisions_pedestrian", m.collisions_pedestrian),
       integer("crashes", m.crashes),
+      integer("contact_episodes", m.contact_episodes),
+      integer("collisions_hover", Cause(m, "hover")),
+      integer("collisions_unseen_static", Cause(m, "unseen_static")),
+      integer("collisions_mapped_static", Cause(m, "mapped_static")),
+      integer("collisions_untracked_pedestrian", Cause(m, "untracked_pedestrian")),
+      integer("collisions_tracked_pedestrian", Cause(m, "tracked_pedestrian")),
       num("min_clearance_static_m", m.min_clearance_static_m),
       num("min_clearance_pedestrian_m", m.min_clearance_pedestrian_m),
       num("mean_speed_mps", m.mean_speed_mps),
@@ -81,6 +89,8 @@ std::vector<Field> Fields(const RunMetrics& m) {
       integer("depth_frames", m.depth_frames),
       integer("detection_frames", m.detection_frames),
       integer("tracks_confirmed", m.tracks_confirmed),
+      num("map_precision", m.map_precision),
+      num("map_recall", m.map_recall),
       integer("warnings", m.warnings),
   };
 }
@@ -96,7 +106,12 @@ std::string Json(const RunMetrics& m, bool wall_clock) {
   for (std::size_t i = 0; i < m.warning_messages.size(); ++i) {
     os << (i ? ", " : "") << Quote(m.warning_messages[i]);
   }
-  os << "]";
+  os << "],\n  \"collisions_by_cause\": {";
+  for (std::size_t i = 0; i < CollisionCauses().size(); ++i) {
+    const std::string& c = CollisionCauses()[i];
+    os << (i ? ", " : "") << Quote(c) << ": " << Cause(m, c);
+  }
+  os << "}";
   if (wall_clock) {
     os << ",\n  \"timings_us\": {";
     bool first = true;
@@ -123,9 +138,50 @@ std::string FormatDouble(double v) {
   return buf;
 }
 
+const std::vector<std::string>& CollisionCauses() {
+  static const std::vector<std::string> causes = {"hover", "unseen_static", "mapped_static",
+                                                  "untracked_pedestrian", "tracked_pedestrian"};
+  return causes;
+}
+
+std::string CollisionsCsv(const std::vector<CollisionRecord>& records) {
+  static const char* kReasons[] = {"ok", "static", "dynamic", "outside", "infeasible", "altitude", "unseen"};
+  std::string out =
+      "t_s,kind,object,cause,counted,crash,contact_episodes,relative_speed_mps,robot_speed_mps,hovering,"
+      "had_path,flight_dir_in_fov,object_in_fov_1s,map_distance_m,true_clearance_m,surface_in_map,"
+      "tracked,robot_closing_mps,object_closing_mps,no_path_last_1s";
+  for (int r = 1; r < 7; ++r) out += std::string(",rejected_") + kReasons[r];
+  out += "\n";
+  auto b = [](bool v) { return std::string(v ? "1" : "0"); };
+  auto f = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof(buf), "%.3f", v);
+    return std::string(buf);
+  };
+  for (const CollisionRecord& c : records) {
+    out += f(c.t_s) + "," + c.kind + "," + c.object + "," + c.cause + "," + b(c.counted) + "," +
+           b(c.crash) + "," + std::to_string(c.contact_episodes) + "," + f(c.relative_speed_mps) +
+           "," + f(c.robot_speed_mps) + "," + b(c.hovering) + "," + b(c.had_path) + "," +
+           std::to_string(c.flight_dir_in_fov) + "," + b(c.object_in_fov_1s) + "," +
+           f(c.map_distance_m) + "," + f(c.true_clearance_m) + "," +
+           std::to_string(c.surface_in_map) + "," + std::to_string(c.tracked) + "," +
+           f(c.robot_closing_mps) + "," + f(c.object_closing_mps) + "," +
+           b(c.no_path_last_1s);
+    for (int r = 1; r < 7; ++r)
+      out += "," + f(r < static_cast<int>(c.rejected_share.size()) ? c.rejected_share[r] : 0.0);
+    out += "\n";
+  }
+  return out;
+}
+
 std::string RunMetrics::ToJson() const { return Json(*this, true); }
 
 std::string RunMetrics::ToJsonWithoutWallClock() const { return Json(*this, false); }
+
+int RunMetrics::CollisionsByCause(const std::string& cause) const {
+  const auto it = collisions_by_cause.find(cause);
+  return it == collisions_by_cause.end() ? 0 : it->second;
+}
 
 void RunMetrics::Warn(const std::string& message) {
   ++warnings;

@@ -29,6 +29,8 @@ struct PhysicsParams {
   double contact_damping_Nspm = 30.0;   // normal force per m/s of approach speed (N s/m)
   double contact_friction = 0.3;        // Coulomb coefficient (-)
   double contact_hysteresis_s = 0.05;   // contact absent this long ends an episode (s)
+  double encounter_gap_s = 1.0;         // out of contact with a thing this long ends the
+                                        // encounter: one collision (s)
   double event_window_s = 0.1;          // an event is released this long after its
                                         // episode began (or when it ends) (s)
   double rotor_radius_m = 0.05;         // collision disc radius of each rotor (m); 0.59 m
@@ -55,6 +57,7 @@ struct PhysicsParams {
     a->Visit("contact_damping_Nspm", &contact_damping_Nspm, Check().NonNegative());
     a->Visit("contact_friction", &contact_friction, Check().In(0.0, 5.0));
     a->Visit("contact_hysteresis_s", &contact_hysteresis_s, Check().In(0.0, 5.0));
+    a->Visit("encounter_gap_s", &encounter_gap_s, Check().In(0.0, 60.0));
     a->Visit("event_window_s", &event_window_s, Check().In(0.0, 5.0));
     a->Visit("rotor_radius_m", &rotor_radius_m, Check().In(0.01, 0.5));
     a->Visit("crash", &crash);

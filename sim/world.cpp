@@ -86,8 +86,15 @@ void World::ProcessContacts() {
       e.event.kind = KindName(c->kind);
       e.event.other_id = c->other_id;
       e.event.p_W = c->p_W;
+      // the same encounter while the gap since the last contact with this thing is short
+      auto enc = encounters_.find(key);
+      e.event.new_encounter =
+          enc == encounters_.end() || t_s_ - enc->second.last_contact_s > physics_.encounter_gap_s + 1e-12;
+      if (e.event.new_encounter) enc = encounters_.insert_or_assign(key, Encounter{encounters_begun_++, t_s_}).first;
+      e.event.encounter_id = enc->second.id;
       it = episodes_.emplace(key, e).first;
     }
+    encounters_[key].last_contact_s = t_s_;
     Episode& e = it->second;
     e.last_contact_s = t_s_;
     const double speed_limit = c->kind == ContactKind::kGround ? physics_.crash.ground_speed_mps

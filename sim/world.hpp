@@ -34,6 +34,11 @@ struct CollisionEvent {
   bool escalation = false;        // true: an episode already reported as not severe became
                                   // severe later (count it as a crash, not as a new collision)
   Eigen::Vector3d p_W = Eigen::Vector3d::Zero();  // first contact point (m)
+  // the encounter this episode belongs to: an encounter with one thing begins at
+  // first contact and ends once the robot has been out of contact with it for
+  // PhysicsParams::encounter_gap_s
+  int encounter_id = 0;
+  bool new_encounter = true;      // this episode began the encounter
 };
 
 class World {
@@ -98,6 +103,12 @@ class World {
   std::int64_t steps_ = 0;
   std::vector<ContactPoint> contacts_;
   std::map<std::pair<int, int>, Episode> episodes_;  // (kind, other_id)
+  struct Encounter {
+    int id = 0;
+    double last_contact_s = 0.0;
+  };
+  std::map<std::pair<int, int>, Encounter> encounters_;  // open encounters, (kind, other_id)
+  int encounters_begun_ = 0;
   std::vector<CollisionEvent> released_;
   mutable std::int64_t clearance_step_static_ = -1, clearance_step_ped_ = -1;
   mutable double clearance_static_ = 0.0, clearance_ped_ = 0.0;

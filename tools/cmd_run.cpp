@@ -27,14 +27,19 @@ void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os) {
      << "\n";
   std::snprintf(line, sizeof(line),
                 "sim time %.1f s  wall %.1f s  real-time factor %.1fx\n"
-                "collisions %d (moving %d; static %d, pedestrian %d)  crashes %d\n"
+                "collisions %d (moving %d; static %d, pedestrian %d; %d contact episodes)  crashes %d\n"
+                "causes: hover %d, unseen static %d, mapped static %d, untracked pedestrian %d, tracked pedestrian %d\n"
                 "distance %.1f m  mean speed %.2f m/s  goals reached %d  hovering %.0f%%\n"
-                "min clearance: static %.2f m, pedestrian %.2f m  in FOV: pedestrians %.0f%%, flight direction %.0f%%\n",
+                "min clearance: static %.2f m, pedestrian %.2f m  in FOV: pedestrians %.0f%%, flight direction %.0f%%\n"
+                "map: precision %.3f, recall %.3f\n",
                 m.sim_time_s, m.wall_time_s, m.real_time_factor, m.collisions, m.collisions_moving,
-                m.collisions_static, m.collisions_pedestrian, m.crashes, m.distance_m,
+                m.collisions_static, m.collisions_pedestrian, m.contact_episodes, m.crashes,
+                m.CollisionsByCause("hover"), m.CollisionsByCause("unseen_static"), m.CollisionsByCause("mapped_static"),
+                m.CollisionsByCause("untracked_pedestrian"), m.CollisionsByCause("tracked_pedestrian"), m.distance_m,
                 m.mean_speed_mps, m.goals_reached, 100.0 * m.hover_fraction,
                 m.min_clearance_static_m, m.min_clearance_pedestrian_m,
-                100.0 * m.pedestrian_fov_fraction, 100.0 * m.flight_dir_fov_fraction);
+                100.0 * m.pedestrian_fov_fraction, 100.0 * m.flight_dir_fov_fraction,
+                m.map_precision, m.map_recall);
   os << line;
   os << "compute (mean per call):";
   for (const auto& [k, v] : m.timings_us) {
@@ -88,26 +93,26 @@ void AddRunCommand(CLI::App& app) {
     eo.paradigm = opt->paradigm;
     eo.seed = opt->seed;
     eo.duration_s = opt->duration_s;
-    std::string trace = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,head_rad,goal_x_m,goal_y_m,has_path,collision,crash,rejected_static,rejected_dynamic,rejected_outside,rejected_infeasible,rejected_altitude,map_clearance_m,clearance_static_m,clearance_pedestrian_m\n";
+    std::string trace = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,head_rad,goal_x_m,goal_y_m,has_path,collision,crash,rejected_static,rejected_dynamic,rejected_outside,rejected_infeasible,rejected_altitude,rejected_unseen,map_clearance_m,clearance_static_m,clearance_pedestrian_m\n";
     if (!opt->trace.empty()) {
       eo.observer = [&trace](const sim::ClosedLoop& loop, const scenarios::TaskState& ts) {
         if (loop.StepIndex() % 100 != 0 && !ts.collision_now && !ts.crash_now) return;
         const sim::QuadState& q = loop.world().Quad();
         const Eigen::Vector3d x = q.q_WB * Eigen::Vector3d::UnitX();
-        int rejected[6] = {0, 0, 0, 0, 0, 0};
+        int rejected[core::kNumPlanReasons] = {};
         for (const core::PlanCandidate& c : loop.robot().debug().last_plan.candidates) {
-          if (c.checked && !c.safe && c.reason >= 1 && c.reason <= 5) ++rejected[c.reason];
+          if (c.checked && !c.safe && c.reason >= 1 && c.reason < core::kNumPlanReasons) ++rejected[c.reason];
         }
         // what the robot's map says (truncated; -1 outside it) against the truth
         double map_d = -1.0;
         if (!loop.robot().map().Distance(q.p_WB, &map_d)) map_d = -1.0;
         char line[400];
-        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
+        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
                       loop.Time(), q.p_WB.x(), q.p_WB.y(), q.p_WB.z(), q.v_WB.x(), q.v_WB.y(),
                       q.v_WB.z(), std::atan2(x.y(), x.x()), q.head_angle_rad, ts.goal_W.x(),
                       ts.goal_W.y(), loop.robot().debug().has_path ? 1 : 0, ts.collision_now ? 1 : 0,
                       ts.crash_now ? 1 : 0, rejected[1], rejected[2], rejected[3], rejected[4],
-                      rejected[5], map_d, loop.world().ClearanceStatic(),
+                      rejected[5], rejected[6], map_d, loop.world().ClearanceStatic(),
                       loop.world().ClearancePedestrian());
         trace += line;
       };

@@ -1,7 +1,10 @@
 # The owl-and-rat arena (paper Sec. V-A): 6 m x 6 m (inner faces at x, y = -3
-# and +3), walls, two pillars, two boxes, and a few slow walkers crossing
-# between the sides along two crossing corridors through the centre (desired
-# 0.2-0.4 m/s, never above 0.52 m/s).
+# and +3, 36 m^2), walls, two pillars, two boxes, and 4 walkers (0.11 people
+# per m^2) at the paper's pedestrian speeds (0.5-1.5 m/s; the paper gives
+# speeds for the street only). Each walker crosses from a random point near
+# one side to a random point near the opposite side (one walker per side), so
+# the paths cross all over the arena instead of all through its centre; on
+# arrival a walker starts again from its own side.
 name: arena
 bounds: {min: [-3.5, -3.5], max: [3.5, 3.5]}
 ground_color: [0.50, 0.48, 0.44]
@@ -19,22 +22,34 @@ objects:
   - {type: box, name: crate, position: [-1.4, -1.3, 0.6], size: [0.8, 0.5, 1.2], yaw_deg: -15.0, color: [0.65, 0.50, 0.30], texture: 4}
 pedestrian_groups:
   - name: west_to_east
-    count: 2
-    speed_min_mps: 0.2
-    speed_max_mps: 0.4
+    count: 1
+    speed_min_mps: 0.5
+    speed_max_mps: 1.5
     radius_m: 0.25
     height_m: 1.7
-    spawn: {min: [-2.4, -0.5], max: [-1.8, 0.6]}
-    goal: {min: [1.8, -0.3], max: [2.4, 0.6]}
-    waypoints: [[0.0, 0.0]]
-    waypoint_jitter_m: 0.3
+    spawn: {min: [-2.7, -2.6], max: [-2.4, 2.6]}
+    goal: {min: [2.4, -2.6], max: [2.7, 2.6]}
+  - name: east_to_west
+    count: 1
+    speed_min_mps: 0.5
+    speed_max_mps: 1.5
+    radius_m: 0.25
+    height_m: 1.7
+    spawn: {min: [2.4, -2.6], max: [2.7, 2.6]}
+    goal: {min: [-2.7, -2.6], max: [-2.4, 2.6]}
   - name: south_to_north
-    count: 2
-    speed_min_mps: 0.2
-    speed_max_mps: 0.4
+    count: 1
+    speed_min_mps: 0.5
+    speed_max_mps: 1.5
     radius_m: 0.25
     height_m: 1.7
-    spawn: {min: [-0.5, -2.4], max: [0.5, -1.8]}
-    goal: {min: [-0.5, 1.8], max: [0.5, 2.4]}
-    waypoints: [[0.0, 0.0]]
-    waypoint_jitter_m: 0.3
+    spawn: {min: [-2.6, -2.7], max: [2.6, -2.4]}
+    goal: {min: [-2.6, 2.4], max: [2.6, 2.7]}
+  - name: north_to_south
+    count: 1
+    speed_min_mps: 0.5
+    speed_max_mps: 1.5
+    radius_m: 0.25
+    height_m: 1.7
+    spawn: {min: [-2.6, 2.4], max: [2.6, 2.7]}
+    goal: {min: [-2.6, -2.7], max: [2.6, -2.4]}
