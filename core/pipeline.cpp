@@ -75,6 +75,8 @@ void Pipeline::SetGoal(const Eigen::Vector3d& goal_W) {
   debug_.has_goal = true;
 }
 
+void Pipeline::SetGazeOverride(std::optional<double> yaw_W) { gaze_override_yaw_W_ = yaw_W; }
+
 void Pipeline::OnPose(const PoseStamped& pose) {
   pose_ = pose;
   have_pose_ = true;
@@ -197,7 +199,13 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   }
   in.sud = &sud_;
   in.hfov_rad = params_.camera_hfov_rad;
-  const GazeResult r = gaze_->Plan(in);
+  GazeResult r = gaze_->Plan(in);
+  if (gaze_override_yaw_W_) {
+    // a commanded gaze replaces the plan, as a hinge angle or a world yaw
+    r.yaw_W = WrapPi(*gaze_override_yaw_W_);
+    r.angle_rad = UsesServo(paradigm_) ? servo_.NearestReachable(WrapPi(r.yaw_W - body_yaw), angle_.angle_rad)
+                                       : r.yaw_W;
+  }
   gaze_target_ = r.angle_rad;
   gaze_last_planned_ = r.angle_rad;
   debug_.gaze_target_yaw_W = r.yaw_W;

@@ -98,6 +98,11 @@ class Pipeline {
 
   /// A new goal from the task (mission command).
   void SetGoal(const Eigen::Vector3d& goal_W);
+  /// A mission command: look along world yaw yaw_W (rad) instead of where the
+  /// gaze planner would, from the next depth frame on, realised like any gaze
+  /// target (servo or body yaw, under the same rate limit); std::nullopt hands
+  /// the gaze back to the planner.
+  void SetGazeOverride(std::optional<double> yaw_W);
   /// Sensor messages, delivered at the time they arrive.
   void OnPose(const PoseStamped& pose);
   void OnAutopilotState(const PoseStamped& state);
@@ -172,6 +177,7 @@ class Pipeline {
   Eigen::Vector3d sud_last_p_W_ = Eigen::Vector3d::Zero();
   double gaze_last_planned_ = 0.0;   // xi_{t-1} in the planner's coordinate
   double gaze_target_ = 0.0;         // hinge angle (servo) or world yaw (yaw paradigms)
+  std::optional<double> gaze_override_yaw_W_;  // commanded gaze, world yaw (rad), see SetGazeOverride
   double yaw_hold_rad_ = 0.0;        // body yaw held by the servo paradigms
   bool yaw_hold_set_ = false;
 
