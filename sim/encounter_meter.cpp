@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/angles.hpp"
+#include "sim/map_quality.hpp"
 
 namespace asaa::sim {
 namespace {
@@ -15,6 +16,7 @@ constexpr double kOccupancyKeepS = 0.8;
 constexpr double kTrackRadiusM = 0.5;  // a confirmed track this close to the person: tracked (m)
 constexpr double kCrawlSpeedMps = 0.3; // horizontal speed below this: hovering or crawling (m/s)
 constexpr double kFlyingSpeedMps = 0.3;
+constexpr double kRecallRadiusM = 2.0;  // map recall over true surfaces this close to the robot (m)
 
 }  // namespace
 
@@ -75,7 +77,7 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
   const int every = std::max(1, static_cast<int>(std::lround(0.05 / loop.setup().physics.dt_s)));
   snapshot_every_ = every;
   occupancy_every_ = 2 * every;
-  quality_every_ = 20 * every;
+  quality_every_ = 20 * every;  // 1 Hz
   // the planner's flag at every change, so "had a path at first contact" is exact
   const bool has_path = loop.robot().debug().has_path;
   if (path_changes_.empty() || path_changes_.back().second != has_path) path_changes_.emplace_back(t, has_path);
@@ -96,7 +98,17 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
     occupancy_.back().t_s = t;
     loop.robot().map().CopyOccupancy(&occupancy_.back().bits);
   }
-  (void)quality_every_;
+  // the map against the truth, at 1 Hz
+  if (k % quality_every_ == 0) {
+    const MapQualitySample q =
+        MeasureMapQuality(loop.robot().map(), world_, loop.world().Quad().p_WB, kRecallRadiusM);
+    precision_sum_ += q.Precision();
+    ++precision_n_;
+    if (q.surface_seen > 0) {
+      recall_sum_ += q.Recall();
+      ++recall_n_;
+    }
+  }
 
   for (const CollisionEvent& e : events) {
     auto open = open_.find(e.encounter_id);
