@@ -19,6 +19,9 @@ namespace asaa::sim {
 /// with_ground, the ground half-space z <= 0. Negative inside.
 double StaticSignedDistance(const WorldConfig& world, const Eigen::Vector3d& p_W, bool with_ground);
 
+/// max_occupied_sdf_m is exact up to this distance and clamped to it (m).
+inline constexpr double kMaxSdfCapM = 1.0;
+
 struct MapQualitySample {
   int occupied = 0;             // occupied voxels in the robot's map
   int occupied_near_truth = 0;  // of those, centre within one voxel edge of static geometry
@@ -28,7 +31,8 @@ struct MapQualitySample {
                                 // of p_WB (and in view, see MeasureMapQuality) and whose
                                 // log-odds != 0 (seen at least once since it entered the map)
   int surface_occupied = 0;     // of those, occupied
-  double max_occupied_sdf_m = 0.0;  // largest sdf(centre) over the occupied voxels (m), 0: none
+  double max_occupied_sdf_m = 0.0;  // largest sdf(centre) over the occupied voxels, at most
+                                    // kMaxSdfCapM (m), 0: none
   /// occupied_near_truth / occupied (1 when occupied == 0).
   [[nodiscard]] double Precision() const;
   /// surface_occupied / surface_seen (NaN when surface_seen == 0).

@@ -116,6 +116,12 @@ TEST(MapQuality, VoxelsOnTheFacesArePreciseAndOneOffTheSurfaceIsNot) {
   EXPECT_EQ(q.occupied_near_truth, n);
   EXPECT_DOUBLE_EQ(q.Precision(), static_cast<double>(n) / (n + 1));
   EXPECT_NEAR(q.max_occupied_sdf_m, 3 * kRes, 1e-9);
+
+  // one far above everything: the largest distance is clamped
+  s.map.SetOccupied(s.map.CentreOf(Eigen::Vector3i(0, 0, 30)), true);
+  q = MeasureMapQuality(s.map, s.world, s.p_WB, 2.0);
+  EXPECT_EQ(q.occupied_near_truth, n);
+  EXPECT_DOUBLE_EQ(q.max_occupied_sdf_m, kMaxSdfCapM);
 }
 
 TEST(MapQuality, GroundVoxelsArePreciseButNotSurface) {
