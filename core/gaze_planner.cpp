@@ -139,11 +139,13 @@ class VelocityPlanner final : public GazePlanner {
   GazeResult Plan(const GazeInput& in) override {
     GazeResult r;
     const double d = p_.resolution_rad;
-    if (in.v_W.norm() < p_.hover_speed_mps) {
-      // nearly hovering: hold the last target
+    const bool hovering = in.v_planned_W.norm() < p_.hover_speed_mps;
+    if (hovering && !in.has_goal) {
+      // hovering without a goal: hold the last target
       r.angle_rad = IsLimited(p_) ? in.last_planned_rad : LastForF5(p_, in);
     } else {
-      const double d_v = std::atan2(in.v_W.y(), in.v_W.x());
+      // the planned flight direction; hovering: the direction it is to fly, the goal's
+      const double d_v = hovering ? in.goal_dir_W : std::atan2(in.v_planned_W.y(), in.v_planned_W.x());
       if (IsLimited(p_)) {
         // the admissible hinge angle (within [-pi-delta, pi+delta]) nearest the current one
         const double h = WrapPi(d_v - in.reference_yaw_rad);

@@ -26,7 +26,9 @@ struct GazeParams {
   // "limited": S = {-pi-delta, ..., pi+delta}, hinge angles relative to the body
   // (the paper's cable case); "free": S = {xi0-pi, ..., xi0+pi-delta}, world yaw
   std::string domain = "limited";
-  double hover_speed_mps = 0.2;  // velocity planner holds its last target below this (m/s)
+  // below this planned speed the velocity planner looks along the goal
+  // direction (the paper's hover: f1 on the goal), without a goal it holds (m/s)
+  double hover_speed_mps = 0.2;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -54,7 +56,11 @@ struct GazeInput {
   double last_planned_rad = 0.0;   // xi_{t-1}, same coordinate (rad)
   bool has_goal = false;
   double goal_dir_W = 0.0;         // d_g, world yaw (rad)
-  Eigen::Vector2d v_W = Eigen::Vector2d::Zero();  // horizontal velocity of the robot (m/s)
+  Eigen::Vector2d v_W = Eigen::Vector2d::Zero();  // horizontal velocity of the robot, v_h (m/s)
+  // horizontal velocity of the current plan (the setpoint's; zero while
+  // hovering): the "currently planned velocity direction" the velocity
+  // paradigms follow (Sec. II) (m/s)
+  Eigen::Vector2d v_planned_W = Eigen::Vector2d::Zero();
   std::vector<GazeObstacle> obstacles;
   const Sud* sud = nullptr;        // required by "multi_objective"
   double hfov_rad = 80.0 * kPi / 180.0;  // theta_h (rad)

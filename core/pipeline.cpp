@@ -191,6 +191,7 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   const Eigen::Vector3d to_goal = goal_W_ - pose_.p_WB;
   in.goal_dir_W = std::atan2(to_goal.y(), to_goal.x());
   in.v_W = pose_.v_WB.head<2>();
+  if (has_plan_) in.v_planned_W = CurrentSetpoint(t_s).v_W.head<2>();
   for (const ObstaclePrediction& o : tracker_.Predictions(t_s)) {
     GazeObstacle g;
     g.p_rel_W = (o.CentreAt(t_s) - pose_.p_WB).head<2>();

@@ -121,33 +121,40 @@ TEST(GazePlannerFactory, UnknownNameListsTheValidOnes) {
   EXPECT_EQ(MakeGazePlanner("multi_objective", GazeParams{})->Name(), "multi_objective");
 }
 
-TEST(VelocityPlanner, TargetsFlightDirectionAndHoldsWhenHovering) {
+TEST(VelocityPlanner, TargetsThePlannedFlightDirectionAndTheGoalWhenHovering) {
   GazeParams p;
   auto planner = MakeGazePlanner("velocity", p);
   GazeInput in;
   in.reference_yaw_rad = 0.3;
   in.current_rad = 0.0;
-  in.v_W = Eigen::Vector2d(0.0, 1.0);  // d_v = pi/2
+  in.v_planned_W = Eigen::Vector2d(0.0, 1.0);  // d_v = pi/2
   GazeResult r = planner->Plan(in);
   EXPECT_NEAR(r.angle_rad, kPi / 2 - 0.3, 1e-12);
   EXPECT_NEAR(r.yaw_W, kPi / 2, 1e-12);
   // behind the body, near the cable stop: the admissible hinge angle nearest the current one
   in.reference_yaw_rad = 0.0;
-  in.v_W = Eigen::Vector2d(-1.0, -0.1);  // d_v just beyond -pi+... = about 3.04 rad wrapped negative
+  in.v_planned_W = Eigen::Vector2d(-1.0, -0.1);  // d_v just beyond -pi+... = about 3.04 rad wrapped negative
   in.current_rad = 3.0;
   r = planner->Plan(in);
   EXPECT_NEAR(r.angle_rad, std::atan2(-0.1, -1.0) + 2.0 * kPi, 1e-12);  // 3.24 <= pi + delta
   in.current_rad = -3.0;
   r = planner->Plan(in);
   EXPECT_NEAR(r.angle_rad, std::atan2(-0.1, -1.0), 1e-12);
-  // hovering: hold the last target
-  in.v_W = Eigen::Vector2d(0.05, 0.1);
+  // hovering without a goal: hold the last target
+  in.v_planned_W = Eigen::Vector2d(0.05, 0.1);
+  in.v_W = Eigen::Vector2d(1.0, 0.0);  // the measured velocity plays no part
   in.last_planned_rad = 1.234;
   EXPECT_NEAR(planner->Plan(in).angle_rad, 1.234, 1e-15);
+  // hovering with a goal: look where it is to fly, the goal direction
+  in.has_goal = true;
+  in.goal_dir_W = -1.0;
+  in.current_rad = 0.0;
+  EXPECT_NEAR(planner->Plan(in).yaw_W, -1.0, 1e-12);
+  in.has_goal = false;
   // free domain: world yaw unwrapped next to the current angle
   p.domain = "free";
   auto free_planner = MakeGazePlanner("velocity", p);
-  in.v_W = Eigen::Vector2d(-1.0, 0.1);
+  in.v_planned_W = Eigen::Vector2d(-1.0, 0.1);
   in.current_rad = -3.0 + 4.0 * kPi;
   r = free_planner->Plan(in);
   EXPECT_NEAR(r.angle_rad, std::atan2(0.1, -1.0) + 2.0 * kPi, 1e-12);
@@ -190,6 +197,7 @@ LoopLog RunLoop(const std::string& planner_name, const GazeParams& gp, const Sud
     in.has_goal = w.has_goal;
     in.goal_dir_W = w.goal_dir_W;
     in.v_W = w.v_W;
+    in.v_planned_W = w.v_W;  // the kinematic robot flies its plan exactly
     if (w.obstacles) in.obstacles = w.obstacles(t, p_W);
     const GazeResult r = planner->Plan(in);
     last = r.angle_rad;

@@ -56,10 +56,12 @@ TEST(Honesty, WithoutTheDetectorNothingIsTrackedAndTheRobotFliesIntoPeople) {
 }
 
 TEST(Honesty, WithoutDepthTheRobotHitsStaticObstacles) {
-  // the map is built only from the depth images: cut their range to 0.4 m and
-  // the same arena that every paradigm flies without a collision is not safe
+  // the map is built only from the depth images: cut their range to 0.4 m and,
+  // with unseen space planned as free, the same arena that every paradigm
+  // flies without a collision is not safe
   const auto sc = scenarios::LoadScenario(
       "scenarios/arena.yaml", {"world.pedestrian_groups=[]", "stereo.max_depth_m=0.4",
+                               "planner.unknown_space=free",  // else a blind robot never moves
                                "task.goal_changes=8", "task.timeout_s=40"});
   int contacts = 0;
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
