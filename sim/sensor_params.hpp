@@ -109,6 +109,11 @@ struct PoseSensorParams {
   double rate_hz = 100.0;           // pose estimate stream (Hz), Sec. IV-B
   double position_sigma_m = 0.0;    // white position noise (m)
   double yaw_sigma_rad = 0.0;       // white yaw noise (rad)
+  double velocity_sigma_mps = 0.0;  // white velocity noise per axis (m/s)
+  double attitude_sigma_rad = 0.0;  // white roll and pitch noise (rad)
+  // the robot's pose stream describes the state this long ago and is stamped
+  // with that time (a VIO latency); the autopilot's estimate is not delayed (s)
+  double delay_s = 0.0;
   double autopilot_rate_hz = 500.0;  // the flight controller's own state estimate (Hz),
                                      // same noise as the pose stream
 
@@ -116,6 +121,9 @@ struct PoseSensorParams {
   void Serialize(Archive* a) {
     a->Visit("position_sigma_m", &position_sigma_m, Check().In(0.0, 10.0));
     a->Visit("yaw_sigma_rad", &yaw_sigma_rad, Check().In(0.0, 3.0));
+    a->Visit("velocity_sigma_mps", &velocity_sigma_mps, Check().In(0.0, 10.0));
+    a->Visit("attitude_sigma_rad", &attitude_sigma_rad, Check().In(0.0, 1.0));
+    a->Visit("delay_s", &delay_s, Check().In(0.0, 1.0));
   }
 };
 

@@ -80,6 +80,14 @@ core::PoseStamped Sensors::NoisyPose(double t, const QuadState& quad, std::mt199
   if (p_.pose.yaw_sigma_rad > 0.0) {
     m.q_WB = Eigen::AngleAxisd(p_.pose.yaw_sigma_rad * g(*rng), Eigen::Vector3d::UnitZ()) * m.q_WB;
   }
+  if (p_.pose.velocity_sigma_mps > 0.0) {
+    for (int i = 0; i < 3; ++i) m.v_WB[i] += p_.pose.velocity_sigma_mps * g(*rng);
+  }
+  if (p_.pose.attitude_sigma_rad > 0.0) {
+    const double roll = p_.pose.attitude_sigma_rad * g(*rng), pitch = p_.pose.attitude_sigma_rad * g(*rng);
+    m.q_WB = m.q_WB * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY());
+  }
   return m;
 }
 
@@ -134,7 +142,18 @@ void Sensors::Recycle(SensorOutbox* out) {
 
 void Sensors::Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
                    SensorOutbox* out) {
-  if (pose_.Due(t_s)) out->poses.push_back(NoisyPose(t_s, quad, &rng_pose_));
+  if (p_.pose.delay_s > 0.0) {
+    // the states of the last delay_s, for the delayed pose stream
+    past_.emplace_back(t_s, quad);
+    while (past_.size() > 1 && past_[1].first <= t_s - p_.pose.delay_s + kEps) past_.pop_front();
+  }
+  if (pose_.Due(t_s)) {
+    if (p_.pose.delay_s > 0.0) {
+      out->poses.push_back(NoisyPose(past_.front().first, past_.front().second, &rng_pose_));
+    } else {
+      out->poses.push_back(NoisyPose(t_s, quad, &rng_pose_));
+    }
+  }
   if (autopilot_.Due(t_s)) out->autopilot.push_back(NoisyPose(t_s, quad, &rng_pose_));
   if (encoder_.Due(t_s)) {
     core::HeadAngleStamped a;

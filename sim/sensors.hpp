@@ -84,6 +84,7 @@ class Sensors {
   std::unique_ptr<StereoMatcher> matcher_;
   DetectorModel detector_;
   std::mt19937_64 rng_depth_, rng_detect_, rng_pose_;
+  std::deque<std::pair<double, QuadState>> past_;  // (time, state) of the last pose.delay_s
   Schedule cam_, det_, pose_, autopilot_, encoder_;
   DepthIdFrame frame_;
   double last_capture_s_ = -1.0;

@@ -766,6 +766,8 @@ void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os) {
     std::string scenario, variant, paradigm;
     int runs = 0, failed = 0, ok = 0;
     double collisions = 0, moving = 0, crashes = 0, speed = 0, goals = 0;
+    std::vector<double> causes = std::vector<double>(sim::CollisionCauses().size(), 0.0);
+    double hover = 0, precision = 0, recall = 0;
   };
   std::vector<Group> groups;
   std::set<std::string> variants;
@@ -789,6 +791,11 @@ void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os) {
     it->crashes += r.Number("crashes");
     it->speed += r.Number("mean_speed_mps");
     it->goals += r.Number("goals_reached");
+    for (size_t c = 0; c < sim::CollisionCauses().size(); ++c)
+      it->causes[c] += r.Number("collisions_" + sim::CollisionCauses()[c]);
+    it->hover += r.Number("hover_fraction");
+    it->precision += r.Number("map_precision");
+    it->recall += r.Number("map_recall");
   }
   const bool show_variant = variants.size() > 1;
   std::size_t wv = 7;
@@ -812,7 +819,23 @@ void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os) {
                   g.collisions / n, g.moving / n, g.crashes / n, g.speed / n, g.goals / n);
     os << line;
   }
-  os << "(means per run over runs that did not fail)\n";
+  // the collisions by cause (results/README.md), hovering and the map's quality
+  std::snprintf(line, sizeof(line), "\n%-10s %s%-18s %6s %7s %7s %9s %8s %7s %6s %6s\n", "scenario",
+                show_variant ? (std::string("variant") + std::string(wv - 7 + 1, ' ')).c_str() : "",
+                "paradigm", "hover", "unseen", "mapped", "untracked", "tracked", "hover%", "map P", "map R");
+  os << line;
+  for (const Group& g : groups) {
+    if (g.ok == 0) continue;
+    const double n = g.ok;
+    std::string v = show_variant ? g.variant + std::string(wv - g.variant.size() + 1, ' ') : "";
+    std::snprintf(line, sizeof(line), "%-10s %s%-18s %6.2f %7.2f %7.2f %9.2f %8.2f %7.1f %6.3f %6.3f\n",
+                  g.scenario.c_str(), v.c_str(), g.paradigm.c_str(), g.causes[0] / n, g.causes[1] / n,
+                  g.causes[2] / n, g.causes[3] / n, g.causes[4] / n, 100.0 * g.hover / n, g.precision / n,
+                  g.recall / n);
+    os << line;
+  }
+  os << "(means per run over runs that did not fail; causes: hover, unseen_static, mapped_static,\n"
+        " untracked_pedestrian, tracked_pedestrian; map P/R: map_precision, map_recall)\n";
 }
 
 // ---- the sweep ----------------------------------------------------------------

@@ -94,13 +94,15 @@ TEST_P(Registration, MapHoldsOnlyTrueGeometryWhileTheCameraSweeps) {
   RecordProperty("peak_rate_rad_s", std::to_string(f.peak_rate_rad_s));
   RecordProperty("mean_speed_mps", std::to_string(f.m.mean_speed_mps));
 
-  // the flight it should be: the whole corridor at cruise speed, nothing hit,
-  // the camera turning at the rate limit (the servo holds 1.2 rad/s, mean
-  // 1.03; the body yaw lags and overshoots to 2 rad/s, mean 0.77)
+  // the flight it should be: the whole corridor, nothing hit, the camera
+  // turning at the rate limit (the servo holds 1.2 rad/s, mean 1.03; the body
+  // yaw lags and overshoots to 2 rad/s, mean 0.77). Unseen space is not
+  // planned into, so with the gaze swinging off the path the robot slows down
+  // (measured 0.81-0.83 m/s against 1.18 with unseen space free)
   EXPECT_EQ(f.m.status, "ok") << f.m.failure_reason;
   EXPECT_EQ(f.m.goals_reached, 1);
   EXPECT_EQ(f.m.collisions + f.m.crashes, 0);
-  EXPECT_GT(f.m.mean_speed_mps, 1.0);
+  EXPECT_GT(f.m.mean_speed_mps, 0.6);
   EXPECT_GT(f.mean_rate_rad_s, 0.6);
   EXPECT_GT(f.peak_rate_rad_s, 1.1);
   ASSERT_GE(f.samples, 8);
@@ -111,11 +113,13 @@ TEST_P(Registration, MapHoldsOnlyTrueGeometryWhileTheCameraSweeps) {
   // leaves 6 mm for registration error at the worst-placed voxel)
   EXPECT_EQ(f.occupied_near_truth, f.occupied) << "largest sdf " << f.max_sdf_m << " m";
   EXPECT_LE(f.max_sdf_m, 0.11);
-  // recall of the true surfaces in view, summed over the samples (measured
-  // 0.91 for every paradigm) and per sample (measured at least 0.74): what
-  // is lost is carved by rays grazing surfaces and silhouettes, not misplaced
-  EXPECT_GE(static_cast<double>(f.surface_occupied) / f.surface_seen, 0.85);
-  EXPECT_GE(f.min_recall, 0.65);
+  // recall of the true surfaces in view within 3 m: most are held, summed
+  // over the samples (measured 0.83-0.84; 0.91 with unseen space free, which
+  // flies a straighter, faster line) and per sample (measured at least 0.48):
+  // what is lost is carved by rays grazing surfaces and silhouettes, not
+  // misplaced (precision above)
+  EXPECT_GE(static_cast<double>(f.surface_occupied) / f.surface_seen, 0.75);
+  EXPECT_GE(f.min_recall, 0.4);
 }
 
 INSTANTIATE_TEST_SUITE_P(Paradigms, Registration, ::testing::ValuesIn(core::ParadigmNames()),

@@ -224,3 +224,42 @@ TEST(Sensors, SgbmModeDeliversMatchedDepth) {
 
 }  // namespace
 }  // namespace asaa::sim
+
+namespace asaa::sim {
+namespace {
+
+TEST(Sensors, ThePoseStreamsDelayAndNoiseAreTheConfiguredOnes) {
+  SensorParams sp = SmallParams();
+  sp.pose.delay_s = 0.05;
+  sp.pose.velocity_sigma_mps = 0.1;
+  sp.pose.attitude_sigma_rad = 0.02;
+  const WorldConfig world = testing::TestWorld();
+  const core::VehicleParams vp;
+  Sensors s(sp, world, vp, 4);
+  SensorOutbox out;
+  double sum2_v = 0.0, sum2_tilt = 0.0;
+  int n = 0;
+  for (int k = 0; k <= 3000; ++k) {
+    const double t = k * 1e-3;
+    QuadState q = testing::QuadAt({t, 0, 1.2}, 0.0, 0.0, vp);  // flying along x at 1 m/s
+    q.v_WB = {1.0, 0.0, 0.0};
+    out.Clear();
+    s.Step(t, q, {}, &out);
+    for (const core::PoseStamped& m : out.poses) {
+      if (t < sp.pose.delay_s) continue;
+      EXPECT_NEAR(m.stamp_s, t - sp.pose.delay_s, 1e-9);  // the state of delay_s ago, stamped then
+      EXPECT_NEAR(m.p_WB.x(), m.stamp_s, 1e-9);           // no position noise configured
+      sum2_v += (m.v_WB - Eigen::Vector3d(1.0, 0.0, 0.0)).squaredNorm() / 3.0;
+      const Eigen::Vector3d z = m.q_WB * Eigen::Vector3d::UnitZ();
+      sum2_tilt += std::pow(std::acos(std::min(1.0, z.z())), 2) / 2.0;
+      ++n;
+    }
+    for (const core::PoseStamped& m : out.autopilot) EXPECT_NEAR(m.stamp_s, t, 1e-12);  // not delayed
+  }
+  ASSERT_GT(n, 250);
+  EXPECT_NEAR(std::sqrt(sum2_v / n), sp.pose.velocity_sigma_mps, 0.015);
+  EXPECT_NEAR(std::sqrt(sum2_tilt / n), sp.pose.attitude_sigma_rad, 0.004);
+}
+
+}  // namespace
+}  // namespace asaa::sim
