@@ -1,6 +1,6 @@
 # Ablations of the ASAA system (asaa, with yaw_velocity as the paired
-# reference on the same crowds): each gaze cost weight lambda_i set to zero
-# in turn, time synchronisation off, no rotation-rate limit (gaze and servo),
+# reference on the same crowds): unseen space planned as free, each gaze
+# cost weight lambda_i set to zero in turn, time synchronisation off, no rotation-rate limit (gaze and servo),
 # camera field of view 60/80/100 deg, pedestrian density x0.5/x1/x2.
 name: ablations
 description: "Ablations: gaze costs, time sync, rate limit, field of view, crowd density"
@@ -12,6 +12,7 @@ scenarios:
 paradigms: [asaa, yaw_velocity]
 variants:
   - {name: base}
+  - {name: unknown_free, sets: ["planner.unknown_space=free"]}
   - {name: lambda1_0, sets: ["gaze.lambda1=0"]}
   - {name: lambda2_0, sets: ["gaze.lambda2=0"]}
   - {name: lambda3_0, sets: ["gaze.lambda3=0"]}
