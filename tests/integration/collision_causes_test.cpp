@@ -73,14 +73,30 @@ sim::RunMetrics Fly(const sim::LoopSetup& setup, double duration_s, const std::f
   return m;
 }
 
-// the robot's y at which its shape first touches a wall on its right (face at y_face)
-double TouchY(const sim::LoopSetup& setup, double x, double z) {
+// how far the robot moves from p0 along dir until its shape first touches static geometry (m)
+double TouchDistance(const sim::LoopSetup& setup, const Eigen::Vector3d& p0, const Eigen::Vector3d& dir) {
   sim::World w(setup.world, setup.physics, setup.vehicle, 1);
-  for (double y = 0.0; y > -5.0; y -= 0.001) {
-    w.ResetQuad(Eigen::Vector3d(x, y, z), 0.0);
-    if (w.ClearanceStatic() <= 0.0) return y;
+  for (double s = 0.0; s < 5.0; s += 0.001) {
+    w.ResetQuad(p0 + s * dir, 0.0);
+    if (w.ClearanceStatic() <= 0.0) return s;
   }
   return std::nan("");
+}
+
+constexpr double kIntoSpeedMps = 0.8;
+
+// flies from (0, 0, 1.2) along dir at kIntoSpeedMps until 1 cm into the first
+// static contact, then holds there for 1 s
+sim::RunMetrics FlyInto(const sim::LoopSetup& setup, const Eigen::Vector3d& dir) {
+  const Eigen::Vector3d p0(0.0, 0.0, 1.2);
+  const double s_touch = TouchDistance(setup, p0, dir);
+  EXPECT_TRUE(std::isfinite(s_touch));
+  const double s_end = s_touch + 0.01;
+  const auto script = [&](double t) {
+    const double s = std::min(kIntoSpeedMps * t, s_end);
+    return Pose{p0 + s * dir, s < s_end ? Eigen::Vector3d(kIntoSpeedMps * dir) : Eigen::Vector3d::Zero()};
+  };
+  return Fly(setup, s_end / kIntoSpeedMps + 1.0, script);
 }
 
 TEST(CollisionCauses, AGrindingContactOfThreeSecondsIsOneCollisionOfSeveralContactEpisodes) {
@@ -89,7 +105,7 @@ TEST(CollisionCauses, AGrindingContactOfThreeSecondsIsOneCollisionOfSeveralConta
   sim::WorldConfig world = EmptyWorld();
   world.objects.push_back(Box("wall", {0.0, -1.1, 1.5}, {20.0, 0.2, 3.0}));
   const sim::LoopSetup setup = MakeSetup(world);
-  const double y_touch = TouchY(setup, 0.0, 1.2);
+  const double y_touch = -TouchDistance(setup, Eigen::Vector3d(0.0, 0.0, 1.2), -Eigen::Vector3d::UnitY());
   ASSERT_TRUE(std::isfinite(y_touch));
   const auto script = [&](double t) {
     const double phase = std::fmod(t, 0.6);
@@ -148,15 +164,7 @@ TEST(CollisionCauses, FlyingSidewaysIntoAWallNeverSeenIsUnseenStatic) {
   // a short wall 2.5 m to the right; the camera looks ahead (x), the robot flies right
   sim::WorldConfig world = EmptyWorld();
   world.objects.push_back(Box("side_wall", {0.0, -2.6, 1.5}, {2.0, 0.2, 3.0}));
-  const sim::LoopSetup setup = MakeSetup(world);
-  const double y_touch = TouchY(setup, 0.0, 1.2);
-  ASSERT_TRUE(std::isfinite(y_touch));
-  const double v = 0.8, t_touch = -y_touch / v;
-  const auto script = [&](double t) {
-    const double y = std::max(-v * t, y_touch - 0.01);
-    return Pose{Eigen::Vector3d(0.0, y, 1.2), Eigen::Vector3d(0.0, y > y_touch - 0.01 ? -v : 0.0, 0.0)};
-  };
-  const sim::RunMetrics m = Fly(setup, t_touch + 1.0, script);
+  const sim::RunMetrics m = FlyInto(MakeSetup(world), -Eigen::Vector3d::UnitY());
   ASSERT_EQ(m.collisions, 1);
   const sim::CollisionRecord& r = m.collision_records[0];
   EXPECT_EQ(r.object, "side_wall");
@@ -164,30 +172,14 @@ TEST(CollisionCauses, FlyingSidewaysIntoAWallNeverSeenIsUnseenStatic) {
   EXPECT_EQ(r.surface_in_map, 0);
   EXPECT_EQ(r.flight_dir_in_fov, 0);
   EXPECT_FALSE(r.object_in_fov_1s);
-  EXPECT_NEAR(r.robot_closing_mps, v, 0.05);
+  EXPECT_NEAR(r.robot_closing_mps, kIntoSpeedMps, 0.05);
 }
 
 TEST(CollisionCauses, FlyingIntoAWallInViewIsMappedStatic) {
   // the same wall ahead: the camera maps it long before contact
   sim::WorldConfig world = EmptyWorld();
   world.objects.push_back(Box("front_wall", {2.6, 0.0, 1.5}, {0.2, 4.0, 3.0}));
-  const sim::LoopSetup setup = MakeSetup(world);
-  sim::World w(setup.world, setup.physics, setup.vehicle, 1);
-  double x_touch = std::nan("");
-  for (double x = 0.0; x < 3.0; x += 0.001) {
-    w.ResetQuad(Eigen::Vector3d(x, 0.0, 1.2), 0.0);
-    if (w.ClearanceStatic() <= 0.0) {
-      x_touch = x;
-      break;
-    }
-  }
-  ASSERT_TRUE(std::isfinite(x_touch));
-  const double v = 0.8;
-  const auto script = [&](double t) {
-    const double x = std::min(v * t, x_touch + 0.01);
-    return Pose{Eigen::Vector3d(x, 0.0, 1.2), Eigen::Vector3d(x < x_touch + 0.01 ? v : 0.0, 0.0, 0.0)};
-  };
-  const sim::RunMetrics m = Fly(setup, x_touch / v + 1.0, script);
+  const sim::RunMetrics m = FlyInto(MakeSetup(world), Eigen::Vector3d::UnitX());
   ASSERT_EQ(m.collisions, 1);
   const sim::CollisionRecord& r = m.collision_records[0];
   EXPECT_EQ(r.cause, "mapped_static");
