@@ -8,6 +8,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <set>
@@ -43,6 +44,9 @@ double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
 // a crash reset puts the robot at least this far from every pedestrian's
 // body axis, beyond their radius: the rotor tips (0.3 m) and a margin (m)
 constexpr double kResetClearanceM = 0.6;
+
+// between the scenario and the world in a resolved configuration
+const std::string kWorldSeparator = "\n---\n";
 
 struct SafeState {
   double t_s;
@@ -89,6 +93,25 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   }
   LoadedScenario out;
   out.path = path;
+  // a run's config.yaml holds the scenario, a "---" line and the world it flew
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const size_t sep = text.rfind(kWorldSeparator + "name:");
+  if (sep != std::string::npos) {
+    const std::string head = text.substr(0, sep + 1);
+    // the world document keeps its line numbers in messages
+    const std::string world_text =
+        std::string(static_cast<size_t>(std::count(head.begin(), head.end(), '\n')) + 1, '\n') +
+        text.substr(sep + kWorldSeparator.size());
+    out.config = config::LoadYamlString<ScenarioConfig>(head, path, scenario_sets);
+    out.config.ApplyRates();
+    out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets);
+    out.resolved_yaml = config::DumpYaml(out.config) + kWorldSeparator.substr(1) + config::DumpYaml(out.world);
+    return out;
+  }
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
   out.config.ApplyRates();
   if (!std::filesystem::exists(out.config.world))
@@ -96,8 +119,15 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
                               "\" (a relative path is taken from the working directory, " +
                               std::filesystem::current_path().string() + ")");
   out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets);
-  out.resolved_yaml = config::DumpYaml(out.config) + "---\n" + config::DumpYaml(out.world);
+  out.resolved_yaml = config::DumpYaml(out.config) + kWorldSeparator.substr(1) + config::DumpYaml(out.world);
   return out;
+}
+
+void SetParadigm(LoadedScenario* scenario, const std::string& paradigm) {
+  core::ParseParadigm(paradigm);  // throws on a bad name, listing the valid ones
+  scenario->config.robot.paradigm = paradigm;
+  scenario->resolved_yaml =
+      config::DumpYaml(scenario->config) + kWorldSeparator.substr(1) + config::DumpYaml(scenario->world);
 }
 
 Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig& world,

@@ -27,8 +27,14 @@ struct LoadedScenario {
 };
 
 /// Loads a scenario file and the world it names. `sets` are `key.path=value`
-/// overrides; those starting with `world.` apply to the world file.
+/// overrides; those starting with `world.` apply to the world file. A run's
+/// config.yaml (the resolved scenario, a `---` line, the resolved world) loads
+/// as well, world included, so it flies the same run again.
 LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets = {});
+
+/// Flies `paradigm` instead of the file's; the resolved configuration (and so
+/// config.yaml and config_hash) says so. Throws std::invalid_argument on a bad name.
+void SetParadigm(LoadedScenario* scenario, const std::string& paradigm);
 
 /// The task's view of the episode, passed to observers (videos).
 struct TaskState {

@@ -71,7 +71,7 @@ void AddRunCommand(CLI::App& app) {
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run one episode of a scenario and write DIR/metrics.json");
-  cmd->add_option("scenario", opt->scenario, "Scenario file (scenarios/*.yaml)")->required();
+  cmd->add_option("scenario", opt->scenario, "Scenario file (scenarios/*.yaml), or a run's DIR/config.yaml to fly that run again")->required();
   cmd->add_option("--paradigm", opt->paradigm, "asaa, rotating_velocity, yaw_planned or yaw_velocity (default: the file's)");
   cmd->add_option("--seed", opt->seed, "Seed: the crowd, the sensors' noise and the goals")->default_val(1);
   cmd->add_option("--out", opt->out, "Output folder (metrics.json)");
@@ -88,7 +88,8 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--still-at", opt->still_at, "Write DIR/still_<T>.png at sim time T (s; repeatable)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([opt] {
-    const scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
+    scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
+    if (!opt->paradigm.empty()) scenarios::SetParadigm(&sc, opt->paradigm);
     scenarios::EpisodeOptions eo;
     eo.paradigm = opt->paradigm;
     eo.seed = opt->seed;

@@ -614,7 +614,9 @@ SweepPlan PlanSweep(const ExperimentConfig& e, const std::string& experiment_pat
           r.paradigm = p;
           r.seed = seed;
           r.sets = sets;
-          r.config_hash = scenarios::HashText(loaded.resolved_yaml);
+          scenarios::LoadedScenario flown = loaded;
+          scenarios::SetParadigm(&flown, p);
+          r.config_hash = scenarios::HashText(flown.resolved_yaml);
           r.id = r.scenario + "__" + p + "__" + r.variant + "__s" + std::to_string(seed);
           for (const VideoSelector& vs : e.video) r.video = r.video || Matches(vs, r);
           plan.runs.push_back(r);

@@ -70,8 +70,10 @@ TEST(Experiment, LoadsAndPlansInOrder) {
   EXPECT_EQ(plan.runs[8].id, "arena__asaa__camera.fov_deg=60__s7");
   EXPECT_EQ(plan.runs[0].scenario_type, "street");
   EXPECT_EQ(plan.runs[0].sets, (std::vector<std::string>{"task.timeout_s=1", "camera.fov_deg=60"}));
-  // the same crowd config for both paradigms of a variant, another for another variant
-  EXPECT_EQ(plan.runs[0].config_hash, plan.runs[2].config_hash);
+  // the hash is of what flies: the same for two seeds, another for another
+  // paradigm (its config.yaml says which) or another variant
+  EXPECT_EQ(plan.runs[0].config_hash, plan.runs[1].config_hash);
+  EXPECT_NE(plan.runs[0].config_hash, plan.runs[2].config_hash);
   EXPECT_NE(plan.runs[0].config_hash, plan.runs[4].config_hash);
   std::set<std::string> ids;
   for (const PlannedRun& r : plan.runs) ids.insert(r.id);

@@ -1,0 +1,3 @@
+# tests/scenarios: the episode's task logic and its resolved configuration
+asaa_test(episode_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/episode_test.cpp
+  LIBS asaa_scenarios LABELS integration)
