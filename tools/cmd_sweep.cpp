@@ -2,6 +2,7 @@
 // and `asaa merge --out DIR SHARD_DIR...`: batch runs, one child process
 // each (see tools/sweep.hpp for the folder layout).
 
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -20,6 +21,7 @@ void AddSweepCommand(CLI::App& app) {
     std::string out;
     int jobs = 0;
     bool resume = false;
+    bool retry_failed = false;
     std::string shard;
     std::vector<std::string> sets;
   };
@@ -30,7 +32,9 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Output folder (default: results/<experiment name>)");
   cmd->add_option("--jobs,-j", opt->jobs, "Runs at a time (default: the experiment's `jobs`)")
       ->check(CLI::Range(1, 256));
-  cmd->add_flag("--resume", opt->resume, "Keep finished runs in DIR, redo unfinished ones");
+  cmd->add_flag("--resume", opt->resume,
+                "Keep finished runs in DIR, redo unfinished ones and those killed from outside (a signal: SIGKILL, out of memory, ...)");
+  cmd->add_flag("--retry-failed", opt->retry_failed, "With --resume: redo every failed run, bad configurations too");
   cmd->add_option("--shard", opt->shard,
                   "Run only slice K of N (runs i with i % N == K-1); join shard folders with `asaa merge`");
   cmd->add_option("--set", opt->sets, "Override a parameter of every run: key.path=value (repeatable)");
@@ -42,8 +46,16 @@ void AddSweepCommand(CLI::App& app) {
     so.jobs = opt->jobs;
     so.resume = opt->resume;
     if (!opt->shard.empty()) ParseShard(opt->shard, &so.shard_index, &so.shard_count);
+    so.retry_failed = opt->retry_failed;
+    if (so.retry_failed && !so.resume) throw CLI::ValidationError("--retry-failed", "needs --resume");
     so.progress = &std::cerr;
-    RunSweep(plan, so);
+    const SweepResult r = RunSweep(plan, so);
+    if (r.failed > 0) {
+      std::cerr << "sweep: " << r.failed << " of " << r.total << " runs failed; the reasons are in "
+                << so.out_dir << "/runs/<run>/metrics.json (failure_reason) and stderr.txt\n";
+      std::cerr.flush();
+      std::exit(1);  // 1: runs failed (main maps errors to 2)
+    }
   });
 }
 

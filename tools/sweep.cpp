@@ -842,6 +842,19 @@ void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os) {
 
 // ---- the sweep ----------------------------------------------------------------
 
+// the exit text of a run folder's process when a signal from outside the run
+// ended it (killed, out of memory, the machine stopping), else ""
+std::string KilledFromOutside(const std::string& run_dir) {
+  if (!fs::exists(run_dir + "/process.json")) return "";
+  const auto p = sim::ParseFlatJson(ReadTextFile(run_dir + "/process.json"));
+  const auto it = p.find("exit");
+  if (it == p.end()) return "";
+  for (const char* sig : {"SIGKILL", "SIGTERM", "SIGINT", "SIGHUP", "SIGQUIT", "SIGXCPU", "SIGPIPE"}) {
+    if (it->second == std::string("killed by signal ") + sig) return it->second;
+  }
+  return "";
+}
+
 SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   std::ostream& os = options.progress ? *options.progress : std::cerr;
   if (options.out_dir.empty()) throw std::invalid_argument("sweep: no output folder (--out)");
@@ -889,8 +902,17 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
       const auto m = sim::ParseFlatJson(ReadTextFile(dir + "/metrics.json"));
       const auto h = m.find("config_hash");
       if (h != m.end() && h->second == runs[i].config_hash) {
-        ++result.skipped;
-        if (m.count("status") && m.at("status") == "failed") ++result.failed;
+        const bool failed = m.count("status") && m.at("status") == "failed";
+        const std::string outside = failed ? KilledFromOutside(dir) : "";
+        if (!failed || (outside.empty() && !options.retry_failed)) {
+          ++result.skipped;
+          if (failed) ++result.failed;
+          continue;
+        }
+        os << "sweep: " << runs[i].id << ": failed ("
+           << (outside.empty() ? "--retry-failed" : outside + ", from outside the run") << "); running it again\n";
+        fs::remove_all(dir);
+        pending.push_back(i);
         continue;
       }
       os << "sweep: " << runs[i].id << ": its configuration changed since it ran; running it again\n";

@@ -68,7 +68,8 @@ void ParseShard(const std::string& text, int* k, int* n);
 struct SweepOptions {
   std::string out_dir;
   int jobs = 0;                // 0: the experiment's
-  bool resume = false;         // keep finished runs, redo the rest
+  bool resume = false;         // keep finished runs, redo the rest (and runs killed from outside)
+  bool retry_failed = false;   // with resume: redo every failed run, deterministic failures too
   int shard_index = 1;         // K of --shard K/N
   int shard_count = 1;         // N
   std::string binary;          // the `asaa` to run children with; empty: /proc/self/exe (this image)

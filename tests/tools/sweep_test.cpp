@@ -158,6 +158,52 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   EXPECT_THAT(md, HasSubstr("Change against `yaw_velocity`"));
 }
 
+// the pids of the processes whose parent is `parent`
+std::vector<pid_t> Children(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "stat");
+    std::string line;
+    if (!std::getline(in, line)) continue;
+    const size_t close = line.rfind(')');  // "pid (comm) state ppid ..."
+    if (close == std::string::npos) continue;
+    std::istringstream rest(line.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) out.push_back(static_cast<pid_t>(std::stoi(name)));
+  }
+  return out;
+}
+
+TEST(Sweep, ARunKilledFromOutsideIsRunAgainOnResume) {
+  const std::string exp = TinyExperiment("outside");
+  const std::string full = Root() + "/outside_full", dir = Root() + "/outside";
+  fs::remove_all(full);
+  fs::remove_all(dir);
+  std::string out;
+  ASSERT_EQ(Asaa({"sweep", exp, "--jobs", "2", "--out", full}, &out), 0) << out;
+  const std::string reference = Slurp(full + "/summary.csv");
+  // one run at a time; SIGKILL the first child as the OOM killer would
+  const pid_t pid = Start({"sweep", exp, "--jobs", "1", "--out", dir}, Root() + "/outside.log");
+  bool killed = false;
+  for (int i = 0; i < 3000 && !killed; ++i) {
+    for (pid_t c : Children(pid)) killed |= kill(c, SIGKILL) == 0;
+    if (!killed) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(killed);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);  // a run failed
+  EXPECT_THAT(Slurp(Root() + "/outside.log"), HasSubstr("failed (killed by signal SIGKILL)"));
+  ASSERT_EQ(Asaa({"sweep", exp, "--jobs", "2", "--out", dir, "--resume"}, &out), 0) << out;
+  EXPECT_THAT(out, HasSubstr("killed by signal SIGKILL, from outside the run); running it again"));
+  EXPECT_EQ(Slurp(dir + "/summary.csv"), reference);
+}
+
 TEST(Sweep, AbortingRunIsRecordedAndTheRestComplete) {
   const std::string exp = TinyExperiment("faults", R"(variants:
   - {name: ok}
@@ -167,8 +213,18 @@ TEST(Sweep, AbortingRunIsRecordedAndTheRestComplete) {
   const std::string dir = Root() + "/faults";
   fs::remove_all(dir);
   std::string out;
-  ASSERT_EQ(Asaa({"sweep", exp, "--out", dir}, &out), 0) << out;
+  // the sweep goes on past its failed runs, then exits 1 and says where the reasons are
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", dir}, &out), 1) << out;
   EXPECT_THAT(out, HasSubstr("[12/12] done 4 failed 8"));
+  EXPECT_THAT(out, HasSubstr("sweep: 8 of 12 runs failed; the reasons are in " + dir +
+                             "/runs/<run>/metrics.json (failure_reason) and stderr.txt\n"));
+  // deterministic failures stay failed on --resume, and are run again with --retry-failed
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", dir, "--resume"}, &out), 1) << out;
+  EXPECT_THAT(out, HasSubstr("(0 run now, 12 kept), 8 failed"));
+  ASSERT_EQ(Asaa({"sweep", exp, "--out", dir, "--resume", "--retry-failed"}, &out), 1) << out;
+  EXPECT_THAT(out, HasSubstr("(8 run now, 4 kept), 8 failed"));
+  EXPECT_EQ(Asaa({"sweep", exp, "--out", dir, "--retry-failed"}, &out), 2);
+  EXPECT_THAT(out, HasSubstr("--retry-failed: needs --resume"));
   const std::vector<SummaryRow> rows = ReadSummary(dir + "/summary.csv");
   ASSERT_EQ(rows.size(), 12u);
   for (const SummaryRow& r : rows) {
