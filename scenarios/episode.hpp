@@ -45,6 +45,9 @@ struct TaskState {
   bool crash_now = false;      // a crash began in this step
 };
 
+/// Seeds are integers in [0, kMaxSeed], in `run --seed` and in experiment files.
+inline constexpr int kMaxSeed = 2147483647;
+
 struct EpisodeOptions {
   std::string paradigm;         // empty: the scenario file's
   std::uint64_t seed = 1;

@@ -426,6 +426,8 @@ bool Cursor::Child(const std::string& key, Cursor* out) const {
   return false;
 }
 
+void Cursor::Throw(const std::string& message) const { Fail(*impl_, message); }
+
 void Cursor::ThrowMissing(const std::string& key) const {
   const CursorImpl& c = *impl_;
   throw ConfigError(Prefix(*c.tree, c.origin, c.node.Mark()) +

@@ -102,6 +102,8 @@ class Cursor {
   /// The child at `key` of an opened map; false when the key is absent.
   bool Child(const std::string& key, Cursor* out) const;
   [[noreturn]] void ThrowMissing(const std::string& key) const;
+  /// Throws ConfigError "FILE:LINE:COL: key.path: message" at this node.
+  [[noreturn]] void Throw(const std::string& message) const;
 
  private:
   std::shared_ptr<CursorImpl> impl_;

@@ -54,11 +54,19 @@ void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os) {
   }
 }
 
+std::uint64_t ParseSeed(const std::string& text) {
+  // digits only, within the range experiment files take too
+  const bool digits = !text.empty() && text.size() <= 10 && text.find_first_not_of("0123456789") == std::string::npos;
+  if (!digits || std::stoull(text) > static_cast<unsigned long long>(scenarios::kMaxSeed))
+    throw CLI::ValidationError("--seed", "expected an integer in [0, " + std::to_string(scenarios::kMaxSeed) + "], got \"" + text + "\"");
+  return std::stoull(text);
+}
+
 void AddRunCommand(CLI::App& app) {
   struct Options {
     std::string scenario;
     std::string paradigm;
-    std::uint64_t seed = 1;
+    std::string seed = "1";
     std::string out;
     std::vector<std::string> sets;
     double duration_s = 0.0;
@@ -73,7 +81,9 @@ void AddRunCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Run one episode of a scenario and write DIR/metrics.json");
   cmd->add_option("scenario", opt->scenario, "Scenario file (scenarios/*.yaml), or a run's DIR/config.yaml to fly that run again")->required();
   cmd->add_option("--paradigm", opt->paradigm, "asaa, rotating_velocity, yaw_planned or yaw_velocity (default: the file's)");
-  cmd->add_option("--seed", opt->seed, "Seed: the crowd, the sensors' noise and the goals")->default_val(1);
+  cmd->add_option("--seed", opt->seed,
+                  "Seed: the crowd, the sensors' noise and the goals; an integer in [0, 2147483647]")
+      ->default_val("1");
   cmd->add_option("--out", opt->out, "Output folder (metrics.json)");
   cmd->add_option("--set", opt->sets, "Override a parameter: key.path=value (repeatable)");
   cmd->add_option("--duration", opt->duration_s, "Stop after this much sim time (s); 0: the task's end")
@@ -92,7 +102,7 @@ void AddRunCommand(CLI::App& app) {
     if (!opt->paradigm.empty()) scenarios::SetParadigm(&sc, opt->paradigm);
     scenarios::EpisodeOptions eo;
     eo.paradigm = opt->paradigm;
-    eo.seed = opt->seed;
+    eo.seed = ParseSeed(opt->seed);
     eo.duration_s = opt->duration_s;
     std::string trace = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,yaw_rad,head_rad,goal_x_m,goal_y_m,has_path,collision,crash,rejected_static,rejected_dynamic,rejected_outside,rejected_infeasible,rejected_altitude,rejected_unseen,map_clearance_m,clearance_static_m,clearance_pedestrian_m\n";
     if (!opt->trace.empty()) {

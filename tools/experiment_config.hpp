@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "core/serialize.hpp"
+#include "scenarios/episode.hpp"
 #include "sim/yaml_config.hpp"
 
 namespace asaa::tools {
@@ -37,7 +38,7 @@ struct SeedRange {
   int count = 1;   // number of consecutive seeds (-)
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("first", &first, Check().In(0, 2147483647).Required());
+    a->Visit("first", &first, Check().In(0, scenarios::kMaxSeed).Required());
     a->Visit("count", &count, Check().In(1, 100000).Required());
   }
 };
@@ -51,7 +52,7 @@ struct ExperimentScenario {
   void Serialize(Archive* a) {
     a->Visit("file", &file, Check().Required());
     a->Visit("name", &name);
-    a->Visit("seeds", &seeds, Check().In(0, 2147483647).Required());
+    a->Visit("seeds", &seeds, Check().In(0, scenarios::kMaxSeed).Required());
     a->Visit("sets", &sets);
   }
 };
@@ -162,11 +163,12 @@ inline void LoadArchive::Read<tools::SeedList>(const detail::Cursor& c, tools::S
     }
     throw ConfigError(msg);
   }
+  if (r.first > scenarios::kMaxSeed - (r.count - 1))
+    c.Throw("expected seeds in [0, " + std::to_string(scenarios::kMaxSeed) + "], got {first: " + std::to_string(r.first) +
+            ", count: " + std::to_string(r.count) + "} (last seed " +
+            std::to_string(static_cast<long long>(r.first) + r.count - 1) + ")");
   field->values.clear();
-  for (int i = 0; i < r.count; ++i) {
-    if (r.first > 2147483647 - i) break;
-    field->values.push_back(r.first + i);
-  }
+  for (int i = 0; i < r.count; ++i) field->values.push_back(r.first + i);
 }
 
 // SeedList dumps as the expanded list.

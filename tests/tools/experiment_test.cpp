@@ -124,6 +124,12 @@ TEST(Experiment, ErrorsNameFileLineAndColumn) {
                               "\\{first, count\\}.*"));
   e = LoadError("range.yaml", "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: {first: 1}\n");
   EXPECT_THAT(e, HasSubstr("range.yaml:4:12: scenarios[0].seeds.count: missing required key"));
+  e = LoadError("wrap.yaml",
+                "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: {first: 2147483647, count: 5}\n");
+  EXPECT_THAT(e, HasSubstr("wrap.yaml:4:12: scenarios[0].seeds: expected seeds in [0, 2147483647], got "
+                           "{first: 2147483647, count: 5} (last seed 2147483651)"));
+  e = LoadError("neg.yaml", "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: [-1]\n");
+  EXPECT_THAT(e, HasSubstr("neg.yaml:4:13: scenarios[0].seeds[0]: expected an integer in [0, 2147483647]"));
   e = LoadError("dup.yaml", "name: x\nscenarios:\n  - file: scenarios/street.yaml\n    seeds: [1, 2, 1]\n");
   EXPECT_THAT(e, HasSubstr("dup.yaml:4:12: scenarios[0].seeds: seed 1 listed twice"));
   e = LoadError("empty.yaml", "name: x\nscenarios: []\n");

@@ -16,3 +16,11 @@ add_test(NAME ci_regress
 set_tests_properties(ci_regress PROPERTIES TIMEOUT 900 LABELS regress)
 # `config dump` of every shipped file loads back to identical structs
 asaa_test(shipped_configs_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/shipped_configs_test.cpp LIBS asaa_tools)
+# seeds outside [0, 2^31 - 1] are refused before anything runs, never wrapped
+foreach(seed -1 18446744073709551616 2147483648 1e3)
+  add_test(NAME cli_run_seed_${seed}
+    COMMAND $<TARGET_FILE:asaa> run scenarios/street.yaml --seed ${seed} --duration 0.01 --quiet
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_run_seed_${seed} PROPERTIES PASS_REGULAR_EXPRESSION
+    "--seed: expected an integer in \\[0, 2147483647\\], got \"${seed}\"")
+endforeach()
