@@ -100,6 +100,9 @@ void AddRunCommand(CLI::App& app) {
   cmd->callback([opt] {
     scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
     if (!opt->paradigm.empty()) scenarios::SetParadigm(&sc, opt->paradigm);
+    // every output place proven writable before the episode flies
+    if (!opt->out.empty()) ProveWritable((std::filesystem::path(opt->out) / "metrics.json").string(), "--out");
+    if (!opt->trace.empty()) ProveWritable(opt->trace, "--trace");
     scenarios::EpisodeOptions eo;
     eo.paradigm = opt->paradigm;
     eo.seed = ParseSeed(opt->seed);
@@ -150,9 +153,20 @@ void AddRunCommand(CLI::App& app) {
       rec->Finish();
       for (const std::string& w : rec->Warnings()) m.Warn(w);
     }
-    if (!opt->trace.empty()) sim::WriteFileAtomic(opt->trace, trace);
-    if (!opt->out.empty()) WriteRunOutput(opt->out, sc, m);
+    // a failure to write one output keeps the others
+    std::string errors;
+    try {
+      if (!opt->out.empty()) WriteRunOutput(opt->out, sc, m);
+    } catch (const std::exception& e) {
+      errors += std::string(errors.empty() ? "" : "; ") + "--out: " + e.what();
+    }
+    try {
+      if (!opt->trace.empty()) sim::WriteFileAtomic(opt->trace, trace);
+    } catch (const std::exception& e) {
+      errors += std::string(errors.empty() ? "" : "; ") + "--trace: " + e.what();
+    }
     if (!opt->quiet) PrintRunSummary(m, std::cout);
+    if (!errors.empty()) throw std::runtime_error(errors);
   });
 }
 

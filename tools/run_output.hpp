@@ -13,6 +13,11 @@ namespace asaa::tools {
 void WriteRunOutput(const std::string& dir, const scenarios::LoadedScenario& sc,
                     const sim::RunMetrics& m);
 
+/// Creates the folders up to `file` and proves that a file can be written
+/// there (a probe written and removed), before any work starts. Throws
+/// std::runtime_error naming `option` and the reason.
+void ProveWritable(const std::string& file, const std::string& option);
+
 /// The one-screen summary of a run.
 void PrintRunSummary(const sim::RunMetrics& m, std::ostream& os);
 

@@ -24,3 +24,13 @@ foreach(seed -1 18446744073709551616 2147483648 1e3)
   set_tests_properties(cli_run_seed_${seed} PROPERTIES PASS_REGULAR_EXPRESSION
     "--seed: expected an integer in \\[0, 2147483647\\], got \"${seed}\"")
 endforeach()
+# output places are proven writable before the episode: a trace inside a new
+# --out folder works, an --out under a file is refused at once
+add_test(NAME cli_run_trace_in_new_out
+  COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf '${PROJECT_BINARY_DIR}/cli_run_new' && '$<TARGET_FILE:asaa>' run scenarios/street.yaml --duration 0.1 --quiet --out '${PROJECT_BINARY_DIR}/cli_run_new' --trace '${PROJECT_BINARY_DIR}/cli_run_new/trace.csv' && test -s '${PROJECT_BINARY_DIR}/cli_run_new/trace.csv' && test -s '${PROJECT_BINARY_DIR}/cli_run_new/metrics.json'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME cli_run_out_under_a_file
+  COMMAND $<TARGET_FILE:asaa> run scenarios/street.yaml --duration 0.1 --quiet --out ${PROJECT_BINARY_DIR}/CMakeCache.txt/sub
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_run_out_under_a_file PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: --out: cannot create the folder [^\n]*CMakeCache\\.txt/sub \\(Not a directory\\)")
