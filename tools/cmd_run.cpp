@@ -87,7 +87,17 @@ void AddRunCommand(CLI::App& app) {
   cmd->add_option("--out", opt->out, "Output folder (metrics.json)");
   cmd->add_option("--set", opt->sets, "Override a parameter: key.path=value (repeatable)");
   cmd->add_option("--duration", opt->duration_s, "Stop after this much sim time (s); 0: the task's end")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            double v = 0.0;
+            try {
+              v = std::stod(text);
+            } catch (const std::exception&) {
+              v = std::nan("");
+            }
+            return std::isfinite(v) && v >= 0.0 ? std::string() : "expected a finite number >= 0, got \"" + text + "\"";
+          },
+          "NONNEGATIVE"));
   cmd->add_option("--trace", opt->trace, "Write a CSV of the flight (10 Hz: time, position, velocity, yaw, head, goal, path flag, rejections, map and true clearances) to this file");
   cmd->add_flag("--quiet", opt->quiet, "Print nothing but errors");
   cmd->add_flag("--video", opt->video, "Write DIR/video.mp4 (H.264, 30 frames per second of sim time)");

@@ -34,3 +34,8 @@ add_test(NAME cli_run_out_under_a_file
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_out_under_a_file PROPERTIES PASS_REGULAR_EXPRESSION
   "error: --out: cannot create the folder [^\n]*CMakeCache\\.txt/sub \\(Not a directory\\)")
+add_test(NAME cli_run_duration_nan
+  COMMAND $<TARGET_FILE:asaa> run scenarios/street.yaml --duration nan --quiet
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_run_duration_nan PROPERTIES PASS_REGULAR_EXPRESSION
+  "--duration: expected a finite number >= 0, got \"nan\"")
