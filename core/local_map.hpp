@@ -84,6 +84,10 @@ struct MapParams {
     a->Visit("clear_box_max_age_s", &clear_box_max_age_s, Check().NonNegative());
     a->Visit("pixel_stride", &pixel_stride, Check().In(1, 16));
     a->Visit("ray_merge_range_m", &ray_merge_range_m, Check().NonNegative());
+    a->Order("min_range_m", min_range_m, "max_range_m", max_range_m);
+    a->Order("log_odds_min", log_odds_min, "free_threshold", free_threshold);
+    a->Order("free_threshold", free_threshold, "occupied_threshold", occupied_threshold, true);
+    a->Order("occupied_threshold", occupied_threshold, "log_odds_max", log_odds_max);
   }
 };
 

@@ -86,9 +86,11 @@ struct PlannerParams {
     a->Visit("goal_tolerance_m", &goal_tolerance_m, Check().NonNegative());
     a->Visit("z_min_m", &z_min_m, Check());
     a->Visit("z_max_m", &z_max_m, Check());
+    a->Order("z_min_m", z_min_m, "z_max_m", z_max_m);
     a->Visit("check_feasibility", &check_feasibility, Check());
     a->Visit("f_min_mps2", &f_min_mps2, Check().NonNegative());
     a->Visit("f_max_mps2", &f_max_mps2, Check().Positive());
+    a->Order("f_min_mps2", f_min_mps2, "f_max_mps2", f_max_mps2);
     a->Visit("w_max_rad_s", &w_max_rad_s, Check().Positive());
     a->Visit("feasibility_min_dt_s", &feasibility_min_dt_s, Check().Positive());
   }

@@ -27,6 +27,7 @@ struct ServoParams {
     a->Visit("rate_max_rad_s", &rate_max_rad_s, Check().Positive());
     a->Visit("angle_min_rad", &angle_min_rad, Check().In(-10.0, 10.0));
     a->Visit("angle_max_rad", &angle_max_rad, Check().In(-10.0, 10.0));
+    a->Order("angle_min_rad", angle_min_rad, "angle_max_rad", angle_max_rad);
     a->Visit("encoder_resolution_deg", &encoder_resolution_deg, Check().NonNegative());
     a->Visit("integrator_limit_rad_s", &integrator_limit_rad_s, Check().NonNegative());
   }

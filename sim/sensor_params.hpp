@@ -30,6 +30,7 @@ struct CameraParams {
     a->Visit("fov_deg", &fov_deg, Check().In(10.0, 170.0));
     a->Visit("near_m", &near_m, Check().In(0.001, 10.0));
     a->Visit("far_m", &far_m, Check().In(1.0, 10000.0));
+    a->Order("near_m", near_m, "far_m", far_m);
     a->Visit("render_threads", &render_threads, Check().In(0, 64));
   }
 };
@@ -76,6 +77,7 @@ struct StereoParams {
     a->Visit("blur_dropout_max", &blur_dropout_max, Check().In(0.0, 1.0));
     a->Visit("sgbm_block_size", &sgbm_block_size, Check().In(1, 21));
     a->Visit("sgbm_num_disparities", &sgbm_num_disparities, Check().In(0, 512));
+    a->Order("min_depth_m", min_depth_m, "max_depth_m", max_depth_m);
   }
 };
 

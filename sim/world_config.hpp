@@ -46,6 +46,7 @@ struct RegionConfig {
   void Serialize(Archive* a) {
     a->Visit("min", &min, Check().In(-1e4, 1e4).Required());
     a->Visit("max", &max, Check().In(-1e4, 1e4).Required());
+    a->Order("min", min, "max", max, true);
   }
 };
 
@@ -68,6 +69,7 @@ struct PedestrianGroupConfig {
     a->Visit("count", &count, Check().In(0, 1000).Required());
     a->Visit("speed_min_mps", &speed_min_mps, Check().In(0.0, 5.0));
     a->Visit("speed_max_mps", &speed_max_mps, Check().In(0.0, 5.0));
+    a->Order("speed_min_mps", speed_min_mps, "speed_max_mps", speed_max_mps, true);
     a->Visit("radius_m", &radius_m, Check().In(0.05, 2.0));
     a->Visit("height_m", &height_m, Check().In(0.2, 3.0));
     a->Visit("spawn", &spawn, Check().Required());

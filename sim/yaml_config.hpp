@@ -140,7 +140,10 @@ std::string FormatDouble(double v);
 struct SerializeProbe {
   template <class T>
   void Visit(const std::string&, T*, const Check& = Check()) {}
+  template <class T>
+  void Order(const std::string&, const T&, const std::string&, const T&, bool = false) {}
 };
+
 template <class T, class = void>
 struct HasSerialize : std::false_type {};
 template <class T>
@@ -163,6 +166,29 @@ struct IsFixedVector : std::false_type {};
 template <int N>
 struct IsFixedVector<Eigen::Matrix<double, N, 1>> : std::true_type {};
 
+/// lo before hi: lo < hi (or <=), per component for vectors.
+template <class T>
+bool InOrder(const T& lo, const T& hi, bool allow_equal) {
+  if constexpr (IsFixedVector<T>::value) {
+    for (int i = 0; i < T::RowsAtCompileTime; ++i)
+      if (!InOrder(lo[i], hi[i], allow_equal)) return false;
+    return true;
+  } else {
+    return allow_equal ? lo <= hi : lo < hi;
+  }
+}
+
+/// A value as messages show it.
+template <class T>
+std::string ValueText(const T& v) {
+  if constexpr (IsFixedVector<T>::value) {
+    std::string out = "[";
+    for (int i = 0; i < T::RowsAtCompileTime; ++i) out += (i ? ", " : "") + FormatDouble(v[i]);
+    return out + "]";
+  } else {
+    return FormatDouble(static_cast<double>(v));
+  }
+}
 /// Plural noun for a list of T in messages ("numbers", "lists of 3 numbers").
 template <class T>
 std::string Plural() {
@@ -195,6 +221,8 @@ class KeyCollector {
   void Visit(const std::string& name, T* /*field*/, const Check& /*check*/ = Check()) {
     keys.push_back(name);
   }
+  template <class T>
+  void Order(const std::string&, const T&, const std::string&, const T&, bool = false) {}
   std::vector<std::string> keys;
 };
 
@@ -219,6 +247,21 @@ class LoadArchive {
       return;  // absent: keep the default
     }
     Read(child, field, check);
+  }
+
+  /// A cross-field check, declared once in Serialize after both fields:
+  /// lo_key's value below hi_key's (or equal when allow_equal; per component
+  /// for vectors). Throws at hi_key (or lo_key, or the map) naming both.
+  template <class T>
+  void Order(const std::string& lo_key, const T& lo, const std::string& hi_key, const T& hi,
+             bool allow_equal = false) {
+    if (detail::InOrder(lo, hi, allow_equal)) return;
+    const std::string rule = std::string(allow_equal ? "at least " : "above ") + lo_key + " (" +
+                             detail::ValueText(lo) + ")";
+    detail::Cursor at;
+    if (map_.Child(hi_key, &at)) at.Throw("expected " + rule + ", got " + detail::ValueText(hi));
+    if (!map_.Child(lo_key, &at)) map_.Throw(hi_key + ": expected " + rule + ", got " + detail::ValueText(hi));
+    at.Throw(std::string("expected ") + (allow_equal ? "at most " : "below ") + hi_key + " (" + detail::ValueText(hi) + "), got " + detail::ValueText(lo));
   }
 
   /// Reads any supported type from a cursor.
@@ -286,6 +329,8 @@ class DumpArchive {
     e_->Key(name);
     Write(*field);
   }
+  template <class T>
+  void Order(const std::string&, const T&, const std::string&, const T&, bool = false) {}
 
   template <class T>
   void Write(const T& v) {

@@ -44,3 +44,23 @@ add_test(NAME cli_run_world_not_found
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_run_world_not_found PROPERTIES PASS_REGULAR_EXPRESSION
   "street\\.yaml:4:8: world: cannot open file \"worlds/street\\.yaml\" \\(a relative path is taken from the working directory, [^\n]*\\).*exit=2")
+# cross-field checks, declared once per pair (Archive::Order): at the key, with file:line:col
+add_test(NAME cli_config_check_inverted_box
+  COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/inverted_world.yaml --kind world)
+set_tests_properties(cli_config_check_inverted_box PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: [^\n]*inverted_world\\.yaml:9:36: pedestrian_groups\\[0\\]\\.spawn\\.max: expected at least min \\(\\[-5\\.0, 2\\.0\\]\\), got \\[-4\\.0, -2\\.0\\]")
+add_test(NAME cli_config_check_near_far
+  COMMAND $<TARGET_FILE:asaa> config check scenarios/street.yaml --set camera.near_m=5 --set camera.far_m=2
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_config_check_near_far PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: --set camera.far_m=2: camera.far_m: expected above near_m \\(5.0\\), got 2.0")
+add_test(NAME cli_config_check_servo_limits
+  COMMAND $<TARGET_FILE:asaa> config check scenarios/street.yaml --set servo.angle_min_rad=4
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_config_check_servo_limits PROPERTIES PASS_REGULAR_EXPRESSION
+  "servo.angle_min_rad: expected below angle_max_rad \\(3.92[0-9]*\\), got 4.0")
+add_test(NAME cli_config_check_depth_range
+  COMMAND $<TARGET_FILE:asaa> config check scenarios/street.yaml --set stereo.min_depth_m=20
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_config_check_depth_range PROPERTIES PASS_REGULAR_EXPRESSION
+  "stereo.min_depth_m: expected below max_depth_m \\(10.0\\), got 20.0")
