@@ -48,11 +48,49 @@ constexpr double kResetClearanceM = 0.6;
 // between the scenario and the world in a resolved configuration
 const std::string kWorldSeparator = "\n---\n";
 
+// the resolved configuration: the scenario, a "---" line, the world
+std::string ResolvedYaml(const ScenarioConfig& config, const sim::WorldConfig& world) {
+  return config::DumpYaml(config) + kWorldSeparator.substr(1) + config::DumpYaml(world);
+}
+
 struct SafeState {
   double t_s;
   Eigen::Vector3d p_W;
   double yaw_rad;
 };
+
+// where a crash reset puts the robot: the newest safe state recorded before
+// t_latest_s that is clear of the pedestrians where they are now (else the
+// clearest one, stepped away from its nearest person: a reset inside a body
+// would be thrown out by the contact spring)
+SafeState ResetState(const std::deque<SafeState>& safe, double t_latest_s,
+                     const std::vector<sim::PedestrianState>& peds) {
+  SafeState best = safe.front();
+  double best_clear = -1.0;
+  const sim::PedestrianState* best_nearest = nullptr;
+  for (auto it = safe.rbegin(); it != safe.rend(); ++it) {
+    if (it->t_s > t_latest_s && it != safe.rend() - 1) continue;
+    double clear = std::numeric_limits<double>::infinity();
+    const sim::PedestrianState* nearest = nullptr;
+    for (const sim::PedestrianState& p : peds) {
+      const double d = (p.p_W - it->p_W.head<2>()).norm();
+      clear = std::min(clear, d - p.radius_m);
+      if (nearest == nullptr || d < (nearest->p_W - it->p_W.head<2>()).norm()) nearest = &p;
+    }
+    if (clear > best_clear) {
+      best_clear = clear;
+      best = *it;
+      best_nearest = nearest;
+    }
+    if (clear > kResetClearanceM) break;
+  }
+  if (best_clear < kResetClearanceM && best_nearest != nullptr) {
+    Eigen::Vector2d away = best.p_W.head<2>() - best_nearest->p_W;
+    away = away.norm() > 1e-6 ? away.normalized() : Eigen::Vector2d::UnitX();
+    best.p_W.head<2>() += (kResetClearanceM - best_clear) * away;
+  }
+  return best;
+}
 
 }  // namespace
 
@@ -109,7 +147,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
     out.config = config::LoadYamlString<ScenarioConfig>(head, path, scenario_sets);
     out.config.ApplyRates();
     out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets);
-    out.resolved_yaml = config::DumpYaml(out.config) + kWorldSeparator.substr(1) + config::DumpYaml(out.world);
+    out.resolved_yaml = ResolvedYaml(out.config, out.world);
     return out;
   }
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
@@ -119,15 +157,14 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
                               "\" (a relative path is taken from the working directory, " +
                               std::filesystem::current_path().string() + ")");
   out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets);
-  out.resolved_yaml = config::DumpYaml(out.config) + kWorldSeparator.substr(1) + config::DumpYaml(out.world);
+  out.resolved_yaml = ResolvedYaml(out.config, out.world);
   return out;
 }
 
 void SetParadigm(LoadedScenario* scenario, const std::string& paradigm) {
   core::ParseParadigm(paradigm);  // throws on a bad name, listing the valid ones
   scenario->config.robot.paradigm = paradigm;
-  scenario->resolved_yaml =
-      config::DumpYaml(scenario->config) + kWorldSeparator.substr(1) + config::DumpYaml(scenario->world);
+  scenario->resolved_yaml = ResolvedYaml(scenario->config, scenario->world);
 }
 
 Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig& world,
@@ -232,35 +269,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
     ts.collision_now = meter.CollisionNow();
     ts.crash_now = meter.CrashNow();
     if (ts.crash_now) {
-      // back to the newest safe state that is old enough and clear of the
-      // pedestrians where they are now (else the clearest); the run goes on
-      SafeState s = safe.front();
-      double best = -1.0;
-      for (auto it = safe.rbegin(); it != safe.rend(); ++it) {
-        if (it->t_s > t - task.safe_state_age_s && it != safe.rend() - 1) continue;
-        double clear = std::numeric_limits<double>::infinity();
-        for (const sim::PedestrianState& p : loop.world().Pedestrians())
-          clear = std::min(clear, (p.p_W - it->p_W.head<2>()).norm() - p.radius_m);
-        if (clear > best) {
-          best = clear;
-          s = *it;
-        }
-        if (clear > kResetClearanceM) break;
-      }
-      // none clear: step away from the nearest person (a reset inside a body
-      // would be thrown out by the contact spring)
-      if (best < kResetClearanceM) {
-        const sim::PedestrianState* nearest = nullptr;
-        for (const sim::PedestrianState& p : loop.world().Pedestrians()) {
-          if (nearest == nullptr || (p.p_W - s.p_W.head<2>()).norm() < (nearest->p_W - s.p_W.head<2>()).norm())
-            nearest = &p;
-        }
-        if (nearest != nullptr) {
-          Eigen::Vector2d away = s.p_W.head<2>() - nearest->p_W;
-          away = away.norm() > 1e-6 ? away.normalized() : Eigen::Vector2d::UnitX();
-          s.p_W.head<2>() += (kResetClearanceM - best) * away;
-        }
-      }
+      const SafeState s = ResetState(safe, t - task.safe_state_age_s, loop.world().Pedestrians());
       loop.ResetRobot(s.p_W, s.yaw_rad);
       p_prev = s.p_W;
     }

@@ -74,10 +74,12 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
   collision_now_ = crash_now_ = false;
   const double t = loop.Time();
   const std::int64_t k = loop.StepIndex();
-  const int every = std::max(1, static_cast<int>(std::lround(0.05 / loop.setup().physics.dt_s)));
-  snapshot_every_ = every;
-  occupancy_every_ = 2 * every;
-  quality_every_ = 20 * every;  // 1 Hz
+  if (snapshot_every_ == 0) {
+    // the periods in physics steps: snapshots 20 Hz, occupancy 10 Hz, map quality 1 Hz
+    snapshot_every_ = StepsPerPeriod(20.0, loop.setup().physics.dt_s);
+    occupancy_every_ = StepsPerPeriod(10.0, loop.setup().physics.dt_s);
+    quality_every_ = StepsPerPeriod(1.0, loop.setup().physics.dt_s);
+  }
   // the planner's flag at every change, so "had a path at first contact" is exact
   const bool has_path = loop.robot().debug().has_path;
   if (path_changes_.empty() || path_changes_.back().second != has_path) path_changes_.emplace_back(t, has_path);

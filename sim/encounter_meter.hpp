@@ -66,7 +66,7 @@ class EncounterMeter {
   const WorldConfig& world_;
   double hfov_rad_ = 0.0;
   double fov_range_m_ = 0.0;
-  int snapshot_every_ = 50, occupancy_every_ = 100, quality_every_ = 1000;
+  int snapshot_every_ = 0, occupancy_every_ = 0, quality_every_ = 0;  // physics steps, set at the first step
   std::deque<Snapshot> history_;          // the last 1.5 s
   std::deque<OccupancyAt> occupancy_;     // the last 0.8 s at 10 Hz
   std::vector<std::pair<double, bool>> path_changes_;  // (time, has_path) at each change
