@@ -21,10 +21,14 @@
 
 namespace asaa {
 
+/// Every number of a configuration lies in [-kMaxMagnitude, kMaxMagnitude]
+/// unless its Check states a bound of its own: 1000 km, 11 days, any gain.
+inline constexpr double kMaxMagnitude = 1e6;
+
 /// Constraint on one field: numeric bounds, allowed strings, required.
 struct Check {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
+  double lo = -kMaxMagnitude;
+  double hi = kMaxMagnitude;
   bool lo_open = false;  // true: lo itself is not allowed
   bool hi_open = false;  // true: hi itself is not allowed
   bool required = false;  // key must be present in the file
@@ -47,14 +51,10 @@ struct Check {
     if (hi_open ? !(v < hi) : !(v <= hi)) return false;
     return true;
   }
-  [[nodiscard]] bool Bounded() const {
-    return lo != -std::numeric_limits<double>::infinity() ||
-           hi != std::numeric_limits<double>::infinity();
-  }
   /// Human text for the bounds, e.g. "a number in (0, 5]".
   [[nodiscard]] std::string Describe(const std::string& what) const {
-    if (!Bounded()) return what;
     auto num = [](double v) {
+      if (v == kMaxMagnitude || v == -kMaxMagnitude) return std::string(v < 0 ? "-1e6" : "1e6");
       std::string s = std::to_string(v);
       // trim trailing zeros of std::to_string
       if (s.find('.') != std::string::npos) {

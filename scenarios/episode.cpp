@@ -124,7 +124,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   std::vector<std::string> scenario_sets, world_sets;
   for (const std::string& s : sets) {
     if (s.rfind("world.", 0) == 0) {
-      world_sets.push_back(s.substr(6));
+      world_sets.push_back(s);
     } else {
       scenario_sets.push_back(s);
     }
@@ -132,11 +132,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   LoadedScenario out;
   out.path = path;
   // a run's config.yaml holds the scenario, a "---" line and the world it flew
-  std::string text;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (in) text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  const std::string text = config::ReadConfigFile(path);
   const size_t sep = text.rfind(kWorldSeparator + "name:");
   if (sep != std::string::npos) {
     const std::string head = text.substr(0, sep + 1);
@@ -146,7 +142,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
         text.substr(sep + kWorldSeparator.size());
     out.config = config::LoadYamlString<ScenarioConfig>(head, path, scenario_sets);
     out.config.ApplyRates();
-    out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets);
+    out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets, "world.");
     out.resolved_yaml = ResolvedYaml(out.config, out.world);
     return out;
   }
@@ -156,7 +152,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
     throw config::ConfigError(WorldKeyPrefix(path) + "world: cannot open file \"" + out.config.world +
                               "\" (a relative path is taken from the working directory, " +
                               std::filesystem::current_path().string() + ")");
-  out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets);
+  out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets, "world.");
   out.resolved_yaml = ResolvedYaml(out.config, out.world);
   return out;
 }

@@ -16,7 +16,8 @@ namespace asaa::sim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kNoClearance = 1e3;
+// no object to measure against: no value (JSON null, an empty CSV cell)
+constexpr double kNoClearance = std::numeric_limits<double>::infinity();
 
 btVector3 Bt(const Eigen::Vector3d& v) {
   return btVector3(static_cast<btScalar>(v.x()), static_cast<btScalar>(v.y()),

@@ -32,11 +32,9 @@ std::string Quote(const std::string& s) {
   return out + "\"";
 }
 
-// JSON has no inf/nan: write them as strings so the file stays valid
-std::string JsonNumber(double v) {
-  if (!std::isfinite(v)) return Quote(FormatDouble(v));
-  return FormatDouble(v);
-}
+// "no value" (not finite) is null in JSON and an empty cell in CSV
+std::string JsonNumber(double v) { return std::isfinite(v) ? FormatDouble(v) : "null"; }
+std::string CsvNumber(double v) { return std::isfinite(v) ? FormatDouble(v) : ""; }
 
 struct Field {
   std::string name;
@@ -49,7 +47,7 @@ int Cause(const RunMetrics& m, const std::string& cause) { return m.CollisionsBy
 
 std::vector<Field> Fields(const RunMetrics& m) {
   auto num = [](const std::string& n, double v, bool wall = false) {
-    return Field{n, JsonNumber(v), FormatDouble(v), wall};
+    return Field{n, JsonNumber(v), CsvNumber(v), wall};
   };
   auto integer = [](const std::string& n, long long v) {
     return Field{n, std::to_string(v), std::to_string(v), false};
@@ -127,6 +125,13 @@ std::string Json(const RunMetrics& m, bool wall_clock) {
 
 }  // namespace
 
+std::string CsvFixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "";
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
+  return buf;
+}
+
 std::string FormatDouble(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
@@ -153,11 +158,7 @@ std::string CollisionsCsv(const std::vector<CollisionRecord>& records) {
   for (int r = 1; r < 7; ++r) out += std::string(",rejected_") + kReasons[r];
   out += "\n";
   auto b = [](bool v) { return std::string(v ? "1" : "0"); };
-  auto f = [](double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof(buf), "%.3f", v);
-    return std::string(buf);
-  };
+  auto f = [](double v) { return CsvFixed(v, 3); };
   for (const CollisionRecord& c : records) {
     out += f(c.t_s) + "," + c.kind + "," + c.object + "," + c.cause + "," + b(c.counted) + "," +
            b(c.crash) + "," + std::to_string(c.contact_episodes) + "," + f(c.relative_speed_mps) +

@@ -105,6 +105,9 @@ std::map<std::string, std::string> ParseFlatJson(const std::string& text);
 
 /// Shortest decimal text that reads back to the same double ("inf", "nan" as strings).
 std::string FormatDouble(double v);
+/// A CSV cell with `decimals` places; empty for "no value" (not finite, e.g.
+/// the clearance to pedestrians in a world without any). JSON writes null.
+std::string CsvFixed(double v, int decimals);
 
 /// Writes `content` to `path` through a temporary file and a rename, so a
 /// killed process never leaves a half-written file.

@@ -2,6 +2,7 @@
 // The schema of a world file (worlds/*.yaml): static geometry, pedestrian
 // groups, lighting. Loaded through the project's strict YAML archive.
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,12 @@
 #include "core/serialize.hpp"
 
 namespace asaa::sim {
+
+/// Bounds of scale (documented in README, "Configuration"): no primitive
+/// larger than 1 km, at most 1000 pedestrians alive at once in a world
+/// (the social-force step is quadratic in them: 1000 run at about 0.2x real time).
+inline constexpr double kMaxObjectSize_m = 1000.0;
+inline constexpr int kMaxPedestrians = 1000;
 
 /// One static primitive. Boxes and cylinders stand on their centre `position`.
 struct ObjectConfig {
@@ -29,9 +36,9 @@ struct ObjectConfig {
     a->Visit("name", &name);
     a->Visit("position", &position, Check().In(-1e4, 1e4).Required());
     a->Visit("yaw_deg", &yaw_deg, Check().In(-360.0, 360.0));
-    a->Visit("size", &size, Check().Positive());
-    a->Visit("radius", &radius, Check().Positive());
-    a->Visit("height", &height, Check().Positive());
+    a->Visit("size", &size, Check().Positive().AtMost(kMaxObjectSize_m));
+    a->Visit("radius", &radius, Check().Positive().AtMost(kMaxObjectSize_m));
+    a->Visit("height", &height, Check().Positive().AtMost(kMaxObjectSize_m));
     a->Visit("color", &color, Check().In(0.0, 1.0));
     a->Visit("texture", &texture, Check().In(0, 15));
   }
@@ -66,7 +73,7 @@ struct PedestrianGroupConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("name", &name);
-    a->Visit("count", &count, Check().In(0, 1000).Required());
+    a->Visit("count", &count, Check().In(0, kMaxPedestrians).Required());
     a->Visit("speed_min_mps", &speed_min_mps, Check().In(0.0, 5.0));
     a->Visit("speed_max_mps", &speed_max_mps, Check().In(0.0, 5.0));
     a->Order("speed_min_mps", speed_min_mps, "speed_max_mps", speed_max_mps, true);
@@ -100,6 +107,15 @@ struct WorldConfig {
     a->Visit("objects", &objects);
     a->Visit("pedestrian_groups", &pedestrian_groups);
     a->Visit("density_scale", &density_scale, Check().In(0.0, 10.0));
+    a->Limit("pedestrian_groups", TotalPedestrians(), kMaxPedestrians,
+             "pedestrians in all groups (each count x density_scale)");
+  }
+
+  /// Pedestrians alive at once, as the simulation rounds each group's count.
+  [[nodiscard]] double TotalPedestrians() const {
+    double n = 0.0;
+    for (const PedestrianGroupConfig& g : pedestrian_groups) n += std::round(g.count * density_scale);
+    return n;
   }
 };
 

@@ -202,20 +202,37 @@ std::string KindName(const YAML::Node& n) {
   return "null";
 }
 
-std::string ReadText(const std::string& path, bool* ok) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    *ok = false;
-    return {};
+/// The file's text, or ConfigError: cannot open, larger than
+/// kMaxConfigBytes (checked before reading), or not text (a NUL byte).
+std::string ReadText(const std::string& path, const std::string& cannot_open) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw ConfigError(cannot_open);
+  const std::streamoff size = in.tellg();
+  if (size > static_cast<std::streamoff>(kMaxConfigBytes)) {
+    throw ConfigError(path + ": too large for a configuration file (" + std::to_string(size) +
+                      " bytes; the limit is " + std::to_string(kMaxConfigBytes) + ")");
   }
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  *ok = static_cast<bool>(in) || in.eof();
-  return ss.str();
+  std::string text(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)), '\0');
+  in.seekg(0);
+  if (size > 0 && !in.read(text.data(), size)) throw ConfigError(cannot_open);
+  return text;
+}
+
+/// Throws `name:L:C: ...` at the first NUL byte: yaml-cpp would take the
+/// text for UTF-16/32 and report garbled characters.
+void ExpectText(const std::string& text, const std::string& name) {
+  const std::size_t nul = text.find('\0');
+  if (nul == std::string::npos) return;
+  const std::size_t line_start = text.rfind('\n', nul);
+  const std::size_t col = nul - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
+  const auto line = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n') + 1;
+  throw ConfigError(name + ":" + std::to_string(line) + ":" + std::to_string(col) +
+                    ": not a text file (a NUL byte); expected UTF-8 YAML");
 }
 
 /// Parses one YAML document; throws ConfigError with `name:L:C: malformed YAML`.
 YAML::Node ParseDocument(const std::string& text, const std::string& name) {
+  ExpectText(text, name);
   std::vector<YAML::Node> docs;
   try {
     docs = YAML::LoadAll(text);
@@ -484,12 +501,11 @@ std::string FormatDouble(double v) {
 
 using detail::Origin;
 
-YamlTree YamlTree::FromFile(const std::string& path) {
-  bool ok = false;
-  const std::string text = detail::ReadText(path, &ok);
-  if (!ok) throw ConfigError(path + ": cannot open file");
-  return FromString(text, path);
+std::string ReadConfigFile(const std::string& path) {
+  return detail::ReadText(path, path + ": cannot open file");
 }
+
+YamlTree YamlTree::FromFile(const std::string& path) { return FromString(ReadConfigFile(path), path); }
 
 YamlTree YamlTree::FromString(const std::string& text, const std::string& source_name) {
   YamlTree t;
@@ -501,10 +517,19 @@ YamlTree YamlTree::FromString(const std::string& text, const std::string& source
 
 const std::string& YamlTree::source_name() const { return impl_->origins.at(0).text; }
 
-void YamlTree::ApplySets(const std::vector<std::string>& sets) {
+void YamlTree::ApplySets(const std::vector<std::string>& sets, const std::string& key_prefix) {
   using detail::Step;
-  for (const std::string& set : sets) {
-    const std::string head = "--set " + set + ": ";
+  for (const std::string& full : sets) {
+    const std::string head = "--set " + full + ": ";
+    if (full.size() > kMaxSetBytes) {
+      throw ConfigError("--set " + full.substr(0, 40) + "...: too long (" + std::to_string(full.size()) +
+                        " bytes; the limit is " + std::to_string(kMaxSetBytes) + ")");
+    }
+    if (full.compare(0, key_prefix.size(), key_prefix) != 0) {
+      throw ConfigError(head + "expected a key path starting with " + detail::Quote(key_prefix));
+    }
+    if (full.find('\0') != std::string::npos) throw ConfigError(head + "a NUL byte; expected text");
+    const std::string set = full.substr(key_prefix.size());
     const std::size_t eq = set.find('=');
     if (eq == std::string::npos) throw ConfigError(head + "expected key.path=value");
     const std::string path = set.substr(0, eq);
@@ -521,7 +546,7 @@ void YamlTree::ApplySets(const std::vector<std::string>& sets) {
       throw ConfigError(head + "malformed YAML value: " + e.msg);
     }
     const int origin = static_cast<int>(impl_->origins.size());
-    impl_->origins.push_back(Origin{true, set});
+    impl_->origins.push_back(Origin{true, full});
     detail::SetOrigin(&value, origin);
 
     if (impl_->root.IsNull()) impl_->root = YAML::Node(YAML::NodeType::Map);
@@ -609,12 +634,8 @@ std::string YamlTree::IncludeFile(const std::string& key_path, const std::string
   if (!node.IsScalar()) return "";
   std::string file = node.Scalar();
   if (!base_dir.empty() && !file.empty() && file[0] != '/') file = base_dir + "/" + file;
-  bool ok = false;
-  const std::string text = detail::ReadText(file, &ok);
-  if (!ok) {
-    throw ConfigError(detail::Prefix(*impl_, origin, node.Mark()) + key_path + ": cannot open file " +
-                      detail::Quote(file));
-  }
+  const std::string text = detail::ReadText(file, detail::Prefix(*impl_, origin, node.Mark()) + key_path +
+                                                     ": cannot open file " + detail::Quote(file));
   YAML::Node sub = detail::ParseDocument(text, file);
   if (sub.IsNull()) sub = YAML::Node(YAML::NodeType::Map);
   const int file_origin = static_cast<int>(impl_->origins.size());

@@ -38,6 +38,16 @@ class ConfigError : public std::runtime_error {
   explicit ConfigError(const std::string& message) : std::runtime_error(message) {}
 };
 
+/// Bounds of scale: a configuration file (or a run's config.yaml) is at
+/// most 2 MiB, refused before it is read (yaml-cpp needs about 100 bytes of
+/// memory per byte of text); one --set string at most 64 KiB.
+inline constexpr std::size_t kMaxConfigBytes = 2u << 20;
+inline constexpr std::size_t kMaxSetBytes = 64u << 10;
+
+/// A configuration file's text; ConfigError `FILE: cannot open file` or
+/// `FILE: too large for a configuration file (...)`.
+std::string ReadConfigFile(const std::string& path);
+
 namespace detail {
 struct TreeImpl;
 struct CursorImpl;
@@ -57,7 +67,10 @@ class YamlTree {
   /// Applies `key.path=value` overrides in order (value parsed as YAML; list
   /// elements as `objects[2].radius=0.3`; index == size appends). Missing
   /// intermediate maps are created; validation happens at load time.
-  void ApplySets(const std::vector<std::string>& sets);
+  /// With `key_prefix` (e.g. "world."), every set starts with it and is
+  /// applied without it to this tree, which is the prefix's sub-tree;
+  /// messages quote the set in full.
+  void ApplySets(const std::vector<std::string>& sets, const std::string& key_prefix = "");
 
   /// When the value at `key_path` is a string, treats it as a file name
   /// (relative names resolved against `base_dir`, or the working directory
@@ -142,6 +155,7 @@ struct SerializeProbe {
   void Visit(const std::string&, T*, const Check& = Check()) {}
   template <class T>
   void Order(const std::string&, const T&, const std::string&, const T&, bool = false) {}
+  void Limit(const std::string&, double, double, const std::string&) {}
 };
 
 template <class T, class = void>
@@ -223,6 +237,7 @@ class KeyCollector {
   }
   template <class T>
   void Order(const std::string&, const T&, const std::string&, const T&, bool = false) {}
+  void Limit(const std::string&, double, double, const std::string&) {}
   std::vector<std::string> keys;
 };
 
@@ -262,6 +277,21 @@ class LoadArchive {
     if (map_.Child(hi_key, &at)) at.Throw("expected " + rule + ", got " + detail::ValueText(hi));
     if (!map_.Child(lo_key, &at)) map_.Throw(hi_key + ": expected " + rule + ", got " + detail::ValueText(hi));
     at.Throw(std::string("expected ") + (allow_equal ? "at most " : "below ") + hi_key + " (" + detail::ValueText(hi) + "), got " + detail::ValueText(lo));
+  }
+
+  /// A bound on a quantity that spans fields (e.g. the pedestrians of all
+  /// groups), declared once in Serialize after them: value at most max.
+  /// Throws at key (or the map) naming `what`.
+  void Limit(const std::string& key, double value, double max, const std::string& what) {
+    if (value <= max) return;
+    auto text = [](double v) {  // counts as integers
+      return v == static_cast<double>(static_cast<long long>(v)) ? std::to_string(static_cast<long long>(v))
+                                                                 : detail::FormatDouble(v);
+    };
+    const std::string msg = "expected at most " + text(max) + " " + what + ", got " + text(value);
+    detail::Cursor at;
+    if (map_.Child(key, &at)) at.Throw(msg);
+    map_.Throw(key + ": " + msg);
   }
 
   /// Reads any supported type from a cursor.
@@ -331,6 +361,7 @@ class DumpArchive {
   }
   template <class T>
   void Order(const std::string&, const T&, const std::string&, const T&, bool = false) {}
+  void Limit(const std::string&, double, double, const std::string&) {}
 
   template <class T>
   void Write(const T& v) {
@@ -375,11 +406,13 @@ void LoadYamlNode(const YamlTree& tree, const std::string& key_path, T* out) {
   out->Serialize(&a);
 }
 
-/// Loads a YAML file into a T (defaults for absent keys), after `sets`.
+/// Loads a YAML file into a T (defaults for absent keys), after `sets`
+/// (each starting with `key_prefix`, see YamlTree::ApplySets).
 template <class T>
-T LoadYamlFile(const std::string& path, const std::vector<std::string>& sets = {}) {
+T LoadYamlFile(const std::string& path, const std::vector<std::string>& sets = {},
+               const std::string& key_prefix = "") {
   YamlTree tree = YamlTree::FromFile(path);
-  tree.ApplySets(sets);
+  tree.ApplySets(sets, key_prefix);
   T out{};
   LoadYamlNode(tree, "", &out);
   return out;
@@ -388,9 +421,9 @@ T LoadYamlFile(const std::string& path, const std::vector<std::string>& sets = {
 /// Same as LoadYamlFile for text; `source_name` stands for the file name.
 template <class T>
 T LoadYamlString(const std::string& text, const std::string& source_name,
-                 const std::vector<std::string>& sets = {}) {
+                 const std::vector<std::string>& sets = {}, const std::string& key_prefix = "") {
   YamlTree tree = YamlTree::FromString(text, source_name);
-  tree.ApplySets(sets);
+  tree.ApplySets(sets, key_prefix);
   T out{};
   LoadYamlNode(tree, "", &out);
   return out;

@@ -19,3 +19,18 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenarios.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/integration/integration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tools.cmake)
+
+# Scratch files: every test gets TMPDIR (and gtest's TEST_TMPDIR) inside the
+# build tree, emptied before the suite; after it, test_scratch_left_empty fails
+# when a test left anything there (tests/testing/scratch_dir.hpp cleans up).
+set(ASAA_TEST_SCRATCH ${PROJECT_BINARY_DIR}/test-tmp)
+get_property(asaa_all_tests DIRECTORY PROPERTY TESTS)
+add_test(NAME test_scratch_setup
+  COMMAND sh -c "rm -rf '${ASAA_TEST_SCRATCH}' && mkdir -p '${ASAA_TEST_SCRATCH}'")
+add_test(NAME test_scratch_left_empty
+  COMMAND sh -c "left=$(ls -A '${ASAA_TEST_SCRATCH}') && test -z \"$left\" || { echo \"tests left files in ${ASAA_TEST_SCRATCH}: $left\"; exit 1; }")
+set_tests_properties(test_scratch_setup PROPERTIES FIXTURES_SETUP asaa_scratch)
+set_tests_properties(test_scratch_left_empty PROPERTIES FIXTURES_CLEANUP asaa_scratch)
+set_property(TEST ${asaa_all_tests} APPEND PROPERTY ENVIRONMENT
+  TMPDIR=${ASAA_TEST_SCRATCH} TEST_TMPDIR=${ASAA_TEST_SCRATCH})
+set_property(TEST ${asaa_all_tests} APPEND PROPERTY FIXTURES_REQUIRED asaa_scratch)

@@ -131,13 +131,13 @@ void AddRunCommand(CLI::App& app) {
         double map_d = -1.0;
         if (!loop.robot().map().Distance(q.p_WB, &map_d)) map_d = -1.0;
         char line[400];
-        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%.3f,%.3f\n",
+        std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%s,%s\n",
                       loop.Time(), q.p_WB.x(), q.p_WB.y(), q.p_WB.z(), q.v_WB.x(), q.v_WB.y(),
                       q.v_WB.z(), std::atan2(x.y(), x.x()), q.head_angle_rad, ts.goal_W.x(),
                       ts.goal_W.y(), loop.robot().debug().has_path ? 1 : 0, ts.collision_now ? 1 : 0,
                       ts.crash_now ? 1 : 0, rejected[1], rejected[2], rejected[3], rejected[4],
-                      rejected[5], rejected[6], map_d, loop.world().ClearanceStatic(),
-                      loop.world().ClearancePedestrian());
+                      rejected[5], rejected[6], map_d, sim::CsvFixed(loop.world().ClearanceStatic(), 3).c_str(),
+                      sim::CsvFixed(loop.world().ClearancePedestrian(), 3).c_str());
         trace += line;
       };
     }

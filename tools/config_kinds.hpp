@@ -26,7 +26,8 @@ struct ConfigKind {
 template <class T>
 ConfigKind MakeConfigKind(
     const std::string& name,
-    std::function<T(const std::string&, const ConfigSets&)> load = &config::LoadYamlFile<T>) {
+    std::function<T(const std::string&, const ConfigSets&)> load =
+        [](const std::string& path, const ConfigSets& sets) { return config::LoadYamlFile<T>(path, sets); }) {
   ConfigKind k;
   k.name = name;
   k.check = [load](const std::string& path, const ConfigSets& sets) { (void)load(path, sets); };

@@ -87,7 +87,10 @@ std::string FormatChange(const Interval& iv) {
 
 std::vector<double> Column(const std::vector<const SummaryRow*>& rows, const std::string& col) {
   std::vector<double> v;
-  for (const SummaryRow* r : rows) v.push_back(r->Number(col));
+  for (const SummaryRow* r : rows) {
+    const double x = r->Number(col);
+    if (!std::isnan(x)) v.push_back(x);  // an empty cell: no value (e.g. no pedestrians)
+  }
   return v;
 }
 

@@ -593,9 +593,7 @@ SweepPlan PlanSweep(const ExperimentConfig& e, const std::string& experiment_pat
         if (msg.compare(0, 6, "--set ") == 0) {
           for (std::size_t i = 0; i < sets.size(); ++i) {
             const std::string head = "--set " + sets[i] + ": ";
-            const std::string world_head = "--set " + sets[i].substr(sets[i].rfind("world.", 0) == 0 ? 6 : 0) + ": ";
-            if (!origins[i].empty() && (msg.compare(0, head.size(), head) == 0 ||
-                                        msg.compare(0, world_head.size(), world_head) == 0)) {
+            if (!origins[i].empty() && msg.compare(0, head.size(), head) == 0) {
               throw ConfigError(where(origins[i]) + "scenario \"" + ScenarioName(s) + "\", variant \"" +
                                 v.variant.name + "\": " + msg);
             }
@@ -617,6 +615,7 @@ SweepPlan PlanSweep(const ExperimentConfig& e, const std::string& experiment_pat
           scenarios::LoadedScenario flown = loaded;
           scenarios::SetParadigm(&flown, p);
           r.config_hash = scenarios::HashText(flown.resolved_yaml);
+          r.timeout_s = loaded.config.task.timeout_s;
           r.id = r.scenario + "__" + p + "__" + r.variant + "__s" + std::to_string(seed);
           for (const VideoSelector& vs : e.video) r.video = r.video || Matches(vs, r);
           plan.runs.push_back(r);
@@ -625,6 +624,30 @@ SweepPlan PlanSweep(const ExperimentConfig& e, const std::string& experiment_pat
     }
   }
   return plan;
+}
+
+double EstimateRemainingWall(const std::vector<PlannedRun>& runs, const std::vector<RunProgress>& progress,
+                             int jobs) {
+  std::map<std::string, std::pair<double, int>> group_wall;  // scenario/variant -> (sum, n)
+  double wall_sum = 0.0, sim_sum = 0.0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!progress[i].finished || progress[i].wall_s <= 0.0) continue;
+    auto& g = group_wall[runs[i].scenario + "/" + runs[i].variant];
+    g.first += progress[i].wall_s;
+    ++g.second;
+    wall_sum += progress[i].wall_s;
+    sim_sum += progress[i].sim_s;
+  }
+  const double wall_per_sim = sim_sum > 0.0 ? wall_sum / sim_sum : 0.0;
+  double left = 0.0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (progress[i].finished) continue;
+    const auto g = group_wall.find(runs[i].scenario + "/" + runs[i].variant);
+    const double expected = g != group_wall.end() ? g->second.first / g->second.second
+                                                  : runs[i].timeout_s * wall_per_sim;
+    left += std::max(0.0, expected - progress[i].wall_s);
+  }
+  return left / std::max(jobs, 1);
 }
 
 void ParseShard(const std::string& text, int* k, int* n) {
@@ -929,6 +952,9 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   os << ", " << jobs << " at a time, into " << out << "\n";
 
   bool video_hook_checked = false, video_supported = false;
+  std::vector<RunProgress> progress(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) progress[i].finished = true;
+  for (std::size_t i : pending) progress[i].finished = false;
   const auto t0 = std::chrono::steady_clock::now();
   InterruptGuard guard;
   std::map<pid_t, Running> running;
@@ -979,9 +1005,12 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
       reason = exit_text + " but no metrics.json";
     }
     std::string run_status;
+    progress[job.index].finished = true;
+    progress[job.index].wall_s = ok ? wall : 0.0;  // a failed run says nothing of the others' time
     if (ok) {
       const auto m = sim::ParseFlatJson(ReadTextFile(job.tmp_dir + "/metrics.json"));
       run_status = m.count("status") ? m.at("status") : "?";
+      if (m.count("sim_time_s")) progress[job.index].sim_s = std::strtod(m.at("sim_time_s").c_str(), nullptr);
     } else {
       if (reason.empty()) reason = exit_text;
       const std::string tail = TailLines(job.tmp_dir + "/stderr.txt", 5);
@@ -1012,9 +1041,11 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
     if (run_status.compare(0, 6, "failed") == 0) ++result.failed;
     ++result.ran;
     ++finished;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int left = result.total - finished;
-    const double eta = left > 0 ? elapsed / result.ran * left : 0.0;
+    const auto now = std::chrono::steady_clock::now();
+    for (const auto& [pid, other] : running) {
+      if (other.index != job.index) progress[other.index].wall_s = std::chrono::duration<double>(now - other.start).count();
+    }
+    const double eta = EstimateRemainingWall(runs, progress, jobs);
     os << "[" << finished << "/" << result.total << "] done " << (finished - result.failed) << " failed "
        << result.failed << " eta " << FormatDuration(eta) << " " << r.id << " " << run_status << "\n";
     os.flush();

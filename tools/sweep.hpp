@@ -36,6 +36,7 @@ struct PlannedRun {
   std::vector<std::string> sets;  // experiment, scenario, variant, command-line sets, in order
   std::string config_hash;        // of the resolved scenario + world (as the run writes it)
   bool video = false;             // selected by the experiment's video list
+  double timeout_s = 0.0;         // the task's timeout: the longest the run can fly (s of sim)
 };
 
 struct SweepPlan {
@@ -84,6 +85,22 @@ struct SweepResult {
   int failed = 0;    // of all runs of this shard, status "failed"
   double wall_s = 0.0;
 };
+
+/// What the sweep knows of one of its runs, for the time estimate.
+struct RunProgress {
+  bool finished = false;
+  double wall_s = 0.0;  // finished: its wall time; running: its wall time so far
+  double sim_s = 0.0;   // finished: its simulated time
+};
+
+/// Wall seconds until the runs end, `jobs` at a time. A run is expected to
+/// take the mean wall time of the finished runs of its scenario and variant;
+/// before one of those has finished, its timeout at the wall seconds per
+/// simulated second of all finished runs (so long arena runs are not
+/// counted as short street runs). A running run counts what it has left.
+/// Runs skipped by --resume count as finished with no time (left out).
+double EstimateRemainingWall(const std::vector<PlannedRun>& runs, const std::vector<RunProgress>& progress,
+                             int jobs);
 
 /// Runs a plan (its shard) into options.out_dir; throws std::runtime_error
 /// when interrupted (SIGINT/SIGTERM: children killed, finished runs kept) or

@@ -1,6 +1,7 @@
 // A run's resolved configuration: it says what flew (the paradigm, every
 // --set, the world) and flies the same run again.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "tests/testing/scratch_dir.hpp"
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
@@ -35,9 +38,8 @@ TEST(Episode, TheResolvedConfigurationNamesTheParadigmFlownAndHashesIt) {
 }
 
 TEST(Episode, ARunsConfigurationFliesTheSameRunAgainForEveryParadigm) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("asaa_episode_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const test::ScratchDir scratch("episode_test");
+  const std::filesystem::path dir = scratch.path();
   for (const std::string& p : core::ParadigmNames()) {
     LoadedScenario sc = LoadScenario("scenarios/arena.yaml", {"planner.k_goal=1.5", "world.density_scale=2"});
     SetParadigm(&sc, p);
@@ -55,7 +57,24 @@ TEST(Episode, ARunsConfigurationFliesTheSameRunAgainForEveryParadigm) {
     EXPECT_EQ(second.paradigm, p);
     EXPECT_EQ(second.ToJsonWithoutWallClock(), first.ToJsonWithoutWallClock()) << p;
   }
-  std::filesystem::remove_all(dir);
+}
+
+// "no value" is one thing everywhere: with no pedestrian in the world the
+// clearance to pedestrians is JSON null and an empty CSV cell (it was the
+// string "inf" in one place and 1000 in another)
+TEST(Episode, NoValueIsNullInJsonAndEmptyInCsv) {
+  const LoadedScenario sc = LoadScenario("scenarios/street.yaml", {"world.density_scale=0"});
+  EpisodeOptions o;
+  o.seed = 1;
+  o.duration_s = 0.3;
+  const sim::RunMetrics m = RunEpisode(sc, o);
+  EXPECT_THAT(m.ToJsonWithoutWallClock(), ::testing::HasSubstr("\"min_clearance_pedestrian_m\": null,"));
+  const std::vector<std::string>& cols = sim::MetricColumns();
+  const auto at = std::find(cols.begin(), cols.end(), "min_clearance_pedestrian_m") - cols.begin();
+  ASSERT_LT(at, static_cast<long>(cols.size()));
+  EXPECT_EQ(sim::MetricRow(m)[static_cast<std::size_t>(at)], "");
+  const auto st = std::find(cols.begin(), cols.end(), "min_clearance_static_m") - cols.begin();
+  EXPECT_GT(std::stod(sim::MetricRow(m)[static_cast<std::size_t>(st)]), 0.0);
 }
 
 }  // namespace

@@ -20,7 +20,18 @@ add_test(NAME cli_config_check_set_bad
   COMMAND $<TARGET_FILE:asaa> config check ${ASAA_CONFIG_FIXTURES}/good_world.yaml --kind world
           --set objects[0].radius=-1)
 set_tests_properties(cli_config_check_set_bad PROPERTIES PASS_REGULAR_EXPRESSION
-  "error: --set objects\\[0\\]\\.radius=-1: objects\\[0\\]\\.radius: expected a number > 0, got \"-1\"")
+  "error: --set objects\\[0\\]\\.radius=-1: objects\\[0\\]\\.radius: expected a number in \\(0, 1000\\], got \"-1\"")
+# a world override from `run` keeps its world. prefix in the message
+add_test(NAME cli_run_set_world_prefix
+  COMMAND $<TARGET_FILE:asaa> run scenarios/street.yaml --duration 0.1 --quiet --set world.objects[0].radius=-1
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_run_set_world_prefix PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: --set world\\.objects\\[0\\]\\.radius=-1: objects\\[0\\]\\.radius: expected a number in \\(0, 1000\\], got \"-1\"")
+# an oversize world is refused from its size at once (a 50 MB world took 66 s and 6.3 GB)
+add_test(NAME cli_config_check_oversize
+  COMMAND sh -c "f=\"$TMPDIR/oversize_world.yaml\"; truncate -s 52428800 \"$f\"; '$<TARGET_FILE:asaa>' config check --kind world \"$f\"; s=$?; rm -f \"$f\"; exit $s")
+set_tests_properties(cli_config_check_oversize PROPERTIES PASS_REGULAR_EXPRESSION
+  "oversize_world\\.yaml: too large for a configuration file \\(52428800 bytes; the limit is 2097152\\)")
 add_test(NAME cli_config_dump
   COMMAND $<TARGET_FILE:asaa> config dump ${ASAA_CONFIG_FIXTURES}/good_world.yaml --kind world
           --set density_scale=2.5)

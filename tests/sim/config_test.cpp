@@ -14,6 +14,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/testing/scratch_dir.hpp"
+
 #include "core/vehicle.hpp"
 #include "sim/world_config.hpp"
 
@@ -101,13 +103,6 @@ std::string LoadError(const std::string& text, const std::vector<std::string>& s
   return ErrorOf([&] { (void)LoadYamlString<Top>(text, "t.yaml", sets); });
 }
 
-/// A fresh directory for files of one test.
-std::string TempDir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("asaa_config_test_" + std::to_string(::getpid()) + "_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir.string();
-}
 
 std::string WriteFile(const std::string& dir, const std::string& name, const std::string& text) {
   const std::string path = dir + "/" + name;
@@ -198,18 +193,73 @@ TEST(ConfigErrors, OutOfRangeOpenAndClosedBounds) {
   EXPECT_EQ(LoadError("name: x\ninner:\n  gain: 5.000001\n"),
             "t.yaml:3:9: inner.gain: expected a number in (0, 5], got \"5.000001\"");
   EXPECT_EQ(LoadError("name: x\ngaze:\n  lambda3: -0.1\n"),
-            "t.yaml:3:12: gaze.lambda3: expected a number >= 0, got \"-0.1\"");
+            "t.yaml:3:12: gaze.lambda3: expected a number in [0, 1e6], got \"-0.1\"");
   EXPECT_EQ(LoadError("name: x\nitems:\n  - {shape: box, radius: 0}\n"),
-            "t.yaml:3:26: items[0].radius: expected a number > 0, got \"0\"");
+            "t.yaml:3:26: items[0].radius: expected a number in (0, 1e6], got \"0\"");
 }
 
 TEST(ConfigErrors, NonFiniteRejected) {
   EXPECT_EQ(LoadError("name: x\ngaze:\n  lambda1: .nan\n"),
-            "t.yaml:3:12: gaze.lambda1: expected a number, got \".nan\"");
+            "t.yaml:3:12: gaze.lambda1: expected a number in [-1e6, 1e6], got \".nan\"");
   EXPECT_EQ(LoadError("name: x\ngaze:\n  lambda1: inf\n"),
-            "t.yaml:3:12: gaze.lambda1: expected a number, got \"inf\"");
+            "t.yaml:3:12: gaze.lambda1: expected a number in [-1e6, 1e6], got \"inf\"");
   EXPECT_EQ(LoadError("name: x\ngaze:\n  lambda1: -.inf\n"),
-            "t.yaml:3:12: gaze.lambda1: expected a number, got \"-.inf\"");
+            "t.yaml:3:12: gaze.lambda1: expected a number in [-1e6, 1e6], got \"-.inf\"");
+}
+
+// a number with only a lower bound still has the magnitude ceiling (Positive()
+// took 1e308); world geometry has physical bounds of its own
+TEST(ConfigErrors, EveryNumberIsBounded) {
+  EXPECT_EQ(LoadError("name: x\ngaze:\n  lambda3: 1e308\n"),
+            "t.yaml:3:12: gaze.lambda3: expected a number in [0, 1e6], got \"1e308\"");
+  EXPECT_EQ(LoadError("name: x\ngaze:\n  lambda1: -2e6\n"),
+            "t.yaml:3:12: gaze.lambda1: expected a number in [-1e6, 1e6], got \"-2e6\"");
+  EXPECT_EQ(LoadYamlString<Top>("name: x\ngaze: {lambda3: 1e6}\n", "t.yaml").gaze.lambda3, 1e6);
+  const std::string pole =
+      "name: w\nbounds: {min: [0, 0], max: [1, 1]}\n"
+      "objects:\n  - {type: cylinder, position: [0, 0, 1], radius: 1e308}\n";
+  EXPECT_EQ(ErrorOf([&] { (void)LoadYamlString<sim::WorldConfig>(pole, "w.yaml"); }),
+            "w.yaml:4:51: objects[0].radius: expected a number in (0, 1000], got \"1e308\"");
+}
+
+// the pedestrians of all groups together, as the simulation rounds them
+TEST(ConfigErrors, PedestrianCountIsLimited) {
+  std::string w = "name: w\nbounds: {min: [0, 0], max: [10, 10]}\npedestrian_groups:\n";
+  for (int i = 0; i < 10; ++i) {
+    w += "  - {count: 1000, spawn: {min: [0, 0], max: [1, 1]}, goal: {min: [9, 9], max: [10, 10]}}\n";
+  }
+  EXPECT_EQ(ErrorOf([&] { (void)LoadYamlString<sim::WorldConfig>(w, "w.yaml"); }),
+            "w.yaml:4:3: pedestrian_groups: expected at most 1000 pedestrians in all groups "
+            "(each count x density_scale), got 10000");
+  const std::string one =
+      "name: w\nbounds: {min: [0, 0], max: [10, 10]}\ndensity_scale: 2.0\npedestrian_groups:\n"
+      "  - {count: 500, spawn: {min: [0, 0], max: [1, 1]}, goal: {min: [9, 9], max: [10, 10]}}\n";
+  EXPECT_EQ(LoadYamlString<sim::WorldConfig>(one, "w.yaml").TotalPedestrians(), 1000.0);
+  EXPECT_THAT(ErrorOf([&] { (void)LoadYamlString<sim::WorldConfig>(one, "w.yaml", {"density_scale=2.01"}); }),
+              ::testing::HasSubstr("got 1005"));
+}
+
+// an oversize file is refused from its size, before it is read
+TEST(ConfigErrors, OversizeFileRefusedBeforeReading) {
+  const test::ScratchDir scratch("config_test_oversize");
+  const std::string path = scratch / "big.yaml";
+  std::ofstream(path) << "name: x\n" << std::string(kMaxConfigBytes, '#');
+  EXPECT_EQ(ErrorOf([&] { (void)LoadYamlFile<Top>(path); }),
+            path + ": too large for a configuration file (" + std::to_string(kMaxConfigBytes + 8) +
+                " bytes; the limit is 2097152)");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadYamlFile<Top>(path, {"name=" + std::string(kMaxSetBytes, 'a')}); }),
+            path + ": too large for a configuration file (" + std::to_string(kMaxConfigBytes + 8) +
+                " bytes; the limit is 2097152)");
+  EXPECT_THAT(ErrorOf([&] { (void)LoadYamlString<Top>("name: x\n", "t.yaml", {"name=" + std::string(kMaxSetBytes, 'a')}); }),
+              ::testing::HasSubstr("too long (65541 bytes; the limit is 65536)"));
+}
+
+// yaml-cpp takes a leading NUL for UTF-16/32 and printed garbled text
+TEST(ConfigErrors, NulByteIsNotText) {
+  EXPECT_EQ(LoadError(std::string("\0name: x\n", 9)),
+            "t.yaml:1:1: not a text file (a NUL byte); expected UTF-8 YAML");
+  EXPECT_EQ(LoadError(std::string("name: x\ninner:\n  ga\0in: 1\n", 26)),
+            "t.yaml:3:5: not a text file (a NUL byte); expected UTF-8 YAML");
 }
 
 TEST(ConfigErrors, MissingRequiredKey) {
@@ -241,7 +291,8 @@ TEST(ConfigErrors, MissingFile) {
 }
 
 TEST(ConfigErrors, FileErrorsNameThePath) {
-  const std::string dir = TempDir("file_errors");
+  const test::ScratchDir scratch("config_test_file_errors");
+  const std::string& dir = scratch.path();
   const std::string path = WriteFile(dir, "w.yaml", "name: x\ninner:\n  gain: fast\n");
   EXPECT_EQ(ErrorOf([&] { (void)LoadYamlFile<Top>(path); }),
             path + ":3:9: inner.gain: expected a number in (0, 5], got \"fast\"");
@@ -312,6 +363,13 @@ TEST(ConfigSet, WithoutEquals) {
   EXPECT_EQ(LoadError("name: x\n", {"inner.gain"}), "--set inner.gain: expected key.path=value");
 }
 
+// sets for a sub-tree (the world of a scenario) keep their full text in messages
+TEST(ConfigSet, KeyPrefixIsKeptInMessages) {
+  EXPECT_EQ(ErrorOf([] { (void)LoadYamlString<Top>("name: x\n", "t.yaml", {"world.inner.gain=9"}, "world."); }),
+            "--set world.inner.gain=9: inner.gain: expected a number in (0, 5], got \"9\"");
+  EXPECT_EQ(LoadYamlString<Top>("name: x\n", "t.yaml", {"world.inner.gain=2"}, "world.").inner.gain, 2.0);
+}
+
 TEST(ConfigSet, FileErrorsStillNameTheFile) {
   // an override elsewhere does not change the origin of the file's own values
   EXPECT_EQ(LoadError("name: x\ninner:\n  gain: fast\n", {"inner.count=2"}),
@@ -340,7 +398,8 @@ struct WithWorld {
 };
 
 TEST(ConfigNode, IncludeFileNamesTheIncludedFile) {
-  const std::string dir = TempDir("include");
+  const test::ScratchDir scratch("config_test_include");
+  const std::string& dir = scratch.path();
   const std::string world = WriteFile(dir, "w.yaml",
                                       "name: w\n"
                                       "bounds: {min: [0, 0], max: [5, 5]}\n"

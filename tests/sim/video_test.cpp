@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/testing/scratch_dir.hpp"
+
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
 
@@ -246,8 +248,8 @@ TEST(VideoTest, StillNamesAndLinks) {
   EXPECT_EQ(StillFileName(12.345), "still_12.3.png");
   EXPECT_EQ(StillFileName(3.0), "still_3.0.png");
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("asaa_video_links_test_" + std::to_string(::getpid())) / "run_a";
-  fs::remove_all(dir.parent_path());
+  const test::ScratchDir scratch("video_links_test");
+  const fs::path dir = fs::path(scratch.path()) / "run_a";
   fs::create_directories(dir);
   EXPECT_EQ(VideoLinksMarkdown(dir.string()), "");
   std::ofstream(dir / "video.mp4") << "x";
@@ -256,7 +258,6 @@ TEST(VideoTest, StillNamesAndLinks) {
   EXPECT_EQ(VideoLinksMarkdown(dir.string()),
             "[video](run_a/video.mp4)  ![still at 2.5 s](run_a/still_2.5.png)  "
             "![still at 10.0 s](run_a/still_10.0.png)");
-  fs::remove_all(dir.parent_path());
 }
 
 TEST(VideoTest, ParsesVideoSizes) {
@@ -323,9 +324,8 @@ class ScopedPath {
 
 TEST(VideoTest, MissingFfmpegIsAClearError) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("asaa_video_noff_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const test::ScratchDir scratch("video_noff");
+  const fs::path dir = scratch.path();
   fs::create_directories(dir / "bin");
   WorldConfig w;
   w.name = "empty";
@@ -344,16 +344,14 @@ TEST(VideoTest, MissingFfmpegIsAClearError) {
     }
   }
   EXPECT_FALSE(fs::exists(dir / ".video.tmp.mp4"));
-  fs::remove_all(dir);
 }
 
 // an ffmpeg that dies at once: no SIGPIPE death, an error with its stderr,
 // the MPEG-4 fallback warning (it lists no libx264), and no file left behind
 TEST(VideoTest, FfmpegThatDiesIsReportedWithItsStderr) {
   namespace fs = std::filesystem;
-  const fs::path dir =
-      fs::temp_directory_path() / ("asaa_video_badff_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const test::ScratchDir scratch("video_badff");
+  const fs::path dir = scratch.path();
   fs::create_directories(dir / "bin");
   {
     std::ofstream f(dir / "bin" / "ffmpeg");
@@ -388,7 +386,6 @@ TEST(VideoTest, FfmpegThatDiesIsReportedWithItsStderr) {
   EXPECT_THAT(what, HasSubstr("exited with status 3: fake encoder failure"));
   EXPECT_FALSE(fs::exists(dir / "video.mp4"));
   EXPECT_FALSE(fs::exists(dir / ".video.tmp.mp4"));
-  fs::remove_all(dir);
 }
 
 // the chase camera looks down at the robot from behind and above, and follows it
@@ -442,8 +439,8 @@ TEST(VideoTest, BirdseyeViewShowsAllOfASmallWorld) {
 // requested size, the still is written, and the metrics do not change
 TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("asaa_video_test_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const test::ScratchDir scratch("video_test");
+  const fs::path dir = fs::path(scratch.path()) / "run";
   const auto sc = scenarios::LoadScenario("scenarios/arena.yaml");
   scenarios::EpisodeOptions eo;
   eo.seed = 3;
@@ -475,7 +472,6 @@ TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
                    (dir / "still_0.5.png").string() + "'"),
             "png,320,180");
   EXPECT_FALSE(fs::exists(dir / "still_0.5.png.tmp.png"));
-  fs::remove_all(dir);
 }
 
 }  // namespace

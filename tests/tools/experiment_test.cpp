@@ -10,6 +10,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/testing/scratch_dir.hpp"
+
 #include "sim/yaml_config.hpp"
 #include "tools/regress.hpp"
 #include "tools/report.hpp"
@@ -24,9 +26,8 @@ using ::testing::HasSubstr;
 using ::testing::MatchesRegex;
 
 std::string TempFile(const std::string& name, const std::string& text) {
-  const std::string dir = testing::TempDir() + "/asaa_experiment_test_" + std::to_string(::getpid());
-  std::filesystem::create_directories(dir);
-  const std::string path = dir + "/" + name;
+  static const test::ScratchDir dir("experiment_test");  // removed at exit
+  const std::string path = dir / name;
   std::ofstream(path) << text;
   return path;
 }
@@ -273,6 +274,30 @@ TEST(Csv, QuotesAndParsesBack) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"a", "x,y", "say \"hi\"\nbye"}));
   EXPECT_EQ(rows[1], (std::vector<std::string>{"1", "2", "3"}));
+}
+
+// the ETA weighs runs by what they are: arena runs of 600 s are not street runs of 40 s
+TEST(SweepEta, EachRunCountsItsOwnKindOfTime) {
+  auto run = [](const std::string& scenario, double timeout) {
+    PlannedRun r;
+    r.scenario = scenario;
+    r.variant = "base";
+    r.timeout_s = timeout;
+    return r;
+  };
+  const std::vector<PlannedRun> runs = {run("street", 120), run("street", 120), run("arena", 600),
+                                        run("arena", 600)};
+  std::vector<RunProgress> p(4);
+  p[0] = {true, 10.0, 40.0};
+  p[1] = {true, 10.0, 40.0};
+  p[2] = {false, 30.0, 0.0};  // running for 30 s
+  // no arena run finished: its timeout at 20 s of wall per 80 s of sim = 150 s each
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), ((150.0 - 30.0) + 150.0) / 2.0);
+  // once one has finished, the others of its kind take as long
+  p[2] = {true, 200.0, 500.0};
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 200.0 / 2.0);
+  p[3] = {true, 190.0, 480.0};
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 0.0);
 }
 
 }  // namespace

@@ -20,6 +20,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/testing/scratch_dir.hpp"
+
 #include "sim/metrics.hpp"
 #include "tools/sweep.hpp"
 
@@ -29,7 +31,10 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-std::string Root() { return testing::TempDir() + "/asaa_sweep_test_" + std::to_string(::getpid()); }
+const std::string& Root() {
+  static const test::ScratchDir dir("sweep_test");  // removed at exit
+  return dir.path();
+}
 
 std::string Slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
