@@ -5,6 +5,7 @@ option(ASAA_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ASAA_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ASAA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ASAA_WERROR "Treat warnings as errors" OFF)
+option(ASAA_FUZZ "Build the libFuzzer targets (clang only; tools/fuzz)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

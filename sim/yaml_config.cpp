@@ -12,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 namespace asaa::config {
@@ -230,26 +231,68 @@ void ExpectText(const std::string& text, const std::string& name) {
                     ": not a text file (a NUL byte); expected UTF-8 YAML");
 }
 
+/// The root event of one document: where the parser stood.
+struct DocumentProbe : YAML::EventHandler {
+  bool seen = false;
+  bool is_null = false;
+  YAML::Mark mark = YAML::Mark::null_mark();
+
+  void Root(const YAML::Mark& m, bool null_root) {
+    if (seen) return;
+    seen = true;
+    is_null = null_root;
+    mark = m;
+  }
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { Root(m, true); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { Root(m, false); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override {
+    Root(m, false);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Root(m, false);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    Root(m, false);
+  }
+  void OnMapEnd() override {}
+};
+
+/// One YAML document, or YAML::ParserException. yaml-cpp 0.7 (Debian 12)
+/// takes a stray ',' (", 1]") for an empty document that consumes nothing:
+/// Load returns null and LoadAll loops, allocating, until memory runs out
+/// (jbeder/yaml-cpp#1040, found by tools/fuzz). Its event parser, run over
+/// at most three documents, shows both that (two empty roots at the same
+/// place) and a second document; only then is the tree built.
+YAML::Node LoadOneDocument(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentProbe docs[3];
+  int n = 0;
+  while (n < 3 && parser.HandleNextDocument(docs[n])) {
+    ++n;
+    if (n >= 2 && docs[n - 1].is_null && docs[n - 2].is_null && docs[n - 1].mark.pos == docs[n - 2].mark.pos) {
+      throw YAML::ParserException(docs[n - 1].mark, "unexpected character here (a ',' or closing bracket "
+                                                    "outside a list or map?)");
+    }
+  }
+  if (n >= 2) throw YAML::ParserException(docs[1].mark, "more than one document");
+  return n == 0 ? YAML::Node(YAML::NodeType::Null) : YAML::Load(text);
+}
+
 /// Parses one YAML document; throws ConfigError with `name:L:C: malformed YAML`.
 YAML::Node ParseDocument(const std::string& text, const std::string& name) {
   ExpectText(text, name);
-  std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    return LoadOneDocument(text);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 1 : e.mark.line + 1;
     const int col = e.mark.is_null() ? 1 : e.mark.column + 1;
     throw ConfigError(name + ":" + std::to_string(line) + ":" + std::to_string(col) +
                       ": malformed YAML: " + e.msg);
   }
-  if (docs.size() > 1) {
-    const YAML::Mark m = docs[1].Mark();
-    throw ConfigError(name + ":" + std::to_string(m.is_null() ? 1 : m.line + 1) + ":" +
-                      std::to_string(m.is_null() ? 1 : m.column + 1) +
-                      ": malformed YAML: more than one document");
-  }
-  if (docs.empty()) return YAML::Node(YAML::NodeType::Null);
-  return docs[0];
 }
 
 bool ParseDoubleText(const std::string& s, double* v) {
@@ -541,7 +584,7 @@ void YamlTree::ApplySets(const std::vector<std::string>& sets, const std::string
     if (steps.front().is_index) throw ConfigError(head + "a key path starts with a key, not an index");
     YAML::Node value;
     try {
-      value = YAML::Load(set.substr(eq + 1));
+      value = detail::LoadOneDocument(set.substr(eq + 1));
     } catch (const YAML::Exception& e) {
       throw ConfigError(head + "malformed YAML value: " + e.msg);
     }

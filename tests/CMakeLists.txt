@@ -19,6 +19,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenarios.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/integration/integration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tools.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
 
 # Scratch files: every test gets TMPDIR (and gtest's TEST_TMPDIR) inside the
 # build tree, emptied before the suite; after it, test_scratch_left_empty fails

@@ -254,6 +254,20 @@ TEST(ConfigErrors, OversizeFileRefusedBeforeReading) {
               ::testing::HasSubstr("too long (65541 bytes; the limit is 65536)"));
 }
 
+// found by tools/fuzz: yaml-cpp 0.7 took a stray ',' for an empty document
+// (all defaults, silently) and its LoadAll looped until memory ran out
+TEST(ConfigErrors, StrayCommaIsMalformedNotAnEmptyDocument) {
+  EXPECT_EQ(LoadError(", 1]\n"),
+            "t.yaml:1:1: malformed YAML: unexpected character here (a ',' or closing bracket outside a list or map?)");
+  EXPECT_EQ(LoadError("# a comment\n, -10.0]\n  max: [10.0, 10.0]\n"),
+            "t.yaml:2:1: malformed YAML: unexpected character here (a ',' or closing bracket outside a list or map?)");
+  EXPECT_EQ(LoadError("name: x\n", {"inner.gain=,"}),
+            "--set inner.gain=,: malformed YAML value: unexpected character here (a ',' or closing bracket "
+            "outside a list or map?)");
+  EXPECT_EQ(LoadError("name: a\n---\nname: b\n"), "t.yaml:3:1: malformed YAML: more than one document");
+  EXPECT_EQ(LoadError(""), "t.yaml:1:1: name: missing required key");  // an empty file is an empty map
+}
+
 // yaml-cpp takes a leading NUL for UTF-16/32 and printed garbled text
 TEST(ConfigErrors, NulByteIsNotText) {
   EXPECT_EQ(LoadError(std::string("\0name: x\n", 9)),
