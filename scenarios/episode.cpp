@@ -268,6 +268,8 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
     meter.OnStep(loop, loop.StepEvents());
     ts.collision_now = meter.CollisionNow();
     ts.crash_now = meter.CrashNow();
+    while (ts.encounter_t_s.size() < meter.Records().size())
+      ts.encounter_t_s.push_back(meter.Records()[ts.encounter_t_s.size()].t_s);
     if (ts.crash_now) {
       const SafeState s = ResetState(safe, t - task.safe_state_age_s, loop.world().Pedestrians());
       loop.ResetRobot(s.p_W, s.yaw_rad);

@@ -43,6 +43,9 @@ struct TaskState {
   bool done = false;
   bool collision_now = false;  // a collision began in this step
   bool crash_now = false;      // a crash began in this step
+  // first contact of each collision encounter so far, in collisions.csv's
+  // order (s); an encounter shows up here up to event_window_s after it began
+  std::vector<double> encounter_t_s;
 };
 
 /// Seeds are integers in [0, kMaxSeed], in `run --seed` and in experiment files.

@@ -37,6 +37,8 @@ class EncounterMeter {
   [[nodiscard]] bool CollisionNow() const { return collision_now_; }
   /// True when a crash happened in this step's events.
   [[nodiscard]] bool CrashNow() const { return crash_now_; }
+  /// The collision encounters so far (crashes included): the rows of collisions.csv.
+  [[nodiscard]] const std::vector<CollisionRecord>& Records() const { return records_; }
 
  private:
   // the robot and its surroundings at one moment, at 20 Hz

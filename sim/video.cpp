@@ -835,6 +835,30 @@ struct VideoRecorder::Writer {
   }
 };
 
+// the collision clips: the recent ticks and the clips being written
+struct VideoRecorder::ClipState {
+  struct Frame {
+    OverlayState s;
+    std::vector<PedestrianState> peds;  // where they were at s.t_s
+  };
+  struct Clip {
+    std::string path, tmp_path;
+    double t_begin_s = 0.0, t_end_s = 0.0;  // the window (s)
+    double last_t_s = -1e300;               // the newest frame sent (s)
+    ViewSmoothing view;                     // its own chase camera, from the window's start
+    std::unique_ptr<Writer> writer;
+  };
+  std::deque<Frame> ring;  // the ticks of the last clip_before_s, oldest first
+  std::vector<Clip> open;  // clips whose window has not ended, in encounter order
+  int encounters_seen = 0;
+};
+
+std::string ClipFileName(int n, double t_s) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "collision_%d_t%.1f.mp4", n, t_s);
+  return buf;
+}
+
 VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& options)
     : world_(world), opt_(options) {
   namespace fs = std::filesystem;
@@ -846,6 +870,14 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
   }
   if (!(opt_.fps > 0.0 && opt_.fps <= 240.0)) {
     throw std::invalid_argument("video: fps must be in (0, 240]");
+  }
+  if (opt_.max_clips < 0 ||
+      (opt_.max_clips > 0 && (opt_.clip_dir.empty() || !opt_.path.empty() || !opt_.stills.empty())) ||
+      !(opt_.clip_before_s >= 0.0 && opt_.clip_before_s <= 60.0) ||
+      !(opt_.clip_after_s >= 0.0 && opt_.clip_after_s <= 60.0)) {
+    throw std::invalid_argument(
+        "video: clips need max_clips >= 0, a clip folder, before/after times in [0, 60] s and a "
+        "recorder of their own (no video path, no stills)");
   }
   if (opt_.view != "chase" && opt_.view != "birdseye") {
     throw std::invalid_argument("video: view \"" + opt_.view +
@@ -882,31 +914,27 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
   // no empty temporary left behind when ffmpeg is missing or does not start
   try {
     // ffmpeg encodes both; asked once, so a missing one fails here, not mid-run
-    const std::string encoders =
-        opt_.path.empty() && stills_sorted_.empty() ? std::string() : FfmpegEncoders();
+    const std::string encoders = opt_.path.empty() && stills_sorted_.empty() && opt_.max_clips <= 0
+                                     ? std::string()
+                                     : FfmpegEncoders();
     if (!stills_sorted_.empty() && !HasEncoder(encoders, "png"))
       throw std::runtime_error("video: ffmpeg has no PNG encoder (for the stills)");
 
-    if (!opt_.path.empty()) {
+    if (!opt_.path.empty() || opt_.max_clips > 0) {
       // H.264 (libx264, tag avc1) when this ffmpeg has it, else MPEG-4 Part 2 (mp4v)
-      std::vector<std::string> out_args;
       if (HasEncoder(encoders, "libx264")) {
         codec_ = "avc1";
-        out_args = {"-c:v", "libx264", "-preset", "veryfast"};
+        encode_args_ = {"-c:v", "libx264", "-preset", "veryfast"};
       } else {
         codec_ = "mp4v";
-        out_args = {"-c:v", "mpeg4", "-q:v", "3"};
+        encode_args_ = {"-c:v", "mpeg4", "-q:v", "3"};
         warnings_.push_back(
             "video: no H.264 encoder (libx264) in ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
       }
       for (const char* a : {"-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
-        out_args.emplace_back(a);
-      out_args.push_back(tmp_path_);
-      writer_ = std::make_unique<Writer>();
-      writer_->ffmpeg =
-          std::make_unique<FfmpegProcess>(opt_.width, opt_.height, opt_.fps, out_args);
-      writer_->Start();
+        encode_args_.emplace_back(a);
     }
+    if (!opt_.path.empty()) writer_ = OpenWriter(tmp_path_);
   } catch (const std::exception&) {
     std::error_code ec;
     if (!tmp_path_.empty()) fs::remove(tmp_path_, ec);
@@ -938,6 +966,95 @@ void VideoRecorder::CloseVideo() {
                         ec.message());
 }
 
+std::unique_ptr<VideoRecorder::Writer> VideoRecorder::OpenWriter(const std::string& path) {
+  std::vector<std::string> args = encode_args_;
+  args.push_back(path);
+  auto w = std::make_unique<Writer>();
+  w->ffmpeg = std::make_unique<FfmpegProcess>(opt_.width, opt_.height, opt_.fps, args);
+  w->Start();
+  return w;
+}
+
+void VideoRecorder::ClipStep(const ClosedLoop& loop, const scenarios::TaskState& task, bool tick) {
+  namespace fs = std::filesystem;
+  if (!clip_) clip_ = std::make_unique<ClipState>();
+  ClipState& c = *clip_;
+  const double t = loop.Time();
+  // keep this tick's state; drop what no new clip can need (an encounter
+  // is known up to event_window_s after its first contact)
+  if (tick) {
+    c.ring.push_back({Capture(loop, task), loop.world().Pedestrians()});
+    const double keep_s = opt_.clip_before_s + loop.setup().physics.event_window_s + 2.0 / opt_.fps;
+    while (c.ring.size() > 1 && c.ring.front().s.t_s < t - keep_s) c.ring.pop_front();
+  }
+  // a clip for each encounter begun, up to max_clips
+  while (c.encounters_seen < static_cast<int>(task.encounter_t_s.size())) {
+    const double t0 = task.encounter_t_s[static_cast<size_t>(c.encounters_seen)];
+    ++c.encounters_seen;
+    if (c.encounters_seen > opt_.max_clips) continue;
+    std::error_code ec;
+    fs::create_directories(opt_.clip_dir, ec);
+    if (ec) throw std::runtime_error("video: cannot create folder " + opt_.clip_dir + ": " + ec.message());
+    ClipState::Clip clip;
+    const std::string name = ClipFileName(c.encounters_seen, t0);
+    clip.path = (fs::path(opt_.clip_dir) / name).string();
+    clip.tmp_path = (fs::path(opt_.clip_dir) / ("." + fs::path(name).stem().string() + ".tmp.mp4")).string();
+    clip.t_begin_s = t0 - opt_.clip_before_s;
+    clip.t_end_s = t0 + opt_.clip_after_s;
+    clip.writer = OpenWriter(clip.tmp_path);
+    c.open.push_back(std::move(clip));
+  }
+  // each open clip: the kept frames of its window it has not had yet
+  for (ClipState::Clip& clip : c.open) {
+    std::swap(view_, clip.view);
+    for (const ClipState::Frame& f : c.ring) {
+      if (f.s.t_s <= clip.last_t_s || f.s.t_s < clip.t_begin_s - kTickEps || f.s.t_s > clip.t_end_s + kTickEps)
+        continue;
+      if (clip.writer->Failed()) break;
+      clip.writer->Push(Compose(f.peds, f.s));
+      clip.last_t_s = f.s.t_s;
+    }
+    std::swap(view_, clip.view);
+  }
+  CloseClips(false);
+}
+
+void VideoRecorder::CloseClips(bool all) {
+  if (!clip_) return;
+  std::vector<ClipState::Clip>& open = clip_->open;
+  const double t = clip_->ring.empty() ? 0.0 : clip_->ring.back().s.t_s;
+  std::string error;
+  for (auto it = open.begin(); it != open.end();) {
+    if (!all && t + kTickEps < it->t_end_s) {
+      ++it;
+      continue;
+    }
+    const std::string err = it->writer->Close();
+    std::error_code ec;
+    if (err.empty()) {
+      std::filesystem::rename(it->tmp_path, it->path, ec);
+      if (ec) {
+        error = "video: cannot rename " + it->tmp_path + " to " + it->path + ": " + ec.message();
+      } else {
+        clips_written_.push_back(it->path);
+      }
+    } else {
+      std::filesystem::remove(it->tmp_path, ec);
+      error = "video: cannot write " + it->path + ": " + err;
+    }
+    it = open.erase(it);
+  }
+  if (!error.empty()) {
+    for (ClipState::Clip& c : open) {
+      (void)c.writer->Close();
+      std::error_code ec;
+      std::filesystem::remove(c.tmp_path, ec);
+    }
+    open.clear();
+    throw std::runtime_error(error);
+  }
+}
+
 void VideoRecorder::Finish() {
   if (finished_) return;
   finished_ = true;
@@ -948,6 +1065,7 @@ void VideoRecorder::Finish() {
     warnings_.push_back(buf);
   }
   if (writer_) CloseVideo();
+  CloseClips(true);
 }
 
 OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const scenarios::TaskState& task) {
@@ -1059,40 +1177,44 @@ ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
     double h = h_fit;
     if (h_fit > 20.0) {
       h = 12.0;
-      const double dt = view_init_ ? std::max(0.0, s.t_s - view_t_s_) : 0.0;
-      const double a = view_init_ ? 1.0 - std::exp(-dt / 0.5) : 1.0;
-      view_focus_W_ += a * (Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0) - view_focus_W_);
-      view_init_ = true;
-      view_t_s_ = s.t_s;
-      centre = view_focus_W_;
+      const double dt = view_.init ? std::max(0.0, s.t_s - view_.t_s) : 0.0;
+      const double a = view_.init ? 1.0 - std::exp(-dt / 0.5) : 1.0;
+      view_.focus_W += a * (Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0) - view_.focus_W);
+      view_.init = true;
+      view_.t_s = s.t_s;
+      centre = view_.focus_W;
     }
     return LookAtCamera(centre + Eigen::Vector3d(0.0, 0.0, h), centre, Eigen::Vector3d::UnitY(),
                         opt_.width, opt_.height, hfov);
   }
   // chase: behind the robot along its (smoothed) body yaw, high above, looking down at it
-  const double dt = view_init_ ? std::max(0.0, s.t_s - view_t_s_) : 0.0;
-  if (!view_init_) {
-    view_focus_W_ = s.p_WB;
-    view_yaw_rad_ = s.body_yaw_rad;
+  const double dt = view_.init ? std::max(0.0, s.t_s - view_.t_s) : 0.0;
+  if (!view_.init) {
+    view_.focus_W = s.p_WB;
+    view_.yaw_rad = s.body_yaw_rad;
   } else {
     const double a_p = 1.0 - std::exp(-dt / 0.4);
     const double a_y = 1.0 - std::exp(-dt / 1.5);
-    view_focus_W_ += a_p * (s.p_WB - view_focus_W_);
-    view_yaw_rad_ = WrapPi(view_yaw_rad_ + a_y * WrapPi(s.body_yaw_rad - view_yaw_rad_));
+    view_.focus_W += a_p * (s.p_WB - view_.focus_W);
+    view_.yaw_rad = WrapPi(view_.yaw_rad + a_y * WrapPi(s.body_yaw_rad - view_.yaw_rad));
   }
-  view_init_ = true;
-  view_t_s_ = s.t_s;
-  const Eigen::Vector3d fwd(std::cos(view_yaw_rad_), std::sin(view_yaw_rad_), 0.0);
-  const Eigen::Vector3d target = view_focus_W_ + 1.2 * fwd - Eigen::Vector3d(0.0, 0.0, 0.5);
-  const Eigen::Vector3d eye = view_focus_W_ - 3.2 * fwd + Eigen::Vector3d(0.0, 0.0, 6.5);
+  view_.init = true;
+  view_.t_s = s.t_s;
+  const Eigen::Vector3d fwd(std::cos(view_.yaw_rad), std::sin(view_.yaw_rad), 0.0);
+  const Eigen::Vector3d target = view_.focus_W + 1.2 * fwd - Eigen::Vector3d(0.0, 0.0, 0.5);
+  const Eigen::Vector3d eye = view_.focus_W - 3.2 * fwd + Eigen::Vector3d(0.0, 0.0, 6.5);
   return LookAtCamera(eye, target, Eigen::Vector3d::UnitZ(), opt_.width, opt_.height, hfov);
 }
 
 cv::Mat VideoRecorder::Compose(const ClosedLoop& loop, const OverlayState& s) {
+  return Compose(loop.world().Pedestrians(), s);
+}
+
+cv::Mat VideoRecorder::Compose(const std::vector<PedestrianState>& peds, const OverlayState& s) {
   const ViewCamera view = ViewFor(s);
   if (!renderer_)
     renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, -1, 0.1, 300.0);
-  renderer_->SetPedestrians(loop.world().Pedestrians());
+  renderer_->SetPedestrians(peds);
   renderer_->RenderColor(view.T_WC, view.K, &rgb_);
   cv::Mat frame;
   cv::cvtColor(cv::Mat(opt_.height, opt_.width, CV_8UC3, rgb_.data()), frame, cv::COLOR_RGB2BGR);
@@ -1127,7 +1249,14 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const scenarios::TaskState& t
     while (trail_.front().first < t - kTrailS) trail_.pop_front();
   }
 
-  const bool tick = writer_ && t + kTickEps >= static_cast<double>(next_tick_) / opt_.fps;
+  const bool on_tick = t + kTickEps >= static_cast<double>(next_tick_) / opt_.fps;
+  if (opt_.max_clips > 0) {
+    // clips only: the whole video and stills are other recorders' work
+    ClipStep(loop, task, on_tick);
+    while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
+    return;
+  }
+  const bool tick = writer_ && on_tick;
   const bool still =
       next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_];
   if (!tick && !still) return;

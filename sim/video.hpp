@@ -5,7 +5,11 @@
 // with 2-sigma ellipses, SUD ring), a depth inset with the detector's boxes
 // and a status line; H.264 MP4 at 30 frames per second of sim time, PNG
 // stills on request, both encoded by the ffmpeg program (frames piped to
-// it). The recorder only reads the loop's state: recording changes no metric.
+// it). Collision clips (max_clips > 0): the overlay state of the last
+// clip_before_s kept in a ring buffer at the frame rate and rendered only
+// for the window of each collision encounter, clip_before_s before its first
+// contact to clip_after_s after it. The recorder only reads the loop's
+// state: recording changes no metric.
 
 #include <cstdint>
 #include <deque>
@@ -20,6 +24,7 @@
 
 #include "core/messages.hpp"
 #include "sim/world_config.hpp"
+#include "sim/world_state.hpp"
 
 namespace asaa::scenarios {
 struct TaskState;
@@ -38,6 +43,10 @@ struct VideoOptions {
   std::vector<double> stills;  // sim times of PNG stills (s)
   std::string still_dir;       // folder of the stills; empty: the folder of `path`
   std::string view = "chase";  // "chase" (behind and above the robot) or "birdseye" (top-down)
+  int max_clips = 0;           // > 0: a clip of each of the first max_clips collision encounters
+  std::string clip_dir;        // folder of the clips (created when the first is written)
+  double clip_before_s = 3.0;  // a clip starts this long before the encounter's first contact (s)
+  double clip_after_s = 1.0;   // and ends this long after it (s)
 };
 
 /// A virtual camera for the main view: pose T_WC (C is FLU, x along the
@@ -139,6 +148,10 @@ void ParseVideoSize(const std::string& wxh, VideoOptions* options);
 /// File name of the still at sim time t: "still_<t with 1 decimal>.png".
 std::string StillFileName(double t_s);
 
+/// File name of the clip of collision encounter n (1-based, the row of
+/// collisions.csv) begun at sim time t: "collision_<n>_t<t with 1 decimal>.mp4".
+std::string ClipFileName(int n, double t_s);
+
 /// Markdown links (relative to run_dir's parent's report, i.e. "<dir name>/video.mp4")
 /// to video.mp4 and the still_*.png present in a run folder; empty when none.
 std::string VideoLinksMarkdown(const std::string& run_dir);
@@ -154,7 +167,9 @@ class VideoRecorder {
   VideoRecorder& operator=(const VideoRecorder&) = delete;
 
   /// Called after every physics step (EpisodeOptions::observer). Renders a
-  /// frame when sim time passes the next 1/fps tick or a still's time.
+  /// frame when sim time passes the next 1/fps tick or a still's time; with
+  /// clips, keeps the tick's state and renders the windows of the encounters
+  /// begun (TaskState::encounter_t_s).
   /// Throws std::runtime_error when ffmpeg fails (with the end of its stderr).
   void OnStep(const ClosedLoop& loop, const scenarios::TaskState& task);
   /// Closes the file (written as a hidden temporary, renamed to `path`
@@ -164,6 +179,8 @@ class VideoRecorder {
 
   [[nodiscard]] int FramesWritten() const { return frames_; }
   [[nodiscard]] const std::vector<std::string>& StillsWritten() const { return stills_written_; }
+  /// Paths of the collision clips finished so far, in encounter order.
+  [[nodiscard]] const std::vector<std::string>& ClipsWritten() const { return clips_written_; }
   /// The codec tag in use: "avc1" (H.264) or "mp4v" (MPEG-4 Part 2, when
   /// ffmpeg has no libx264); empty without a video file.
   [[nodiscard]] const std::string& Codec() const { return codec_; }
@@ -176,11 +193,28 @@ class VideoRecorder {
   ViewCamera ViewFor(const OverlayState& s);
   /// Renders the world and the overlays into a BGR frame.
   cv::Mat Compose(const ClosedLoop& loop, const OverlayState& s);
+  /// The same with the pedestrians where they were at s.t_s.
+  cv::Mat Compose(const std::vector<PedestrianState>& peds, const OverlayState& s);
 
  private:
   struct Writer;
+  struct ClipState;
+  // the smoothed main view: the video's, or one clip's
+  struct ViewSmoothing {
+    bool init = false;
+    double t_s = 0.0;
+    Eigen::Vector3d focus_W = Eigen::Vector3d::Zero();
+    double yaw_rad = 0.0;
+  };
   // ends ffmpeg and renames the file; throws on its failure
   void CloseVideo();
+  // a writer of an H.264 (or MPEG-4) MP4 at path
+  std::unique_ptr<Writer> OpenWriter(const std::string& path);
+  // clips: keeps this tick's state, starts the clips of new encounters,
+  // renders the frames of the open ones and closes those that are done
+  void ClipStep(const ClosedLoop& loop, const scenarios::TaskState& task, bool tick);
+  // renders and closes every open clip (at the end of the run)
+  void CloseClips(bool all);
   WorldConfig world_;
   VideoOptions opt_;
   std::unique_ptr<Renderer> renderer_;
@@ -192,6 +226,9 @@ class VideoRecorder {
   size_t next_still_ = 0;       // index into the sorted stills
   std::vector<double> stills_sorted_;
   std::vector<std::string> stills_written_;
+  std::vector<std::string> encode_args_;  // ffmpeg output options before the file name
+  std::unique_ptr<ClipState> clip_;       // with max_clips > 0
+  std::vector<std::string> clips_written_;
   int frames_ = 0;
   bool finished_ = false;
   // task state kept between calls
@@ -201,11 +238,7 @@ class VideoRecorder {
   std::vector<float> last_depth_;
   int last_depth_w_ = 0, last_depth_h_ = 0;
   std::vector<core::BoundingBox> last_boxes_;
-  // smoothed chase camera
-  bool view_init_ = false;
-  double view_t_s_ = 0.0;
-  Eigen::Vector3d view_focus_W_ = Eigen::Vector3d::Zero();
-  double view_yaw_rad_ = 0.0;
+  ViewSmoothing view_;  // smoothed chase camera
   std::vector<uint8_t> rgb_;
 };
 

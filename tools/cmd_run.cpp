@@ -76,6 +76,7 @@ void AddRunCommand(CLI::App& app) {
     std::string video_size = "1280x720";
     std::string video_view = "chase";
     std::vector<double> still_at;
+    int clips = 0;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run one episode of a scenario and write DIR/metrics.json");
@@ -107,6 +108,10 @@ void AddRunCommand(CLI::App& app) {
       ->check(CLI::IsMember({"chase", "birdseye"}));
   cmd->add_option("--still-at", opt->still_at, "Write DIR/still_<T>.png at sim time T (s; repeatable)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--clips", opt->clips,
+                  "Write DIR/clips/collision_<n>_t<T>.mp4 for the first N collision encounters, 3 s "
+                  "before to 1 s after each first contact (size and view of --video-size, --video-view)")
+      ->check(CLI::Range(0, 100000));
   cmd->callback([opt] {
     scenarios::LoadedScenario sc = scenarios::LoadScenario(opt->scenario, opt->sets);
     if (!opt->paradigm.empty()) scenarios::SetParadigm(&sc, opt->paradigm);
@@ -158,10 +163,27 @@ void AddRunCommand(CLI::App& app) {
         r->OnStep(loop, ts);
       };
     }
+    // collision clips: a recorder of their own, rendering only the encounters' windows
+    std::unique_ptr<sim::VideoRecorder> clips;
+    if (opt->clips > 0) {
+      if (opt->out.empty()) throw CLI::ValidationError("--clips", "need --out DIR");
+      sim::VideoOptions co;
+      sim::ParseVideoSize(opt->video_size, &co);
+      co.view = opt->video_view;
+      co.max_clips = opt->clips;
+      co.clip_dir = (std::filesystem::path(opt->out) / "clips").string();
+      clips = std::make_unique<sim::VideoRecorder>(sc.world, co);
+      eo.observer = [inner = eo.observer, r = clips.get()](const sim::ClosedLoop& loop,
+                                                            const scenarios::TaskState& ts) {
+        if (inner) inner(loop, ts);
+        r->OnStep(loop, ts);
+      };
+    }
     sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
-    if (rec) {
-      rec->Finish();
-      for (const std::string& w : rec->Warnings()) m.Warn(w);
+    for (sim::VideoRecorder* r : {rec.get(), clips.get()}) {
+      if (r == nullptr) continue;
+      r->Finish();
+      for (const std::string& w : r->Warnings()) m.Warn(w);
     }
     // a failure to write one output keeps the others
     std::string errors;

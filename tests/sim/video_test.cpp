@@ -478,5 +478,60 @@ TEST(VideoTest, ArenaVideoDecodesAndChangesNoMetric) {
   fs::remove_all(dir);
 }
 
+// collision clips: one MP4 per encounter up to max_clips, 3 s before to 1 s
+// after its first contact, named by ClipFileName, and the metrics unchanged
+TEST(VideoTest, CollisionClipsCoverEachEncounterAndChangeNoMetric) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("asaa_clip_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto sc = scenarios::LoadScenario("scenarios/street.yaml",
+                                          {"task.goal_W=[16.0, 0.0, 1.5]", "task.timeout_s=40"});
+  scenarios::EpisodeOptions eo;
+  eo.seed = 1;
+  eo.paradigm = "yaw_velocity";
+  const sim::RunMetrics plain = scenarios::RunEpisode(sc, eo);
+  ASSERT_GE(plain.collision_records.size(), 2u);  // the street's first 16 m collide on this seed
+
+  VideoOptions vo;
+  vo.width = 320;
+  vo.height = 180;
+  vo.max_clips = 2;
+  vo.clip_dir = (dir / "clips").string();
+  VideoRecorder rec(sc.world, vo);
+  eo.observer = [&rec](const ClosedLoop& loop, const scenarios::TaskState& ts) { rec.OnStep(loop, ts); };
+  const sim::RunMetrics filmed = scenarios::RunEpisode(sc, eo);
+  rec.Finish();
+  EXPECT_EQ(filmed.ToJsonWithoutWallClock(), plain.ToJsonWithoutWallClock());
+  EXPECT_TRUE(rec.Warnings().empty());
+  ASSERT_EQ(rec.ClipsWritten().size(), 2u);  // max_clips of them
+  for (int n = 1; n <= 2; ++n) {
+    const sim::CollisionRecord& c = plain.collision_records[static_cast<size_t>(n - 1)];
+    const std::string path = rec.ClipsWritten()[static_cast<size_t>(n - 1)];
+    EXPECT_EQ(fs::path(path).filename().string(), ClipFileName(n, c.t_s));
+    // decoded back: H.264 of the size asked, up to (3 s + 1 s) x 30 frames
+    const std::string probe = ProbeVideo(path);
+    EXPECT_THAT(probe, ::testing::StartsWith("h264,320,180,"));
+    const int frames = std::atoi(probe.substr(probe.rfind(',') + 1).c_str());
+    const double before = std::min(3.0, c.t_s), after = std::min(1.0, filmed.sim_time_s - c.t_s);
+    EXPECT_NEAR(frames, (before + after) * 30.0, 2.0) << path;
+  }
+  for (const auto& e : fs::directory_iterator(dir / "clips")) {
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos);
+  }
+  fs::remove_all(dir);
+}
+
+// clips refuse options they would ignore
+TEST(VideoTest, CollisionClipsNeedTheirOwnRecorder) {
+  WorldConfig w;
+  VideoOptions o;
+  o.max_clips = 1;
+  EXPECT_THROW(VideoRecorder(w, o), std::invalid_argument);  // no clip folder
+  o.clip_dir = "/tmp";
+  o.stills = {1.0};
+  EXPECT_THROW(VideoRecorder(w, o), std::invalid_argument);  // stills are another recorder's
+  EXPECT_EQ(ClipFileName(3, 12.345), "collision_3_t12.3.mp4");
+}
+
 }  // namespace
 }  // namespace asaa::sim
