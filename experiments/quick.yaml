@@ -1,6 +1,8 @@
 # A quick look at the comparison (about two minutes with --jobs 2): the whole
 # street with 3 crowds, and the arena with 2 crowds x 5 goal changes (each
 # episode ends at its 5th goal; the timeout is a guard only).
+# Every run records a clip of each of its first 3 collision encounters
+# (runs/<id>/clips/), linked from `tools/asaa report`'s report.html.
 # The README's first command: `tools/asaa sweep experiments/quick.yaml`.
 name: quick
 description: "Quick comparison: street (3 seeds) and arena (2 seeds x 5 goal changes) per paradigm"
@@ -12,3 +14,6 @@ scenarios:
     sets: ["task.goal_changes=5", "task.timeout_s=600"]
 paradigms: [asaa, rotating_velocity, yaw_planned, yaw_velocity]
 jobs: 2
+clips:
+  max_per_run: 3
+  size: 960x540

@@ -1,5 +1,7 @@
 // `asaa report DIR`: DIR/summary.md (means with bootstrap intervals, paired
-// changes against yaw_velocity) and DIR/figures/*.png from DIR/summary.csv.
+// changes against yaw_velocity), DIR/figures/*.png and DIR/report.html (the
+// same, the paper's claims beside ours, every collision with its clip) from
+// DIR/summary.csv; prints the path of report.html.
 
 #include <iostream>
 #include <memory>
@@ -20,7 +22,7 @@ void AddReportCommand(CLI::App& app) {
     bool no_figures = false;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("report", "Write DIR/summary.md and DIR/figures/*.png from a sweep's summary.csv");
+  CLI::App* cmd = app.add_subcommand("report", "Write DIR/summary.md, DIR/figures/*.png and DIR/report.html from a sweep's summary.csv");
   cmd->add_option("dir", opt->dir, "Sweep output folder")->required();
   cmd->add_option("--resamples", opt->resamples, "Bootstrap resamples")->default_val(4000)->check(CLI::Range(100, 1000000));
   cmd->add_option("--seed", opt->seed, "Seed of the bootstrap")->default_val(1);

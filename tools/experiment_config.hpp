@@ -16,6 +16,7 @@
 //   variants: [{name: no_sync, sets: ["use_time_sync=false"]}]
 //   jobs: 2
 //   video: [{scenario: street, paradigm: asaa, seed: 1}]
+//   clips: {max_per_run: 5, size: 960x540}   # collision clips of every run
 
 #include <string>
 #include <vector>
@@ -94,6 +95,19 @@ struct VideoSelector {
   }
 };
 
+/// Collision clips of every run (`asaa run --clips`): an MP4 of each of the
+/// first max_per_run collision encounters, 3 s before to 1 s after its first
+/// contact, in DIR/runs/<id>/clips/.
+struct ClipOptions {
+  int max_per_run = 0;           // clips per run (-); 0: none
+  std::string size = "960x540";  // frame size WxH (px)
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("max_per_run", &max_per_run, Check().In(0, 1000));
+    a->Visit("size", &size);
+  }
+};
+
 /// Tolerances of `asaa regress`: a sum (over the runs of a scenario x
 /// paradigm group) regresses when now > baseline + max(abs, rel * baseline).
 struct RegressTolerance {
@@ -116,6 +130,7 @@ struct ExperimentConfig {
   std::vector<ExperimentVariant> variants;  // named variants (ablations)
   int jobs = 2;                             // parallel runs unless --jobs says otherwise
   std::vector<VideoSelector> video;         // runs that record video.mp4
+  ClipOptions clips;                        // collision clips of every run
   RegressTolerance regress;
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -129,6 +144,7 @@ struct ExperimentConfig {
     a->Visit("variants", &variants);
     a->Visit("jobs", &jobs, Check().In(1, 256));
     a->Visit("video", &video);
+    a->Visit("clips", &clips);
     a->Visit("regress", &regress);
   }
 };

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "sim/metrics.hpp"
+#include "tools/report_html.hpp"
 
 #ifndef ASAA_SOURCE_DIR
 #define ASAA_SOURCE_DIR ""
@@ -25,38 +26,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The runs of one scenario x variant x paradigm, in summary order.
-struct Group {
-  std::string scenario, variant, paradigm;
-  std::vector<const SummaryRow*> rows;  // all runs
-  [[nodiscard]] std::vector<const SummaryRow*> Ok() const {
-    std::vector<const SummaryRow*> ok;
-    for (const SummaryRow* r : rows) {
-      if (!r->Failed()) ok.push_back(r);
-    }
-    return ok;
-  }
-  [[nodiscard]] int FailedCount() const {
-    return static_cast<int>(rows.size() - Ok().size());
-  }
-};
-
-std::vector<Group> GroupRows(const std::vector<SummaryRow>& rows) {
-  std::vector<Group> groups;
-  for (const SummaryRow& r : rows) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const Group& g) {
-      return g.scenario == r.scenario && g.variant == r.variant && g.paradigm == r.paradigm;
-    });
-    if (it == groups.end()) {
-      groups.push_back(Group{r.scenario, r.variant, r.paradigm, {}});
-      it = groups.end() - 1;
-    }
-    it->rows.push_back(&r);
-  }
-  return groups;
-}
-
-std::string Fixed(double v, int digits) {
+std::string FixedImpl(double v, int digits) {
   if (std::isnan(v)) return "n/a";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   char buf[64];
@@ -64,25 +34,6 @@ std::string Fixed(double v, int digits) {
   std::string s = buf;
   if (s[0] == '-' && s.find_first_not_of("-0.") == std::string::npos) s = s.substr(1);  // no "-0.00"
   return s;
-}
-
-std::string FormatInterval(const Interval& iv, int digits) {
-  if (!iv.defined) return "n/a";
-  return Fixed(iv.estimate, digits) + " [" + Fixed(iv.lo, digits) + ", " + Fixed(iv.hi, digits) + "]";
-}
-
-std::string Percent(double v) {
-  if (!std::isfinite(v)) return "n/a";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%+.0f%%", 100.0 * v);
-  std::string s = buf;
-  if (s == "-0%" || s == "+0%") s = "0%";
-  return s;
-}
-
-std::string FormatChange(const Interval& iv) {
-  if (!iv.defined) return iv.n == 0 ? "n/a (no pairs)" : "n/a (reference total 0)";
-  return Percent(iv.estimate) + " [" + Percent(iv.lo) + ", " + Percent(iv.hi) + "]";
 }
 
 std::vector<double> Column(const std::vector<const SummaryRow*>& rows, const std::string& col) {
@@ -104,12 +55,12 @@ BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& ke
   return o;
 }
 
-std::string CellKey(const Group& g, const std::string& metric) {
+std::string CellKey(const ReportGroup& g, const std::string& metric) {
   return g.scenario + "/" + g.variant + "/" + g.paradigm + "/" + metric;
 }
 
 /// Paired columns of two groups: the seeds where both ran without failing.
-void Pair(const Group& a, const Group& ref, const std::string& col, std::vector<double>* va,
+void Pair(const ReportGroup& a, const ReportGroup& ref, const std::string& col, std::vector<double>* va,
           std::vector<double>* vr) {
   std::map<int, double> r;
   for (const SummaryRow* x : ref.Ok()) r[x->seed] = x->Number(col);
@@ -154,6 +105,66 @@ int RunProgram(const std::vector<std::string>& argv) {
 
 }  // namespace
 
+std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows) {
+  std::vector<ReportGroup> groups;
+  for (const SummaryRow& r : rows) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const ReportGroup& g) {
+      return g.scenario == r.scenario && g.variant == r.variant && g.paradigm == r.paradigm;
+    });
+    if (it == groups.end()) {
+      groups.push_back(ReportGroup{r.scenario, r.variant, r.paradigm, {}});
+      it = groups.end() - 1;
+    }
+    it->rows.push_back(&r);
+  }
+  return groups;
+}
+
+std::vector<const SummaryRow*> ReportGroup::Ok() const {
+  std::vector<const SummaryRow*> ok;
+  for (const SummaryRow* r : rows) {
+    if (!r->Failed()) ok.push_back(r);
+  }
+  return ok;
+}
+
+int ReportGroup::FailedCount() const { return static_cast<int>(rows.size() - Ok().size()); }
+
+std::string Fixed(double v, int digits) { return FixedImpl(v, digits); }
+
+std::string Percent(double v) {
+  if (!std::isfinite(v)) return "n/a";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%+.0f%%", 100.0 * v);
+  std::string s = buf;
+  if (s == "-0%" || s == "+0%") s = "0%";
+  return s;
+}
+
+
+std::string FormatInterval(const Interval& iv, int digits) {
+  if (!iv.defined) return "n/a";
+  return Fixed(iv.estimate, digits) + " [" + Fixed(iv.lo, digits) + ", " + Fixed(iv.hi, digits) + "]";
+}
+
+std::string FormatChange(const Interval& iv) {
+  if (!iv.defined) return iv.n == 0 ? "n/a (no pairs)" : "n/a (reference total 0)";
+  return Percent(iv.estimate) + " [" + Percent(iv.lo) + ", " + Percent(iv.hi) + "]";
+}
+
+Interval GroupMean(const ReportGroup& g, const std::string& column, const BootstrapOptions& options) {
+  return BootstrapMean(Column(g.Ok(), column), CellOptions(options, CellKey(g, column)));
+}
+
+Interval GroupChange(const ReportGroup& g, const ReportGroup& ref, const std::string& column,
+                     const BootstrapOptions& options) {
+  std::vector<double> a, r;
+  Pair(g, ref, column, &a, &r);
+  return PairedRelativeChange(a, r, CellOptions(options, CellKey(g, column) + "/paired"));
+}
+
+double GroupTotal(const ReportGroup& g, const std::string& column) { return Total(Column(g.Ok(), column)); }
+
 const std::vector<ReportMetric>& ReportMetrics() {
   static const std::vector<ReportMetric> m = {
       {"collisions", "collisions", true, true},
@@ -176,7 +187,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
                            const std::vector<std::string>& figures, const std::vector<std::string>& media,
                            const std::string& wall_clock_csv) {
   std::ostringstream md;
-  const std::vector<Group> groups = GroupRows(rows);
+  const std::vector<ReportGroup> groups = GroupReportRows(rows);
   int failed = 0;
   for (const SummaryRow& r : rows) failed += r.Failed() ? 1 : 0;
   const BootstrapOptions& bo = options.bootstrap;
@@ -189,7 +200,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
   // scenario x variant sections, in first-appearance order
   std::vector<std::pair<std::string, std::string>> sections;
   std::set<std::string> variants;
-  for (const Group& g : groups) {
+  for (const ReportGroup& g : groups) {
     variants.insert(g.variant);
     const auto key = std::make_pair(g.scenario, g.variant);
     if (std::find(sections.begin(), sections.end(), key) == sections.end()) sections.push_back(key);
@@ -200,8 +211,8 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
     md << "\n## " << scenario;
     if (show_variant) md << ", variant `" << variant << "`";
     md << "\n\n";
-    std::vector<const Group*> sg;
-    for (const Group& g : groups) {
+    std::vector<const ReportGroup*> sg;
+    for (const ReportGroup& g : groups) {
       if (g.scenario == scenario && g.variant == variant) sg.push_back(&g);
     }
     // main table: the paper's metrics; then the others
@@ -216,7 +227,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
       md << "\n|---|---:|---:|";
       for (std::size_t i = 0; i < cols.size(); ++i) md << "---:|";
       md << "\n";
-      for (const Group* g : sg) {
+      for (const ReportGroup* g : sg) {
         const auto ok = g->Ok();
         md << "| " << g->paradigm << " | " << g->rows.size() << " | " << g->FailedCount() << " |";
         for (const ReportMetric* m : cols) {
@@ -232,7 +243,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
     }
     // paired changes against the reference paradigm
     const auto ref = std::find_if(sg.begin(), sg.end(),
-                                  [&](const Group* g) { return g->paradigm == options.reference_paradigm; });
+                                  [&](const ReportGroup* g) { return g->paradigm == options.reference_paradigm; });
     if (ref == sg.end()) {
       md << "No `" << options.reference_paradigm << "` runs here: no paired changes.\n";
       continue;
@@ -249,7 +260,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
     md << "\n|---|---:|";
     for (std::size_t i = 0; i < cols.size(); ++i) md << "---:|";
     md << "\n";
-    for (const Group* g : sg) {
+    for (const ReportGroup* g : sg) {
       if (g == *ref) continue;
       int pairs = 0;
       std::string cells;
@@ -311,7 +322,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
 
 std::string FigureStatsCsv(const std::vector<SummaryRow>& rows, const BootstrapOptions& options) {
   std::string csv = "scenario,variant,paradigm,metric,label,mean,lo,hi,n\n";
-  for (const Group& g : GroupRows(rows)) {
+  for (const ReportGroup& g : GroupReportRows(rows)) {
     const auto ok = g.Ok();
     for (const ReportMetric& m : ReportMetrics()) {
       if (!m.paired) continue;
@@ -339,14 +350,29 @@ std::string FindFiguresScript() {
   return "";
 }
 
+std::string FigureCausesCsv(const std::vector<SummaryRow>& rows) {
+  std::string csv = "scenario,variant,paradigm,cause,total,runs\n";
+  for (const ReportGroup& g : GroupReportRows(rows)) {
+    const int runs = static_cast<int>(g.Ok().size());
+    for (const std::string& c : sim::CollisionCauses()) {
+      csv += CsvField(g.scenario) + "," + CsvField(g.variant) + "," + g.paradigm + "," + c + "," +
+             sim::FormatDouble(GroupTotal(g, "collisions_" + c)) + "," + std::to_string(runs) + "\n";
+    }
+  }
+  return csv;
+}
+
 std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log) {
   const std::vector<SummaryRow> rows = ReadSummary(dir + "/summary.csv");
   std::vector<std::string> figures;
+  std::string figures_note = options.figures ? "" : "asaa report --no-figures";
   if (options.figures) {
     fs::create_directories(dir + "/figures");
     sim::WriteFileAtomic(dir + "/figures/stats.csv", FigureStatsCsv(rows, options.bootstrap));
+    sim::WriteFileAtomic(dir + "/figures/causes.csv", FigureCausesCsv(rows));
     const std::string script = options.figures_script.empty() ? FindFiguresScript() : options.figures_script;
     if (script.empty()) {
+      figures_note = "tools/report_figures.py not found";
       log << "report: tools/report_figures.py not found: no figures\n";
     } else {
       // Debian's python3 first (python3-matplotlib belongs to it), then python3 on PATH
@@ -354,12 +380,13 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
       int rc = RunProgram({debian ? "/usr/bin/python3" : "python3", script, dir});
       if (debian && (rc == 3 || rc == 127)) rc = RunProgram({"python3", script, dir});
       if (rc == 127) {
-        log << "report: python3 is not installed: no figures (apt-get install python3-matplotlib)\n";
+        figures_note = "python3 is not installed (apt-get install python3-matplotlib)";
       } else if (rc == 3) {
-        log << "report: python3-matplotlib is not installed: no figures (apt-get install python3-matplotlib)\n";
+        figures_note = "python3-matplotlib is not installed (apt-get install python3-matplotlib)";
       } else if (rc != 0) {
-        log << "report: " << script << " failed (exit " << rc << "): no figures\n";
+        figures_note = script + " failed (exit " + std::to_string(rc) + ")";
       }
+      if (!figures_note.empty()) log << "report: " << figures_note << ": no figures\n";
     }
     std::vector<std::string> pngs;
     if (fs::exists(dir + "/figures")) {
@@ -386,7 +413,7 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
   if (fs::exists(dir + "/wall_clock.csv")) wall = ReadTextFile(dir + "/wall_clock.csv");
   const std::string path = dir + "/summary.md";
   sim::WriteFileAtomic(path, ReportMarkdown(rows, options, figures, media, wall));
-  return path;
+  return WriteReportHtml(dir, options, figures, figures_note);
 }
 
 }  // namespace asaa::tools

@@ -4,7 +4,9 @@
 // bootstrap interval, the paired relative change of every paradigm against
 // yaw_velocity on the same seeds, the failed runs, links to videos and
 // stills when runs have them, and figures (DIR/figures/*.png, drawn by
-// tools/report_figures.py from DIR/figures/stats.csv).
+// tools/report_figures.py from DIR/figures/stats.csv and causes.csv); and
+// DIR/report.html, the same and more on one self-contained page
+// (tools/report_html.hpp).
 
 #include <string>
 #include <vector>
@@ -32,6 +34,34 @@ struct ReportMetric {
 /// The metrics of the report, in table order.
 const std::vector<ReportMetric>& ReportMetrics();
 
+/// The runs of one scenario x variant x paradigm, in summary order.
+struct ReportGroup {
+  std::string scenario, variant, paradigm;
+  std::vector<const SummaryRow*> rows;  // all runs
+  /// The runs that did not fail.
+  [[nodiscard]] std::vector<const SummaryRow*> Ok() const;
+  [[nodiscard]] int FailedCount() const;
+};
+
+/// The groups of these rows, in first-appearance order.
+std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows);
+/// The mean of a column over a group's runs that did not fail, with its
+/// bootstrap interval seeded per cell (the numbers of summary.md).
+Interval GroupMean(const ReportGroup& g, const std::string& column, const BootstrapOptions& options);
+/// The paired relative change of g against ref on their common seeds (summary.md's).
+Interval GroupChange(const ReportGroup& g, const ReportGroup& ref, const std::string& column,
+                     const BootstrapOptions& options);
+/// The sum of a column over a group's runs that did not fail.
+double GroupTotal(const ReportGroup& g, const std::string& column);
+/// "%.<digits>f" with "n/a" for NaN and no "-0.00".
+std::string Fixed(double v, int digits);
+/// "mean [lo, hi]", or "n/a".
+std::string FormatInterval(const Interval& iv, int digits);
+/// "-83% [-90%, -70%]", or why there is none.
+std::string FormatChange(const Interval& iv);
+/// "+12%" of a fraction 0.12, "n/a" when not finite.
+std::string Percent(double v);
+
 /// The Markdown of summary.md for these rows (deterministic: no dates, no
 /// wall-clock values unless `wall_clock_csv` text is given). `figures` are
 /// PNG names relative to the report folder; `media` lines list videos/stills.
@@ -43,8 +73,13 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
 /// DIR/figures/stats.csv: scenario,variant,paradigm,metric,mean,lo,hi,n.
 std::string FigureStatsCsv(const std::vector<SummaryRow>& rows, const BootstrapOptions& options);
 
-/// Writes DIR/summary.md (and the figures when possible); returns the path
-/// of summary.md. Notes (e.g. "matplotlib missing") go to `log`.
+/// DIR/figures/causes.csv: scenario,variant,paradigm,cause,total,runs (the
+/// collisions per cause summed over the runs that did not fail).
+std::string FigureCausesCsv(const std::vector<SummaryRow>& rows);
+
+/// Writes DIR/summary.md and DIR/report.html (and the figures when
+/// possible); returns the path of report.html. Notes (e.g. "matplotlib
+/// missing") go to `log`.
 std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log);
 
 /// tools/report_figures.py of this build (ASAA_SOURCE_DIR, else beside the

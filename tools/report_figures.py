@@ -7,8 +7,12 @@ Usage: python3 tools/report_figures.py DIR
 Reads DIR/figures/stats.csv (written by `asaa report`: scenario, variant,
 paradigm, metric, label, mean, lo, hi, n) and writes, per scenario (and
 variant), DIR/figures/<scenario>[__<variant>].png: collisions, collisions
-while moving, crashes and mean speed per paradigm. The statistics are
-computed once, in C++ (tools/stats.cpp); this script only draws.
+while moving, crashes and mean speed per paradigm; and from
+DIR/figures/causes.csv (scenario, variant, paradigm, cause, total, runs)
+DIR/figures/<scenario>[__<variant>]_causes.png: the collisions per run by
+cause per paradigm, stacked. The statistics are computed once, in C++
+(tools/stats.cpp, tools/report.cpp); this script only draws. The PNGs carry
+no metadata, so the same input gives the same bytes.
 
 Exit codes: 0 done, 2 bad input, 3 matplotlib missing (Debian:
 python3-matplotlib).
@@ -21,6 +25,14 @@ import sys
 
 METRICS = ["collisions", "collisions_moving", "crashes", "mean_speed_mps"]
 PARADIGM_ORDER = ["asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"]
+CAUSES = ["hover", "unseen_static", "mapped_static", "untracked_pedestrian", "tracked_pedestrian"]
+CAUSE_COLOURS = {
+    "hover": "#a6cee3",
+    "unseen_static": "#b15928",
+    "mapped_static": "#fdbf6f",
+    "untracked_pedestrian": "#e31a1c",
+    "tracked_pedestrian": "#6a3d9a",
+}
 COLOURS = {
     "asaa": "#1b9e77",
     "rotating_velocity": "#7570b3",
@@ -98,11 +110,56 @@ def main(argv):
         fig.tight_layout()
         name = scenario if len(variants) <= 1 else f"{scenario}__{variant}"
         name = "".join(c if c.isalnum() or c in "_-.=," else "_" for c in name)
-        tmp = os.path.join(out_dir, f".{name}.tmp.png")
-        fig.savefig(tmp, dpi=110)
+        save(fig, out_dir, name)
         plt.close(fig)
-        os.replace(tmp, os.path.join(out_dir, name + ".png"))  # atomic, like every output
+
+    # collisions by cause, stacked per paradigm
+    causes_path = os.path.join(out_dir, "causes.csv")
+    if os.path.exists(causes_path):
+        with open(causes_path, newline="") as f:
+            crow = list(csv.DictReader(f))
+        cpanels, corder = {}, []
+        for r in crow:
+            key = (r["scenario"], r["variant"])
+            if key not in cpanels:
+                cpanels[key] = {}
+                corder.append(key)
+            runs = number(r["runs"])
+            per_run = number(r["total"]) / runs if runs and runs > 0 else math.nan
+            cpanels[key].setdefault(r["paradigm"], {})[r["cause"]] = per_run
+        for scenario, variant in corder:
+            data = cpanels[(scenario, variant)]
+            paradigms = sorted(data, key=lambda p: (PARADIGM_ORDER.index(p) if p in PARADIGM_ORDER else 99, p))
+            fig, ax = plt.subplots(figsize=(6.4, 3.4))
+            bottom = [0.0] * len(paradigms)
+            x = list(range(len(paradigms)))
+            for cause in CAUSES:
+                vals = [data[p].get(cause, 0.0) for p in paradigms]
+                vals = [0.0 if math.isnan(v) else v for v in vals]
+                ax.bar(x, vals, bottom=bottom, color=CAUSE_COLOURS[cause], edgecolor="black", linewidth=0.5,
+                       label=cause.replace("_", " "))
+                bottom = [b + v for b, v in zip(bottom, vals)]
+            ax.set_xticks(x)
+            ax.set_xticklabels([p.replace("_", "\n") for p in paradigms], fontsize=8)
+            ax.set_ylabel("collisions per run", fontsize=9)
+            ax.set_ylim(bottom=0.0)
+            ax.grid(axis="y", alpha=0.3)
+            ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.0, 0.5))
+            title = scenario if len(variants) <= 1 else f"{scenario}, {variant}"
+            ax.set_title(f"{title}: collisions by cause (mean per run)", fontsize=10)
+            fig.tight_layout()
+            name = (scenario if len(variants) <= 1 else f"{scenario}__{variant}") + "_causes"
+            name = "".join(c if c.isalnum() or c in "_-.=," else "_" for c in name)
+            save(fig, out_dir, name)
+            plt.close(fig)
     return 0
+
+
+def save(fig, out_dir, name):
+    """Writes fig as out_dir/name.png, atomically, without metadata (reproducible bytes)."""
+    tmp = os.path.join(out_dir, f".{name}.tmp.png")
+    fig.savefig(tmp, dpi=110, metadata={"Software": None})
+    os.replace(tmp, os.path.join(out_dir, name + ".png"))  # atomic, like every output
 
 
 if __name__ == "__main__":

@@ -322,6 +322,34 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& stdout_path
   return pid;
 }
 
+/// The time now in UTC, "YYYY-MM-DDTHH:MM:SSZ".
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+/// This machine's host name ("" when unknown).
+std::string HostName() {
+  char buf[256] = {};
+  return ::gethostname(buf, sizeof(buf) - 1) == 0 ? std::string(buf) : std::string();
+}
+
+/// The CPU's model name from /proc/cpuinfo ("" when unknown).
+std::string CpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (colon != std::string::npos) return line.substr(line.find_first_not_of(" \t", colon + 1));
+  }
+  return "";
+}
+
 /// The running binary as children exec it: /proc/self/exe names this
 /// process's image even when the file is rebuilt during a long sweep.
 std::string SelfExe() { return "/proc/self/exe"; }
@@ -523,6 +551,13 @@ ExperimentConfig LoadExperiment(const std::string& path, const std::vector<std::
                "two variants get the name \"" + v.variant.name + "\"");
       }
     }
+  }
+  {
+    const std::string& size = e.clips.size;
+    const std::size_t x = size.find('x');
+    const bool ok = x != std::string::npos && x > 0 && x + 1 < size.size() &&
+                    size.find_first_not_of("0123456789x") == std::string::npos && size.find('x', x + 1) == std::string::npos;
+    if (!ok) FailAt(tree, "clips.size", "expected WxH in pixels, e.g. 960x540, got \"" + size + "\"");
   }
   for (std::size_t i = 0; i < e.video.size(); ++i) {
     const VideoSelector& v = e.video[i];
@@ -879,13 +914,26 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   fs::create_directories(runs_dir);
   sim::WriteFileAtomic(out + "/experiment.yaml", config::DumpYaml(plan.experiment));
   sim::WriteFileAtomic(out + "/plan.csv", PlanCsv(plan.runs));
-  sim::WriteFileAtomic(out + "/sweep.json",
-                       FlatJson({{"experiment", JsonString(plan.experiment.name)},
-                                 {"experiment_file", JsonString(plan.experiment_path)},
-                                 {"shard", JsonString(std::to_string(options.shard_index) + "/" +
-                                                      std::to_string(options.shard_count))},
-                                 {"runs_total", std::to_string(plan.runs.size())},
-                                 {"runs_in_shard", std::to_string(runs.size())}}));
+  // what ran where and when (the report's "experiment" section); rewritten at the end
+  const std::string started_utc = UtcNow();
+  auto write_sweep_json = [&](const std::string& finished_utc, double wall_s) {
+    std::vector<std::pair<std::string, std::string>> fields = {
+        {"experiment", JsonString(plan.experiment.name)},
+        {"experiment_file", JsonString(plan.experiment_path)},
+        {"shard", JsonString(std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count))},
+        {"runs_total", std::to_string(plan.runs.size())},
+        {"runs_in_shard", std::to_string(runs.size())},
+        {"started_utc", JsonString(started_utc)},
+        {"host", JsonString(HostName())},
+        {"cpu", JsonString(CpuModel())},
+        {"cores", std::to_string(::sysconf(_SC_NPROCESSORS_ONLN))}};
+    if (!finished_utc.empty()) {
+      fields.emplace_back("finished_utc", JsonString(finished_utc));
+      fields.emplace_back("wall_s", sim::FormatDouble(wall_s));
+    }
+    sim::WriteFileAtomic(out + "/sweep.json", FlatJson(fields));
+  };
+  write_sweep_json("", 0.0);
 
   // resume: drop unfinished temporary folders and runs made from another config
   std::vector<std::size_t> pending;
@@ -954,6 +1002,11 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
         if (!video_supported) os << "sweep: `asaa run` has no --video yet; selected runs record none\n";
       }
       if (video_supported) argv.push_back("--video");
+    }
+    if (plan.experiment.clips.max_per_run > 0) {
+      for (const std::string& a : {std::string("--clips"), std::to_string(plan.experiment.clips.max_per_run),
+                                   std::string("--video-size"), plan.experiment.clips.size})
+        argv.push_back(a);
     }
     const pid_t pid = Spawn(argv, tmp + "/stdout.txt", tmp + "/stderr.txt");
     running[pid] = Running{i, tmp, std::chrono::steady_clock::now()};
@@ -1072,6 +1125,7 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
   }
 
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  write_sweep_json(UtcNow(), result.wall_s);
   const std::vector<SummaryRow> rows = WriteSummary(out, runs);
   os << "sweep " << plan.experiment.name << ": " << result.total << " runs (" << result.ran << " run now, "
      << result.skipped << " kept), " << result.failed << " failed, " << FormatDuration(result.wall_s)

@@ -4,6 +4,8 @@ asaa_test(tools_stats_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/stats_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/stats.cpp)
 target_include_directories(tools_stats_test PRIVATE ${PROJECT_SOURCE_DIR})
 asaa_test(tools_experiment_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/experiment_test.cpp LIBS asaa_tools)
+# the paper's claims and their verdict rule; the report page's encoders
+asaa_test(tools_claims_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/claims_test.cpp LIBS asaa_tools)
 # drives the built `asaa` binary (sweep, merge, report, regress as a user would)
 asaa_test(tools_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_test.cpp LIBS asaa_tools TIMEOUT 600)
 target_compile_definitions(tools_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
@@ -39,3 +41,21 @@ add_test(NAME cli_run_duration_nan
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_duration_nan PROPERTIES PASS_REGULAR_EXPRESSION
   "--duration: expected a finite number >= 0, got \"nan\"")
+# report.html (tools/report_html.hpp): a tiny sweep with collision clips and
+# its report (the fixture, ~20 s), opened in headless Chromium from file://;
+# made twice byte-identical but for its generated line; rendered without
+# clips and with failed runs
+add_test(NAME report_tiny_sweep
+  COMMAND ${CMAKE_COMMAND} -E env sh -c "rm -rf '${PROJECT_BINARY_DIR}/report-tiny' && '$<TARGET_FILE:asaa>' sweep tests/data/report/tiny.yaml --jobs 2 --out '${PROJECT_BINARY_DIR}/report-tiny' >/dev/null && '$<TARGET_FILE:asaa>' report '${PROJECT_BINARY_DIR}/report-tiny'"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_tiny_sweep PROPERTIES FIXTURES_SETUP report_tiny TIMEOUT 300)
+add_test(NAME report_browser_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/report_browser_test.py ${PROJECT_BINARY_DIR}/report-tiny
+          --screenshot ${PROJECT_BINARY_DIR}/report-tiny/report_screenshot.png
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_browser_test PROPERTIES FIXTURES_REQUIRED report_tiny TIMEOUT 180)
+add_test(NAME report_html_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/report_html_test.py $<TARGET_FILE:asaa>
+          ${PROJECT_BINARY_DIR}/report-tiny ${PROJECT_BINARY_DIR}/report-html-test
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(report_html_test PROPERTIES FIXTURES_REQUIRED report_tiny TIMEOUT 300)
