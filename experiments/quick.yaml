@@ -16,4 +16,4 @@ paradigms: [asaa, rotating_velocity, yaw_planned, yaw_velocity]
 jobs: 2
 clips:
   max_per_run: 3
-  size: 960x540
+  size: 640x360
