@@ -335,7 +335,8 @@ void RunsSection(const HtmlReportInputs& in, std::ostream& h) {
     const int nclips = clips == in.clips.end() ? 0 : static_cast<int>(clips->second.size());
     const auto w = wall.find(r.run_id);
     const double wall_s = w == wall.end() ? NAN : std::atof(w->second.c_str());
-    h << "<tr" << (r.Failed() ? " class=\"failed\"" : "") << ">" << Td(r.run_id) << Td(r.scenario) << Td(r.variant)
+    h << "<tr" << (r.Failed() ? " class=\"failed\"" : "") << "><td><a href=\"runs/" << HtmlEscape(r.run_id)
+      << "/metrics.json\">" << HtmlEscape(r.run_id) << "</a></td>" << Td(r.scenario) << Td(r.variant)
       << Td(r.paradigm) << TdNum(std::to_string(r.seed), r.seed) << Td(Value(r, "status"));
     for (const char* k : {"collisions", "collisions_moving", "crashes"}) {
       h << TdNum(r.Failed() ? "" : Value(r, k), r.Failed() ? NAN : r.Number(k));

@@ -109,5 +109,36 @@ TEST(ReportHtml, Base64AndEscape) {
   EXPECT_EQ(HtmlEscape("<a href=\"x\">&'</a>"), "&lt;a href=&quot;x&quot;&gt;&amp;&#39;&lt;/a&gt;");
 }
 
+TEST(ReportHtml, SectionsAblationAndDeterminism) {
+  HtmlReportInputs in;
+  for (int s = 1; s <= 3; ++s) {
+    in.rows.push_back(Row("street", "asaa", s, 1, 0, 0.9));
+    in.rows.push_back(Row("street", "yaw_velocity", s, 3, 1, 1.0));
+  }
+  in.collisions["street__asaa__base__s1"] = {{"t_s", "object", "cause", "robot_speed_mps", "hovering", "crash"},
+                                             {"1.500", "pedestrian 4", "hover", "0.100", "1", "0"}};
+  in.clips["street__asaa__base__s1"][1] = "runs/street__asaa__base__s1/clips/collision_1_t1.5.mp4";
+  in.generated = "2026-01-01T00:00:00Z";
+  ReportOptions o;
+  const std::string page = ReportHtml(in, o);
+  for (const char* id : {"experiment", "headline", "claims", "figures", "collisions", "runs"}) {
+    EXPECT_THAT(page, HasSubstr("<section id=\"" + std::string(id) + "\">"));
+  }
+  EXPECT_THAT(page, ::testing::Not(HasSubstr("<section id=\"ablation\">")));  // one variant
+  EXPECT_THAT(page, HasSubstr("href=\"runs/street__asaa__base__s1/clips/collision_1_t1.5.mp4\""));
+  EXPECT_THAT(page, HasSubstr("<td>pedestrian 4</td><td>hover</td>"));
+  EXPECT_EQ(page, ReportHtml(in, o));  // deterministic
+  // a second variant: the ablation table
+  for (int s = 1; s <= 3; ++s) {
+    SummaryRow r = Row("street", "asaa", s, 2, 0, 0.8);
+    r.variant = "no_sync";
+    r.run_id = "street__asaa__no_sync__s" + std::to_string(s);
+    in.rows.push_back(r);
+  }
+  const std::string with = ReportHtml(in, o);
+  EXPECT_THAT(with, HasSubstr("<section id=\"ablation\">"));
+  EXPECT_THAT(with, HasSubstr("+100% [+100%, +100%]"));  // no_sync doubles asaa's moving collisions
+}
+
 }  // namespace
 }  // namespace asaa::tools
