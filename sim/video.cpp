@@ -848,7 +848,7 @@ struct VideoRecorder::ClipState {
     ViewSmoothing view;                     // its own chase camera, from the window's start
     std::unique_ptr<Writer> writer;
   };
-  std::deque<Frame> ring;  // the ticks of the last clip_before_s, oldest first
+  std::deque<Frame> ring;  // the ticks of the last clip_before_s + event_window_s, oldest first
   std::vector<Clip> open;  // clips whose window has not ended, in encounter order
   int encounters_seen = 0;
 };

@@ -121,6 +121,7 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
     if (c.kind == PaperClaim::Kind::kChange) {
       // pairs pooled over the paradigm pairs and the claim's scenarios
       std::vector<double> a, b;
+      std::set<std::pair<std::string, int>> seeds;  // distinct (scenario, seed) among the pairs
       for (const auto& [treatment, reference] : c.pairs) {
         for (const auto& [key, row] : runs) {
           const auto& [type, paradigm, seed] = key;
@@ -130,11 +131,20 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
           if (ref == runs.end()) continue;
           a.push_back(row->Number(c.metric));
           b.push_back(ref->second->Number(c.metric));
+          seeds.insert({type, seed});
         }
       }
       res.change = PairedRelativeChange(a, b, ClaimOptions(options, c.id));
-      res.ours = FormatChange(res.change) + ", " + std::to_string(res.change.n) + " paired seeds";
+      const int n_seeds = static_cast<int>(seeds.size());
+      res.ours = FormatChange(res.change) + ", " +
+                 (c.pairs.size() == 1 ? std::to_string(res.change.n) + " paired seeds"
+                                      : std::to_string(res.change.n) + " pairs on " + std::to_string(n_seeds) + " seeds");
       res.verdict = ChangeVerdict(res.change, c.paper_change, c.direction, &res.why);
+      if (n_seeds < kClaimMinRuns && res.verdict != "not enough runs to tell") {
+        // pooled pairs of one seed are not independent: the threshold counts seeds
+        res.verdict = "not enough runs to tell";
+        res.why = std::to_string(n_seeds) + " seeds, fewer than " + std::to_string(kClaimMinRuns);
+      }
     } else {
       // event totals over the claim's paradigms, per scenario
       std::vector<double> per_run;

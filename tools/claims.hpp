@@ -35,7 +35,8 @@ struct PaperClaim {
 /// The claims, in the paper's order.
 const std::vector<PaperClaim>& PaperClaims();
 
-/// Fewer paired seeds (kChange) or runs (kNone, kSeveral) than this: "not enough runs to tell".
+/// Fewer paired seeds (kChange; distinct seeds when pairs are pooled) or
+/// runs in a scenario (kNone, kSeveral) than this: "not enough runs to tell".
 inline constexpr int kClaimMinRuns = 3;
 
 /// A claim beside our result.

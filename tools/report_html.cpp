@@ -33,7 +33,8 @@ table.sortable th.desc:after{content:" \2193";color:#000}tr.failed td{background
 .v-opposite{background:#ffcdd2;color:#a00}.v-not-enough-runs-to-tell{background:#e8e8e8;color:#444}
 figure{display:inline-block;margin:8px 12px 8px 0}figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-size:13px;color:#555}.note{color:#555;font-size:13.5px}nav a{margin-right:12px}
-#generated{color:#777;font-size:13px;margin:0}.filters{margin:6px 0}.filters input,.filters select{margin-right:10px})";
+#generated{color:#777;font-size:13px;margin:0}.filters{margin:6px 0}.filters input,.filters select{margin-right:10px}
+#collision-table td,#run-table td{white-space:nowrap})";
 
 const char* kScript = R"(document.querySelectorAll('table.sortable').forEach(function(t){
   t.querySelectorAll('thead th').forEach(function(th,i){th.addEventListener('click',function(){
@@ -295,7 +296,7 @@ void CollisionsSection(const HtmlReportInputs& in, std::ostream& h) {
         if (c != clips->second.end()) clip = c->second;
       }
       if (clip.empty()) {
-        body << "<td class=\"noclip\">none</td>";
+        body << "<td class=\"noclip\">none</td>";  // beyond max_per_run, or no clips recorded
       } else {
         ++clipped;
         body << "<td><a class=\"clip\" href=\"" << HtmlEscape(clip) << "\">" << HtmlEscape(fs::path(clip).filename().string())

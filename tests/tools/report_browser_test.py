@@ -63,6 +63,15 @@ def main(argv):
     driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
     try:
         driver.get("file://" + urllib.parse.quote(page))
+        # views for notes, as the page opens
+        if shots:
+            os.makedirs(shots, exist_ok=True)
+            driver.set_window_size(1400, 1000)
+            driver.execute_script("window.scrollTo(0, 0)")
+            driver.save_screenshot(os.path.join(shots, "report_top.png"))
+            for name, el in [("report_claims.png", "claims"), ("report_collisions.png", "collisions")]:
+                driver.execute_script("document.getElementById(arguments[0]).scrollIntoView()", el)
+                driver.save_screenshot(os.path.join(shots, name))
         # every section
         for s in SECTIONS:
             check(len(driver.find_elements(By.ID, s)) == 1, f"section #{s} missing")
@@ -127,15 +136,7 @@ def main(argv):
         # the console: no error
         for entry in driver.get_log("browser"):
             check(entry.get("level") != "SEVERE", f"console error: {entry.get('message')}")
-        # screenshots: views for notes, then the full page
-        if shots:
-            os.makedirs(shots, exist_ok=True)
-            driver.set_window_size(1400, 1000)
-            driver.execute_script("window.scrollTo(0, 0)")
-            driver.save_screenshot(os.path.join(shots, "report_top.png"))
-            for name, el in [("report_claims.png", "claims"), ("report_collisions.png", "collisions")]:
-                driver.execute_script("document.getElementById(arguments[0]).scrollIntoView()", el)
-                driver.save_screenshot(os.path.join(shots, name))
+        # the full page
         if shot:
             height = driver.execute_script("return document.documentElement.scrollHeight")
             driver.set_window_size(1400, min(max(height + 40, 600), 16000))
