@@ -23,10 +23,10 @@ function(asaa_test name)
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT})
-  if(T_LABELS)
-    set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}")
-  endif()
+  # label "program": a test program of its own, which the sanitizer pass
+  # builds and runs (tools/test --sanitize); the others drive the asaa binary
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} LABELS "program;${T_LABELS}")
+  set_property(GLOBAL APPEND PROPERTY ASAA_TEST_PROGRAMS ${name})
 endfunction()
 
 # asaa_bench(NAME SOURCES ... LIBS ...): one Google Benchmark program (not a test).

@@ -170,7 +170,11 @@ Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig&
   const double half = task.arena_half_size_m - task.goal_margin_m;
   std::uniform_real_distribution<double> coord(-half, half);
   for (int attempt = 0; attempt < 2000; ++attempt) {
-    const Eigen::Vector2d g = c + Eigen::Vector2d(coord(*rng), coord(*rng));
+    // drawn in a fixed order (y, then x: what GCC's right-to-left argument
+    // order gave), so every compiler flies the same goals
+    const double dy = coord(*rng);
+    const double dx = coord(*rng);
+    const Eigen::Vector2d g = c + Eigen::Vector2d(dx, dy);
     if ((g - c).norm() < task.goal_min_radius_m) continue;
     if ((g - c).dot(away) >= 0.0) continue;  // the other side of the arena
     bool clear = true;

@@ -35,3 +35,8 @@ set_tests_properties(test_scratch_left_empty PROPERTIES FIXTURES_CLEANUP asaa_sc
 set_property(TEST ${asaa_all_tests} APPEND PROPERTY ENVIRONMENT
   TMPDIR=${ASAA_TEST_SCRATCH} TEST_TMPDIR=${ASAA_TEST_SCRATCH})
 set_property(TEST ${asaa_all_tests} APPEND PROPERTY FIXTURES_REQUIRED asaa_scratch)
+
+# tools/test --sanitize builds only the test programs (label "program"), not
+# the asaa binary that the CLI, sweep, report and regression tests drive
+get_property(asaa_test_programs GLOBAL PROPERTY ASAA_TEST_PROGRAMS)
+add_custom_target(test_programs DEPENDS ${asaa_test_programs})

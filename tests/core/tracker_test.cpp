@@ -59,8 +59,10 @@ TEST(Tracker, NeesInsideTheChiSquareBand) {
       std::vector<LiftedObstacle> dets;
       const bool out_of_view = t >= 2.0 - 1e-9 && t < 3.0 - 1e-9;
       if (!out_of_view) {
-        const Eigen::Vector3d z(s(0) + p.meas_sigma_m * n01(rng), s(2) + p.meas_sigma_m * n01(rng),
-                                s(4) + p.meas_sigma_m * n01(rng));
+        // noise drawn z, y, x in sequence (function arguments have no order: clang
+        // drew x first, GCC z first, and the NEES band saw different samples)
+        const double nz = n01(rng), ny = n01(rng), nx = n01(rng);
+        const Eigen::Vector3d z(s(0) + p.meas_sigma_m * nx, s(2) + p.meas_sigma_m * ny, s(4) + p.meas_sigma_m * nz);
         dets.push_back(Det(t, z));
       }
       tracker.Update(t, dets);
@@ -101,7 +103,8 @@ TEST(Tracker, IdentitiesSurviveAOneSecondGap) {
       for (int j = 0; j < 3; ++j) {
         if (out_of_view || unit(rng) < 0.1) continue;
         const Eigen::Vector3d truth = p0[static_cast<std::size_t>(j)] + v[static_cast<std::size_t>(j)] * t;
-        dets.push_back(Det(t, truth + Eigen::Vector3d(noise(rng), noise(rng), noise(rng))));
+        const double nz = noise(rng), ny = noise(rng), nx = noise(rng);  // in sequence, as above
+        dets.push_back(Det(t, truth + Eigen::Vector3d(nx, ny, nz)));
       }
       tracker.Update(t, dets);
       if (k < 30) continue;  // let the tracks confirm and converge

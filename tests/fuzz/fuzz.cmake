@@ -8,8 +8,9 @@ add_executable(config_fuzz_replay ${CMAKE_CURRENT_LIST_DIR}/config_fuzz.cpp
 target_link_libraries(config_fuzz_replay PRIVATE asaa_config asaa_core)
 asaa_target_defaults(config_fuzz_replay)
 add_test(NAME config_fuzz_replay COMMAND config_fuzz_replay ${ASAA_FUZZ_CORPUS})
-set_tests_properties(config_fuzz_replay PROPERTIES TIMEOUT 300
+set_tests_properties(config_fuzz_replay PROPERTIES TIMEOUT 300 LABELS program
   PASS_REGULAR_EXPRESSION "every property held")
+set_property(GLOBAL APPEND PROPERTY ASAA_TEST_PROGRAMS config_fuzz_replay)
 if(ASAA_FUZZ)
   add_executable(config_fuzz ${CMAKE_CURRENT_LIST_DIR}/config_fuzz.cpp
     ${PROJECT_SOURCE_DIR}/sim/yaml_config.cpp)

@@ -19,8 +19,10 @@ Needs Debian's chromium, chromium-driver and python3-selenium (tools/bootstrap).
 
 import csv
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import urllib.parse
 
 SECTIONS = ["experiment", "headline", "claims", "figures", "collisions", "runs"]
@@ -60,7 +62,16 @@ def main(argv):
               "--window-size=1400,1000", "--hide-scrollbars", "--allow-file-access-from-files"]:
         opts.add_argument(a)
     opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
-    driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+    # Chromium's profile and its temporary files in one folder of ours, removed
+    # at the end (it leaves org.chromium.Chromium.* in $TMPDIR otherwise)
+    scratch = tempfile.mkdtemp(prefix="asaa_chromium_")
+    os.environ["TMPDIR"] = scratch
+    opts.add_argument("--user-data-dir=" + os.path.join(scratch, "profile"))
+    try:
+        driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=opts)
+    except Exception:
+        shutil.rmtree(scratch, ignore_errors=True)
+        raise
     try:
         driver.get("file://" + urllib.parse.quote(page))
         # views for notes, as the page opens
@@ -145,6 +156,7 @@ def main(argv):
             check(not Blank(shot), f"screenshot {shot} is blank")
     finally:
         driver.quit()
+        shutil.rmtree(scratch, ignore_errors=True)
     for f in failures:
         print("FAIL: " + f)
     return 1 if failures else 0
