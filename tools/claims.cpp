@@ -27,16 +27,6 @@ std::string ClaimVariant(const std::vector<SummaryRow>& rows) {
   return rows.empty() ? std::string() : rows.front().variant;
 }
 
-BootstrapOptions ClaimOptions(const BootstrapOptions& base, const std::string& id) {
-  std::uint64_t h = 14695981039346656037ULL;  // FNV-1a of the claim's id
-  for (char c : id) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  BootstrapOptions o = base;
-  o.seed = base.seed ^ h;
-  return o;
-}
 
 std::string Join(const std::vector<std::string>& v, const std::string& sep) {
   std::string s;
@@ -134,7 +124,7 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
           seeds.insert({type, seed});
         }
       }
-      res.change = PairedRelativeChange(a, b, ClaimOptions(options, c.id));
+      res.change = PairedRelativeChange(a, b, CellOptions(options, c.id));
       const int n_seeds = static_cast<int>(seeds.size());
       res.ours = FormatChange(res.change) + ", " +
                  (c.pairs.size() == 1 ? std::to_string(res.change.n) + " paired seeds"
@@ -168,7 +158,7 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
         fewest = std::min(fewest, n);
         parts.push_back(type + " " + Fixed(total, 0) + " in " + std::to_string(n) + " runs");
       }
-      const Interval mean = BootstrapMean(per_run, ClaimOptions(options, c.id));
+      const Interval mean = BootstrapMean(per_run, CellOptions(options, c.id));
       res.ours = Join(parts, ", ") + "; per run " + FormatInterval(mean, 2);
       double all = 0.0;
       for (const auto& [type, t] : totals) all += t;

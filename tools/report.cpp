@@ -45,19 +45,6 @@ std::vector<double> Column(const std::vector<const SummaryRow*>& rows, const std
   return v;
 }
 
-/// A seed per table cell (FNV-1a of its name), so each interval is
-/// reproducible on its own, whatever else the sweep holds.
-BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& key) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (char c : key) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  BootstrapOptions o = base;
-  o.seed = base.seed ^ h;
-  return o;
-}
-
 std::string CellKey(const ReportGroup& g, const std::string& metric) {
   return g.scenario + "/" + g.variant + "/" + g.paradigm + "/" + metric;
 }
@@ -107,6 +94,18 @@ int RunProgram(const std::vector<std::string>& argv) {
 }
 
 }  // namespace
+
+BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& key) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (char c : key) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  BootstrapOptions o = base;
+  o.seed = base.seed ^ h;
+  return o;
+}
+
 
 std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows) {
   std::vector<ReportGroup> groups;

@@ -43,6 +43,10 @@ struct ReportGroup {
   [[nodiscard]] int FailedCount() const;
 };
 
+/// `base` with a seed of its own for one table cell or claim (FNV-1a of
+/// `key`), so each interval is reproducible whatever else the sweep holds.
+BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& key);
+
 /// The groups of these rows, in first-appearance order.
 std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows);
 /// The mean of a column over a group's runs that did not fail, with its

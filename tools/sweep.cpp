@@ -322,16 +322,6 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& stdout_path
   return pid;
 }
 
-/// The time now in UTC, "YYYY-MM-DDTHH:MM:SSZ".
-std::string UtcNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 /// This machine's host name ("" when unknown).
 std::string HostName() {
   char buf[256] = {};
@@ -659,6 +649,15 @@ SweepPlan PlanSweep(const ExperimentConfig& e, const std::string& experiment_pat
     }
   }
   return plan;
+}
+
+std::string UtcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
 }
 
 double EstimateRemainingWall(const std::vector<PlannedRun>& runs, const std::vector<RunProgress>& progress,

@@ -86,6 +86,9 @@ struct SweepResult {
   double wall_s = 0.0;
 };
 
+/// The time now in UTC, "YYYY-MM-DDTHH:MM:SSZ".
+std::string UtcNow();
+
 /// What the sweep knows of one of its runs, for the time estimate.
 struct RunProgress {
   bool finished = false;
