@@ -1,5 +1,7 @@
 #include "core/flight_controller.hpp"
 
+#include "core/angles.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -8,7 +10,6 @@ namespace asaa::core {
 
 namespace {
 
-constexpr double kPiFc = 3.14159265358979323846;
 
 // horizontal norm limit, in place
 void LimitXy(Eigen::Vector3d* v, double max_norm) {
@@ -21,7 +22,7 @@ void LimitXy(Eigen::Vector3d* v, double max_norm) {
 
 // low-pass factor of a first-order filter at cutoff f for step dt
 double LpfAlpha(double f_hz, double dt) {
-  const double rc = 1.0 / (2.0 * kPiFc * f_hz);
+  const double rc = 1.0 / (2.0 * kPi * f_hz);
   return dt / (rc + dt);
 }
 
@@ -141,7 +142,7 @@ RotorCommand FlightController::Update(double dt_s, const PoseStamped& state,
     F.z() = T_max;
     limited = true;
   }
-  const double tilt_max = P.tilt_max_deg * kPiFc / 180.0;
+  const double tilt_max = P.tilt_max_deg * kPi / 180.0;
   double h_max = F.z() * std::tan(tilt_max);
   h_max = std::min(h_max, std::sqrt(std::max(T_max * T_max - F.z() * F.z(), 0.0)));
   if (std::hypot(F.x(), F.y()) > h_max) {

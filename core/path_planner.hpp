@@ -15,11 +15,12 @@
 #include "core/obstacle.hpp"
 #include "core/serialize.hpp"
 #include "core/static_distance.hpp"
+#include "core/angles.hpp"
 
 namespace asaa::core {
 
 struct PlannerParams {
-  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr double kPi = core::kPi;
   double theta_val_rad = 2.0 / 3.0 * kPi;  // half-angle of eq:smaple region (rad)
   double l_vis_m = 1.5;                     // candidate distance, eq:smaple region (m)
   int num_yaw_samples = 21;  // directions spread over [-theta_val, theta_val] around the goal bearing (-)

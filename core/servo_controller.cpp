@@ -4,17 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/angles.hpp"
+
 namespace asaa::core {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * ServoParams::kPi;
-
-double Wrap(double a) {
-  double w = std::remainder(a, kTwoPi);
-  if (w <= -ServoParams::kPi) w += kTwoPi;
-  return w;
-}
+constexpr double kTwoPi = 2.0 * kPi;
 
 }  // namespace
 
@@ -61,7 +57,7 @@ double ServoController::NearestReachable(double target_rad, double current_rad) 
   double best = std::clamp(target_rad, P.angle_min_rad, P.angle_max_rad);
   double best_d = 1e300;
   bool found = false;
-  const double base = current_rad + Wrap(target_rad - current_rad);
+  const double base = current_rad + WrapPi(target_rad - current_rad);
   for (int k = -2; k <= 2; ++k) {
     const double c = base + k * kTwoPi;
     if (c < P.angle_min_rad || c > P.angle_max_rad) continue;
@@ -94,8 +90,8 @@ double RateLimiter::Step(double target, double dt) {
 
 double RateLimiter::StepAngle(double target_rad, double dt) {
   const double max_step = rate_max_ * std::max(dt, 0.0);
-  const double step = std::clamp(Wrap(target_rad - value_), -max_step, max_step);
-  value_ = Wrap(value_ + step);
+  const double step = std::clamp(WrapPi(target_rad - value_), -max_step, max_step);
+  value_ = WrapPi(value_ + step);
   rate_ = dt > 0.0 ? step / dt : 0.0;
   return value_;
 }

@@ -5,11 +5,12 @@
 
 #include "core/messages.hpp"
 #include "core/serialize.hpp"
+#include "core/angles.hpp"
 
 namespace asaa::core {
 
 struct ServoParams {
-  static constexpr double kPi = 3.14159265358979323846;
+  static constexpr double kPi = core::kPi;
   double kp = 6.0;                 // angle error -> rate (1/s)
   double ki = 0.0;                 // (1/s^2)
   double kd = 0.1;                 // on the measured rate (-)

@@ -27,7 +27,7 @@ namespace {
 
 using core::YawOf;
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 
 // horizontal clearance from a point to the footprint of a static object (m)

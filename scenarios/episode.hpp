@@ -15,6 +15,7 @@
 #include "sim/loop.hpp"
 #include "sim/metrics.hpp"
 #include "sim/world_config.hpp"
+#include "sim/task_state.hpp"
 
 namespace asaa::scenarios {
 
@@ -36,17 +37,8 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
 /// config.yaml and config_hash) says so. Throws std::invalid_argument on a bad name.
 void SetParadigm(LoadedScenario* scenario, const std::string& paradigm);
 
-/// The task's view of the episode, passed to observers (videos).
-struct TaskState {
-  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
-  int goal_changes = 0;
-  bool done = false;
-  bool collision_now = false;  // a collision began in this step
-  bool crash_now = false;      // a crash began in this step
-  // first contact of each collision encounter so far, in collisions.csv's
-  // order (s); an encounter shows up here up to event_window_s after it began
-  std::vector<double> encounter_t_s;
-};
+/// The task's view of the episode, passed to observers (sim/task_state.hpp).
+using TaskState = sim::TaskState;
 
 /// Seeds are integers in [0, kMaxSeed], in `run --seed` and in experiment files.
 inline constexpr int kMaxSeed = 2147483647;

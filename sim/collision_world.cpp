@@ -1,4 +1,5 @@
 #include "sim/collision_world.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +16,7 @@
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 // no object to measure against: no value (JSON null, an empty CSV cell)
 constexpr double kNoClearance = std::numeric_limits<double>::infinity();
 

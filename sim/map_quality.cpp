@@ -1,4 +1,5 @@
 #include "sim/map_quality.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // one object in the form the distance needs

@@ -1,4 +1,5 @@
 #include "sim/pedestrians.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,7 @@
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 constexpr double kStride_m = 1.4;  // one gait cycle (two steps) per this distance
 
 bool Inside(const RegionConfig& r, const Eigen::Vector2d& p) {

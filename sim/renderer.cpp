@@ -1,4 +1,5 @@
 #include "sim/renderer.hpp"
+#include "core/angles.hpp"
 
 #include <GL/osmesa.h>  // pulls gl.h and glext.h (PFNGL...PROC typedefs)
 
@@ -16,7 +17,7 @@ namespace asaa::sim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 // the GL 3.3 entry points we use, loaded with OSMesaGetProcAddress (no GLEW)
 #define ASAA_GL_FUNCS(X)                                        \

@@ -1,4 +1,5 @@
 #include "sim/sensors.hpp"
+#include "core/angles.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +8,7 @@ namespace asaa::sim {
 
 namespace {
 constexpr double kEps = 1e-9;
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 std::mt19937_64 SubRng(std::uint64_t seed, std::uint64_t stream) {
   std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),

@@ -22,10 +22,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/pipeline.hpp"
-#include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
 #include "sim/renderer.hpp"
 #include "sim/sensors.hpp"
+#include "core/angles.hpp"
 
 #include <fcntl.h>
 #include <pthread.h>
@@ -40,7 +40,7 @@ extern char** environ;  // NOLINT: the environment handed to ffmpeg
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 constexpr double kTickEps = 1e-6;       // slack on the frame and still times (s)
 constexpr double kTrailS = 3.0;         // trail length (s)
 constexpr double kFadeAfterS = 0.5;     // tracks unseen this long are faded (s)
@@ -51,11 +51,7 @@ constexpr double kScale = 1 << kShift;
 
 double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
-double WrapPi(double a) {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a < 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
+using ::asaa::core::WrapPi;
 
 cv::Point ToPt(const Eigen::Vector2d& uv) {
   // pixel centres are at integer + 0.5 in the pinhole convention
@@ -975,7 +971,7 @@ std::unique_ptr<VideoRecorder::Writer> VideoRecorder::OpenWriter(const std::stri
   return w;
 }
 
-void VideoRecorder::ClipStep(const ClosedLoop& loop, const scenarios::TaskState& task, bool tick) {
+void VideoRecorder::ClipStep(const ClosedLoop& loop, const TaskState& task, bool tick) {
   namespace fs = std::filesystem;
   if (!clip_) clip_ = std::make_unique<ClipState>();
   ClipState& c = *clip_;
@@ -1068,7 +1064,7 @@ void VideoRecorder::Finish() {
   CloseClips(true);
 }
 
-OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const scenarios::TaskState& task) {
+OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& task) {
   OverlayState s;
   const World& world = loop.world();
   const core::Pipeline& robot = loop.robot();
@@ -1222,7 +1218,7 @@ cv::Mat VideoRecorder::Compose(const std::vector<PedestrianState>& peds, const O
   return frame;
 }
 
-void VideoRecorder::OnStep(const ClosedLoop& loop, const scenarios::TaskState& task) {
+void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
   if (finished_) return;
   const double t = loop.Time();
 

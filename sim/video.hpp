@@ -22,13 +22,11 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "core/angles.hpp"
 #include "core/messages.hpp"
+#include "sim/task_state.hpp"
 #include "sim/world_config.hpp"
 #include "sim/world_state.hpp"
-
-namespace asaa::scenarios {
-struct TaskState;
-}
 
 namespace asaa::sim {
 
@@ -90,7 +88,7 @@ struct OverlayState {
   double body_yaw_rad = 0.0;
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // camera position (m)
   double head_yaw_W_rad = 0.0;                     // true camera yaw in W (rad)
-  double hfov_rad = 80.0 * 3.14159265358979323846 / 180.0;
+  double hfov_rad = 80.0 * core::kPi / 180.0;
   double fov_length_m = 2.0;  // wedge length (m)
   double speed_mps = 0.0;
   std::vector<Eigen::Vector3d> trail_W;  // last 3 s, oldest first (m)
@@ -171,7 +169,7 @@ class VideoRecorder {
   /// clips, keeps the tick's state and renders the windows of the encounters
   /// begun (TaskState::encounter_t_s).
   /// Throws std::runtime_error when ffmpeg fails (with the end of its stderr).
-  void OnStep(const ClosedLoop& loop, const scenarios::TaskState& task);
+  void OnStep(const ClosedLoop& loop, const TaskState& task);
   /// Closes the file (written as a hidden temporary, renamed to `path`
   /// here); further OnStep calls are ignored. Throws std::runtime_error when
   /// ffmpeg did not exit cleanly (the temporary is removed).
@@ -188,7 +186,7 @@ class VideoRecorder {
   [[nodiscard]] const std::vector<std::string>& Warnings() const { return warnings_; }
 
   /// The state the overlays draw, from the loop (exposed for tests).
-  OverlayState Capture(const ClosedLoop& loop, const scenarios::TaskState& task);
+  OverlayState Capture(const ClosedLoop& loop, const TaskState& task);
   /// The main view camera for the robot state in `s` (smoothed over calls).
   ViewCamera ViewFor(const OverlayState& s);
   /// Renders the world and the overlays into a BGR frame.
@@ -212,7 +210,7 @@ class VideoRecorder {
   std::unique_ptr<Writer> OpenWriter(const std::string& path);
   // clips: keeps this tick's state, starts the clips of new encounters,
   // renders the frames of the open ones and closes those that are done
-  void ClipStep(const ClosedLoop& loop, const scenarios::TaskState& task, bool tick);
+  void ClipStep(const ClosedLoop& loop, const TaskState& task, bool tick);
   // renders and closes every open clip (at the end of the run)
   void CloseClips(bool all);
   WorldConfig world_;

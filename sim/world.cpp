@@ -1,4 +1,5 @@
 #include "sim/world.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,7 @@
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 const char* KindName(ContactKind k) {
   switch (k) {

@@ -7,6 +7,10 @@ add_test(NAME core_isolation
           -DCORE_LINKS_FILE=${PROJECT_BINARY_DIR}/core_links.txt
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 
+# sim/ includes nothing from scenarios/ or tools/ (the arrows of DESIGN.md)
+add_test(NAME sim_arrows
+  COMMAND ${CMAKE_COMMAND} -DSIM_DIR=${PROJECT_SOURCE_DIR}/sim -P ${PROJECT_SOURCE_DIR}/cmake/CheckSimArrows.cmake)
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/sense.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/map.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/avoid.cmake)

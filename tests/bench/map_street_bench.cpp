@@ -26,11 +26,12 @@
 #include "sim/renderer.hpp"
 #include "sim/sensor_params.hpp"
 #include "sim/yaml_config.hpp"
+#include "core/angles.hpp"
 
 namespace asaa {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 constexpr int kWarmFrames = 10;
 constexpr int kTimedFrames = 60;
 

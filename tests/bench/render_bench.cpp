@@ -13,11 +13,12 @@
 #include "sim/detector_model.hpp"
 #include "sim/renderer.hpp"
 #include "sim/stereo_matcher.hpp"
+#include "core/angles.hpp"
 
 namespace {
 
 using namespace asaa::sim;
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 WorldConfig Street() {
   WorldConfig w;

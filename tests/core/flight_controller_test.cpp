@@ -1,4 +1,5 @@
 #include "core/flight_controller.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,7 @@
 namespace asaa::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 // a tiny rigid-body quadrotor: rotor thrust k w^2, drag torque, first-order
 // motor lag, explicit integration at 1 kHz (no ODE library in core tests)

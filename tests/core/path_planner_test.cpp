@@ -1,4 +1,5 @@
 #include "core/path_planner.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +12,7 @@
 namespace asaa::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 // analytic static world: axis-aligned boxes inside a mapped cube, distance
 // truncated like the EDF

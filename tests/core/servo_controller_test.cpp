@@ -1,4 +1,5 @@
 #include "core/servo_controller.hpp"
+#include "core/angles.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,7 @@
 namespace asaa::core {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 // the hinge: the servo's inner velocity loop as a first-order lag (20 ms),
 // encoder quantised to the resolution and read at 50 Hz

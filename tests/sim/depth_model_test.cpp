@@ -1,4 +1,5 @@
 #include "sim/depth_model.hpp"
+#include "core/angles.hpp"
 
 #include <cmath>
 
@@ -7,7 +8,7 @@
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 DepthIdFrame Flat(int w, int h, float z) {
   DepthIdFrame f;

@@ -10,11 +10,12 @@
 #include "core/local_map.hpp"
 #include "sim/map_quality.hpp"
 #include "sim/world_config.hpp"
+#include "core/angles.hpp"
 
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 constexpr double kRes = 0.12;
 
 ObjectConfig Box(const Eigen::Vector3d& c, const Eigen::Vector3d& size, double yaw_deg = 0.0) {

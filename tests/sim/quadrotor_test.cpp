@@ -1,5 +1,6 @@
 // The ODE quadrotor: hover speed, motor lag, and the head's reaction torque (eq:moment).
 #include "sim/quadrotor.hpp"
+#include "core/angles.hpp"
 
 #include <cmath>
 
@@ -8,7 +9,7 @@
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 core::RotorCommand All(double w) {
   core::RotorCommand c;

@@ -13,11 +13,12 @@
 #include "sim/renderer.hpp"
 #include "sim/world_config.hpp"
 #include "sim/world_state.hpp"
+#include "core/angles.hpp"
 
 namespace asaa::sim::testing {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 struct Hit {
   double t = kInf;  // ray parameter; with r_C.x = 1 it is the depth along x

@@ -6,11 +6,12 @@
 #include <gtest/gtest.h>
 
 #include "sim/renderer.hpp"
+#include "core/angles.hpp"
 
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 TEST(StereoMatcher, TexturedWallAt3mWithin5Percent) {
   WorldConfig world;

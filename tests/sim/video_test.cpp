@@ -14,6 +14,7 @@
 
 #include "scenarios/episode.hpp"
 #include "sim/loop.hpp"
+#include "core/angles.hpp"
 
 #include <unistd.h>
 
@@ -22,7 +23,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 // a top-down camera 10 m above the origin: world +x right, +y up in the image
 ViewCamera TopDown(int w = 320, int h = 240) {

@@ -10,11 +10,12 @@
 #include <gtest/gtest.h>
 
 #include "sim/yaml_config.hpp"
+#include "core/angles.hpp"
 
 namespace asaa::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using ::asaa::core::kPi;
 
 // A minimal flight controller for the tests: level attitude, yaw 0, altitude
 // hold; horizontal motion is left free so the robot coasts.
