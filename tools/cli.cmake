@@ -9,7 +9,8 @@ add_executable(asaa
   ${CMAKE_CURRENT_LIST_DIR}/run_output.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_sweep.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_report.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/cmd_regress.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/cmd_regress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/cmd_slurm.cpp)
 target_include_directories(asaa PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa PRIVATE asaa_scenarios asaa_config CLI11::CLI11)
 target_link_libraries(asaa PRIVATE asaa_tools)  # sweep, merge, report, regress (tools/sweep.cmake)

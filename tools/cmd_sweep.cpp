@@ -1,5 +1,5 @@
 // `asaa sweep EXPERIMENT.yaml --jobs N --out DIR [--resume] [--shard K/N]`
-// and `asaa merge --out DIR SHARD_DIR...`: batch runs, one child process
+// and `asaa merge --out DIR [--plan FILE] SHARD_DIR...`: batch runs, one child process
 // each (see tools/sweep.hpp for the folder layout).
 
 #include <cstdlib>
@@ -62,6 +62,7 @@ void AddSweepCommand(CLI::App& app) {
 void AddMergeCommand(CLI::App& app) {
   struct Options {
     std::string out;
+    std::string plan;
     std::vector<std::string> shards;
   };
   auto opt = std::make_shared<Options>();
@@ -69,7 +70,15 @@ void AddMergeCommand(CLI::App& app) {
       "merge", "Join the folders of `asaa sweep --shard K/N` runs into one sweep folder with summary.csv");
   cmd->add_option("--out", opt->out, "The merged sweep folder")->required();
   cmd->add_option("shards", opt->shards, "Shard output folders")->required();
-  cmd->callback([opt] { MergeSweeps(opt->out, opt->shards, std::cerr); });
+  cmd->add_option("--plan", opt->plan,
+                  "The plan to merge against (DIR/plan.csv of `asaa slurm`); shard folders without plan.csv then add nothing");
+  cmd->callback([opt] {
+    const MergeResult r = MergeSweeps(opt->out, opt->shards, std::cerr, opt->plan);
+    if (r.missing > 0) {
+      std::cerr.flush();
+      std::exit(1);  // 1: runs have no result (main maps errors to 2)
+    }
+  });
 }
 
 }  // namespace asaa::tools

@@ -23,6 +23,8 @@ void AddSweepCommand(CLI::App& app);
 void AddMergeCommand(CLI::App& app);
 /// `asaa report DIR` (summary.md with bootstrap intervals, figures/*.png).
 void AddReportCommand(CLI::App& app);
+/// `asaa slurm EXPERIMENT.yaml --out DIR [--tasks N] ...` and `asaa slurm status DIR`.
+void AddSlurmCommand(CLI::App& app);
 /// `asaa regress EXPERIMENT.yaml [--baseline F] [--update-baseline]` (exit 1: regression).
 void AddRegressCommand(CLI::App& app);
 

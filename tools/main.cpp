@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   asaa::tools::AddMergeCommand(app);
   asaa::tools::AddReportCommand(app);
   asaa::tools::AddRegressCommand(app);
+  asaa::tools::AddSlurmCommand(app);
   try {
     app.parse(argc, argv);  // subcommand callbacks run inside parse
   } catch (const CLI::ParseError& e) {

@@ -5,7 +5,8 @@ add_library(asaa_tools STATIC
   ${CMAKE_CURRENT_LIST_DIR}/sweep.cpp
   ${CMAKE_CURRENT_LIST_DIR}/stats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/report.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/regress.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/regress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/slurm.cpp)
 target_include_directories(asaa_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa_tools PUBLIC asaa_scenarios asaa_config)
 target_compile_definitions(asaa_tools PRIVATE ASAA_GIT_REVISION="${ASAA_GIT_REVISION}"

@@ -213,6 +213,8 @@ const std::vector<std::string>& PlanColumns() {
   return c;
 }
 
+}  // namespace
+
 std::string PlanCsv(const std::vector<PlannedRun>& runs) {
   std::string s;
   for (std::size_t i = 0; i < PlanColumns().size(); ++i) s += (i ? "," : "") + PlanColumns()[i];
@@ -247,6 +249,8 @@ std::vector<PlannedRun> ReadPlanCsv(const std::string& path) {
   }
   return runs;
 }
+
+namespace {
 
 // ---- child processes ------------------------------------------------------
 
@@ -666,7 +670,12 @@ double SummaryRow::Number(const std::string& key) const {
 
 bool SummaryRow::Failed() const {
   const auto it = values.find("status");
-  return it == values.end() || it->second == "failed";
+  return it == values.end() || it->second == "failed" || it->second == "missing";
+}
+
+bool SummaryRow::Missing() const {
+  const auto it = values.find("status");
+  return it != values.end() && it->second == "missing";
 }
 
 std::vector<std::string> SummaryColumns() {
@@ -737,7 +746,29 @@ std::vector<SummaryRow> WriteSummary(const std::string& out_dir, const std::vect
   std::vector<SummaryRow> rows;
   for (const PlannedRun& r : runs) {
     const std::string dir = out_dir + "/runs/" + r.id;
-    if (!fs::exists(dir + "/metrics.json")) continue;
+    if (!fs::exists(dir + "/metrics.json")) {
+      // planned, no result: a row that says so, never a silent gap
+      SummaryRow row;
+      row.values = {{"run_id", r.id},
+                    {"variant", r.variant},
+                    {"paradigm", r.paradigm},
+                    {"seed", std::to_string(r.seed)},
+                    {"config_hash", r.config_hash},
+                    {"status", "missing"},
+                    {"failure_reason", "no result: the run's process or task died, was cancelled or never ran"}};
+      row.run_id = r.id;
+      row.variant = r.variant;
+      row.scenario = r.scenario;
+      row.paradigm = r.paradigm;
+      row.seed = r.seed;
+      for (std::size_t i = 0; i < columns.size(); ++i) {
+        const auto it = row.values.find(columns[i]);
+        csv += (i ? "," : "") + CsvField(it == row.values.end() ? std::string() : it->second);
+      }
+      csv += "\n";
+      rows.push_back(row);
+      continue;
+    }
     SummaryRow row;
     row.values = sim::ParseFlatJson(ReadTextFile(dir + "/metrics.json"));
     row.values["run_id"] = r.id;
@@ -1082,55 +1113,96 @@ SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options) {
 
 // ---- merge ----------------------------------------------------------------------
 
-void MergeSweeps(const std::string& out_dir, const std::vector<std::string>& shard_dirs,
-                 std::ostream& os) {
+MergeResult MergeSweeps(const std::string& out_dir, const std::vector<std::string>& shard_dirs,
+                        std::ostream& os, const std::string& plan_path) {
   if (shard_dirs.empty()) throw std::invalid_argument("merge: no shard folders given");
-  const std::string plan_text = ReadTextFile(shard_dirs[0] + "/plan.csv");
+  // the plan: --plan, else the first shard's; every shard that has one must agree
+  const std::string plan_file = plan_path.empty() ? shard_dirs[0] + "/plan.csv" : plan_path;
+  const std::string plan_text = ReadTextFile(plan_file);
+  std::vector<std::string> shards;
   for (const std::string& d : shard_dirs) {
-    if (ReadTextFile(d + "/plan.csv") != plan_text) {
-      throw std::runtime_error("merge: " + d + "/plan.csv differs from " + shard_dirs[0] +
-                               "/plan.csv: the shards come from different experiments or overrides");
+    if (!plan_path.empty() && !fs::exists(d + "/plan.csv")) {
+      os << "merge: " << d << " has no plan.csv (its task has not started): its runs have no result\n";
+      continue;
     }
+    if (ReadTextFile(d + "/plan.csv") != plan_text) {
+      throw std::runtime_error("merge: " + d + "/plan.csv differs from " + plan_file +
+                               ": the shards come from different experiments or overrides");
+    }
+    shards.push_back(d);
   }
-  const std::vector<PlannedRun> runs = ReadPlanCsv(shard_dirs[0] + "/plan.csv");
+  const std::vector<PlannedRun> runs = ReadPlanCsv(plan_file);
   fs::create_directories(out_dir + "/runs");
   std::vector<std::string> missing;
   int copied = 0;
   for (const PlannedRun& r : runs) {
     const std::string dst = out_dir + "/runs/" + r.id;
-    if (fs::exists(dst + "/metrics.json")) continue;
+    // the shard that holds the run; copied when new here or changed (a run redone by a resume)
     bool found = false;
-    for (const std::string& d : shard_dirs) {
+    for (const std::string& d : shards) {
       const std::string src = d + "/runs/" + r.id;
       if (!fs::exists(src + "/metrics.json")) continue;
+      found = true;
+      if (fs::exists(dst + "/metrics.json") &&
+          ReadTextFile(dst + "/metrics.json") == ReadTextFile(src + "/metrics.json")) {
+        break;
+      }
       const std::string tmp = dst + ".tmp." + std::to_string(::getpid());
       fs::remove_all(tmp);
       fs::copy(src, tmp, fs::copy_options::recursive);
       if (fs::exists(dst)) fs::remove_all(dst);
       fs::rename(tmp, dst);
       ++copied;
-      found = true;
       break;
     }
-    if (!found) missing.push_back(r.id);
+    // a run an earlier merge copied stays
+    if (!found && !fs::exists(dst + "/metrics.json")) missing.push_back(r.id);
   }
   sim::WriteFileAtomic(out_dir + "/plan.csv", plan_text);
-  if (fs::exists(shard_dirs[0] + "/experiment.yaml")) {
-    sim::WriteFileAtomic(out_dir + "/experiment.yaml", ReadTextFile(shard_dirs[0] + "/experiment.yaml"));
+  for (const std::string& d : shards) {
+    if (!fs::exists(d + "/experiment.yaml")) continue;
+    sim::WriteFileAtomic(out_dir + "/experiment.yaml", ReadTextFile(d + "/experiment.yaml"));
+    break;
   }
+  const std::vector<SummaryRow> rows = WriteSummary(out_dir, runs);
+  os << "merge: " << runs.size() << " runs from " << shards.size() << " of " << shard_dirs.size()
+     << " shard folders into " << out_dir << "/summary.csv (" << copied << " copied now)\n";
   if (!missing.empty()) {
     std::string list;
     for (std::size_t i = 0; i < missing.size() && i < 5; ++i) list += (i ? ", " : "") + missing[i];
     if (missing.size() > 5) list += ", ...";
-    throw std::runtime_error("merge: " + std::to_string(missing.size()) + " of " + std::to_string(runs.size()) +
-                             " runs are in no shard (" + list + "); the " + std::to_string(copied) +
-                             " found are in " + out_dir + "/runs: finish with `asaa sweep EXPERIMENT --out " +
-                             out_dir + " --resume`");
+    os << "merge: " << missing.size() << " of " << runs.size() << " runs are in no shard (" << list
+       << "): summary.csv lists them with status \"missing\"; finish their shards with `asaa sweep "
+          "EXPERIMENT --shard K/N --out SHARD --resume` (or `asaa slurm` again) and merge again\n";
   }
-  const std::vector<SummaryRow> rows = WriteSummary(out_dir, runs);
-  os << "merge: " << runs.size() << " runs from " << shard_dirs.size() << " shards into " << out_dir
-     << "/summary.csv\n";
   PrintSweepTable(rows, os);
+  return MergeResult{static_cast<int>(runs.size()), static_cast<int>(missing.size())};
+}
+
+FolderState InspectSweepFolder(const std::string& dir, const std::vector<PlannedRun>& runs) {
+  FolderState st;
+  st.runs = static_cast<int>(runs.size());
+  for (const PlannedRun& r : runs) {
+    const std::string run_dir = dir + "/runs/" + r.id;
+    if (fs::exists(run_dir + "/metrics.json")) {
+      const auto m = sim::ParseFlatJson(ReadTextFile(run_dir + "/metrics.json"));
+      const auto h = m.find("config_hash");
+      if (h != m.end() && h->second == r.config_hash) {
+        const bool failed = m.count("status") && m.at("status") == "failed";
+        if (!failed) {
+          ++st.done;
+          continue;
+        }
+        if (KilledFromOutside(run_dir).empty()) {
+          ++st.failed;
+          continue;
+        }
+      }
+    }
+    ++st.missing;
+    st.missing_ids.push_back(r.id);
+  }
+  return st;
 }
 
 }  // namespace asaa::tools

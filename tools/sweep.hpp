@@ -10,7 +10,8 @@
 //                            stderr.txt, stdout.txt, process.json (wall time, peak memory)
 //   DIR/runs/<id>.tmp.<pid>  a run in progress (renamed into place when it ends)
 //   DIR/summary.csv          one row per run in run-list order: run_id, variant, the
-//                            metric columns without wall-clock fields (reproducible)
+//                            metric columns without wall-clock fields (reproducible);
+//                            a planned run with no result gets status "missing"
 //   DIR/wall_clock.csv       per run: wall_time_s, real_time_factor, process wall time, peak RSS
 // Every file is written through a temporary name and a rename.
 
@@ -85,16 +86,42 @@ struct SweepResult {
   double wall_s = 0.0;
 };
 
+/// What a sweep folder holds for `runs` (a shard's), as `sweep --resume` sees
+/// it: done (a result of the current configuration), failed (kept by resume:
+/// the run itself failed) and missing (no result, a result of another
+/// configuration, or a run killed from outside: resume runs these).
+struct FolderState {
+  int runs = 0;
+  int done = 0;
+  int failed = 0;
+  int missing = 0;
+  std::vector<std::string> missing_ids;
+};
+FolderState InspectSweepFolder(const std::string& dir, const std::vector<PlannedRun>& runs);
+
+/// plan.csv's text for a run list, and a run list read back from plan.csv
+/// (id, scenario name, variant, paradigm, seed, config hash); throws std::runtime_error.
+std::string PlanCsv(const std::vector<PlannedRun>& runs);
+std::vector<PlannedRun> ReadPlanCsv(const std::string& path);
+
 /// Runs a plan (its shard) into options.out_dir; throws std::runtime_error
 /// when interrupted (SIGINT/SIGTERM: children killed, finished runs kept) or
 /// when DIR already holds runs and resume is off.
 SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options);
 
-/// Joins shard folders into out_dir (copies run folders, writes summary.csv
-/// over the whole plan); throws when the shards disagree on the plan or
-/// runs are missing (the copied runs stay, `sweep --resume` finishes them).
-void MergeSweeps(const std::string& out_dir, const std::vector<std::string>& shard_dirs,
-                 std::ostream& os);
+struct MergeResult {
+  int total = 0;    // planned runs
+  int missing = 0;  // planned runs with a result in no shard (rows with status "missing")
+};
+
+/// Joins shard folders into out_dir (copies the run folders that are new or
+/// changed, writes summary.csv over the whole plan, a planned run found in no
+/// shard as a row with status "missing"); throws when the shards disagree on
+/// the plan. With `plan_path` (the plan of `asaa slurm`) the plan comes from
+/// that file and a shard folder without plan.csv (its task never started)
+/// adds nothing.
+MergeResult MergeSweeps(const std::string& out_dir, const std::vector<std::string>& shard_dirs,
+                        std::ostream& os, const std::string& plan_path = "");
 
 /// One row of summary.csv: the run id, its variant and metric name -> text.
 struct SummaryRow {
@@ -105,7 +132,8 @@ struct SummaryRow {
   int seed = 0;
   std::map<std::string, std::string> values;
   [[nodiscard]] double Number(const std::string& key) const;  // NaN when absent or not a number
-  [[nodiscard]] bool Failed() const;
+  [[nodiscard]] bool Failed() const;   // status "failed" or "missing" (or none)
+  [[nodiscard]] bool Missing() const;  // status "missing": planned, no result
 };
 
 /// The columns of summary.csv: run_id, variant, MetricColumns() less wall-clock.
@@ -120,7 +148,9 @@ bool ParseRunId(const std::string& id, std::string* scenario, std::string* parad
 void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os);
 
 /// Writes DIR/summary.csv and DIR/wall_clock.csv for `runs` from their
-/// folders; returns the rows (missing runs are left out).
+/// folders; returns the rows. A run without a folder holding metrics.json
+/// gets a summary row with status "missing" (run id, variant, paradigm, seed,
+/// config hash and a failure_reason) and no wall-clock row.
 std::vector<SummaryRow> WriteSummary(const std::string& out_dir, const std::vector<PlannedRun>& runs);
 
 /// CSV field quoting (RFC 4180) and parsing (quoted fields may hold commas,

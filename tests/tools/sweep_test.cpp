@@ -145,8 +145,14 @@ TEST(Sweep, KilledAndResumedGivesTheSameSummary) {
   const std::string s1 = Root() + "/shard1", s2 = Root() + "/shard2", merged = Root() + "/merged";
   for (const std::string& d : {s1, s2, merged}) fs::remove_all(d);
   ASSERT_EQ(Asaa({"sweep", exp, "--out", s1, "--shard", "1/2"}, &out), 0) << out;
-  EXPECT_EQ(Asaa({"merge", "--out", merged, s1}, &out), 2);  // shard 2 missing
+  EXPECT_EQ(Asaa({"merge", "--out", merged, s1}, &out), 1);  // shard 2 missing
   EXPECT_THAT(out, HasSubstr("2 of 4 runs are in no shard"));
+  // the summary names the runs without a result instead of leaving them out
+  const std::vector<SummaryRow> partial = ReadSummary(merged + "/summary.csv");
+  ASSERT_EQ(partial.size(), 4u);
+  int missing = 0;
+  for (const SummaryRow& r : partial) missing += r.Missing() ? 1 : 0;
+  EXPECT_EQ(missing, 2);
   ASSERT_EQ(Asaa({"sweep", exp, "--out", s2, "--shard", "2/2"}, &out), 0) << out;
   ASSERT_EQ(Asaa({"merge", "--out", merged, s1, s2}, &out), 0) << out;
   EXPECT_EQ(Slurp(merged + "/summary.csv"), reference);
