@@ -88,7 +88,7 @@ grep -qE '^ +all +12 +12 +0 +0$' "$tmp/a.status" || fail "status after a clean s
   fail "slurm submission failed: $(cat "$tmp/b.log")"
 read -r -a ids <<<"$(job_ids "$tmp/b.log")"
 for ((i = 0; i < 600; ++i)); do
-  n=$(find "$tmp/b/shards/1/runs" -mindepth 2 -maxdepth 2 -name metrics.json -not -path '*.tmp.*' 2>/dev/null | wc -l)
+  n=$(find "$tmp/b/shards/1/runs" -mindepth 2 -maxdepth 2 -name metrics.json -not -path '*.tmp.*' 2>/dev/null | wc -l || true)
   ((n >= 1)) && break
   sleep 1
 done
