@@ -98,10 +98,22 @@ CONF
   }
 }
 
-# stops the daemons of DIR by their recorded PIDs (TERM, then KILL), removes DIR
+# cancels the jobs left in the cluster, stops the daemons of DIR by their
+# recorded PIDs (TERM, then KILL), removes DIR
 cluster_stop() {
   local dir=$1 f pid i
   [[ -d "$dir" ]] || return 0
+  # jobs still there (a test that failed or was stopped): cancel them first, so
+  # no job's processes outlive the daemons
+  if [[ -s "$dir/slurmctld.pid" ]] && kill -0 "$(cluster_pid "$dir/slurmctld.pid")" 2>/dev/null; then
+    if [[ -n "$(SLURM_CONF="$dir/slurm.conf" squeue --noheader --format=%i 2>/dev/null)" ]]; then
+      SLURM_CONF="$dir/slurm.conf" scancel --user="$(id -un)" 2>/dev/null || true
+      for ((i = 0; i < 75; ++i)); do
+        [[ -z "$(SLURM_CONF="$dir/slurm.conf" squeue --noheader --format=%i 2>/dev/null)" ]] && break
+        sleep 0.2
+      done
+    fi
+  fi
   for f in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munge/munged.pid"; do
     pid=$(cluster_pid "$f")
     [[ -n "$pid" ]] || continue
