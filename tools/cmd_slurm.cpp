@@ -100,19 +100,25 @@ std::string UtcNow() {
 }
 
 /// Copies the running binary to `dst` (through a temporary name and a
-/// rename, so tasks still running the previous copy keep it).
-void CopySelf(const std::string& dst) {
+/// rename); with `keep_existing` an existing `dst` (an earlier submission's)
+/// stays, so that every shard of a sweep comes from one binary: false when
+/// it differs from the running one.
+bool CopySelf(const std::string& dst, bool keep_existing) {
   const fs::path self = fs::read_symlink("/proc/self/exe");
+  if (keep_existing && fs::exists(dst)) return ReadTextFile(dst) == ReadTextFile(self.string());
   const std::string tmp = dst + ".tmp." + std::to_string(::getpid());
   fs::remove(tmp);
   fs::copy_file(self, tmp);
   fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec);
   fs::rename(tmp, dst);
+  return true;
 }
 
-/// Throws when a job of an earlier submission of DIR is still queued or running.
-void CheckNothingQueued(const std::vector<SlurmSubmission>& subs, const std::string& out_dir) {
+/// Throws when a job of an earlier submission of DIR is still queued or
+/// running (and when squeue fails, unless `squeue_optional`).
+void CheckNothingQueued(const std::vector<SlurmSubmission>& subs, const std::string& out_dir,
+                        bool squeue_optional) {
   std::set<std::string> ids;
   for (const SlurmSubmission& s : subs) {
     if (!s.array_job.empty()) ids.insert(s.array_job);
@@ -123,6 +129,7 @@ void CheckNothingQueued(const std::vector<SlurmSubmission>& subs, const std::str
   const std::vector<std::string> argv = {"squeue", "--me", "--noheader", "--format=%F"};
   const int rc = RunCapture(argv, &out);
   if (rc != 0) {
+    if (squeue_optional) return;
     throw std::runtime_error("`" + Joined(argv) + "` failed (exit " + std::to_string(rc) +
                              "), so it is unknown whether the jobs of the earlier submission still run: " + out);
   }
@@ -215,8 +222,20 @@ void AddSlurmCommand(CLI::App& app) {
 
     // an earlier submission into DIR: the same plan and shards, only what is missing
     const std::string plan_text = PlanCsv(plan.runs);
+    // (a folder only dry-run so far is written anew)
     SlurmRecord previous;
-    const bool resubmit = ReadSlurmRecord(out, &previous);
+    const bool had_record = ReadSlurmRecord(out, &previous);
+    bool resubmit = had_record;
+    const std::vector<SlurmSubmission> subs = ReadSubmissions(out);
+    if (resubmit && subs.empty()) {
+      resubmit = false;
+      for (int k = 1; k <= previous.tasks; ++k) {
+        resubmit = resubmit || fs::exists(out + "/shards/" + std::to_string(k) + "/plan.csv");
+      }
+    }
+    if (!had_record && (fs::exists(out + "/runs") || fs::exists(out + "/summary.csv"))) {
+      throw std::runtime_error(out + " holds a sweep that `asaa slurm` did not submit: choose another --out");
+    }
     if (resubmit) {
       if (!fs::exists(out + "/plan.csv") || ReadTextFile(out + "/plan.csv") != plan_text) {
         throw std::runtime_error(out + " holds a sweep of another plan (" + previous.experiment_path +
@@ -235,8 +254,7 @@ void AddSlurmCommand(CLI::App& app) {
       throw std::invalid_argument("--tasks: expected at most " + std::to_string(runs) + " (the runs of " +
                                   opt->experiment + "), got \"" + opt->tasks + "\"");
     }
-    const std::vector<SlurmSubmission> subs = ReadSubmissions(out);
-    if (!opt->dry_run) CheckNothingQueued(subs, out);
+    CheckNothingQueued(subs, out, opt->dry_run);
 
     // the shards with runs missing (all on a first submission)
     std::vector<int> todo;
@@ -249,7 +267,7 @@ void AddSlurmCommand(CLI::App& app) {
     // the files: binary, plan, scripts, record
     fs::create_directories(out + "/slurm/logs");
     fs::create_directories(out + "/shards");
-    CopySelf(job.binary);
+    const bool same_binary = CopySelf(job.binary, resubmit);
     sim::WriteFileAtomic(out + "/plan.csv", plan_text);
     const std::string array_path = out + "/slurm/array.sbatch", merge_path = out + "/slurm/merge.sbatch";
     sim::WriteFileAtomic(array_path, ArraySbatch(job));
@@ -261,6 +279,10 @@ void AddSlurmCommand(CLI::App& app) {
     std::ostream& os = std::cout;
     os << "slurm " << e.name << ": " << runs << " runs in " << job.tasks << " shards of " << job.cpus_per_task
        << " CPU" << (job.cpus_per_task > 1 ? "s" : "") << ", into " << out << "\n";
+    if (!same_binary) {
+      os << "note: " << job.binary << " (the binary of the first submission) differs from this build; the "
+         << "tasks run it, so that every shard comes from one binary (for the new build, choose another --out)\n";
+    }
     const std::string todo_list = ArrayIndexList(todo);
     const bool all = static_cast<int>(todo.size()) == job.tasks;
     if (todo.empty()) {

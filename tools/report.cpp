@@ -177,11 +177,14 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
                            const std::string& wall_clock_csv) {
   std::ostringstream md;
   const std::vector<Group> groups = GroupRows(rows);
-  int failed = 0;
+  int failed = 0, missing = 0;
   for (const SummaryRow& r : rows) failed += r.Failed() ? 1 : 0;
+  for (const SummaryRow& r : rows) missing += r.Missing() ? 1 : 0;
   const BootstrapOptions& bo = options.bootstrap;
   md << "# Sweep report\n\n";
-  md << rows.size() << " runs, " << failed << " failed. Each cell: the mean per run over the runs "
+  md << rows.size() << " runs, " << failed << " failed";
+  if (missing > 0) md << " (" << missing << " of them missing: planned, with no result)";
+  md << ". Each cell: the mean per run over the runs "
      << "that did not fail, with its " << Fixed(100.0 * bo.level, 0)
      << "% percentile bootstrap interval over runs (" << bo.resamples << " resamples, seed " << bo.seed
      << "); event counts also give the total in parentheses. Made by `asaa report` from summary.csv.\n";

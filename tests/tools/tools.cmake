@@ -39,3 +39,5 @@ add_test(NAME cli_run_duration_nan
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_duration_nan PROPERTIES PASS_REGULAR_EXPRESSION
   "--duration: expected a finite number >= 0, got \"nan\"")
+# `asaa slurm`'s scripts, option checks and shard states (the cluster test is tests/slurm/)
+asaa_test(tools_slurm_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/slurm_test.cpp LIBS asaa_tools)
