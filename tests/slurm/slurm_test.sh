@@ -111,4 +111,3 @@ wait_jobs "${ids[@]}"
 cmp "$tmp/b/summary.csv" "$reference" || fail "the summary after the resubmission differs from the local sweep's"
 log=$(ls "$tmp/b/slurm/logs/array-${ids[0]}_1.out")
 grep -q 'already finished' "$log" || fail "the resubmitted task ran its finished runs again: $(cat "$log")"
-echo "slurm_test: ok"
