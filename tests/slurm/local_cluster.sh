@@ -12,13 +12,13 @@ cluster_free_port() {
   python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
 }
 
-# waits up to $2 s for the command $3... to succeed
+# waits up to $2 s for the command $3... to succeed (each try at most 5 s)
 cluster_wait() {
   local what=$1 seconds=$2
   shift 2
-  local i
-  for ((i = 0; i < seconds * 5; ++i)); do
-    if "$@" >/dev/null 2>&1; then return 0; fi
+  local deadline=$((SECONDS + seconds))
+  while ((SECONDS < deadline)); do
+    if timeout 5 "$@" >/dev/null 2>&1; then return 0; fi
     sleep 0.2
   done
   echo "local_cluster: $what did not come up within ${seconds} s" >&2

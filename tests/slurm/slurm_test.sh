@@ -8,12 +8,24 @@
 #      `slurm status` counts them, and the same command again resubmits only
 #      that task and ends with the same summary.csv as in 1.
 # Every daemon it started is stopped by its PID and every file removed, on
-# failure too.
+# failure too; as root it runs in a network namespace of its own (loopback only).
 #   slurm_test.sh ASAA_BINARY [REFERENCE_SUMMARY_CSV]
 # REFERENCE_SUMMARY_CSV: the summary.csv of a local `sweep experiments/ci.yaml
 # --jobs 2` by the same binary (CTest passes the CI regression sweep's);
 # without it the script runs that sweep itself.
 set -euo pipefail
+# a network namespace of its own, with the loopback interface alone, when the
+# test may make one (root): nothing it starts can be reached from outside;
+# else the daemons still talk only over 127.0.0.1, but listen on every interface
+if [[ -z "${ASAA_SLURM_TEST_NETNS:-}" ]] && unshare --net true 2>/dev/null; then
+  exec env ASAA_SLURM_TEST_NETNS=1 unshare --net bash "$0" "$@"
+fi
+if [[ -n "${ASAA_SLURM_TEST_NETNS:-}" ]]; then
+  # lo up, and a second loopback address: getaddrinfo's AI_ADDRCONFIG, with
+  # which slurmctld looks up its listening address, counts no 127.0.0.1
+  ip link set lo up
+  ip addr add 127.0.0.2/32 dev lo
+fi
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin=$(realpath "$1")
