@@ -7,7 +7,8 @@ add_library(asaa_tools STATIC
   ${CMAKE_CURRENT_LIST_DIR}/report.cpp
   ${CMAKE_CURRENT_LIST_DIR}/report_html.cpp
   ${CMAKE_CURRENT_LIST_DIR}/claims.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/regress.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/regress.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/slurm.cpp)
 target_include_directories(asaa_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa_tools PUBLIC asaa_scenarios asaa_config)
 target_compile_definitions(asaa_tools PRIVATE ASAA_GIT_REVISION="${ASAA_GIT_REVISION}"
