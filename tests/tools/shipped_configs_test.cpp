@@ -1,7 +1,12 @@
-// Every shipped configuration file dumps to YAML that loads back to the same
-// structs (compared through a second dump, which writes every field).
+// Every shipped configuration file (each *.yaml under worlds/, scenarios/
+// and experiments/, found by listing the folders, so a new file is tested
+// too) dumps to YAML that loads back to the same structs (compared through a
+// second dump, which writes every field); every experiment plans.
 
+#include <algorithm>
+#include <filesystem>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -10,6 +15,7 @@
 #include "sim/world_config.hpp"
 #include "sim/yaml_config.hpp"
 #include "tools/experiment_config.hpp"
+#include "tools/sweep.hpp"
 
 namespace asaa {
 namespace {
@@ -21,22 +27,34 @@ void ExpectRoundTrip(const T& loaded, const std::string& file) {
   EXPECT_EQ(config::DumpYaml(again), dump) << file;
 }
 
-TEST(ShippedConfigs, WorldsRoundTrip) {
-  for (const std::string f : {"worlds/street.yaml", "worlds/arena.yaml"}) {
-    ExpectRoundTrip(config::LoadYamlFile<sim::WorldConfig>(f), f);
+/// The *.yaml files of a folder, sorted.
+std::vector<std::string> YamlFiles(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().generic_string());
   }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(ShippedConfigs, WorldsRoundTrip) {
+  const std::vector<std::string> files = YamlFiles("worlds");
+  EXPECT_GE(files.size(), 2u);
+  for (const std::string& f : files) ExpectRoundTrip(config::LoadYamlFile<sim::WorldConfig>(f), f);
 }
 
 TEST(ShippedConfigs, ScenariosRoundTrip) {
-  for (const std::string f : {"scenarios/street.yaml", "scenarios/arena.yaml"}) {
-    ExpectRoundTrip(scenarios::LoadScenario(f).config, f);
-  }
+  const std::vector<std::string> files = YamlFiles("scenarios");
+  EXPECT_GE(files.size(), 2u);
+  for (const std::string& f : files) ExpectRoundTrip(scenarios::LoadScenario(f).config, f);
 }
 
-TEST(ShippedConfigs, ExperimentsRoundTrip) {
-  for (const std::string f : {"experiments/paper.yaml", "experiments/quick.yaml", "experiments/ci.yaml",
-                              "experiments/ablations.yaml"}) {
+TEST(ShippedConfigs, ExperimentsRoundTripAndPlan) {
+  const std::vector<std::string> files = YamlFiles("experiments");
+  EXPECT_GE(files.size(), 5u);
+  for (const std::string& f : files) {
     ExpectRoundTrip(config::LoadYamlFile<tools::ExperimentConfig>(f), f);
+    EXPECT_FALSE(tools::PlanSweep(tools::LoadExperiment(f), f).runs.empty()) << f;
   }
 }
 
