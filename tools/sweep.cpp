@@ -803,31 +803,18 @@ std::vector<SummaryRow> WriteSummary(const std::string& out_dir, const std::vect
   std::vector<SummaryRow> rows;
   for (const PlannedRun& r : runs) {
     const std::string dir = out_dir + "/runs/" + r.id;
-    if (!fs::exists(dir + "/metrics.json")) {
+    const bool missing = !fs::exists(dir + "/metrics.json");
+    SummaryRow row;
+    if (missing) {
       // planned, no result: a row that says so, never a silent gap
-      SummaryRow row;
-      row.values = {{"run_id", r.id},
-                    {"variant", r.variant},
-                    {"paradigm", r.paradigm},
+      row.values = {{"paradigm", r.paradigm},
                     {"seed", std::to_string(r.seed)},
                     {"config_hash", r.config_hash},
                     {"status", "missing"},
                     {"failure_reason", "no result: the run's process or task died, was cancelled or never ran"}};
-      row.run_id = r.id;
-      row.variant = r.variant;
-      row.scenario = r.scenario;
-      row.paradigm = r.paradigm;
-      row.seed = r.seed;
-      for (std::size_t i = 0; i < columns.size(); ++i) {
-        const auto it = row.values.find(columns[i]);
-        csv += (i ? "," : "") + CsvField(it == row.values.end() ? std::string() : it->second);
-      }
-      csv += "\n";
-      rows.push_back(row);
-      continue;
+    } else {
+      row.values = sim::ParseFlatJson(ReadTextFile(dir + "/metrics.json"));
     }
-    SummaryRow row;
-    row.values = sim::ParseFlatJson(ReadTextFile(dir + "/metrics.json"));
     row.values["run_id"] = r.id;
     row.values["variant"] = r.variant;
     row.run_id = r.id;
@@ -840,6 +827,10 @@ std::vector<SummaryRow> WriteSummary(const std::string& out_dir, const std::vect
       csv += (i ? "," : "") + CsvField(it == row.values.end() ? std::string() : it->second);
     }
     csv += "\n";
+    if (missing) {
+      rows.push_back(row);
+      continue;
+    }
     std::map<std::string, std::string> proc;
     if (fs::exists(dir + "/process.json")) proc = sim::ParseFlatJson(ReadTextFile(dir + "/process.json"));
     wall += CsvField(r.id) + "," + row.values["wall_time_s"] + "," + row.values["real_time_factor"] +
