@@ -1,6 +1,7 @@
 # core/ is robot software: it may include only Eigen, the standard library and
 # its own headers. Used at configure time (FATAL_ERROR) and as a CTest test
-# (cmake -DCORE_DIR=... -P CheckCoreIsolation.cmake).
+# (cmake -DCORE_DIR=... -P CheckCoreIsolation.cmake). With -DSIM_DIR=...:
+# sim/ includes nothing from scenarios/ or tools/.
 
 set(ASAA_STD_HEADERS
   algorithm any array atomic bitset cassert cctype cerrno cfloat charconv chrono cinttypes
@@ -11,34 +12,62 @@ set(ASAA_STD_HEADERS
   string string_view system_error thread tuple type_traits typeinfo unordered_map
   unordered_set utility valarray variant vector)
 
-function(asaa_check_core_isolation core_dir)
-  file(GLOB_RECURSE files "${core_dir}/*.hpp" "${core_dir}/*.cpp" "${core_dir}/*.h" "${core_dir}/*.cc")
+# Every "file: #include <header>" under dir whose header `allowed` (a
+# function of the header name that sets ok) refuses, in out_var.
+function(asaa_include_violations dir allowed out_var)
+  file(GLOB_RECURSE files "${dir}/*.hpp" "${dir}/*.cpp" "${dir}/*.h" "${dir}/*.cc")
   set(violations "")
   foreach(f ${files})
     file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include")
-    set(n 0)
     foreach(line ${lines})
       string(REGEX MATCH "[<\"]([^>\"]+)[>\"]" m "${line}")
       set(inc "${CMAKE_MATCH_1}")
-      set(ok FALSE)
-      if(inc MATCHES "^Eigen/" OR inc MATCHES "^unsupported/Eigen/" OR inc MATCHES "^core/")
-        set(ok TRUE)
-      else()
-        list(FIND ASAA_STD_HEADERS "${inc}" idx)
-        if(NOT idx EQUAL -1)
-          set(ok TRUE)
-        endif()
-      endif()
+      cmake_language(CALL ${allowed} "${inc}")
       if(NOT ok)
         list(APPEND violations "${f}: #include <${inc}>")
       endif()
     endforeach()
   endforeach()
+  set(${out_var} "${violations}" PARENT_SCOPE)
+endfunction()
+
+function(asaa_core_include_ok inc)
+  set(ok FALSE PARENT_SCOPE)
+  if(inc MATCHES "^Eigen/" OR inc MATCHES "^unsupported/Eigen/" OR inc MATCHES "^core/")
+    set(ok TRUE PARENT_SCOPE)
+  else()
+    list(FIND ASAA_STD_HEADERS "${inc}" idx)
+    if(NOT idx EQUAL -1)
+      set(ok TRUE PARENT_SCOPE)
+    endif()
+  endif()
+endfunction()
+
+# sim/ is the simulated world and its meters: nothing from scenarios/ (the
+# tasks that use it) or tools/ (the command line), the arrows of DESIGN.md
+function(asaa_sim_include_ok inc)
+  if(inc MATCHES "^(scenarios|tools)/")
+    set(ok FALSE PARENT_SCOPE)
+  else()
+    set(ok TRUE PARENT_SCOPE)
+  endif()
+endfunction()
+
+function(asaa_check_core_isolation core_dir)
+  asaa_include_violations(${core_dir} asaa_core_include_ok violations)
   if(violations)
     string(REPLACE ";" "\n  " msg "${violations}")
     message(FATAL_ERROR "core/ may include only Eigen, the C++ standard library and core/ headers:\n  ${msg}")
   endif()
 endfunction()
+
+if(CMAKE_SCRIPT_MODE_FILE AND SIM_DIR)
+  asaa_include_violations(${SIM_DIR} asaa_sim_include_ok violations)
+  if(violations)
+    string(REPLACE ";" "\n  " msg "${violations}")
+    message(FATAL_ERROR "sim/ may not include scenarios/ or tools/:\n  ${msg}")
+  endif()
+endif()
 
 if(CMAKE_SCRIPT_MODE_FILE AND CORE_DIR)
   asaa_check_core_isolation(${CORE_DIR})

@@ -9,7 +9,7 @@ add_test(NAME core_isolation
 
 # sim/ includes nothing from scenarios/ or tools/ (the arrows of DESIGN.md)
 add_test(NAME sim_arrows
-  COMMAND ${CMAKE_COMMAND} -DSIM_DIR=${PROJECT_SOURCE_DIR}/sim -P ${PROJECT_SOURCE_DIR}/cmake/CheckSimArrows.cmake)
+  COMMAND ${CMAKE_COMMAND} -DSIM_DIR=${PROJECT_SOURCE_DIR}/sim -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/sense.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/map.cmake)
