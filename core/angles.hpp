@@ -1,5 +1,5 @@
 #pragma once
-// Angle helpers shared by the robot modules.
+// Angles and physical constants shared by the robot modules and the simulator.
 
 #include <cmath>
 
@@ -8,6 +8,9 @@
 namespace asaa::core {
 
 constexpr double kPi = 3.14159265358979323846;
+/// Gravity: the default of the physics (`physics.gravity_mps2`) and of the
+/// robot's calibration, and the motion primitives' feasibility check (m/s^2).
+constexpr double kGravity_mps2 = 9.81;
 
 /// Wrap an angle (rad) to (-pi, pi].
 inline double WrapPi(double a) {

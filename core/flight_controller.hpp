@@ -46,7 +46,7 @@ struct FlightControllerParams {
   Eigen::Vector3d rate_i_limit_rad_s2{8.0, 8.0, 4.0};  // integrator bound (rad/s^2)
   double rate_d_lpf_hz = 30.0;                // low-pass of the measured angular acceleration (Hz)
   bool gyroscopic_compensation = true;        // add w x (J w) to the torque (-)
-  double gravity_mps2 = 9.81;                 // (m/s^2)
+  double gravity_mps2 = kGravity_mps2;        // set by the pipeline from its calibration (m/s^2)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -72,7 +72,6 @@ struct FlightControllerParams {
     a->Visit("rate_i_limit_rad_s2", &rate_i_limit_rad_s2, Check().NonNegative());
     a->Visit("rate_d_lpf_hz", &rate_d_lpf_hz, Check().Positive());
     a->Visit("gyroscopic_compensation", &gyroscopic_compensation, Check());
-    a->Visit("gravity_mps2", &gravity_mps2, Check().Positive());
   }
 };
 

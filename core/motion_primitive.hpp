@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include "core/angles.hpp"
+
 namespace asaa::core {
 
 /// Which end components of a primitive are fixed (true) or free (false),
@@ -59,7 +61,7 @@ class MotionPrimitive {
   [[nodiscard]] const Eigen::Vector3d& beta() const { return beta_; }
   [[nodiscard]] const Eigen::Vector3d& gamma() const { return gamma_; }
 
-  static constexpr double kGravity = 9.81;  // (m/s^2)
+  static constexpr double kGravity = kGravity_mps2;  // (m/s^2)
 
  private:
   Feasibility CheckSection(double f_min, double f_max, double w_max, double t1, double t2,

@@ -4,6 +4,7 @@
 // one that passes the static and dynamic collision checks
 // (eq:collision free_discrete) wins.
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -134,6 +135,15 @@ struct PlanResult {
   std::vector<PlanCandidate> candidates;  // in cost order
   int chosen = -1;            // index into candidates, -1 if none
   bool goal_reached = false;  // the robot is within goal_tolerance_m of the goal
+
+  /// Checked candidates found unsafe, counted by reason (index 0 unused).
+  [[nodiscard]] std::array<int, kNumPlanReasons> RejectedByReason() const {
+    std::array<int, kNumPlanReasons> n{};
+    for (const PlanCandidate& c : candidates) {
+      if (c.checked && !c.safe && c.reason > 0 && c.reason < kNumPlanReasons) ++n[c.reason];
+    }
+    return n;
+  }
 };
 
 /// Distance terms of one check, exposed for tests and the visualisation.

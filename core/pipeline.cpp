@@ -45,6 +45,24 @@ bool UsesMultiObjective(Paradigm p) { return p == Paradigm::kAsaa || p == Paradi
 
 namespace {
 
+// the modules' parameters that come from the one gaze rate limit and the calibration
+TimeSyncParams SyncParamsOf(const PipelineParams& p) {
+  TimeSyncParams s = p.time_sync;
+  s.image_delay_s = p.calibration.image_delay_s;
+  return s;
+}
+ServoParams ServoParamsOf(const PipelineParams& p) {
+  ServoParams s = p.servo;
+  s.rate_max_rad_s = p.gaze_rate_max_rad_s;
+  s.encoder_resolution_deg = p.calibration.encoder_step_deg;
+  return s;
+}
+FlightControllerParams ControlParamsOf(const PipelineParams& p) {
+  FlightControllerParams c = p.control;
+  c.gravity_mps2 = p.calibration.gravity_mps2;
+  return c;
+}
+
 GazeParams GazeParamsFor(const PipelineParams& p, Paradigm paradigm) {
   GazeParams g = p.gaze;
   // the servo realises hinge angles inside the cable limits; the body yaws freely
@@ -58,16 +76,32 @@ Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
     : params_(params),
       vehicle_(vehicle),
       paradigm_(ParseParadigm(params.paradigm)),
-      sync_(params.time_sync),
+      sync_(SyncParamsOf(params)),
       sud_(params.sud),
       gaze_(MakeGazePlanner(UsesMultiObjective(paradigm_) ? "multi_objective" : "velocity",
                             GazeParamsFor(params, paradigm_))),
       tracker_(params.tracker),
       map_(params.map),
       planner_(params.planner),
-      controller_(params.control, vehicle),
-      servo_(params.servo),
+      controller_(ControlParamsOf(params), vehicle),
+      servo_(ServoParamsOf(params)),
       yaw_limiter_(params.gaze_rate_max_rad_s) {}
+
+RobotSnapshot Pipeline::Snapshot(double t_s) const {
+  RobotSnapshot s;
+  s.t_s = t_s;
+  s.paradigm = paradigm_;
+  s.status = debug_;
+  s.predictions = tracker_.Predictions(t_s);
+  for (const Track& tr : tracker_.Tracks()) {
+    if (tr.confirmed) s.confirmed_track_ids.push_back(tr.id);
+  }
+  s.sud_values = sud_.Values();
+  for (int i = 0; i < sud_.Size(); ++i) s.sud_dirs_W.push_back(sud_.Direction(i));
+  s.sud_l_min = sud_.params().l_min;
+  s.sud_l_max = sud_.params().l_max;
+  return s;
+}
 
 void Pipeline::SetGoal(const Eigen::Vector3d& goal_W) {
   goal_W_ = goal_W;
@@ -115,7 +149,7 @@ Eigen::Isometry3d Pipeline::CameraPose(const PoseStamped& pose, double head_angl
 
 bool Pipeline::SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad,
                        double* t_capture) {
-  *t_capture = image_stamp_s - params_.time_sync.image_delay_s;
+  *t_capture = image_stamp_s - params_.calibration.image_delay_s;
   if (!params_.use_time_sync) {
     if (!have_pose_ || !have_angle_) return false;
     *pose = pose_;
@@ -163,10 +197,11 @@ void Pipeline::OnDepth(const DepthImage& image) {
   }
 
   // SUD and gaze at the camera rate
-  UpdateGaze(image.stamp_s, pose, head_angle);
+  UpdateGaze(image.stamp_s, pose, head_angle, image.K.HorizontalFov());
 }
 
-void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double synced_angle) {
+void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double synced_angle,
+                          double hfov_rad) {
   // SUD: coverage of the frame just seen, displacement since the last update
   const auto t_sud = Clock::now();
   const double camera_yaw_W = WrapPi(YawOf(synced_pose.q_WB) + synced_angle);
@@ -174,7 +209,7 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
     sud_last_p_W_ = synced_pose.p_WB;
     sud_initialised_ = true;
   }
-  sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, params_.camera_hfov_rad);
+  sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, hfov_rad);
   sud_last_p_W_ = synced_pose.p_WB;
   timings_.sud_us += MicrosSince(t_sud);
   ++timings_.sud_n;
@@ -199,7 +234,7 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
     in.obstacles.push_back(g);
   }
   in.sud = &sud_;
-  in.hfov_rad = params_.camera_hfov_rad;
+  in.hfov_rad = hfov_rad;
   GazeResult r = gaze_->Plan(in);
   if (gaze_override_yaw_W_) {
     // a commanded gaze replaces the plan, as a hinge angle or a world yaw
@@ -301,7 +336,7 @@ FlightSetpoint Pipeline::CurrentSetpoint(double t_s) const {
 RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
   if (!have_state_) {
     RotorCommand hover;
-    hover.omega_rad_s.fill(vehicle_.HoverOmega());
+    hover.omega_rad_s.fill(vehicle_.HoverOmega(params_.calibration.gravity_mps2));
     return hover;
   }
   const auto t0 = Clock::now();

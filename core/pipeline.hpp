@@ -50,6 +50,15 @@ struct RobotRates {
   double servo_hz = 100.0;    // head servo PID
 };
 
+/// What the robot was told about its own hardware (a calibration file): the
+/// scenario's `calibration:` section, each value equal to the truth unless
+/// set. The intrinsics arrive with every image (DepthImage::K).
+struct RobotCalibration {
+  double image_delay_s = 0.03;       // T_delay, capture to driver stamp (s, Sec. IV-B)
+  double encoder_step_deg = 0.088;   // head encoder step (deg)
+  double gravity_mps2 = kGravity_mps2;  // (m/s^2)
+};
+
 /// Everything the robot stack is configured with, shared by all paradigms
 /// except the one `paradigm` key.
 struct PipelineParams {
@@ -64,9 +73,9 @@ struct PipelineParams {
   PlannerParams planner;
   FlightControllerParams control;
   ServoParams servo;
+  RobotCalibration calibration;
   double gaze_rate_max_rad_s = 1.2;  // limit on the gaze rate, servo or body yaw (Sec. IV-A)
   bool use_time_sync = true;         // false: use the newest pose and angle (ablation)
-  double camera_hfov_rad = 80.0 * kPi / 180.0;  // theta_h, from the camera calibration
 };
 
 /// A snapshot of what the robot believes, for metrics and videos.
@@ -83,6 +92,20 @@ struct PipelineDebug {
   int depth_frames = 0;
   int detections_frames = 0;
   int sync_failures = 0;           // images or detections dropped for lack of synced pose
+};
+
+/// What the robot stack publishes for the meters, the trace writer and the
+/// video: message-level values at one time, so that none of them reads a
+/// module. Built on request (Pipeline::Snapshot), at the reader's rate.
+struct RobotSnapshot {
+  double t_s = 0.0;
+  Paradigm paradigm = Paradigm::kAsaa;
+  PipelineDebug status;                         // flags, last plan, gaze target, setpoint
+  std::vector<ObstaclePrediction> predictions;  // at t_s, as the planner predicts (eq:Sigma)
+  std::vector<int> confirmed_track_ids;         // every confirmed track, predicted or not
+  std::vector<double> sud_values;               // per SUD direction (Sec. III-A), in [l_min, l_max]
+  std::vector<double> sud_dirs_W;               // world yaw of each direction (rad)
+  double sud_l_min = 0.0, sud_l_max = 1.0;
 };
 
 /// Accumulated compute time per module (wall clock, for reports only).
@@ -122,6 +145,8 @@ class Pipeline {
   [[nodiscard]] Paradigm paradigm() const { return paradigm_; }
   [[nodiscard]] const PipelineParams& params() const { return params_; }
   [[nodiscard]] const PipelineDebug& debug() const { return debug_; }
+  /// The published state at t_s (predictions for t_s).
+  [[nodiscard]] RobotSnapshot Snapshot(double t_s) const;
   [[nodiscard]] const ModuleTimings& timings() const { return timings_; }
   [[nodiscard]] const Sud& sud() const { return sud_; }
   [[nodiscard]] const LocalMap& map() const { return map_; }
@@ -132,7 +157,8 @@ class Pipeline {
   Eigen::Isometry3d CameraPose(const PoseStamped& pose, double head_angle_rad) const;
   // the synced pose and head angle for an image stamp; false when unavailable
   bool SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad, double* t_capture);
-  void UpdateGaze(double t_s, const PoseStamped& pose, double head_angle_rad);
+  // SUD and gaze for a synced frame; theta_h from the image's intrinsics
+  void UpdateGaze(double t_s, const PoseStamped& pose, double head_angle_rad, double hfov_rad);
   FlightSetpoint CurrentSetpoint(double t_s) const;
 
   PipelineParams params_;

@@ -14,22 +14,21 @@ struct ServoParams {
   double kp = 6.0;                 // angle error -> rate (1/s)
   double ki = 0.0;                 // (1/s^2)
   double kd = 0.1;                 // on the measured rate (-)
+  // set by the pipeline from `gaze_rate_max_rad_s` and the calibration, not keys of their own
   double rate_max_rad_s = 1.2;     // gaze rate limit, Sec. IV-A (rad/s)
   double angle_min_rad = -(kPi + 2.0 * kPi / 8.0);  // cable limit (rad)
   double angle_max_rad = kPi + 2.0 * kPi / 8.0;     // cable limit (rad)
-  double encoder_resolution_deg = 0.088;  // encoder step (deg); errors below it are not acted on
   double integrator_limit_rad_s = 0.3;    // bound of the I term (rad/s)
+  double encoder_resolution_deg = 0.088;  // encoder step (deg); errors below it are not acted on
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("kp", &kp, Check().NonNegative());
     a->Visit("ki", &ki, Check().NonNegative());
     a->Visit("kd", &kd, Check().NonNegative());
-    a->Visit("rate_max_rad_s", &rate_max_rad_s, Check().Positive());
     a->Visit("angle_min_rad", &angle_min_rad, Check().In(-10.0, 10.0));
     a->Visit("angle_max_rad", &angle_max_rad, Check().In(-10.0, 10.0));
     a->Order("angle_min_rad", angle_min_rad, "angle_max_rad", angle_max_rad);
-    a->Visit("encoder_resolution_deg", &encoder_resolution_deg, Check().NonNegative());
     a->Visit("integrator_limit_rad_s", &integrator_limit_rad_s, Check().NonNegative());
   }
 };

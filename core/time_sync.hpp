@@ -10,14 +10,14 @@
 namespace asaa::core {
 
 struct TimeSyncParams {
-  double image_delay_s = 0.0;     // T_delay, subtracted from the image stamp (s)
+  double image_delay_s = 0.0;     // T_delay, subtracted from the image stamp (s); the pipeline
+                                  // sets it from its calibration, not a key of its own
   bool interpolate = true;        // true: interpolate the two samples around T'; false: nearest
   double window_s = 3.0;          // history kept behind the newest sample (s)
   std::size_t max_samples = 1024; // per queue (-)
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("image_delay_s", &image_delay_s, Check().NonNegative());
     a->Visit("interpolate", &interpolate);
     a->Visit("window_s", &window_s, Check().Positive());
     int n = static_cast<int>(max_samples);

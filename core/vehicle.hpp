@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "core/angles.hpp"
 #include "core/serialize.hpp"
 
 namespace asaa::core {
@@ -36,7 +37,7 @@ struct VehicleParams {
   [[nodiscard]] double HeadMass() const { return head_mass_fraction * mass_kg; }
   [[nodiscard]] double BodyMass() const { return mass_kg - HeadMass(); }
   [[nodiscard]] double HeadIzz() const { return head_izz_fraction * inertia_kgm2.z(); }
-  [[nodiscard]] double HoverOmega(double g = 9.81) const;
+  [[nodiscard]] double HoverOmega(double g = kGravity_mps2) const;
 
   template <typename Archive>
   void Serialize(Archive* a) {

@@ -19,7 +19,7 @@ variants:
   - {name: lambda4_0, sets: ["gaze.lambda4=0"]}
   - {name: lambda5_0, sets: ["gaze.lambda5=0"]}
   - {name: no_time_sync, sets: ["use_time_sync=false"]}
-  - {name: no_rate_limit, sets: ["gaze_rate_max_rad_s=100", "servo.rate_max_rad_s=100"]}
+  - {name: no_rate_limit, sets: ["gaze_rate_max_rad_s=100"]}
   - {name: fov_60, sets: ["camera.fov_deg=60"]}
   - {name: fov_80, sets: ["camera.fov_deg=80"]}
   - {name: fov_100, sets: ["camera.fov_deg=100"]}

@@ -141,13 +141,13 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
         std::string(static_cast<size_t>(std::count(head.begin(), head.end(), '\n')) + 1, '\n') +
         text.substr(sep + kWorldSeparator.size());
     out.config = config::LoadYamlString<ScenarioConfig>(head, path, scenario_sets);
-    out.config.ApplyRates();
+    out.config.Resolve();
     out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets, "world.");
     out.resolved_yaml = ResolvedYaml(out.config, out.world);
     return out;
   }
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
-  out.config.ApplyRates();
+  out.config.Resolve();
   if (!std::filesystem::exists(out.config.world))
     throw config::ConfigError(WorldKeyPrefix(path) + "world: cannot open file \"" + out.config.world +
                               "\" (a relative path is taken from the working directory, " +
@@ -290,9 +290,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
 
     // time each nearby pedestrian spends inside the camera's horizontal FOV
     if (loop.StepIndex() % fov_every == 0) {
-      for (const core::Track& tr : loop.robot().tracker().Tracks()) {
-        if (tr.confirmed) confirmed_ids.insert(tr.id);
-      }
+      for (int id : loop.robot().Snapshot(t).confirmed_track_ids) confirmed_ids.insert(id);
       const double cam_yaw = YawOf(q.q_WH);
       const double period = fov_every * dt;
       for (const sim::PedestrianState& p : loop.world().Pedestrians()) {

@@ -4,6 +4,7 @@
 // sections sit at the top level so that `--set gaze.lambda3=0` and
 // `--set camera.fov_deg=60` address them directly.
 
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -54,7 +55,7 @@ struct TaskConfig {
 };
 
 /// Every rate and delay of the loop, in one place (paper Sec. IV-B and V-B
-/// values as defaults). ApplyRates() copies them into the module parameters.
+/// values as defaults). ScenarioConfig::Resolve() copies them into the module parameters.
 struct RatesConfig {
   double physics_hz = 1000.0;         // fixed physics step (Hz)
   double camera_hz = 30.0;            // depth frames (Sec. IV-B)
@@ -84,6 +85,23 @@ struct RatesConfig {
   }
 };
 
+/// The robot's calibration (core::RobotCalibration). A value left null is
+/// measured equal to the truth named beside it, and follows that truth when
+/// it is set; a number sets a calibration error. The intrinsics come with
+/// every image, from the camera (`camera:`).
+struct CalibrationConfig {
+  std::optional<double> image_delay_s;     // T_delay (s); null: rates.image_delay_s
+  std::optional<double> encoder_step_deg;  // head encoder step (deg); null: encoder.resolution_deg
+  std::optional<double> gravity_mps2;      // (m/s^2); null: physics.gravity_mps2
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("image_delay_s", &image_delay_s, Check().In(0.0, 1.0));
+    a->Visit("encoder_step_deg", &encoder_step_deg, Check().In(0.0, 10.0));
+    a->Visit("gravity_mps2", &gravity_mps2, Check().In(0.0, 100.0));
+  }
+};
+
 /// Fault injection, for testing how sweeps record failed runs.
 struct DebugConfig {
   std::string fault = "none";  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite)
@@ -103,19 +121,20 @@ struct ScenarioConfig {
   TaskConfig task;
   RatesConfig rates;
   core::PipelineParams robot;
+  CalibrationConfig calibration;
   sim::SensorParams sensors;
   sim::PhysicsParams physics;
   core::VehicleParams vehicle;
   DebugConfig debug;
 
-  ScenarioConfig() {
-    ApplyRates();
-    // the robot's own calibration of T_delay (Sec. IV-B), measured equal to the truth
-    robot.time_sync.image_delay_s = rates.image_delay_s;
-  }
+  ScenarioConfig() { Resolve(); }
 
-  /// Copies `rates` into the sensor, physics and robot parameters.
-  void ApplyRates() {
+  /// Copies `rates` into the sensor, physics and robot parameters, and the
+  /// calibration (each null value from its truth) into the robot's.
+  void Resolve() {
+    robot.calibration.image_delay_s = calibration.image_delay_s.value_or(rates.image_delay_s);
+    robot.calibration.encoder_step_deg = calibration.encoder_step_deg.value_or(sensors.encoder.resolution_deg);
+    robot.calibration.gravity_mps2 = calibration.gravity_mps2.value_or(physics.gravity_mps2);
     physics.dt_s = 1.0 / rates.physics_hz;
     sensors.camera.rate_hz = rates.camera_hz;
     sensors.camera.capture_delay_s = rates.image_delay_s;
@@ -146,6 +165,7 @@ struct ScenarioConfig {
     a->Visit("planner", &robot.planner);
     a->Visit("control", &robot.control);
     a->Visit("servo", &robot.servo);
+    a->Visit("calibration", &calibration);
     a->Visit("camera", &sensors.camera);
     a->Visit("stereo", &sensors.stereo);
     a->Visit("detector", &sensors.detector);

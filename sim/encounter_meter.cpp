@@ -32,23 +32,21 @@ bool EncounterMeter::InFov(const Snapshot& s, const Eigen::Vector2d& p_W) const 
 void EncounterMeter::TakeSnapshot(const ClosedLoop& loop) {
   const double t = loop.Time();
   const QuadState& q = loop.world().Quad();
-  const core::PipelineDebug& dbg = loop.robot().debug();
+  const core::RobotSnapshot robot = loop.robot().Snapshot(t);
   Snapshot s;
   s.t_s = t;
   s.p_W = q.p_WB;
   s.v_W = q.v_WB;
   s.camera_yaw_W = core::YawOf(q.q_WH);
-  s.has_path = dbg.has_path;
+  s.has_path = robot.status.has_path;
   double d = -1.0;
   s.map_distance_m = loop.robot().map().Distance(q.p_WB, &d) ? d : -1.0;
   s.clearance_static_m = loop.world().ClearanceStatic();
-  for (const core::ObstaclePrediction& o : loop.robot().tracker().Predictions(t)) s.tracks_W.push_back(o.CentreAt(t));
+  for (const core::ObstaclePrediction& o : robot.predictions) s.tracks_W.push_back(o.CentreAt(t));
   for (const PedestrianState& p : loop.world().Pedestrians()) {
     if ((p.p_W - q.p_WB.head<2>()).norm() < 10.0) s.peds[p.id] = Eigen::Vector4d(p.p_W.x(), p.p_W.y(), p.v_W.x(), p.v_W.y());
   }
-  for (const core::PlanCandidate& c : dbg.last_plan.candidates) {
-    if (c.checked && !c.safe && c.reason > 0 && c.reason < core::kNumPlanReasons) ++s.rejected[c.reason];
-  }
+  s.rejected = robot.status.last_plan.RejectedByReason();
   history_.push_back(std::move(s));
   while (history_.size() > 1 && history_.front().t_s < t - kHistoryS) history_.pop_front();
 }

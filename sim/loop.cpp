@@ -14,8 +14,7 @@ ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup) {
   // the sensors' noise has its own stream, distinct from the pedestrians'
   sensors_ = std::make_unique<Sensors>(setup_.sensors, setup_.world, setup_.vehicle,
                                        setup_.seed * 0x9E3779B97F4A7C15ULL + 17);
-  core::PipelineParams robot = setup_.robot;
-  robot.camera_hfov_rad = sensors_->Intrinsics().HorizontalFov();
+  const core::PipelineParams& robot = setup_.robot;
   robot_ = std::make_unique<core::Pipeline>(robot, setup_.vehicle);
   const double dt = setup_.physics.dt_s;
   planner_every_ = StepsPerPeriod(robot.rates.planner_hz, dt);

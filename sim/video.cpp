@@ -1067,11 +1067,10 @@ void VideoRecorder::Finish() {
 OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& task) {
   OverlayState s;
   const World& world = loop.world();
-  const core::Pipeline& robot = loop.robot();
-  const core::PipelineDebug& dbg = robot.debug();
   const double t = loop.Time();
+  const core::RobotSnapshot robot = loop.robot().Snapshot(t);
   s.t_s = t;
-  s.paradigm = core::ToString(robot.paradigm());
+  s.paradigm = core::ToString(robot.paradigm);
 
   // robot (truth)
   const QuadState& q = world.Quad();
@@ -1085,7 +1084,7 @@ OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& tas
   for (const auto& tp : trail_) s.trail_W.push_back(tp.second);
 
   // planner: chosen primitive bright, the others faint
-  const core::PlanResult& plan = dbg.last_plan;
+  const core::PlanResult& plan = robot.status.last_plan;
   s.candidates_from_W = s.p_WB;
   if (plan.has_path && plan.chosen >= 0) {
     const double T = plan.primitive.Duration();
@@ -1106,38 +1105,25 @@ OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& tas
   s.has_goal = true;
   s.goal_W = task.goal_W;
 
-  // tracker: every confirmed track, predicted as the planner predicts (eq:Sigma)
-  const double q_acc =
-      robot.tracker().params().accel_sigma_mps2 * robot.tracker().params().accel_sigma_mps2;
-  for (const core::Track& tr : robot.tracker().Tracks()) {
-    if (!tr.confirmed) continue;
-    core::ObstaclePrediction o;
-    o.stamp_s = tr.last_update_s;
-    o.p_W = tr.Position();
-    o.v_W = tr.Velocity();
-    o.P_W = tr.PositionCovariance();
-    o.accel_var = Eigen::Vector3d::Constant(q_acc);
+  // tracker: the predictions the planner checks against (eq:Sigma)
+  for (const core::ObstaclePrediction& o : robot.predictions) {
     OverlayTrack ot;
-    ot.id = tr.id;
+    ot.id = o.id;
     ot.p_now_W = o.CentreAt(t);
     ot.p_next_W = o.CentreAt(t + kPredictAheadS);
     ot.cov_now = o.CovarianceAt(t).topLeftCorner<2, 2>();
     ot.cov_next = o.CovarianceAt(t + kPredictAheadS).topLeftCorner<2, 2>();
-    ot.radius_m = tr.radius_m > 0.0 ? tr.radius_m : 0.25;
+    ot.radius_m = o.radius_m > 0.0 ? o.radius_m : 0.25;
     ot.ground_z_m = 0.0;
-    ot.faded = t - tr.last_seen_s > kFadeAfterS;
+    ot.faded = t - o.last_seen_s > kFadeAfterS;
     s.tracks.push_back(ot);
   }
 
   // SUD, normalised to [0, 1]
-  const core::Sud& sud = robot.sud();
-  const double lo = sud.params().l_min, hi = sud.params().l_max;
-  for (int i = 0; i < sud.Size(); ++i) {
-    const double v = sud.Values()[static_cast<size_t>(i)];
-    s.sud_values.push_back(hi > lo ? (v - lo) / (hi - lo) : v);
-    s.sud_dirs_rad.push_back(sud.Direction(i));
-  }
-  s.sud_step_rad = sud.Size() > 0 ? 2.0 * kPi / sud.Size() : 0.0;
+  const double lo = robot.sud_l_min, hi = robot.sud_l_max;
+  for (double v : robot.sud_values) s.sud_values.push_back(hi > lo ? (v - lo) / (hi - lo) : v);
+  s.sud_dirs_rad = robot.sud_dirs_W;
+  s.sud_step_rad = robot.sud_values.empty() ? 0.0 : 2.0 * kPi / static_cast<double>(robot.sud_values.size());
 
   // inset: the noisy depth the robot got last, or the truth frame before that
   if (last_depth_w_ > 0) {

@@ -413,6 +413,8 @@ std::string Cursor::ReadString(const Check& check) const {
   return s;
 }
 
+bool Cursor::IsNull() const { return impl_->node.IsNull(); }
+
 std::size_t Cursor::ListSize(const std::string& what) const {
   const CursorImpl& c = *impl_;
   if (c.node.IsNull()) return 0;
@@ -514,6 +516,7 @@ void Emitter::Double(double v) { impl_->e << FormatDouble(v); }
 void Emitter::Int(int v) { impl_->e << std::to_string(v); }
 void Emitter::Bool(bool v) { impl_->e << (v ? "true" : "false"); }
 void Emitter::String(const std::string& v) { impl_->e << YAML::DoubleQuoted << v; }
+void Emitter::Null() { impl_->e << YAML::Null; }
 std::string Emitter::str() const { return impl_->e.c_str(); }
 
 std::string FormatDouble(double v) {

@@ -19,6 +19,7 @@
 #include <array>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -100,6 +101,8 @@ class Cursor {
   [[nodiscard]] int ReadInt(const Check& check) const;
   [[nodiscard]] bool ReadBool(const Check& check) const;
   [[nodiscard]] std::string ReadString(const Check& check) const;
+  /// True for `null`, `~` or an empty value.
+  [[nodiscard]] bool IsNull() const;
 
   // lists. `what` names the elements in messages, e.g. "numbers".
   /// Number of elements; throws unless a list (null counts as empty).
@@ -138,6 +141,7 @@ class Emitter {
   void Int(int v);
   void Bool(bool v);
   void String(const std::string& v);
+  void Null();
   [[nodiscard]] std::string str() const;
 
  private:
@@ -174,6 +178,11 @@ template <class T>
 struct IsStdArray : std::false_type {};
 template <class T, std::size_t N>
 struct IsStdArray<std::array<T, N>> : std::true_type {};
+
+template <class T>
+struct IsOptional : std::false_type {};
+template <class T>
+struct IsOptional<std::optional<T>> : std::true_type {};
 
 template <class T>
 struct IsFixedVector : std::false_type {};
@@ -216,6 +225,8 @@ std::string Plural() {
     return "strings";
   } else if constexpr (IsFixedVector<T>::value) {
     return "lists of " + std::to_string(T::RowsAtCompileTime) + " numbers";
+  } else if constexpr (IsOptional<T>::value) {
+    return Plural<typename T::value_type>() + " or nulls";
   } else if constexpr (IsStdArray<T>::value) {
     return "lists of " + std::to_string(std::tuple_size<T>::value) + " " +
            Plural<typename T::value_type>();
@@ -305,6 +316,22 @@ class LoadArchive {
       *field = c.ReadBool(check);
     } else if constexpr (std::is_same_v<T, std::string>) {
       *field = c.ReadString(check);
+    } else if constexpr (detail::IsOptional<T>::value) {
+      // null: not set (the field's meaning says what stands in)
+      if (c.IsNull()) {
+        field->reset();
+      } else {
+        typename T::value_type v{};
+        try {
+          Read(c, &v, check);
+        } catch (const ConfigError& e) {  // say that null is taken too
+          std::string m = e.what();
+          const std::size_t at = m.find(": expected ");
+          if (at != std::string::npos) m.insert(at + 11, "null or ");
+          throw ConfigError(m);
+        }
+        *field = v;
+      }
     } else if constexpr (detail::IsFixedVector<T>::value) {
       constexpr int n = T::RowsAtCompileTime;
       c.ExpectList(n, "numbers");
@@ -335,7 +362,7 @@ class LoadArchive {
     } else {
       static_assert(detail::HasSerialize<T>::value,
                     "config field type must be double, int, bool, std::string, Eigen "
-                    "vector, std::array, std::vector or a struct with Serialize");
+                    "vector, std::array, std::vector, std::optional or a struct with Serialize");
       detail::Cursor map = c;
       T out{};
       map.OpenMap(KeysOf(&out));
@@ -373,6 +400,12 @@ class DumpArchive {
       e_->Bool(v);
     } else if constexpr (std::is_same_v<T, std::string>) {
       e_->String(v);
+    } else if constexpr (detail::IsOptional<T>::value) {
+      if (v) {
+        Write(*v);
+      } else {
+        e_->Null();
+      }
     } else if constexpr (detail::IsFixedVector<T>::value) {
       e_->BeginSeq(true);
       for (int i = 0; i < T::RowsAtCompileTime; ++i) e_->Double(v[i]);

@@ -1,6 +1,7 @@
 // `asaa run SCENARIO.yaml --paradigm P --seed N --out DIR [--set k=v ...]`:
 // one episode, a one-screen summary, DIR/metrics.json.
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -128,10 +129,8 @@ void AddRunCommand(CLI::App& app) {
         if (loop.StepIndex() % 100 != 0 && !ts.collision_now && !ts.crash_now) return;
         const sim::QuadState& q = loop.world().Quad();
         const Eigen::Vector3d x = q.q_WB * Eigen::Vector3d::UnitX();
-        int rejected[core::kNumPlanReasons] = {};
-        for (const core::PlanCandidate& c : loop.robot().debug().last_plan.candidates) {
-          if (c.checked && !c.safe && c.reason >= 1 && c.reason < core::kNumPlanReasons) ++rejected[c.reason];
-        }
+        const core::RobotSnapshot robot = loop.robot().Snapshot(loop.Time());
+        const std::array<int, core::kNumPlanReasons> rejected = robot.status.last_plan.RejectedByReason();
         // what the robot's map says (truncated; -1 outside it) against the truth
         double map_d = -1.0;
         if (!loop.robot().map().Distance(q.p_WB, &map_d)) map_d = -1.0;
@@ -139,7 +138,7 @@ void AddRunCommand(CLI::App& app) {
         std::snprintf(line, sizeof(line), "%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%d,%.3f,%s,%s\n",
                       loop.Time(), q.p_WB.x(), q.p_WB.y(), q.p_WB.z(), q.v_WB.x(), q.v_WB.y(),
                       q.v_WB.z(), std::atan2(x.y(), x.x()), q.head_angle_rad, ts.goal_W.x(),
-                      ts.goal_W.y(), loop.robot().debug().has_path ? 1 : 0, ts.collision_now ? 1 : 0,
+                      ts.goal_W.y(), robot.status.has_path ? 1 : 0, ts.collision_now ? 1 : 0,
                       ts.crash_now ? 1 : 0, rejected[1], rejected[2], rejected[3], rejected[4],
                       rejected[5], rejected[6], map_d, sim::CsvFixed(loop.world().ClearanceStatic(), 3).c_str(),
                       sim::CsvFixed(loop.world().ClearancePedestrian(), 3).c_str());

@@ -1,0 +1,138 @@
+// One definition per parameter: the robot's calibration follows the truth
+// unless set, one key limits the gaze rate, and a dump names each parameter once.
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/pipeline.hpp"
+#include "scenarios/episode.hpp"
+#include "sim/yaml_config.hpp"
+
+namespace asaa::scenarios {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ScenarioConfig, TheCalibrationEqualsTheTruthAndFollowsItUnderSet) {
+  const LoadedScenario plain = LoadScenario("scenarios/street.yaml");
+  const core::RobotCalibration& c0 = plain.config.robot.calibration;
+  EXPECT_EQ(c0.image_delay_s, plain.config.rates.image_delay_s);
+  EXPECT_EQ(c0.encoder_step_deg, plain.config.sensors.encoder.resolution_deg);
+  EXPECT_EQ(c0.gravity_mps2, plain.config.physics.gravity_mps2);
+
+  const LoadedScenario moved = LoadScenario(
+      "scenarios/street.yaml", {"rates.image_delay_s=0.05", "encoder.resolution_deg=0.5", "physics.gravity_mps2=3.7"});
+  const core::RobotCalibration& c1 = moved.config.robot.calibration;
+  EXPECT_EQ(c1.image_delay_s, 0.05);
+  EXPECT_EQ(moved.config.sensors.camera.capture_delay_s, 0.05);
+  EXPECT_EQ(c1.encoder_step_deg, 0.5);
+  EXPECT_EQ(c1.gravity_mps2, 3.7);
+}
+
+TEST(ScenarioConfig, ASetCalibrationIsAnErrorAgainstTheTruth) {
+  const LoadedScenario sc = LoadScenario(
+      "scenarios/street.yaml", {"calibration.image_delay_s=0.02", "rates.image_delay_s=0.05",
+                                "calibration.gravity_mps2=9.7"});
+  EXPECT_EQ(sc.config.robot.calibration.image_delay_s, 0.02);
+  EXPECT_EQ(sc.config.sensors.camera.capture_delay_s, 0.05);
+  EXPECT_EQ(sc.config.robot.calibration.gravity_mps2, 9.7);
+  EXPECT_EQ(sc.config.physics.gravity_mps2, 9.81);
+  // what was set is dumped, the rest stays null and loads back the same
+  EXPECT_THAT(sc.resolved_yaml, HasSubstr("calibration:\n  image_delay_s: 0.02\n  encoder_step_deg: ~\n  gravity_mps2: 9.7\n"));
+  const ScenarioConfig back = config::LoadYamlString<ScenarioConfig>(config::DumpYaml(sc.config), "dump");
+  EXPECT_EQ(config::DumpYaml(back), config::DumpYaml(sc.config));
+}
+
+TEST(ScenarioConfig, TheCalibrationIsCheckedLikeAnyNumber) {
+  try {
+    LoadScenario("scenarios/street.yaml", {"calibration.image_delay_s=-1"});
+    FAIL() << "a negative delay was taken";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set calibration.image_delay_s=-1: calibration.image_delay_s: expected null or a number in [0, 1], got \"-1\""));
+  }
+}
+
+TEST(ScenarioConfig, OneKeyLimitsTheGazeRateTheServoKeyIsGone) {
+  const LoadedScenario sc = LoadScenario("scenarios/street.yaml", {"gaze_rate_max_rad_s=0.4"});
+  EXPECT_EQ(sc.config.robot.gaze_rate_max_rad_s, 0.4);
+  try {
+    LoadScenario("scenarios/street.yaml", {"servo.rate_max_rad_s=2"});
+    FAIL() << "the old servo key was taken";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("servo.rate_max_rad_s"));
+  }
+}
+
+// the servo, driven by the pipeline, never turns faster than the one limit
+TEST(ScenarioConfig, TheServoHonoursTheGazeRateLimit) {
+  for (double limit : {0.3, 1.2}) {
+    core::PipelineParams p;
+    p.gaze_rate_max_rad_s = limit;
+    core::Pipeline robot(p, core::VehicleParams{});
+    core::PoseStamped pose;
+    robot.OnPose(pose);
+    robot.OnAutopilotState(pose);
+    robot.SetGazeOverride(2.5);  // far from the head's angle 0
+    core::DepthImage img;
+    img.K = core::CameraIntrinsics::FromFov(32, 24, 1.4);
+    img.depth_m.assign(32 * 24, 5.0f);
+    double max_rate = 0.0;
+    for (int k = 0; k < 200; ++k) {
+      const double t = 0.01 * k;
+      pose.stamp_s = t;
+      robot.OnPose(pose);
+      robot.OnAutopilotState(pose);
+      core::HeadAngleStamped a;
+      a.stamp_s = t;
+      robot.OnHeadAngle(a);
+      img.stamp_s = t;
+      if (k % 3 == 0) robot.OnDepth(img);
+      max_rate = std::max(max_rate, std::abs(robot.StepServo(t, 0.01).rate_rad_s));
+    }
+    EXPECT_DOUBLE_EQ(max_rate, limit);
+  }
+}
+
+// the key paths of a block-style dump ("servo.kp", ...)
+std::set<std::string> KeyPaths(const std::string& dump) {
+  std::set<std::string> out;
+  std::vector<std::string> stack;
+  size_t pos = 0;
+  while (pos < dump.size()) {
+    const size_t end = dump.find('\n', pos);
+    const std::string line = dump.substr(pos, end - pos);
+    pos = end == std::string::npos ? dump.size() : end + 1;
+    const size_t indent = line.find_first_not_of(' ');
+    const size_t colon = line.find(':');
+    if (indent == std::string::npos || colon == std::string::npos || line[indent] == '-') continue;
+    stack.resize(indent / 2);
+    stack.push_back(line.substr(indent, colon - indent));
+    std::string path;
+    for (const std::string& k : stack) path += (path.empty() ? "" : ".") + k;
+    out.insert(path);
+  }
+  return out;
+}
+
+// the parameters that had two keys have one: the retired keys are gone
+TEST(ScenarioConfig, ADumpNamesEachParameterOnce) {
+  const std::set<std::string> keys = KeyPaths(LoadScenario("scenarios/street.yaml").resolved_yaml);
+  for (const char* gone : {"servo.rate_max_rad_s", "servo.encoder_resolution_deg", "time_sync.image_delay_s",
+                           "control.gravity_mps2"}) {
+    EXPECT_EQ(keys.count(gone), 0u) << gone;
+  }
+  for (const char* kept : {"gaze_rate_max_rad_s", "calibration.image_delay_s", "calibration.encoder_step_deg",
+                           "calibration.gravity_mps2", "rates.image_delay_s", "encoder.resolution_deg",
+                           "physics.gravity_mps2", "servo.kp", "time_sync.interpolate"}) {
+    EXPECT_EQ(keys.count(kept), 1u) << kept;
+  }
+}
+
+}  // namespace
+}  // namespace asaa::scenarios
