@@ -1,7 +1,8 @@
 # core/ is robot software: it may include only Eigen, the standard library and
 # its own headers. Used at configure time (FATAL_ERROR) and as a CTest test
 # (cmake -DCORE_DIR=... -P CheckCoreIsolation.cmake). With -DSIM_DIR=...:
-# sim/ includes nothing from scenarios/ or tools/.
+# sim/ includes nothing from scenarios/ or tools/, and from core/ only its
+# top-level headers.
 
 set(ASAA_STD_HEADERS
   algorithm any array atomic bitset cassert cctype cerrno cfloat charconv chrono cinttypes
@@ -44,9 +45,11 @@ function(asaa_core_include_ok inc)
 endfunction()
 
 # sim/ is the simulated world and its meters: nothing from scenarios/ (the
-# tasks that use it) or tools/ (the command line), the arrows of DESIGN.md
+# tasks that use it) or tools/ (the command line), the arrows of DESIGN.md;
+# from core/ only the top-level headers (messages, units, parameters, the
+# pipeline's public interface), never a module inside a core/ folder
 function(asaa_sim_include_ok inc)
-  if(inc MATCHES "^(scenarios|tools)/")
+  if(inc MATCHES "^(scenarios|tools)/" OR inc MATCHES "^core/[^/]+/")
     set(ok FALSE PARENT_SCOPE)
   else()
     set(ok TRUE PARENT_SCOPE)
@@ -65,7 +68,7 @@ if(CMAKE_SCRIPT_MODE_FILE AND SIM_DIR)
   asaa_include_violations(${SIM_DIR} asaa_sim_include_ok violations)
   if(violations)
     string(REPLACE ";" "\n  " msg "${violations}")
-    message(FATAL_ERROR "sim/ may not include scenarios/ or tools/:\n  ${msg}")
+    message(FATAL_ERROR "sim/ may not include scenarios/, tools/ or a module inside a core/ folder (only core/*.hpp):\n  ${msg}")
   endif()
 endif()
 

@@ -1,5 +1,5 @@
 # asaa_core: the robot's software. Links Eigen and the standard library only.
-# It is the union of small libraries, one per half of the robot stack.
+# It is the union of small libraries, one per folder (DESIGN's modules).
 
 set(ASAA_CORE_ALLOWED_LINKS Eigen3::Eigen)
 
@@ -13,17 +13,22 @@ endfunction()
 # shared vocabulary: messages, parameters
 asaa_core_library(asaa_core_base messages.cpp)
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/sense.cmake)     # SUD, gaze, time sync, lifting, tracker
-include(${CMAKE_CURRENT_SOURCE_DIR}/map.cmake)       # local map, distance field
-include(${CMAKE_CURRENT_SOURCE_DIR}/avoid.cmake)     # map, EDF, primitives, planner, controllers
-include(${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cmake)  # the robot stack wired together
+# one library per folder
+include(${CMAKE_CURRENT_SOURCE_DIR}/perception/perception.cmake)  # time sync, lifting, Hungarian, tracker
+include(${CMAKE_CURRENT_SOURCE_DIR}/gaze/gaze.cmake)              # SUD, gaze planners
+include(${CMAKE_CURRENT_SOURCE_DIR}/map/map.cmake)                # local map, distance field
+include(${CMAKE_CURRENT_SOURCE_DIR}/planning/planning.cmake)      # motion primitives, path planner
+include(${CMAKE_CURRENT_SOURCE_DIR}/control/control.cmake)        # mixer, flight controller, servo
+include(${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cmake)               # the robot stack wired together
 
+set(ASAA_CORE_LIBS asaa_core_pipeline asaa_core_perception asaa_core_gaze asaa_core_map
+    asaa_core_planning asaa_core_control asaa_core_base)
 add_library(asaa_core INTERFACE)
-target_link_libraries(asaa_core INTERFACE asaa_core_pipeline asaa_core_avoid asaa_core_map asaa_core_sense asaa_core_base)
+target_link_libraries(asaa_core INTERFACE ${ASAA_CORE_LIBS})
 
 # write what asaa_core links, for the isolation test
 set(core_links "")
-foreach(lib asaa_core_base asaa_core_sense asaa_core_map asaa_core_avoid asaa_core_pipeline)
+foreach(lib ${ASAA_CORE_LIBS})
   if(TARGET ${lib})
     get_target_property(type ${lib} TYPE)
     if(type STREQUAL "INTERFACE_LIBRARY")

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "core/angles.hpp"
+#include "core/units.hpp"
 
 namespace asaa::core {
 namespace {

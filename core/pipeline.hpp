@@ -14,18 +14,18 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "core/detection_lifting.hpp"
-#include "core/flight_controller.hpp"
-#include "core/gaze_planner.hpp"
-#include "core/local_map.hpp"
+#include "core/perception/detection_lifting.hpp"
+#include "core/control/flight_controller.hpp"
+#include "core/gaze/gaze_planner.hpp"
+#include "core/map/local_map.hpp"
 #include "core/messages.hpp"
 #include "core/obstacle.hpp"
-#include "core/path_planner.hpp"
+#include "core/planning/path_planner.hpp"
 #include "core/serialize.hpp"
-#include "core/servo_controller.hpp"
-#include "core/sud.hpp"
-#include "core/time_sync.hpp"
-#include "core/tracker.hpp"
+#include "core/control/servo_controller.hpp"
+#include "core/gaze/sud.hpp"
+#include "core/perception/time_sync.hpp"
+#include "core/perception/tracker.hpp"
 #include "core/vehicle.hpp"
 
 namespace asaa::core {

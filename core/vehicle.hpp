@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-#include "core/angles.hpp"
+#include "core/units.hpp"
 #include "core/serialize.hpp"
 
 namespace asaa::core {

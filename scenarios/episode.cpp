@@ -14,9 +14,9 @@
 #include <set>
 #include <stdexcept>
 
-#include "core/angles.hpp"
-#include "sim/encounter_meter.hpp"
-#include "sim/yaml_config.hpp"
+#include "core/units.hpp"
+#include "sim/meters/encounter_meter.hpp"
+#include "sim/config/yaml_config.hpp"
 
 #ifndef ASAA_GIT_REVISION
 #define ASAA_GIT_REVISION "unknown"

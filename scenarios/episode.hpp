@@ -13,9 +13,9 @@
 
 #include "scenarios/scenario_config.hpp"
 #include "sim/loop.hpp"
-#include "sim/metrics.hpp"
-#include "sim/world_config.hpp"
-#include "sim/task_state.hpp"
+#include "sim/meters/metrics.hpp"
+#include "sim/config/world_config.hpp"
+#include "sim/meters/task_state.hpp"
 
 namespace asaa::scenarios {
 
@@ -37,7 +37,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
 /// config.yaml and config_hash) says so. Throws std::invalid_argument on a bad name.
 void SetParadigm(LoadedScenario* scenario, const std::string& paradigm);
 
-/// The task's view of the episode, passed to observers (sim/task_state.hpp).
+/// The task's view of the episode, passed to observers (sim/meters/task_state.hpp).
 using TaskState = sim::TaskState;
 
 /// Seeds are integers in [0, kMaxSeed], in `run --seed` and in experiment files.

@@ -12,9 +12,9 @@
 #include "core/pipeline.hpp"
 #include "core/serialize.hpp"
 #include "core/vehicle.hpp"
-#include "sim/physics_params.hpp"
-#include "sim/sensor_params.hpp"
-#include "sim/world_config.hpp"
+#include "sim/physics/physics_params.hpp"
+#include "sim/sensors/sensor_params.hpp"
+#include "sim/config/world_config.hpp"
 
 namespace asaa::scenarios {
 

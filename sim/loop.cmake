@@ -1,10 +1,5 @@
-# sim/loop.cmake: asaa_sim_loop, the multi-rate closed loop, the metrics, the
-# encounter meter and the map-quality meter.
-add_library(asaa_sim_loop STATIC
-  ${CMAKE_CURRENT_LIST_DIR}/loop.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/encounter_meter.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/map_quality.cpp)
+# sim/loop.cmake: asaa_sim_loop, the multi-rate closed loop (sim/loop.*).
+add_library(asaa_sim_loop STATIC ${CMAKE_CURRENT_LIST_DIR}/loop.cpp)
 target_include_directories(asaa_sim_loop PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa_sim_loop PUBLIC asaa_core asaa_sim_physics asaa_sim_sensors)
 asaa_target_defaults(asaa_sim_loop)

@@ -11,11 +11,11 @@
 #include "core/messages.hpp"
 #include "core/pipeline.hpp"
 #include "core/vehicle.hpp"
-#include "sim/physics_params.hpp"
-#include "sim/sensor_params.hpp"
-#include "sim/sensors.hpp"
-#include "sim/world.hpp"
-#include "sim/world_config.hpp"
+#include "sim/physics/physics_params.hpp"
+#include "sim/sensors/sensor_params.hpp"
+#include "sim/sensors/sensors.hpp"
+#include "sim/physics/world.hpp"
+#include "sim/config/world_config.hpp"
 
 namespace asaa::sim {
 

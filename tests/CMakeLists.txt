@@ -11,14 +11,27 @@ add_test(NAME core_isolation
 add_test(NAME sim_arrows
   COMMAND ${CMAKE_COMMAND} -DSIM_DIR=${PROJECT_SOURCE_DIR}/sim -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 
-include(${CMAKE_CURRENT_SOURCE_DIR}/core/sense.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/core/map.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/core/avoid.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/config.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/physics.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sensors.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/loop.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/sim/video.cmake)
+# the checks themselves catch what they forbid (fixtures in tests/data/arrows/)
+add_test(NAME sim_arrows_catch
+  COMMAND ${CMAKE_COMMAND} -DSIM_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/sim -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+set_tests_properties(sim_arrows_catch PROPERTIES PASS_REGULAR_EXPRESSION
+  "bad\\.hpp: #include <core/map/local_map\\.hpp>.*bad\\.hpp: #include <scenarios/episode\\.hpp>")
+add_test(NAME core_isolation_catch
+  COMMAND ${CMAKE_COMMAND} -DCORE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/core -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+set_tests_properties(core_isolation_catch PROPERTIES PASS_REGULAR_EXPRESSION
+  "bad\\.hpp: #include <sim/physics/world\\.hpp>.*bad\\.hpp: #include <yaml-cpp/yaml\\.h>")
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/core/perception/perception.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/core/gaze/gaze.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/core/map/map.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/core/planning/planning.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/core/control/control.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/config/config.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/physics/physics.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/render/render.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sensors/sensors.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/meters/meters.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/video/video.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenarios.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/integration/integration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)

@@ -13,15 +13,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "core/gaze_planner.hpp"
-#include "core/local_map.hpp"
-#include "core/path_planner.hpp"
-#include "core/sud.hpp"
-#include "core/tracker.hpp"
+#include "core/gaze/gaze_planner.hpp"
+#include "core/map/local_map.hpp"
+#include "core/planning/path_planner.hpp"
+#include "core/gaze/sud.hpp"
+#include "core/perception/tracker.hpp"
 #include "scenarios/episode.hpp"
-#include "sim/metrics.hpp"
-#include "sim/pedestrians.hpp"
-#include "sim/renderer.hpp"
+#include "sim/meters/metrics.hpp"
+#include "sim/physics/pedestrians.hpp"
+#include "sim/render/renderer.hpp"
 #include "tools/commands.hpp"
 
 namespace asaa::tools {

@@ -14,8 +14,8 @@
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
-#include "sim/metrics.hpp"
-#include "sim/video.hpp"
+#include "sim/meters/metrics.hpp"
+#include "sim/video/video.hpp"
 #include "tools/commands.hpp"
 #include "tools/run_output.hpp"
 

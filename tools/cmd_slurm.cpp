@@ -21,7 +21,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 #include "tools/commands.hpp"
 #include "tools/slurm.hpp"
 #include "tools/sweep.hpp"

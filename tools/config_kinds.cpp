@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "scenarios/episode.hpp"
-#include "sim/world_config.hpp"
+#include "sim/config/world_config.hpp"
 #include "tools/sweep.hpp"
 
 namespace asaa::tools {

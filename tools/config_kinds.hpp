@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/yaml_config.hpp"
+#include "sim/config/yaml_config.hpp"
 
 namespace asaa::tools {
 

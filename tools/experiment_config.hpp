@@ -23,7 +23,7 @@
 
 #include "core/serialize.hpp"
 #include "scenarios/episode.hpp"
-#include "sim/yaml_config.hpp"
+#include "sim/config/yaml_config.hpp"
 
 namespace asaa::tools {
 

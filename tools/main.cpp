@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "sim/yaml_config.hpp"
+#include "sim/config/yaml_config.hpp"
 #include "tools/commands.hpp"
 
 #ifndef ASAA_GIT_REVISION

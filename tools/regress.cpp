@@ -8,7 +8,7 @@
 #include <set>
 #include <stdexcept>
 
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 
 namespace asaa::tools {
 

@@ -13,7 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 #include "tools/report_html.hpp"
 
 #ifndef ASAA_SOURCE_DIR

@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "scenarios/episode.hpp"
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 #include "tools/claims.hpp"
 
 namespace asaa::tools {

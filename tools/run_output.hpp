@@ -5,7 +5,7 @@
 #include <string>
 
 #include "scenarios/episode.hpp"
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 
 namespace asaa::tools {
 

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 
 namespace asaa::tools {
 

@@ -26,8 +26,8 @@
 #include <unistd.h>
 
 #include "scenarios/episode.hpp"
-#include "sim/metrics.hpp"
-#include "sim/yaml_config.hpp"
+#include "sim/meters/metrics.hpp"
+#include "sim/config/yaml_config.hpp"
 
 #ifndef ASAA_GIT_REVISION
 #define ASAA_GIT_REVISION "unknown"

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <vector>
 
-#include "core/flight_controller.hpp"
-#include "core/mixer.hpp"
-#include "core/path_planner.hpp"
+#include "core/control/flight_controller.hpp"
+#include "core/control/mixer.hpp"
+#include "core/planning/path_planner.hpp"
 
 namespace asaa::core {
 namespace {

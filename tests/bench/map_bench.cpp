@@ -7,8 +7,8 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/local_map.hpp"
-#include "tests/core/box_scene.hpp"
+#include "core/map/local_map.hpp"
+#include "tests/core/map/box_scene.hpp"
 
 namespace asaa::core {
 namespace {

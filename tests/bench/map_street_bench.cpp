@@ -19,14 +19,14 @@
 
 #include <benchmark/benchmark.h>
 
-#include "core/local_map.hpp"
-#include "tests/core/box_scene.hpp"
-#include "sim/depth_model.hpp"
-#include "sim/pedestrians.hpp"
-#include "sim/renderer.hpp"
-#include "sim/sensor_params.hpp"
-#include "sim/yaml_config.hpp"
-#include "core/angles.hpp"
+#include "core/map/local_map.hpp"
+#include "tests/core/map/box_scene.hpp"
+#include "sim/sensors/depth_model.hpp"
+#include "sim/physics/pedestrians.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/sensors/sensor_params.hpp"
+#include "sim/config/yaml_config.hpp"
+#include "core/units.hpp"
 
 namespace asaa {
 namespace {

@@ -2,8 +2,8 @@
 // social-force pedestrians (stepped every 10th physics step, amortised).
 #include <benchmark/benchmark.h>
 
-#include "sim/world.hpp"
-#include "sim/yaml_config.hpp"
+#include "sim/physics/world.hpp"
+#include "sim/config/yaml_config.hpp"
 
 namespace {
 

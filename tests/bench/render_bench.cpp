@@ -9,11 +9,11 @@
 
 #include <benchmark/benchmark.h>
 
-#include "sim/depth_model.hpp"
-#include "sim/detector_model.hpp"
-#include "sim/renderer.hpp"
-#include "sim/stereo_matcher.hpp"
-#include "core/angles.hpp"
+#include "sim/sensors/depth_model.hpp"
+#include "sim/sensors/detector_model.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/sensors/stereo_matcher.hpp"
+#include "core/units.hpp"
 
 namespace {
 

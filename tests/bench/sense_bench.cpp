@@ -7,9 +7,9 @@
 #include <random>
 #include <vector>
 
-#include "core/gaze_planner.hpp"
-#include "core/sud.hpp"
-#include "core/tracker.hpp"
+#include "core/gaze/gaze_planner.hpp"
+#include "core/gaze/sud.hpp"
+#include "core/perception/tracker.hpp"
 
 namespace asaa::core {
 namespace {

@@ -11,7 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "scenarios/episode.hpp"
-#include "sim/encounter_meter.hpp"
+#include "sim/meters/encounter_meter.hpp"
 #include "sim/loop.hpp"
 
 namespace asaa {

@@ -13,8 +13,8 @@
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
-#include "sim/map_quality.hpp"
-#include "sim/sensors.hpp"
+#include "sim/meters/map_quality.hpp"
+#include "sim/sensors/sensors.hpp"
 
 namespace asaa {
 namespace {

@@ -18,7 +18,7 @@
 
 #include "tests/testing/scratch_dir.hpp"
 
-#include "core/angles.hpp"
+#include "core/units.hpp"
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
 

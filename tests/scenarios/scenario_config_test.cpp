@@ -12,7 +12,7 @@
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
-#include "sim/yaml_config.hpp"
+#include "sim/config/yaml_config.hpp"
 
 namespace asaa::scenarios {
 namespace {

@@ -10,10 +10,10 @@
 
 #include "core/messages.hpp"
 #include "core/vehicle.hpp"
-#include "sim/renderer.hpp"
-#include "sim/world_config.hpp"
-#include "sim/world_state.hpp"
-#include "core/angles.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/config/world_config.hpp"
+#include "sim/physics/world_state.hpp"
+#include "core/units.hpp"
 
 namespace asaa::sim::testing {
 

@@ -12,7 +12,7 @@
 
 #include "tests/testing/scratch_dir.hpp"
 
-#include "sim/yaml_config.hpp"
+#include "sim/config/yaml_config.hpp"
 #include "tools/regress.hpp"
 #include "tools/report.hpp"
 #include "tools/sweep.hpp"

@@ -12,8 +12,8 @@
 
 #include "scenarios/episode.hpp"
 #include "scenarios/scenario_config.hpp"
-#include "sim/world_config.hpp"
-#include "sim/yaml_config.hpp"
+#include "sim/config/world_config.hpp"
+#include "sim/config/yaml_config.hpp"
 #include "tools/experiment_config.hpp"
 #include "tools/sweep.hpp"
 

@@ -22,7 +22,7 @@
 
 #include "tests/testing/scratch_dir.hpp"
 
-#include "sim/metrics.hpp"
+#include "sim/meters/metrics.hpp"
 #include "tools/sweep.hpp"
 
 namespace asaa::tools {

@@ -1,0 +1,101 @@
+#pragma once
+// Gaze planners (paper Sec. III-B): where the camera should look next.
+// The planner returns a target angle; the rate limit (1.2 rad/s) belongs to
+// whatever realises it (servo or body yaw), not to the planner.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/units.hpp"
+#include "core/serialize.hpp"
+#include "core/gaze/sud.hpp"
+
+namespace asaa::core {
+
+struct GazeParams {
+  double lambda1 = 0.2;  // weight of f1, goal direction (-)
+  double lambda2 = 0.9;  // weight of f2, flight direction (s^2/m^2)
+  double lambda3 = 1.0;  // weight of f3, dynamic obstacles (-)
+  double lambda4 = 0.1;  // weight of f4, sense update degree (-)
+  double lambda5 = 0.4;  // weight of f5, change from the last plan (1/rad^2)
+  double beta = 1.0;     // weight of |v_o| against |p_o| in f3 (s)
+  double resolution_rad = kPi / 8.0;  // delta, enumeration step (rad)
+  // "limited": S = {-pi-delta, ..., pi+delta}, hinge angles relative to the body
+  // (the paper's cable case); "free": S = {xi0-pi, ..., xi0+pi-delta}, world yaw
+  std::string domain = "limited";
+  // below this planned speed the velocity planner looks along the goal
+  // direction (the paper's hover: f1 on the goal), without a goal it holds (m/s)
+  double hover_speed_mps = 0.2;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("lambda1", &lambda1, Check().NonNegative());
+    a->Visit("lambda2", &lambda2, Check().NonNegative());
+    a->Visit("lambda3", &lambda3, Check().NonNegative());
+    a->Visit("lambda4", &lambda4, Check().NonNegative());
+    a->Visit("lambda5", &lambda5, Check().NonNegative());
+    a->Visit("beta", &beta, Check().NonNegative());
+    a->Visit("resolution_rad", &resolution_rad, Check().Above(0.0).AtMost(kPi));
+    a->Visit("domain", &domain, Check().OneOf({"limited", "free"}));
+    a->Visit("hover_speed_mps", &hover_speed_mps, Check().NonNegative());
+  }
+};
+
+/// A tracked obstacle relative to the robot (eq:f3).
+struct GazeObstacle {
+  Eigen::Vector2d p_rel_W = Eigen::Vector2d::Zero();  // obstacle minus robot position (m)
+  Eigen::Vector2d v_rel_W = Eigen::Vector2d::Zero();  // obstacle minus robot velocity (m/s)
+};
+
+struct GazeInput {
+  double reference_yaw_rad = 0.0;  // body yaw in W: "limited" angles are hinge angles relative to it (rad)
+  double current_rad = 0.0;        // xi_0, real current angle in the planner's coordinate (rad)
+  double last_planned_rad = 0.0;   // xi_{t-1}, same coordinate (rad)
+  bool has_goal = false;
+  double goal_dir_W = 0.0;         // d_g, world yaw (rad)
+  Eigen::Vector2d v_W = Eigen::Vector2d::Zero();  // horizontal velocity of the robot, v_h (m/s)
+  // horizontal velocity of the current plan (the setpoint's; zero while
+  // hovering): the "currently planned velocity direction" the velocity
+  // paradigms follow (Sec. II) (m/s)
+  Eigen::Vector2d v_planned_W = Eigen::Vector2d::Zero();
+  std::vector<GazeObstacle> obstacles;
+  const Sud* sud = nullptr;        // required by "multi_objective"
+  double hfov_rad = 80.0 * kPi / 180.0;  // theta_h (rad)
+};
+
+struct GazeResult {
+  double angle_rad = 0.0;  // in the planner's coordinate (hinge for limited, world yaw for free), unwrapped within the domain
+  double yaw_W = 0.0;      // the same direction as a world yaw in (-pi, pi] (rad)
+  double cost = 0.0;       // F at the chosen angle (0 for the velocity planner)
+};
+
+class GazePlanner {
+ public:
+  virtual ~GazePlanner();
+  /// Plan the next camera angle. Stateless: all state is in the input.
+  virtual GazeResult Plan(const GazeInput& in) = 0;
+  virtual std::string Name() const = 0;
+};
+
+/// G of eq:Gx: 0 inside [-theta_h/2, theta_h/2], theta^2 - theta_h^2/4 outside.
+[[nodiscard]] double GazePenalty(double theta_rad, double hfov_rad);
+
+/// The terms f1..f5 of eq:Fx at one candidate (unweighted), for tests and display.
+struct GazeCostTerms {
+  double f1 = 0.0, f2 = 0.0, f3 = 0.0, f4 = 0.0, f5 = 0.0;
+};
+
+/// The candidate set S of the multi-objective planner in the planner's coordinate.
+[[nodiscard]] std::vector<double> GazeCandidates(const GazeParams& p, double current_rad);
+
+/// f1..f5 at candidate angle xi (planner's coordinate).
+[[nodiscard]] GazeCostTerms GazeCosts(const GazeParams& p, const GazeInput& in, double xi);
+
+/// Planner by name: "multi_objective" (eq:Fx) or "velocity" (target d_v).
+/// Throws std::invalid_argument listing the valid names for any other name.
+std::unique_ptr<GazePlanner> MakeGazePlanner(const std::string& name, const GazeParams& params);
+
+}  // namespace asaa::core

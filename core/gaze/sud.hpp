@@ -1,0 +1,82 @@
+#pragma once
+// Sense update degree (SUD, paper Sec. III-C): per world-frame yaw direction,
+// the log-odds that everything along it was observed lately.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/units.hpp"
+#include "core/serialize.hpp"
+
+namespace asaa::core {
+
+struct SudParams {
+  double resolution_rad = kPi / 8.0;  // delta, spacing of the directions (rad)
+  double eps1 = 1.0;                  // weight of horizontal displacement, eq:L (-)
+  double eps2 = 1.2;                  // weight of vertical displacement, eq:L (1/m)
+  double l_hit = 0.4;                 // increment of a direction in view, eq:hit (-)
+  double l_miss = -0.05;              // increment of a direction out of view, eq:hit (-)
+  double l_min = 0.0;                 // lower bound, eq:update (-)
+  double l_max = 1.0;                 // upper bound, eq:update (-)
+  double depth_range_m = 10.0;        // L_h, valid depth distance of the camera (m)
+  // which directions get l_hit (eq:hit): "nearest" only the direction nearest
+  // the camera axis; "half_fov" every d_i with |d_i - xi_0| <= theta_h / 2, as
+  // printed. With theta_h >= 2 delta (80 deg against 22.5 deg) "half_fov"
+  // saturates the axis' neighbours too; one step then costs lambda5 delta^2 =
+  // 0.062 while f4 saves at most lambda4 = 0.1, only if the neighbour's U is
+  // below 0.38: the camera stares instead of scanning, and at speed settles
+  // with d_v just outside the FOV (tests/core/gaze/gaze_planner_test.cpp). "nearest"
+  // gives the behaviour the paper describes in Sec. III-B, hence the default.
+  std::string hit_rule = "nearest";
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("resolution_rad", &resolution_rad, Check().Above(0.0).AtMost(kPi));
+    a->Visit("eps1", &eps1, Check().NonNegative());
+    a->Visit("eps2", &eps2, Check().NonNegative());
+    a->Visit("l_hit", &l_hit, Check().NonNegative());
+    a->Visit("l_miss", &l_miss, Check().AtMost(0.0));
+    a->Visit("l_min", &l_min, Check());
+    a->Visit("l_max", &l_max, Check());
+    a->Visit("depth_range_m", &depth_range_m, Check().Positive());
+    a->Visit("hit_rule", &hit_rule, Check().OneOf({"half_fov", "nearest"}));
+  }
+};
+
+/// The SUD buffer: one value per direction d_i = i * delta (world yaw), i in [0, N),
+/// N = round(2 pi / delta). Values start at zero.
+class Sud {
+ public:
+  explicit Sud(const SudParams& params);
+
+  /// One calculation period: displacement dp_W (m) since the last update, camera
+  /// optical axis yaw in W (rad), horizontal FOV (rad). eq:L, eq:hit, eq:update.
+  void Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad);
+
+  /// U(yaw): value of the direction nearest to yaw_W (no interpolation), eq:f1.
+  /// Ties between two directions go to the higher index (std::lround).
+  [[nodiscard]] double U(double yaw_W) const { return values_[static_cast<std::size_t>(Index(yaw_W))]; }
+  /// Index of the direction nearest to yaw_W.
+  [[nodiscard]] int Index(double yaw_W) const;
+  [[nodiscard]] int Size() const { return static_cast<int>(values_.size()); }
+  /// d_i (rad), in [0, 2 pi).
+  [[nodiscard]] double Direction(int i) const { return i * step_; }
+  [[nodiscard]] const std::vector<double>& Values() const { return values_; }
+  [[nodiscard]] const SudParams& params() const { return params_; }
+  /// The increment L(d_i | y_t) of eq:L, before clamping (exposed for tests).
+  [[nodiscard]] double Increment(int i, const Eigen::Vector3d& dp_W, double camera_yaw_W,
+                                 double hfov_rad) const;
+  /// Reset all values to zero.
+  void Reset();
+
+ private:
+  SudParams params_;
+  double step_ = 0.0;  // 2 pi / N (rad), equals delta when it divides 2 pi
+  std::vector<double> values_;  // (N)
+  std::vector<double> cos_, sin_;  // (N) unit direction vectors
+  bool nearest_ = false;           // hit_rule == "nearest"
+};
+
+}  // namespace asaa::core

@@ -1,0 +1,1170 @@
+#include "core/map/local_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace asaa::core {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// internal invariant: abort with file:line
+#define ASAA_MAP_DEMAND(cond)                                                         \
+  do {                                                                                \
+    if (!(cond)) {                                                                    \
+      std::fprintf(stderr, "%s:%d: invariant failed: %s\n", __FILE__, __LINE__, #cond); \
+      std::abort();                                                                   \
+    }                                                                                 \
+  } while (0)
+
+// floor without a libm call (x within int range)
+inline int FloorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - static_cast<int>(x < static_cast<double>(i));  // branch free: the sign varies a lot
+}
+
+// endpoint key: 21 bits per axis, offset so negative indices pack
+uint64_t PackKey(const Eigen::Vector3i& i) {
+  constexpr int64_t kOff = 1 << 20;
+  constexpr uint64_t kM = (uint64_t{1} << 21) - 1;
+  return (static_cast<uint64_t>(i.x() + kOff) & kM) | ((static_cast<uint64_t>(i.y() + kOff) & kM) << 21) |
+         ((static_cast<uint64_t>(i.z() + kOff) & kM) << 42);
+}
+
+Eigen::Vector3i UnpackKey(uint64_t k) {
+  constexpr int kOff = 1 << 20;
+  constexpr uint64_t kM = (uint64_t{1} << 21) - 1;
+  return {static_cast<int>(k & kM) - kOff, static_cast<int>((k >> 21) & kM) - kOff,
+          static_cast<int>((k >> 42) & kM) - kOff};
+}
+
+uint64_t HashKey(uint64_t k) {  // splitmix64 finaliser
+  k ^= k >> 30;
+  k *= 0xbf58476d1ce4e5b9ULL;
+  k ^= k >> 27;
+  k *= 0x94d049bb133111ebULL;
+  k ^= k >> 31;
+  return k;
+}
+
+}  // namespace
+
+LocalMap::LocalMap(const MapParams& params) : params_(params) {
+  if (params.size_log2 < 2 || params.size_log2 > 9)
+    throw std::invalid_argument("map.size_log2: expected an integer in [2, 9], got " +
+                                std::to_string(params.size_log2));
+  if (!(params.resolution_m > 0.0))
+    throw std::invalid_argument("map.resolution_m: expected a number > 0");
+  if (!(params.truncation_m > 0.0))
+    throw std::invalid_argument("map.truncation_m: expected a number > 0");
+  if (!(params.max_range_m > params.min_range_m))
+    throw std::invalid_argument("map.max_range_m: expected a number > map.min_range_m");
+  if (params.pixel_stride < 1 || params.pixel_stride > 16)
+    throw std::invalid_argument("map.pixel_stride: expected an integer in [1, 16], got " +
+                                std::to_string(params.pixel_stride));
+  if (!(params.ray_merge_range_m >= 0.0))
+    throw std::invalid_argument("map.ray_merge_range_m: expected a number >= 0");
+  if (!(params.log_odds_min < params.occupied_threshold && params.occupied_threshold < params.log_odds_max))
+    throw std::invalid_argument(
+        "map.occupied_threshold: expected a number in (map.log_odds_min, map.log_odds_max)");
+  if (!(params.log_odds_min < params.free_threshold && params.free_threshold <= params.occupied_threshold))
+    throw std::invalid_argument(
+        "map.free_threshold: expected a number in (map.log_odds_min, map.occupied_threshold]");
+  log2_ = params.size_log2;
+  n_ = 1 << log2_;
+  mask_ = n_ - 1;
+  const double t_vox = params.truncation_m / params.resolution_m;
+  trunc2_vox_ = static_cast<float>(t_vox * t_vox);
+  threshold_ = static_cast<float>(params.occupied_threshold);
+  free_threshold_ = static_cast<float>(params.free_threshold);
+  // reach: the largest offset (voxels) whose square is below the truncation
+  reach_vox_ = 0;
+  while (static_cast<float>((reach_vox_ + 1) * (reach_vox_ + 1)) < trunc2_vox_ && reach_vox_ < n_ - 1) ++reach_vox_;
+  sq_.resize(static_cast<size_t>(2 * reach_vox_ + 1));
+  for (int d = -reach_vox_; d <= reach_vox_; ++d) sq_[d + reach_vox_] = static_cast<float>(d * d);
+  // per dy^2 + dz^2 below the truncation, the largest |dx| that stays below it
+  reach_x_.assign(static_cast<size_t>(2 * reach_vox_ * reach_vox_ + 2 * reach_vox_ + 1), 0);
+  for (size_t q = 0; q < reach_x_.size(); ++q)
+    while (static_cast<float>(q + (reach_x_[q] + 1) * (reach_x_[q] + 1)) < trunc2_vox_ && reach_x_[q] < reach_vox_)
+      ++reach_x_[q];
+  // the cube of possible end voxels around the camera voxel (side^3 bits, at
+  // most 2^24: side <= 256, a coordinate in 8 bits)
+  const int reach_end = static_cast<int>(std::ceil(params.max_range_m / params.resolution_m)) + 2;
+  end_side_ = 2 * reach_end + 1;
+  if (static_cast<double>(end_side_) * end_side_ * end_side_ > static_cast<double>(1 << 24)) end_side_ = 0;
+  const size_t end_words = (static_cast<size_t>(end_side_) * end_side_ * end_side_ + 63) / 64;
+  end_bits_.assign(end_words, 0);
+  end_hit_bits_.assign(end_words, 0);
+  const size_t cells = size_t{1} << (3 * log2_);
+  log_odds_.assign(cells, 0.f);
+  edt2_.assign(cells, kInf);
+  flags_.assign(cells, 0);
+  const size_t pitch = static_cast<size_t>(n_ + 2 * reach_vox_);
+  pass_z_.assign(pitch * pitch * n_, kInf);
+  pass_y_.assign(pitch * pitch * n_, kInf);
+  const size_t blocks = size_t{1} << (3 * (log2_ - kBlockLog2));
+  block_out_.assign(blocks, 0);
+  block_y_.assign(blocks, 0);
+  block_z_.assign(blocks, 0);
+  row_acc_.assign(n_, 0.f);
+  off_y_.assign(n_, 0);
+  off_z_.assign(n_, 0);
+}
+
+Eigen::Vector3i LocalMap::IndexOf(const Eigen::Vector3d& p_W) const {
+  const double inv = 1.0 / params_.resolution_m;
+  return {FloorToInt(p_W.x() * inv), FloorToInt(p_W.y() * inv), FloorToInt(p_W.z() * inv)};
+}
+
+Eigen::Vector3d LocalMap::CentreOf(const Eigen::Vector3i& i) const {
+  return (i.cast<double>().array() + 0.5) * params_.resolution_m;
+}
+
+bool LocalMap::ContainsIndex(const Eigen::Vector3i& i) const {
+  const Eigen::Vector3i r = i - origin_;
+  return static_cast<unsigned>(r.x()) < static_cast<unsigned>(n_) &&
+         static_cast<unsigned>(r.y()) < static_cast<unsigned>(n_) &&
+         static_cast<unsigned>(r.z()) < static_cast<unsigned>(n_);
+}
+
+bool LocalMap::Contains(const Eigen::Vector3d& p_W) const { return ContainsIndex(IndexOf(p_W)); }
+
+Eigen::Vector3i LocalMap::IndexOfStorage(size_t s) const {
+  const int sx = static_cast<int>(s) & mask_;
+  const int sy = static_cast<int>(s >> log2_) & mask_;
+  const int sz = static_cast<int>(s >> (2 * log2_));
+  return {origin_.x() + ((sx - origin_.x()) & mask_), origin_.y() + ((sy - origin_.y()) & mask_),
+          origin_.z() + ((sz - origin_.z()) & mask_)};
+}
+
+float LocalMap::LogOdds(const Eigen::Vector3i& i) const {
+  ASAA_MAP_DEMAND(ContainsIndex(i));
+  return log_odds_[Storage(i)];
+}
+
+float LocalMap::SquaredDistanceVoxels(const Eigen::Vector3i& i) const {
+  ASAA_MAP_DEMAND(ContainsIndex(i));
+  return edt2_[Storage(i)];
+}
+
+double LocalMap::DistanceAt(size_t s) const {
+  const float e = edt2_[s];
+  if (!(e < trunc2_vox_)) return params_.truncation_m;
+  return std::min(params_.truncation_m, std::sqrt(static_cast<double>(e)) * params_.resolution_m);
+}
+
+bool LocalMap::Distance(const Eigen::Vector3d& p_W, double* d) const {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  if (!ContainsIndex(i)) return false;
+  *d = DistanceAt(Storage(i));
+  return true;
+}
+
+bool LocalMap::DistanceGradient(const Eigen::Vector3d& p_W, double* d, Eigen::Vector3d* grad) const {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  if (!ContainsIndex(i)) return false;
+  *d = DistanceAt(Storage(i));
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3i ip = i, im = i;
+    ++ip[a];
+    --im[a];
+    const bool has_p = ContainsIndex(ip), has_m = ContainsIndex(im);
+    const double dp = has_p ? DistanceAt(Storage(ip)) : *d;
+    const double dm = has_m ? DistanceAt(Storage(im)) : *d;
+    const double span = (has_p && has_m ? 2.0 : 1.0) * params_.resolution_m;
+    (*grad)[a] = (has_p || has_m) ? (dp - dm) / span : 0.0;
+  }
+  return true;
+}
+
+void LocalMap::CopyOccupancy(OccupancyBits* out) const {
+  out->origin = origin_;
+  out->size_log2 = log2_;
+  out->resolution_m = params_.resolution_m;
+  out->bits.assign((log_odds_.size() + 63) / 64, 0);
+  for (size_t s = 0; s < log_odds_.size(); ++s)
+    if (Occupied(s)) out->bits[s >> 6] |= uint64_t{1} << (s & 63);
+}
+
+bool OccupancyBits::NearOccupied(const Eigen::Vector3d& p_W, int radius_vox) const {
+  if (bits.empty()) return false;
+  const int n = 1 << size_log2, mask = n - 1;
+  const double inv = 1.0 / resolution_m;
+  const Eigen::Vector3i c(static_cast<int>(std::floor(p_W.x() * inv)), static_cast<int>(std::floor(p_W.y() * inv)),
+                          static_cast<int>(std::floor(p_W.z() * inv)));
+  for (int dz = -radius_vox; dz <= radius_vox; ++dz)
+    for (int dy = -radius_vox; dy <= radius_vox; ++dy)
+      for (int dx = -radius_vox; dx <= radius_vox; ++dx) {
+        const Eigen::Vector3i i = c + Eigen::Vector3i(dx, dy, dz);
+        const Eigen::Vector3i r = i - origin;
+        if ((r.array() < 0).any() || (r.array() >= n).any()) continue;
+        const size_t s = static_cast<size_t>(i.x() & mask) | (static_cast<size_t>(i.y() & mask) << size_log2) |
+                         (static_cast<size_t>(i.z() & mask) << (2 * size_log2));
+        if ((bits[s >> 6] >> (s & 63)) & 1u) return true;
+      }
+  return false;
+}
+
+bool LocalMap::ObservedFree(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  return ContainsIndex(i) && log_odds_[Storage(i)] < free_threshold_;
+}
+
+bool LocalMap::IsOccupied(const Eigen::Vector3d& p_W) const {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  return ContainsIndex(i) && Occupied(Storage(i));
+}
+
+void LocalMap::SetOccupied(const Eigen::Vector3d& p_W, bool occupied) {
+  const Eigen::Vector3i i = IndexOf(p_W);
+  if (!ContainsIndex(i)) return;
+  const size_t s = Storage(i);
+  const bool was = Occupied(s);
+  log_odds_[s] = static_cast<float>(occupied ? params_.log_odds_max : params_.log_odds_min);
+  if (was != occupied) NoteChange(i, occupied);
+}
+
+void LocalMap::Clear() {
+  std::fill(log_odds_.begin(), log_odds_.end(), 0.f);
+  std::fill(edt2_.begin(), edt2_.end(), kInf);
+  added_.clear();
+  removed_.clear();
+  stale_.clear();
+  all_dirty_ = false;
+}
+
+void LocalMap::ForEachOccupied(const std::function<void(const Eigen::Vector3d& centre_W)>& f) const {
+  for (int z = origin_.z(); z < origin_.z() + n_; ++z)
+    for (int y = origin_.y(); y < origin_.y() + n_; ++y)
+      for (int x = origin_.x(); x < origin_.x() + n_; ++x)
+        if (Occupied(Storage(x, y, z))) f(CentreOf({x, y, z}));
+}
+
+// voxel i became occupied (its field reach is to be lowered) or free (the
+// voxels that had it as their nearest are to be recomputed)
+void LocalMap::NoteChange(const Eigen::Vector3i& i, bool occupied) {
+  if (all_dirty_) return;
+  std::vector<Eigen::Vector3i>& list = occupied ? added_ : removed_;
+  if (list.size() >= kMaxChanges) {
+    MarkAllDirty();
+    return;
+  }
+  list.push_back(i);
+}
+
+// the field over the index box b is to be recomputed
+void LocalMap::NoteStale(const Box& b) {
+  if (all_dirty_) return;
+  if (stale_.size() >= kMaxChanges) {
+    MarkAllDirty();
+    return;
+  }
+  stale_.push_back(b);
+}
+
+// too many changes to track one by one: the next update recomputes everything
+void LocalMap::MarkAllDirty() {
+  added_.clear();
+  removed_.clear();
+  stale_.clear();
+  all_dirty_ = true;
+}
+
+// clear (unknown, field at the cap) every voxel of the window whose index
+// along `axis` is in [lo, hi]; an occupied one counts as freed, as its leaving
+// changes the field of the voxels within reach that stay
+void LocalMap::ClearSlab(int axis, int lo, int hi) {
+  const size_t cells = log_odds_.size();
+  const size_t stride = size_t{1} << (axis * log2_);
+  for (int i = lo; i <= hi; ++i) {
+    const size_t sa = static_cast<size_t>(i & mask_) * stride;
+    // walk all storage cells with this coordinate along `axis`
+    for (size_t base = 0; base < cells; base += stride * n_)
+      for (size_t k = 0; k < stride; ++k) {
+        const size_t st = base + sa + k;
+        if (Occupied(st)) NoteChange(IndexOfStorage(st), false);
+        log_odds_[st] = 0.f;
+        edt2_[st] = kInf;
+      }
+  }
+}
+
+void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
+  const Eigen::Vector3i new_origin = IndexOf(p_W) - Eigen::Vector3i::Constant(n_ / 2);
+  const Eigen::Vector3i d = new_origin - origin_;
+  if (d.isZero()) return;
+  if ((d.array().abs() >= n_).any()) {
+    origin_ = new_origin;
+    Clear();
+    return;
+  }
+  // old indices that leave along each axis are cleared (the cells then hold
+  // the entering ones: unknown, field at the cap)
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0) continue;
+    const int leave_lo = d[a] > 0 ? origin_[a] : origin_[a] + n_ + d[a];
+    const int leave_hi = d[a] > 0 ? origin_[a] + d[a] - 1 : origin_[a] + n_ - 1;
+    ClearSlab(a, leave_lo, leave_hi);
+  }
+  origin_ = new_origin;
+  // entering voxels within reach of an occupied voxel need their field: the
+  // part of each entering slab within reach of an occupied voxel of the band
+  // next to it is recomputed
+  const Eigen::Vector3i new_hi = new_origin + Eigen::Vector3i::Constant(n_ - 1);
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0) continue;
+    Box enter;
+    enter.lo = new_origin;
+    enter.hi = new_hi;
+    enter.lo[a] = d[a] > 0 ? new_hi[a] - d[a] + 1 : new_origin[a];
+    enter.hi[a] = d[a] > 0 ? new_hi[a] : new_origin[a] - d[a] - 1;
+    Box band = enter;
+    band.lo[a] = d[a] > 0 ? std::max(new_origin[a], enter.lo[a] - reach_vox_) : enter.hi[a] + 1;
+    band.hi[a] = d[a] > 0 ? enter.lo[a] - 1 : std::min(new_hi[a], enter.hi[a] + reach_vox_);
+    if (band.Empty()) continue;
+    for (int z = band.lo.z(); z <= band.hi.z(); ++z)
+      for (int y = band.lo.y(); y <= band.hi.y(); ++y)
+        for (int x = band.lo.x(); x <= band.hi.x(); ++x) {
+          if (!Occupied(Storage(x, y, z))) continue;
+          Box b;
+          b.lo = (Eigen::Vector3i(x, y, z) - Eigen::Vector3i::Constant(reach_vox_)).cwiseMax(enter.lo);
+          b.hi = (Eigen::Vector3i(x, y, z) + Eigen::Vector3i::Constant(reach_vox_)).cwiseMin(enter.hi);
+          if (!b.Empty()) NoteStale(b);
+        }
+  }
+}
+
+// walk the voxels of the segment from s (voxel units) to the centre of voxel
+// `end`, clipped to the map box, from the far end toward s; flag the far voxel
+// as a hit (when `hit` and it is `end`) or free, every other one free; with
+// merge_tau < 1 the walk stops at the first voxel already freed this frame
+// that it enters past line parameter merge_tau (1 at s, 0 at the end centre)
+void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit, double merge_tau) {
+  const Eigen::Vector3d e = end.cast<double>().array() + 0.5;
+  const Eigen::Vector3d dir = e - s;
+  const bool end_inside = ContainsIndex(end);
+  // clip the segment to the map box: none to do with s and the end voxel's
+  // centre inside it (every axis' entry parameter is then <= 0 and its exit
+  // one >= 1, rounding included, as the centre is half a voxel inside)
+  const bool s_inside = (s.array() >= origin_.cast<double>().array()).all() &&
+                        (s.array() < (origin_.array() + n_).cast<double>()).all();
+  double t0 = 0.0, t1 = 1.0;
+  if (!(s_inside && end_inside)) {
+    for (int a = 0; a < 3; ++a) {
+      const double lo = origin_[a], hi = origin_[a] + n_;
+      if (std::abs(dir[a]) < 1e-12) {
+        if (s[a] < lo || s[a] >= hi) return;
+        continue;
+      }
+      double ta = (lo - s[a]) / dir[a], tb = (hi - s[a]) / dir[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (t0 > t1) return;
+  }
+  const Eigen::Vector3i lo_i = origin_;
+  const Eigen::Vector3i hi_i = origin_ + Eigen::Vector3i::Constant(n_ - 1);
+  auto clamp_floor = [&](const Eigen::Vector3d& p) {
+    Eigen::Vector3i i(FloorToInt(p.x()), FloorToInt(p.y()), FloorToInt(p.z()));
+    return Eigen::Vector3i(i.cwiseMax(lo_i).cwiseMin(hi_i));
+  };
+  const Eigen::Vector3i first = clamp_floor(s + t0 * dir);  // camera side
+  const Eigen::Vector3i c = end_inside ? end : clamp_floor(s + t1 * dir);  // far side, the walk's start
+
+  // 3-D DDA (Amanatides-Woo) on the reversed line e - tau dir, stepping only
+  // along axes that still differ from `first` so it ends exactly there after
+  // |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
+  // the walk is integer adds and compares (branches, which predict well:
+  // a ray's steps follow a near-periodic pattern of axes): an axis
+  // whose last crossing is past has tau_next = kDone, a degenerate one (dir ~
+  // 0, left by clamping) kLate so it goes last; ties go to the highest axis,
+  // the mirror of a forward walk's order
+  constexpr int kFix = 48;
+  constexpr double kOne = static_cast<double>(int64_t{1} << kFix);
+  constexpr int64_t kDone = int64_t{1} << 62;  // beyond every real crossing (< 2^61), no overflow when advanced
+  constexpr int64_t kLate = int64_t{3} << 60;
+  ptrdiff_t inc[3];        // window-relative index increment of one step along each axis
+  int64_t tau[3];          // next crossing
+  int64_t dtau[3];         // between crossings
+  int64_t tau_last[3];     // last crossing
+  int steps = 0;
+  for (int k = 0; k < 3; ++k) {
+    const int step = first[k] > c[k] ? 1 : (first[k] < c[k] ? -1 : 0);
+    const int rem = std::abs(first[k] - c[k]);
+    steps += rem;
+    inc[k] = step * (ptrdiff_t{1} << (k * log2_));
+    if (step == 0) {
+      tau[k] = tau_last[k] = kDone;
+      dtau[k] = 0;
+    } else if (std::abs(dir[k]) < 1e-12) {
+      tau[k] = tau_last[k] = kLate;
+      dtau[k] = 0;
+    } else {
+      // the reversed line moves by -dir; its next boundary toward `first`
+      const double boundary = c[k] + (step > 0 ? 1.0 : 0.0);
+      const double t = std::min(4.0, std::max(0.0, (e[k] - boundary) / dir[k]));
+      tau[k] = static_cast<int64_t>(t * kOne);
+      dtau[k] = static_cast<int64_t>(std::min(4.0, 1.0 / std::abs(dir[k])) * kOne);
+      tau_last[k] = tau[k] + (rem - 1) * dtau[k];
+    }
+  }
+  const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
+  // the box of voxels flagged this frame
+  const Eigen::Vector3i rc = c - origin_, rf = first - origin_;
+  flag_lo_ = flag_lo_.cwiseMin(rc.cwiseMin(rf));
+  flag_hi_ = flag_hi_.cwiseMax(rc.cwiseMax(rf));
+  uint8_t* flags = flags_.data();
+  size_t st = Relative(c);
+  flags[st] |= (end_inside && hit) ? kHit : kFree;
+  const int64_t d0 = dtau[0], d1 = dtau[1], d2 = dtau[2];
+  const int64_t l0 = tau_last[0], l1 = tau_last[1], l2 = tau_last[2];
+  int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
+  for (; steps > 0; --steps) {
+    // axis of the nearest crossing, then its next crossing (or done after its last)
+    int64_t ta;
+    if (u0 < std::min(u1, u2)) {
+      ta = u0;
+      const int64_t next = u0 + d0;
+      u0 = next > l0 ? kDone : next;
+      st += inc[0];
+    } else if (u1 < u2) {
+      ta = u1;
+      const int64_t next = u1 + d1;
+      u1 = next > l1 ? kDone : next;
+      st += inc[1];
+    } else {
+      ta = u2;
+      const int64_t next = u2 + d2;
+      u2 = next > l2 ? kDone : next;
+      st += inc[2];
+    }
+    const uint8_t f = flags[st];
+    // merge: stop at a voxel already freed this frame once near the camera
+    if ((f & kFree) && ta > merge_fix) break;
+    flags[st] = f | kFree;
+  }
+}
+
+// slot of key in the endpoint hash, inserted (and listed) when new
+size_t LocalMap::EndpointSlot(uint64_t key) {
+  if (2 * (endpoints_.size() + 1) > hash_keys_.size()) GrowEndpointHash();
+  const size_t cap = hash_keys_.size();
+  size_t slot = HashKey(key) & (cap - 1);
+  while (hash_stamp_[slot] == hash_gen_ && hash_keys_[slot] != key) slot = (slot + 1) & (cap - 1);
+  if (hash_stamp_[slot] != hash_gen_) {
+    hash_stamp_[slot] = hash_gen_;
+    hash_keys_[slot] = key;
+    hash_hit_[slot] = 0;
+    endpoints_.push_back(static_cast<uint32_t>(slot));
+  }
+  return slot;
+}
+
+// double the endpoint hash, keeping this generation's entries in their order
+void LocalMap::GrowEndpointHash() {
+  std::vector<uint64_t> keys;
+  std::vector<uint8_t> hits;
+  keys.reserve(endpoints_.size());
+  hits.reserve(endpoints_.size());
+  for (const uint32_t s : endpoints_) {
+    keys.push_back(hash_keys_[s]);
+    hits.push_back(hash_hit_[s]);
+  }
+  const size_t cap = 2 * hash_keys_.size();
+  hash_keys_.assign(cap, 0);
+  hash_stamp_.assign(cap, 0);
+  hash_hit_.assign(cap, 0);
+  hash_gen_ = 1;
+  endpoints_.clear();
+  for (size_t k = 0; k < keys.size(); ++k) {
+    size_t slot = HashKey(keys[k]) & (cap - 1);
+    while (hash_stamp_[slot] == hash_gen_) slot = (slot + 1) & (cap - 1);
+    hash_stamp_[slot] = hash_gen_;
+    hash_keys_[slot] = keys[k];
+    hash_hit_[slot] = hits[k];
+    endpoints_.push_back(static_cast<uint32_t>(slot));
+  }
+}
+
+void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
+                           const std::vector<Eigen::AlignedBox3d>& exclusion_W) {
+  const CameraIntrinsics& K = depth.K;
+  if (depth.depth_m.size() != static_cast<size_t>(K.width) * static_cast<size_t>(K.height))
+    throw std::invalid_argument("LocalMap::InsertDepth: depth_m has " + std::to_string(depth.depth_m.size()) +
+                                " values, expected width x height = " + std::to_string(K.width * K.height));
+
+  // a new generation empties the endpoint hash
+  if (hash_keys_.empty()) {
+    hash_keys_.assign(size_t{1} << 14, 0);
+    hash_stamp_.assign(hash_keys_.size(), 0);
+    hash_hit_.assign(hash_keys_.size(), 0);
+    hash_gen_ = 0;
+  }
+  if (++hash_gen_ == 0) {
+    std::fill(hash_stamp_.begin(), hash_stamp_.end(), 0);
+    hash_gen_ = 1;
+  }
+  endpoints_.clear();
+
+  // depth -> points -> endpoint voxels (one per voxel; a hit wins over free-only)
+  const Eigen::Matrix3d R_WC = T_WC.linear();
+  const Eigen::Vector3d p_WC = T_WC.translation();
+  const double inv_res = 1.0 / params_.resolution_m;
+  const double min_r2 = params_.min_range_m * params_.min_range_m;
+  const double max_r2 = params_.max_range_m * params_.max_range_m;
+  const int w_px = K.width, h_px = K.height;
+  // a pixel centre (u + 0.5, v + 0.5) at depth x has p_C = x (1, a_u, b_v)
+  // (CameraIntrinsics::BackProject), so p_W = p_WC + x (R_WC.col(0) +
+  // b_v R_WC.col(2) + a_u R_WC.col(1)) and |p_C|^2 = x^2 (1 + b_v^2 + a_u^2):
+  // the a_u terms per column, the b_v terms per row
+  col_x_.resize(static_cast<size_t>(w_px));
+  col_y_.resize(static_cast<size_t>(w_px));
+  col_z_.resize(static_cast<size_t>(w_px));
+  col_a2_.resize(static_cast<size_t>(w_px));
+  for (int u = 0; u < w_px; ++u) {
+    const double a = -(u + 0.5 - K.cx) / K.fx;
+    col_x_[u] = a * R_WC(0, 1);
+    col_y_[u] = a * R_WC(1, 1);
+    col_z_[u] = a * R_WC(2, 1);
+    col_a2_[u] = a * a;
+  }
+  // per pixel, the depth that puts its point at max range: max_range /
+  // sqrt(1 + b_v^2 + a_u^2), which depends on the intrinsics only (kept
+  // between frames with the intrinsics it was made for)
+  const bool same_k = far_scale_.size() == static_cast<size_t>(w_px) * h_px && far_k_.width == K.width &&
+                      far_k_.height == K.height && far_k_.fx == K.fx && far_k_.fy == K.fy && far_k_.cx == K.cx &&
+                      far_k_.cy == K.cy;
+  if (!same_k) {
+    far_k_ = K;
+    far_scale_.resize(static_cast<size_t>(w_px) * h_px);
+    for (int v = 0; v < h_px; ++v) {
+      const double b = -(v + 0.5 - K.cy) / K.fy;
+      const double row_q = 1.0 + b * b;
+      for (int u = 0; u < w_px; ++u)
+        far_scale_[static_cast<size_t>(v) * w_px + u] = params_.max_range_m / std::sqrt(row_q + col_a2_[u]);
+    }
+  }
+  // exclusion boxes pruned per frame to those a hit point can lie in, each
+  // with a conservative pixel rectangle (inclusive) holding every pixel whose
+  // point can: a hit point is within max range of the camera, in front of it
+  // (x_C = depth > 0), and a box wholly in front (x_C >= kFront at every
+  // corner) projects into the hull of its corners' projections (u + 0.5 = cx
+  // - fx y_C / x_C, likewise v), widened by a pixel for rounding (the point's
+  // error, ~1e-14 m, moves it under 1e-8 px); a box reaching behind that
+  // plane keeps the whole image. A pixel tests only the boxes whose
+  // rectangle holds it, which drops exactly the points testing all would
+  struct BoxRect {
+    const Eigen::AlignedBox3d* box;
+    int u0, u1, v0, v1;
+  };
+  std::vector<BoxRect> rects;
+  {
+    constexpr double kFront = 1e-3;  // (m)
+    const double reach2 = (params_.max_range_m + 1e-6) * (params_.max_range_m + 1e-6);
+    const bool finite_k = std::isfinite(K.fx) && std::isfinite(K.fy) && std::isfinite(K.cx) &&
+                          std::isfinite(K.cy) && K.fx != 0.0 && K.fy != 0.0;
+    for (const auto& box : exclusion_W) {
+      // empty (or NaN) boxes contain nothing
+      if (!(box.min().array() <= box.max().array()).all()) continue;
+      // squared distance from the camera to the box
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double g = std::max({0.0, box.min()[a] - p_WC[a], p_WC[a] - box.max()[a]});
+        d2 += g * g;
+      }
+      if (d2 > reach2) continue;
+      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1};
+      double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
+      bool front = finite_k;
+      bool behind = true;
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? box.max().x() : box.min().x(), c & 2 ? box.max().y() : box.min().y(),
+                                     c & 4 ? box.max().z() : box.min().z());
+        const Eigen::Vector3d p_C = R_WC.transpose() * (corner - p_WC);
+        behind = behind && p_C.x() < -1e-6;
+        if (!(p_C.x() >= kFront && p_C.allFinite())) {
+          front = false;
+          continue;
+        }
+        const double uc = K.cx - K.fx * p_C.y() / p_C.x(), vc = K.cy - K.fy * p_C.z() / p_C.x();
+        u_lo = std::min(u_lo, uc);
+        u_hi = std::max(u_hi, uc);
+        v_lo = std::min(v_lo, vc);
+        v_hi = std::max(v_hi, vc);
+      }
+      if (behind) continue;  // every point of it has x_C < 0
+      if (front) {
+        // pixel u has u + 0.5 in [u_lo, u_hi], widened by a pixel
+        auto clip = [](double x, int lo, int hi) {
+          return static_cast<int>(std::min(static_cast<double>(hi), std::max(static_cast<double>(lo), x)));
+        };
+        r.u0 = clip(std::floor(u_lo - 0.5) - 1.0, -1, w_px);
+        r.u1 = clip(std::ceil(u_hi - 0.5) + 1.0, -1, w_px);
+        r.v0 = clip(std::floor(v_lo - 0.5) - 1.0, -1, h_px);
+        r.v1 = clip(std::ceil(v_hi - 0.5) + 1.0, -1, h_px);
+        r.u0 = std::max(r.u0, 0);
+        r.v0 = std::max(r.v0, 0);
+        r.u1 = std::min(r.u1, w_px - 1);
+        r.v1 = std::min(r.v1, h_px - 1);
+        if (r.u0 > r.u1 || r.v0 > r.v1) continue;
+      }
+      rects.push_back(r);
+    }
+  }
+  // the end voxel key of pixel (u, v) (kHitBit set for a hit), kNoKey without one
+  constexpr uint64_t kHitBit = uint64_t{1} << 63;
+  constexpr uint64_t kNoKey = ~uint64_t{0};
+  Eigen::Vector3d row_dir = Eigen::Vector3d::Zero();
+  double row_q = 1.0;
+  const double* row_far = far_scale_.data();  // far_scale_ of the row
+  std::vector<const BoxRect*> row_rects;  // the rectangles holding the row
+  int row_u_lo = 0, row_u_hi = -1;         // the span of their columns
+  row_rects.reserve(rects.size());
+  auto set_row = [&](int v) {
+    const double b = -(v + 0.5 - K.cy) / K.fy;
+    row_dir = R_WC.col(0) + b * R_WC.col(2);
+    row_q = 1.0 + b * b;
+    row_far = far_scale_.data() + static_cast<size_t>(v) * w_px;
+    row_rects.clear();
+    row_u_lo = w_px;
+    row_u_hi = -1;
+    for (const BoxRect& r : rects)
+      if (v >= r.v0 && v <= r.v1) {
+        row_rects.push_back(&r);
+        row_u_lo = std::min(row_u_lo, r.u0);
+        row_u_hi = std::max(row_u_hi, r.u1);
+      }
+  };
+  // (branch light: depth noise and dropouts make the outcome of a test at
+  // one pixel a poor guess of the next one's)
+  auto pixel_key = [&](const float* row, int u) -> uint64_t {
+    const double dep_in = row[u];
+    const bool valid = dep_in > 0.0 && dep_in < std::numeric_limits<double>::infinity();
+    const double dep = valid ? dep_in : 0.0;
+    // squared range, then the point (clipped to max range: free space only)
+    const double q = row_q + col_a2_[u];
+    const double r2 = dep * dep * q;
+    const bool in_range = r2 <= max_r2;
+    const bool hit = valid && in_range;
+    double scale = dep;
+    if (!in_range) scale = row_far[u];
+    const Eigen::Vector3d p_W(p_WC.x() + scale * (row_dir.x() + col_x_[u]),
+                              p_WC.y() + scale * (row_dir.y() + col_y_[u]),
+                              p_WC.z() + scale * (row_dir.z() + col_z_[u]));
+    bool keep = valid && !(r2 < min_r2);
+    if (hit && u >= row_u_lo && u <= row_u_hi)
+      for (const BoxRect* r : row_rects)
+        if (u >= r->u0 && u <= r->u1 && r->box->contains(p_W)) keep = false;
+    const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
+                              FloorToInt(p_W.z() * inv_res));
+    const uint64_t key = PackKey(idx) | (hit ? kHitBit : 0);
+    return keep ? key : kNoKey;
+  };
+  // end voxels are deduplicated in a bit set over the cube of voxels within
+  // max range of the camera (the endpoint hash for any outside it, or for all
+  // when the cube is too large), listed in the order first seen
+  const Eigen::Vector3i cam_i(FloorToInt(p_WC.x() * inv_res), FloorToInt(p_WC.y() * inv_res),
+                              FloorToInt(p_WC.z() * inv_res));
+  end_lo_ = cam_i - Eigen::Vector3i::Constant(end_side_ / 2);
+  const unsigned side = static_cast<unsigned>(end_side_);
+  uint64_t* end_bits = end_bits_.data();
+  uint64_t* hit_bits = end_hit_bits_.data();
+  // room for every distinct end voxel, plus the slot a repeated one is written to
+  const size_t ends_cap =
+      std::min(static_cast<size_t>(w_px) * h_px, static_cast<size_t>(side) * side * side + 1);
+  if (ends_.size() < ends_cap) ends_.resize(ends_cap);
+  uint32_t* ends = ends_.data();
+  size_t n_ends = 0;
+  // the keys of one row in order (branch free in the cube: a repeated key
+  // sets the bits it has set, and is listed past the end of the list)
+  auto insert_keys = [&](const uint64_t* keys, int n) {
+    for (int j = 0; j < n; ++j) {
+      const uint64_t key = keys[j];
+      if (key == kNoKey) continue;
+      const uint64_t k = key & ~kHitBit;
+      const Eigen::Vector3i c = UnpackKey(k) - end_lo_;
+      if (static_cast<unsigned>(c.x()) < side && static_cast<unsigned>(c.y()) < side &&
+          static_cast<unsigned>(c.z()) < side) {
+        const uint32_t e = static_cast<uint32_t>(c.x()) +
+                           side * (static_cast<uint32_t>(c.y()) + side * static_cast<uint32_t>(c.z()));
+        const uint64_t word = end_bits[e >> 6];
+        const uint64_t bit = uint64_t{1} << (e & 63);
+        ends[n_ends] = static_cast<uint32_t>(c.x()) | (static_cast<uint32_t>(c.y()) << 8) |
+                       (static_cast<uint32_t>(c.z()) << 16);
+        n_ends += (word & bit) == 0;
+        end_bits[e >> 6] = word | bit;
+        hit_bits[e >> 6] |= (key >> 63) << (e & 63);
+      } else {
+        const size_t slot = EndpointSlot(k);
+        if (key & kHitBit) hash_hit_[slot] = 1;
+      }
+    }
+  };
+
+  // pixels on a grid of pixel_stride (plus the last row and column) are
+  // back-projected; a pixel between two grid pixels of its row (or, off the
+  // grid rows, of its column) whose keys are equal is taken to have that key
+  // (exact on a planar surface: the pixels' points lie on the segment between
+  // the two, inside the same convex voxel), any other is back-projected. The
+  // columns to back-project are listed first (branch free), then their keys
+  // computed, then the row's keys inserted in column order
+  const int stride = params_.pixel_stride;
+  row_keys_.resize(3 * static_cast<size_t>(w_px));
+  row_cols_.resize(static_cast<size_t>(w_px));
+  uint64_t* keys_lo = row_keys_.data();
+  uint64_t* keys_hi = keys_lo + w_px;
+  uint64_t* keys_mid = keys_hi + w_px;
+  int* cols = row_cols_.data();
+  auto grid_row = [&](int v, uint64_t* keys) {
+    const float* row = depth.depth_m.data() + static_cast<size_t>(v) * w_px;
+    set_row(v);
+    // the grid columns, then those between two whose keys differ
+    for (int a = 0; a < w_px - 1; a += stride) keys[a] = pixel_key(row, a);
+    keys[w_px - 1] = pixel_key(row, w_px - 1);
+    int n = 0;
+    for (int a = 0; a < w_px - 1; a += stride) {
+      const int b = std::min(a + stride, w_px - 1);
+      const uint64_t ka = keys[a];
+      const bool differ = ka != keys[b];
+      for (int u = a + 1; u < b; ++u) {
+        keys[u] = ka;
+        cols[n] = u;
+        n += differ;
+      }
+    }
+    for (int j = 0; j < n; ++j) keys[cols[j]] = pixel_key(row, cols[j]);
+    insert_keys(keys, w_px);
+  };
+  if (w_px > 0 && h_px > 0) {
+    grid_row(0, keys_lo);
+    for (int v0 = 0; v0 < h_px - 1;) {
+      const int v1 = std::min(v0 + stride, h_px - 1);
+      grid_row(v1, keys_hi);
+      for (int v = v0 + 1; v < v1; ++v) {
+        const float* row = depth.depth_m.data() + static_cast<size_t>(v) * w_px;
+        set_row(v);
+        int n = 0;
+        for (int u = 0; u < w_px; ++u) {
+          cols[n] = u;
+          n += keys_lo[u] != keys_hi[u];
+        }
+        for (int j = 0; j < n; ++j) keys_mid[j] = pixel_key(row, cols[j]);
+        insert_keys(keys_mid, n);
+      }
+      std::swap(keys_lo, keys_hi);
+      v0 = v1;
+    }
+  }
+
+  // cast one ray per endpoint voxel, flagging free / hit voxels
+  flag_lo_ = Eigen::Vector3i::Constant(n_);
+  flag_hi_ = Eigen::Vector3i::Constant(-1);
+  const Eigen::Vector3d s_vox = p_WC * inv_res;
+  const double merge_vox = params_.ray_merge_range_m * inv_res;
+  auto cast = [&](const Eigen::Vector3i& end, bool hit) {
+    // the line parameter past which this ray is within the merge range of the camera
+    const double len = ((end.cast<double>().array() + 0.5).matrix() - s_vox).norm();
+    const double merge_tau = merge_vox > 0.0 ? std::max(0.0, 1.0 - merge_vox / std::max(len, 1e-9)) : 1.0;
+    CastRay(s_vox, end, hit, merge_tau);
+  };
+  for (size_t j = 0; j < n_ends; ++j) {
+    const Eigen::Vector3i ce(static_cast<int>(ends[j] & 255), static_cast<int>((ends[j] >> 8) & 255),
+                             static_cast<int>(ends[j] >> 16));
+    const uint32_t e = static_cast<uint32_t>(ce.x()) +
+                       side * (static_cast<uint32_t>(ce.y()) + side * static_cast<uint32_t>(ce.z()));
+    const Eigen::Vector3i end = end_lo_ + ce;
+    const uint64_t bit = uint64_t{1} << (e & 63);
+    cast(end, (hit_bits[e >> 6] & bit) != 0);
+    end_bits[e >> 6] &= ~bit;
+    hit_bits[e >> 6] &= ~bit;
+  }
+  for (const uint32_t slot : endpoints_) cast(UnpackKey(hash_keys_[slot]), hash_hit_[slot] != 0);
+
+  // apply one log-odds update per flagged voxel (hit wins over free), in
+  // memory order over the box of the flags, 8 flags at a time
+  const float hit_lo = static_cast<float>(params_.log_odds_hit);
+  const float miss_lo = static_cast<float>(params_.log_odds_miss);
+  const float lo_min = static_cast<float>(params_.log_odds_min);
+  const float lo_max = static_cast<float>(params_.log_odds_max);
+  for (int rz = flag_lo_.z(); rz <= flag_hi_.z(); ++rz)
+    for (int ry = flag_lo_.y(); ry <= flag_hi_.y(); ++ry) {
+      uint8_t* row = flags_.data() + Relative(origin_ + Eigen::Vector3i(0, ry, rz));
+      const size_t syz = Storage(0, origin_.y() + ry, origin_.z() + rz);
+      for (int rx = flag_lo_.x(); rx <= flag_hi_.x(); ++rx) {
+        if (rx + 8 <= flag_hi_.x() + 1 && (rx & 7) == 0) {
+          uint64_t word = 0;
+          std::memcpy(&word, row + rx, sizeof word);
+          if (word == 0) {
+            rx += 7;
+            continue;
+          }
+        }
+        const uint8_t f = row[rx];
+        if (f == 0) continue;
+        row[rx] = 0;
+        const size_t st = syz | static_cast<size_t>((origin_.x() + rx) & mask_);
+        const bool was = Occupied(st);
+        float& l = log_odds_[st];
+        l = (f & kHit) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
+        if (Occupied(st) != was) NoteChange(origin_ + Eigen::Vector3i(rx, ry, rz), !was);
+      }
+    }
+
+  // voxels inside the pedestrians' boxes are set free (Sec. III-E)
+  const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
+  for (const auto& box : exclusion_W) {
+    if (box.isEmpty()) continue;
+    // voxels whose centre lies in the box
+    Eigen::Vector3i lo, hi;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = static_cast<int>(std::ceil(box.min()[a] * inv_res - 0.5));
+      hi[a] = FloorToInt(box.max()[a] * inv_res - 0.5);
+    }
+    lo = lo.cwiseMax(origin_);
+    hi = hi.cwiseMin(win_hi);
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const size_t st = Storage(x, y, z);
+          const bool was = Occupied(st);
+          log_odds_[st] = lo_min;  // observed free, as the authors' removePointCloud
+          if (was) NoteChange(Eigen::Vector3i(x, y, z), false);
+        }
+  }
+}
+
+void LocalMap::UpdateDistanceField() {
+  if (!all_dirty_ && added_.empty() && removed_.empty() && stale_.empty()) return;
+  // blocks to recompute (window-relative)
+  uint8_t* om = block_out_.data();
+  const int nb = n_ >> kBlockLog2;
+  std::fill(block_out_.begin(), block_out_.end(), all_dirty_ ? 1 : 0);
+  bool any = all_dirty_;
+  const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
+  auto mark = [&](const Box& b) {
+    const Eigen::Vector3i lo = b.lo.cwiseMax(origin_) - origin_;
+    const Eigen::Vector3i hi = b.hi.cwiseMin(win_hi) - origin_;
+    if ((lo.array() > hi.array()).any()) return;
+    any = true;
+    for (int bz = lo.z() >> kBlockLog2; bz <= hi.z() >> kBlockLog2; ++bz)
+      for (int by = lo.y() >> kBlockLog2; by <= hi.y() >> kBlockLog2; ++by)
+        for (int bx = lo.x() >> kBlockLog2; bx <= hi.x() >> kBlockLog2; ++bx) om[bx + nb * (by + nb * bz)] = 1;
+  };
+  auto cube = [&](const Eigen::Vector3i& c) {
+    Box b;
+    b.lo = c - Eigen::Vector3i::Constant(reach_vox_);
+    b.hi = c + Eigen::Vector3i::Constant(reach_vox_);
+    return b;
+  };
+  // calls f(row, y, z, x_lo, x_hi, dyz) for each row (y, z) of the map within
+  // reach of c: the voxels (x_lo..x_hi, y, z), row the storage of (0, y, z), at
+  // squared distance dyz + (x - c.x)^2 below the truncation
+  auto for_reach = [&](const Eigen::Vector3i& c, auto&& f) {
+    const Eigen::Vector3i lo = (c - Eigen::Vector3i::Constant(reach_vox_)).cwiseMax(origin_);
+    const Eigen::Vector3i hi = (c + Eigen::Vector3i::Constant(reach_vox_)).cwiseMin(win_hi);
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        const int dyz = (y - c.y()) * (y - c.y()) + (z - c.z()) * (z - c.z());
+        if (!(static_cast<float>(dyz) < trunc2_vox_)) continue;
+        const int xr = reach_x_[dyz];  // largest |dx| with dyz + dx^2 below the truncation
+        const int x_lo = std::max(lo.x(), c.x() - xr), x_hi = std::min(hi.x(), c.x() + xr);
+        if (x_lo <= x_hi) f(Storage(0, y, z), y, z, x_lo, x_hi, dyz);
+      }
+  };
+  if (!all_dirty_) {
+    for (const Box& b : stale_) mark(b);
+    // a voxel that became free: recompute the blocks of the voxels that had it
+    // as a nearest obstacle (the field still holds the last update's values);
+    // many of them: the blocks within its reach
+    const bool check_removed = removed_.size() <= kMaxDirect;
+    for (const Eigen::Vector3i& c : removed_) {
+      if (ContainsIndex(c) && Occupied(Storage(c))) continue;  // occupied again
+      if (!check_removed) {
+        mark(cube(c));
+        continue;
+      }
+      for_reach(c, [&](size_t row, int y, int z, int x_lo, int x_hi, int dyz) {
+        const float dyzf = static_cast<float>(dyz);
+        // storage is contiguous along x up to the wrap
+        for (int a = x_lo; a <= x_hi;) {
+          const int b = std::min(x_hi, a + (mask_ - (a & mask_)));
+          const float* e = edt2_.data() + (row | static_cast<size_t>(a & mask_));
+          const float* q = sq_.data() + (a - c.x() + reach_vox_);
+          int nearest = 0;  // (a count, which vectorises)
+          for (int i = 0; i <= b - a; ++i) nearest += e[i] == dyzf + q[i];
+          if (nearest > 0) {
+            const int oy = (y - origin_.y()) >> kBlockLog2, oz = (z - origin_.z()) >> kBlockLog2;
+            for (int i = 0; i <= b - a; ++i)
+              if (e[i] == dyzf + q[i]) om[((a + i - origin_.x()) >> kBlockLog2) + nb * (oy + nb * oz)] = 1;
+            any = true;
+          }
+          a = b + 1;
+        }
+      });
+    }
+    // a voxel that became occupied: the field within its reach is at most the
+    // squared distance to it (exact there unless recomputed anyway); many of
+    // them: recompute the blocks within reach
+    const bool direct_added = added_.size() <= kMaxDirect;
+    for (const Eigen::Vector3i& c : added_) {
+      if (!ContainsIndex(c) || !Occupied(Storage(c))) continue;  // free again or gone
+      if (!direct_added) {
+        mark(cube(c));
+        continue;
+      }
+      for_reach(c, [&](size_t row, int, int, int x_lo, int x_hi, int dyz) {
+        const float dyzf = static_cast<float>(dyz);
+        // storage is contiguous along x up to the wrap
+        for (int a = x_lo; a <= x_hi;) {
+          const int b = std::min(x_hi, a + (mask_ - (a & mask_)));
+          float* e = edt2_.data() + (row | static_cast<size_t>(a & mask_));
+          const float* q = sq_.data() + (a - c.x() + reach_vox_);
+          for (int i = 0; i <= b - a; ++i) e[i] = std::min(e[i], dyzf + q[i]);
+          a = b + 1;
+        }
+      });
+    }
+  }
+  added_.clear();
+  removed_.clear();
+  stale_.clear();
+  all_dirty_ = false;
+  if (any) UpdateBlocks();
+}
+
+void LocalMap::RecomputeDistanceField() {
+  MarkAllDirty();
+  UpdateDistanceField();
+}
+
+namespace {
+
+// acc[i] = min over d in [d_lo, d_hi] of src[i + d * stride] + d^2, i in [0, len);
+// three offsets a pass (the min of values that are never NaN nor -0 does not
+// depend on the order)
+void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len, float* acc) {
+  std::fill(acc, acc + len, kInf);
+  int d = d_lo;
+  for (; d + 2 <= d_hi; d += 3) {
+    const float* p0 = src + d * stride;
+    const float* p1 = p0 + stride;
+    const float* p2 = p1 + stride;
+    const float c0 = static_cast<float>(d * d), c1 = static_cast<float>((d + 1) * (d + 1)),
+                c2 = static_cast<float>((d + 2) * (d + 2));
+    for (int i = 0; i < len; ++i) acc[i] = std::min(std::min(acc[i], p0[i] + c0), std::min(p1[i] + c1, p2[i] + c2));
+  }
+  for (; d <= d_hi; ++d) {
+    const float* p = src + d * stride;
+    const float c = static_cast<float>(d * d);
+    for (int i = 0; i < len; ++i) acc[i] = std::min(acc[i], p[i] + c);
+  }
+}
+
+}  // namespace
+
+// exact separable EDF over the output blocks (window-relative, kBlock^3
+// voxels each): along z from the binary occupancy, then along y and x; each
+// pass is a min over |d| <= reach of f(p + d) + d^2 (a farther term cannot be
+// below the truncation) and computes exactly the blocks the next one reads;
+// rows of consecutive blocks along x are processed together
+void LocalMap::UpdateBlocks() {
+  const int nb = n_ >> kBlockLog2;
+  const int w = reach_vox_;
+  const int kb = (w + kBlock - 1) >> kBlockLog2;  // reach in blocks
+  const uint8_t* om = block_out_.data();
+  uint8_t* ym = block_y_.data();
+  uint8_t* zm = block_z_.data();
+  auto bidx = [nb](int bx, int by, int bz) { return bx + nb * (by + nb * bz); };
+
+  // block box of the output blocks (lo, hi inclusive)
+  Eigen::Vector3i olo = Eigen::Vector3i::Constant(nb), ohi = Eigen::Vector3i::Constant(-1);
+  for (int bz = 0; bz < nb; ++bz)
+    for (int by = 0; by < nb; ++by)
+      for (int bx = 0; bx < nb; ++bx)
+        if (om[bidx(bx, by, bz)]) {
+          olo = olo.cwiseMin(Eigen::Vector3i(bx, by, bz));
+          ohi = ohi.cwiseMax(Eigen::Vector3i(bx, by, bz));
+        }
+  if (olo.x() > ohi.x()) return;
+  // y-pass blocks: output blocks grown along x; z-pass blocks: those grown along y
+  const Eigen::Vector3i ylo(std::max(0, olo.x() - kb), olo.y(), olo.z());
+  const Eigen::Vector3i yhi(std::min(nb - 1, ohi.x() + kb), ohi.y(), ohi.z());
+  const Eigen::Vector3i zlo(ylo.x(), std::max(0, olo.y() - kb), olo.z());
+  const Eigen::Vector3i zhi(yhi.x(), std::min(nb - 1, ohi.y() + kb), ohi.z());
+  std::fill(block_y_.begin(), block_y_.end(), 0);
+  std::fill(block_z_.begin(), block_z_.end(), 0);
+  // dst over [lo, hi]: src grown by kb blocks along axis (0: x, 1: y)
+  auto grow = [&](const uint8_t* src, uint8_t* dst, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
+                  int axis) {
+    for (int bz = lo.z(); bz <= hi.z(); ++bz)
+      for (int by = lo.y(); by <= hi.y(); ++by)
+        for (int bx = lo.x(); bx <= hi.x(); ++bx) {
+          Eigen::Vector3i b(bx, by, bz);
+          const int c = b[axis];
+          uint8_t any = 0;
+          for (b[axis] = std::max(0, c - kb); b[axis] <= std::min(nb - 1, c + kb); ++b[axis])
+            any |= src[bidx(b.x(), b.y(), b.z())];
+          dst[bidx(bx, by, bz)] = any;
+        }
+  };
+  grow(om, ym, ylo, yhi, 0);
+  grow(ym, zm, zlo, zhi, 1);
+
+  // storage offsets of the window-relative indices along y and z; along x
+  // storage is contiguous from relative x = 0 up to the seam, and from it on
+  int* syo = off_y_.data();
+  int* szo = off_z_.data();
+  for (int r = 0; r < n_; ++r) {
+    syo[r] = ((origin_.y() + r) & mask_) << log2_;
+    szo[r] = ((origin_.z() + r) & mask_) << (2 * log2_);
+  }
+  const int ox = origin_.x() & mask_;
+  const int seam = (n_ - ox) & mask_;  // relative x stored at storage x = 0 (0: no seam)
+  auto sx_of = [&](int rx) { return (ox + rx) & mask_; };
+  // calls f(x_lo, x_hi) for the parts of [x_lo, x_hi) on either side of the seam
+  auto split = [&](int x_lo, int x_hi, auto&& f) {
+    if (seam > x_lo && seam < x_hi) {
+      f(x_lo, seam);
+      f(seam, x_hi);
+    } else {
+      f(x_lo, x_hi);
+    }
+  };
+  // calls f(by, bz, x_lo, x_hi) for each run of consecutive marked blocks along x in the block box
+  auto for_runs = [&](const uint8_t* m, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, auto&& f) {
+    for (int bz = lo.z(); bz <= hi.z(); ++bz)
+      for (int by = lo.y(); by <= hi.y(); ++by)
+        for (int bx = lo.x(); bx <= hi.x();) {
+          if (!m[bidx(bx, by, bz)]) {
+            ++bx;
+            continue;
+          }
+          int bx1 = bx + 1;
+          while (bx1 <= hi.x() && m[bidx(bx1, by, bz)]) ++bx1;
+          f(by, bz, bx << kBlockLog2, bx1 << kBlockLog2);
+          bx = bx1;
+        }
+  };
+  // scratch layout: x fastest, x and y padded by the reach with +inf
+  const int pitch = n_ + 2 * w;
+  const size_t slab = static_cast<size_t>(pitch) * pitch;
+  auto sidx = [&](int rx, int ry, int rz) {
+    return static_cast<size_t>(rx + w) + static_cast<size_t>(ry + w) * pitch + static_cast<size_t>(rz) * slab;
+  };
+  const float* lo = log_odds_.data();
+  float* zd = pass_z_.data();
+  float* yd = pass_y_.data();
+  float* acc = row_acc_.data();
+  const float thr = threshold_;
+  const float t2 = trunc2_vox_;
+  const float fbig = static_cast<float>(4 * n_ + 4);
+
+  // pass z on the binary occupancy: squared distance to the nearest occupied
+  // voxel along z, by a forward and a backward scan, for each run of block
+  // columns (along x) holding z-pass blocks, over the z blocks of any of them
+  for (int by = zlo.y(); by <= zhi.y(); ++by)
+    for (int bx = zlo.x(); bx <= zhi.x();) {
+      auto column_z = [&](int cx, int* z0, int* z1) {
+        *z0 = nb;
+        *z1 = -1;
+        for (int bz = zlo.z(); bz <= zhi.z(); ++bz)
+          if (zm[bidx(cx, by, bz)]) {
+            *z0 = std::min(*z0, bz);
+            *z1 = bz;
+          }
+        return *z1 >= 0;
+      };
+      int bz0 = 0, bz1 = 0;
+      if (!column_z(bx, &bz0, &bz1)) {
+        ++bx;
+        continue;
+      }
+      int bxe = bx + 1;
+      for (int c0 = 0, c1 = 0; bxe <= zhi.x() && column_z(bxe, &c0, &c1); ++bxe) {
+        bz0 = std::min(bz0, c0);
+        bz1 = std::max(bz1, c1);
+      }
+      const int z_lo = bz0 << kBlockLog2, z_hi = ((bz1 + 1) << kBlockLog2) - 1;
+      const int zs = std::max(0, z_lo - w), ze = std::min(n_ - 1, z_hi + w);
+      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry)
+        split(bx << kBlockLog2, bxe << kBlockLog2, [&](int a, int b) {
+          const int len = b - a;
+          const float* base = lo + syo[ry] + sx_of(a);
+          // forward: distance to the last occupied z
+          std::fill(acc, acc + len, -fbig);
+          for (int z = zs; z <= ze; ++z) {
+            const float* p = base + szo[z];
+            const float zf = static_cast<float>(z);
+            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
+            if (z >= z_lo && z <= z_hi) {
+              float* out = zd + sidx(a, ry, z);
+              for (int i = 0; i < len; ++i) out[i] = zf - acc[i];
+            }
+          }
+          // backward: the nearer of the two, squared, +inf at the truncation
+          std::fill(acc, acc + len, fbig);
+          for (int z = ze; z >= zs; --z) {
+            const float* p = base + szo[z];
+            const float zf = static_cast<float>(z);
+            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
+            if (z >= z_lo && z <= z_hi) {
+              float* out = zd + sidx(a, ry, z);
+              for (int i = 0; i < len; ++i) {
+                const float d = std::min(out[i], acc[i] - zf);
+                const float d2 = d * d;
+                out[i] = d2 < t2 ? d2 : kInf;
+              }
+            }
+          }
+        });
+      bx = bxe;
+    }
+
+  // pass y: min over dy of the z pass at y + dy plus dy^2
+  for_runs(ym, ylo, yhi, [&](int by, int bz, int x_lo, int x_hi) {
+    for (int rz = bz << kBlockLog2; rz < (bz + 1) << kBlockLog2; ++rz)
+      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry) {
+        const size_t at = sidx(x_lo, ry, rz);
+        MinPlusRows(zd + at, pitch, -w, w, x_hi - x_lo, acc);
+        std::copy(acc, acc + (x_hi - x_lo), yd + at);
+      }
+  });
+
+  // pass x into the field: min over dx of the y pass at x + dx plus dx^2
+  float* edt = edt2_.data();
+  for_runs(om, olo, ohi, [&](int by, int bz, int x_lo, int x_hi) {
+    for (int rz = bz << kBlockLog2; rz < (bz + 1) << kBlockLog2; ++rz)
+      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry) {
+        MinPlusRows(yd + sidx(x_lo, ry, rz), 1, -w, w, x_hi - x_lo, acc);
+        float* out = edt + (syo[ry] | szo[rz]);
+        split(x_lo, x_hi, [&](int a, int b) {
+          float* o = out + sx_of(a);
+          const float* in = acc + (a - x_lo);
+          for (int i = 0; i < b - a; ++i) o[i] = in[i] < t2 ? in[i] : kInf;
+        });
+      }
+  });
+}
+
+std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePrediction>& obstacles, double t,
+                                                const MapParams& params) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  boxes.reserve(obstacles.size());
+  const Eigen::Vector3d half = 0.5 * params.clear_box_m;
+  for (const auto& o : obstacles) {
+    if (t - o.last_seen_s > params.clear_box_max_age_s) continue;
+    const Eigen::Vector3d c = o.CentreAt(t);
+    boxes.emplace_back(c - half, c + half);
+  }
+  return boxes;
+}
+
+}  // namespace asaa::core

@@ -1,0 +1,3 @@
+# core/map: the egocentric local map and its distance field.
+asaa_core_library(asaa_core_map ${CMAKE_CURRENT_LIST_DIR}/local_map.cpp)
+target_link_libraries(asaa_core_map PUBLIC asaa_core_base)

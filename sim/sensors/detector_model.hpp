@@ -1,0 +1,39 @@
+#pragma once
+// Detector standing in for YOLO (DESIGN "Where the paper is vague"): boxes
+// from the rendered instance-id image, with jitter, misses that grow with
+// distance and occlusion, and rare false positives on static geometry.
+// Latency and rate are applied by sim::Sensors.
+
+#include <random>
+#include <vector>
+
+#include "core/messages.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/sensors/sensor_params.hpp"
+#include "sim/physics/world_state.hpp"
+
+namespace asaa::sim {
+
+class DetectorModel {
+ public:
+  DetectorModel(const DetectorParams& params, const core::CameraIntrinsics& K);
+
+  /// One box per pedestrian instance with >= min_visible_px pixels (unless
+  /// missed). The occluded fraction is 1 - (box height / expected height) x
+  /// (box width / expected minimum width), each ratio clamped to [0, 1], the
+  /// expectations from the median depth and the person's size: from `peds`
+  /// when given (matched by id), else 1.75 m x 0.25 m. Truncation at the
+  /// image border counts as occlusion. The frame needs its instance ids
+  /// (Renderer::RenderDepthId); throws std::invalid_argument without them.
+  std::vector<core::BoundingBox> Detect(const DepthIdFrame& frame, std::mt19937_64* rng,
+                                        const std::vector<PedestrianState>* peds = nullptr) const;
+
+  /// Miss probability at median depth z with occluded fraction occ in [0, 1].
+  [[nodiscard]] double MissProbability(double z_m, double occluded_fraction) const;
+
+ private:
+  DetectorParams p_;
+  core::CameraIntrinsics K_;
+};
+
+}  // namespace asaa::sim

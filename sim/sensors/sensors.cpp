@@ -1,0 +1,177 @@
+#include "sim/sensors/sensors.hpp"
+#include "core/units.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace asaa::sim {
+
+namespace {
+constexpr double kEps = 1e-9;
+using ::asaa::core::kPi;
+
+std::mt19937_64 SubRng(std::uint64_t seed, std::uint64_t stream) {
+  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                    static_cast<std::uint32_t>(stream)};
+  return std::mt19937_64(seq);
+}
+}  // namespace
+
+void SensorOutbox::Clear() {
+  poses.clear();
+  autopilot.clear();
+  head_angles.clear();
+  depth_images.clear();
+  detections.clear();
+}
+
+Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleParams& vehicle) {
+  Eigen::Isometry3d T_WH = Eigen::Isometry3d::Identity();
+  T_WH.linear() = quad.q_WH.normalized().toRotationMatrix();
+  T_WH.translation() = quad.p_WH;
+  return T_WH * Eigen::Translation3d(vehicle.p_HC);
+}
+
+bool Sensors::Schedule::Due(double t) {
+  if (t + kEps < static_cast<double>(k) * period) return false;
+  ++k;
+  if (t + kEps >= static_cast<double>(k) * period)
+    k = static_cast<long>(std::floor((t + kEps) / period)) + 1;
+  return true;
+}
+
+Sensors::Sensors(const SensorParams& params, const WorldConfig& world,
+                 const core::VehicleParams& vehicle, std::uint64_t seed)
+    : p_(params),
+      vehicle_(vehicle),
+      K_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
+                                         params.camera.fov_deg * kPi / 180.0)),
+      renderer_(std::make_unique<Renderer>(world, params.camera.width, params.camera.height,
+                                           params.camera.render_threads, params.camera.near_m,
+                                           params.camera.far_m)),
+      depth_model_(params.stereo, K_),
+      detector_(params.detector, K_),
+      rng_depth_(SubRng(seed, 1)),
+      rng_detect_(SubRng(seed, 2)),
+      rng_pose_(SubRng(seed, 3)) {
+  if (p_.stereo.mode != "model" && p_.stereo.mode != "sgbm" && p_.stereo.mode != "ideal")
+    throw std::invalid_argument("sensors: stereo.mode must be one of model, sgbm, ideal; got '" +
+                                p_.stereo.mode + "'");
+  if (p_.stereo.mode == "sgbm") matcher_ = std::make_unique<StereoMatcher>(p_.stereo, K_);
+  cam_.period = 1.0 / p_.camera.rate_hz;
+  det_.period = 1.0 / p_.detector.rate_hz;
+  pose_.period = 1.0 / p_.pose.rate_hz;
+  autopilot_.period = 1.0 / p_.pose.autopilot_rate_hz;
+  encoder_.period = 1.0 / p_.encoder.rate_hz;
+}
+
+Sensors::~Sensors() = default;
+
+core::PoseStamped Sensors::NoisyPose(double t, const QuadState& quad, std::mt19937_64* rng) const {
+  core::PoseStamped m;
+  m.stamp_s = t;
+  m.p_WB = quad.p_WB;
+  m.q_WB = quad.q_WB;
+  m.v_WB = quad.v_WB;
+  m.w_B = quad.w_B;
+  std::normal_distribution<double> g(0.0, 1.0);
+  if (p_.pose.position_sigma_m > 0.0) {
+    for (int i = 0; i < 3; ++i) m.p_WB[i] += p_.pose.position_sigma_m * g(*rng);
+  }
+  if (p_.pose.yaw_sigma_rad > 0.0) {
+    m.q_WB = Eigen::AngleAxisd(p_.pose.yaw_sigma_rad * g(*rng), Eigen::Vector3d::UnitZ()) * m.q_WB;
+  }
+  if (p_.pose.velocity_sigma_mps > 0.0) {
+    for (int i = 0; i < 3; ++i) m.v_WB[i] += p_.pose.velocity_sigma_mps * g(*rng);
+  }
+  if (p_.pose.attitude_sigma_rad > 0.0) {
+    const double roll = p_.pose.attitude_sigma_rad * g(*rng), pitch = p_.pose.attitude_sigma_rad * g(*rng);
+    m.q_WB = m.q_WB * Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()) *
+             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY());
+  }
+  return m;
+}
+
+void Sensors::Capture(double t, const QuadState& quad, const std::vector<PedestrianState>& peds) {
+  const Eigen::Isometry3d T_WC = CameraPoseFromQuad(quad, vehicle_);
+  renderer_->SetPedestrians(peds);
+  // the instance ids are rendered only for the captures the detector sees
+  const bool detect = p_.detector.enabled && det_.Due(t);
+  if (detect) {
+    renderer_->RenderDepthId(T_WC, K_, &frame_);
+  } else {
+    renderer_->RenderDepth(T_WC, K_, &frame_);
+  }
+  last_capture_s_ = t;
+  core::DepthImage img;
+  img.stamp_s = t + p_.camera.capture_delay_s;
+  img.K = K_;
+  if (!spare_depth_.empty()) {  // a buffer of an image already delivered and consumed
+    img.depth_m = std::move(spare_depth_.back());
+    spare_depth_.pop_back();
+  }
+  const std::string& mode = p_.stereo.mode;
+  if (mode == "model") {
+    depth_model_.Apply(frame_, quad.w_WH.z(), &rng_depth_, &img.depth_m);
+  } else if (mode == "ideal") {
+    img.depth_m.assign(frame_.depth_m.begin(), frame_.depth_m.end());
+    for (float& z : img.depth_m) {
+      if (z < p_.stereo.min_depth_m || z > p_.stereo.max_depth_m) z = 0.0f;
+    }
+  } else {
+    renderer_->RenderColor(T_WC, K_, &left_);
+    renderer_->RenderColor(RightCameraPose(T_WC, p_.stereo.baseline_m), K_, &right_);
+    matcher_->Compute(left_, right_, &img.depth_m);
+  }
+  pending_depth_.push_back(std::move(img));
+  if (detect) {
+    core::Detections d;
+    d.image_stamp_s = t + p_.camera.capture_delay_s;
+    d.arrival_s = t + p_.detector.latency_s;
+    d.boxes = detector_.Detect(frame_, &rng_detect_, &peds);
+    pending_det_.push_back(std::move(d));
+  }
+}
+
+void Sensors::Recycle(SensorOutbox* out) {
+  // at most one spare per image in flight: no growth when the caller keeps none
+  for (core::DepthImage& m : out->depth_images) {
+    if (spare_depth_.size() <= pending_depth_.size()) spare_depth_.push_back(std::move(m.depth_m));
+  }
+  out->Clear();
+}
+
+void Sensors::Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
+                   SensorOutbox* out) {
+  if (p_.pose.delay_s > 0.0) {
+    // the states of the last delay_s, for the delayed pose stream
+    past_.emplace_back(t_s, quad);
+    while (past_.size() > 1 && past_[1].first <= t_s - p_.pose.delay_s + kEps) past_.pop_front();
+  }
+  if (pose_.Due(t_s)) {
+    if (p_.pose.delay_s > 0.0) {
+      out->poses.push_back(NoisyPose(past_.front().first, past_.front().second, &rng_pose_));
+    } else {
+      out->poses.push_back(NoisyPose(t_s, quad, &rng_pose_));
+    }
+  }
+  if (autopilot_.Due(t_s)) out->autopilot.push_back(NoisyPose(t_s, quad, &rng_pose_));
+  if (encoder_.Due(t_s)) {
+    core::HeadAngleStamped a;
+    a.stamp_s = t_s;
+    const double res = p_.encoder.resolution_deg * kPi / 180.0;
+    a.angle_rad = res > 0.0 ? std::round(quad.head_angle_rad / res) * res : quad.head_angle_rad;
+    out->head_angles.push_back(a);
+  }
+  if (cam_.Due(t_s)) Capture(t_s, quad, peds);
+  while (!pending_depth_.empty() && pending_depth_.front().stamp_s <= t_s + kEps) {
+    out->depth_images.push_back(std::move(pending_depth_.front()));
+    pending_depth_.pop_front();
+  }
+  while (!pending_det_.empty() && pending_det_.front().arrival_s <= t_s + kEps) {
+    out->detections.push_back(std::move(pending_det_.front()));
+    pending_det_.pop_front();
+  }
+}
+
+}  // namespace asaa::sim

@@ -1,0 +1,97 @@
+#pragma once
+// sim::Sensors: driven by the sim clock, turns the world state into the
+// timestamped messages core/ consumes (depth, detections, pose, autopilot
+// state, head encoder), each appended when it becomes available.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/messages.hpp"
+#include "core/vehicle.hpp"
+#include "sim/sensors/depth_model.hpp"
+#include "sim/sensors/detector_model.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/sensors/sensor_params.hpp"
+#include "sim/sensors/stereo_matcher.hpp"
+#include "sim/config/world_config.hpp"
+#include "sim/physics/world_state.hpp"
+
+namespace asaa::sim {
+
+struct SensorOutbox {
+  std::vector<core::PoseStamped> poses;       // pose estimate (pose.rate_hz)
+  std::vector<core::PoseStamped> autopilot;   // flight controller state (pose.autopilot_rate_hz)
+  std::vector<core::HeadAngleStamped> head_angles;
+  std::vector<core::DepthImage> depth_images;
+  std::vector<core::Detections> detections;
+  void Clear();
+};
+
+/// The camera pose in W: T_WH * translation(p_HC) (C and H share axes).
+Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleParams& vehicle);
+
+class Sensors {
+ public:
+  Sensors(const SensorParams& params, const WorldConfig& world,
+          const core::VehicleParams& vehicle, std::uint64_t seed);
+  ~Sensors();
+  Sensors(const Sensors&) = delete;
+  Sensors& operator=(const Sensors&) = delete;
+
+  /// Called every physics step. Renders only at the camera rate (instance
+  /// ids only at the detector's rate); appends
+  /// depth at capture + capture_delay_s (stamped then, as a driver does),
+  /// detections at capture + latency_s (for captures at the detector's
+  /// rate, empty lists included), pose, autopilot and encoder at their rates.
+  void Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
+            SensorOutbox* out);
+
+  /// Clears `out` (as SensorOutbox::Clear) and keeps the pixel buffers of
+  /// its depth images for the next captures: call it instead of Clear once
+  /// the messages have been consumed, to render without reallocating.
+  void Recycle(SensorOutbox* out);
+
+  const core::CameraIntrinsics& Intrinsics() const { return K_; }
+  /// The last rendered truth frame (for videos and metrics); its instance
+  /// ids only at the detector's captures, else empty.
+  const DepthIdFrame& LastFrame() const { return frame_; }
+  /// Capture time of LastFrame(); negative before the first capture.
+  double LastCaptureTime() const { return last_capture_s_; }
+  const SensorParams& Params() const { return p_; }
+  Renderer& GetRenderer() { return *renderer_; }
+
+ private:
+  // fires at t0 + k period; skips ahead rather than bursting when behind
+  struct Schedule {
+    double period = 1.0;
+    long k = 0;
+    bool Due(double t);
+  };
+
+  void Capture(double t, const QuadState& quad, const std::vector<PedestrianState>& peds);
+  core::PoseStamped NoisyPose(double t, const QuadState& quad, std::mt19937_64* rng) const;
+
+  SensorParams p_;
+  core::VehicleParams vehicle_;
+  core::CameraIntrinsics K_;
+  std::unique_ptr<Renderer> renderer_;
+  DepthModel depth_model_;
+  std::unique_ptr<StereoMatcher> matcher_;
+  DetectorModel detector_;
+  std::mt19937_64 rng_depth_, rng_detect_, rng_pose_;
+  std::deque<std::pair<double, QuadState>> past_;  // (time, state) of the last pose.delay_s
+  Schedule cam_, det_, pose_, autopilot_, encoder_;
+  DepthIdFrame frame_;
+  double last_capture_s_ = -1.0;
+  std::vector<uint8_t> left_, right_;
+  std::deque<core::DepthImage> pending_depth_;
+  std::vector<std::vector<float>> spare_depth_;  // buffers back from Recycle
+  std::deque<core::Detections> pending_det_;
+};
+
+}  // namespace asaa::sim

@@ -1,0 +1,1277 @@
+#include "sim/video/video.hpp"
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <functional>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/imgproc.hpp>
+
+#include "core/pipeline.hpp"
+#include "sim/loop.hpp"
+#include "sim/render/renderer.hpp"
+#include "sim/sensors/sensors.hpp"
+#include "core/units.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;  // NOLINT: the environment handed to ffmpeg
+
+namespace asaa::sim {
+namespace {
+
+using ::asaa::core::kPi;
+constexpr double kTickEps = 1e-6;       // slack on the frame and still times (s)
+constexpr double kTrailS = 3.0;         // trail length (s)
+constexpr double kFadeAfterS = 0.5;     // tracks unseen this long are faded (s)
+constexpr double kPredictAheadS = 1.0;  // second predicted position (s)
+constexpr double kMaxEllipseM = 2.5;    // largest 2-sigma semi-axis drawn (m)
+constexpr int kShift = 4;               // sub-pixel bits of the drawing calls
+constexpr double kScale = 1 << kShift;
+
+double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
+
+using ::asaa::core::WrapPi;
+
+cv::Point ToPt(const Eigen::Vector2d& uv) {
+  // pixel centres are at integer + 0.5 in the pinhole convention
+  return {static_cast<int>(std::lround((uv.x() - 0.5) * kScale)),
+          static_cast<int>(std::lround((uv.y() - 0.5) * kScale))};
+}
+
+// projects a world polyline; returns false when any point is behind the view
+bool ProjectAll(const ViewCamera& view, const std::vector<Eigen::Vector3d>& pts_W,
+                std::vector<cv::Point>* out) {
+  out->clear();
+  Eigen::Vector2d uv;
+  for (const auto& p : pts_W) {
+    if (!view.Project(p, &uv)) return false;
+    // keep far-off points inside what the fixed-point drawing code accepts
+    if (std::abs(uv.x()) > 1e5 || std::abs(uv.y()) > 1e5) return false;
+    out->push_back(ToPt(uv));
+  }
+  return true;
+}
+
+// the bounding box (pixels) of fixed-point points, grown by pad, clipped to the image
+cv::Rect BoundsOf(const std::vector<std::vector<cv::Point>>& polys, int pad, const cv::Size& size) {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -(1 << 30), y1 = -(1 << 30);
+  for (const auto& poly : polys) {
+    for (const auto& p : poly) {
+      x0 = std::min(x0, p.x >> kShift);
+      y0 = std::min(y0, p.y >> kShift);
+      x1 = std::max(x1, (p.x >> kShift) + 1);
+      y1 = std::max(y1, (p.y >> kShift) + 1);
+    }
+  }
+  if (x1 < x0) return {};
+  const cv::Rect r(x0 - pad, y0 - pad, x1 - x0 + 2 * pad, y1 - y0 + 2 * pad);
+  return r & cv::Rect(0, 0, size.width, size.height);
+}
+
+// draws with draw(layer, offset) into a copy of roi and blends it in with alpha
+void Blend(cv::Mat* bgr, const cv::Rect& roi, double alpha,
+           const std::function<void(cv::Mat&, const cv::Point&)>& draw) {
+  if (roi.area() <= 0) return;
+  cv::Mat dst = (*bgr)(roi);
+  cv::Mat layer = dst.clone();
+  draw(layer, cv::Point(static_cast<int>(-roi.x * kScale), static_cast<int>(-roi.y * kScale)));
+  cv::addWeighted(layer, alpha, dst, 1.0 - alpha, 0.0, dst);
+}
+
+std::vector<cv::Point> Offset(const std::vector<cv::Point>& pts, const cv::Point& off) {
+  std::vector<cv::Point> out(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) out[i] = pts[i] + off;
+  return out;
+}
+
+// a horizontal circle of radius r around c_W
+std::vector<Eigen::Vector3d> Circle(const Eigen::Vector3d& c_W, double r, int n = 48) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * kPi * i / n;
+    pts.push_back(c_W + Eigen::Vector3d(r * std::cos(a), r * std::sin(a), 0.0));
+  }
+  return pts;
+}
+
+// the 2-sigma ellipse of a horizontal covariance, in the plane z = z_W
+std::vector<Eigen::Vector3d> Ellipse2Sigma(const Eigen::Vector2d& c, const Eigen::Matrix2d& cov,
+                                           double z_W, int n = 64) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (cov + cov.transpose()));
+  const Eigen::Vector2d sd = es.eigenvalues().cwiseMax(1e-8).cwiseSqrt();
+  const Eigen::Matrix2d V = es.eigenvectors();
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * kPi * i / n;
+    const Eigen::Vector2d q =
+        c + V * Eigen::Vector2d(2.0 * sd(0) * std::cos(a), 2.0 * sd(1) * std::sin(a));
+    pts.emplace_back(q.x(), q.y(), z_W);
+  }
+  return pts;
+}
+
+// red (0) -> yellow (0.5) -> green (1), BGR
+cv::Scalar SudColor(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  const double r = v < 0.5 ? 255.0 : 255.0 * (1.0 - v) * 2.0;
+  const double g = v < 0.5 ? 255.0 * v * 2.0 : 255.0;
+  return {40.0, g, r};
+}
+
+void DrawSudRing(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (s.sud_values.empty() || s.sud_values.size() != s.sud_dirs_rad.size()) return;
+  const double r_in = 0.55, r_out = 0.8;  // (m)
+  const double half =
+      0.5 * (s.sud_step_rad > 0.0 ? s.sud_step_rad : 2.0 * kPi / s.sud_values.size());
+  const double gap = std::min(0.04, 0.2 * half);  // (rad) between sectors
+  std::vector<std::vector<cv::Point>> polys;
+  std::vector<cv::Scalar> colors;
+  const int arc_n = 6;
+  for (size_t i = 0; i < s.sud_values.size(); ++i) {
+    std::vector<Eigen::Vector3d> pts;
+    const double a0 = s.sud_dirs_rad[i] - half + gap, a1 = s.sud_dirs_rad[i] + half - gap;
+    for (int k = 0; k <= arc_n; ++k) {
+      const double a = a0 + (a1 - a0) * k / arc_n;
+      pts.push_back(s.p_WB + Eigen::Vector3d(r_out * std::cos(a), r_out * std::sin(a), 0.0));
+    }
+    for (int k = arc_n; k >= 0; --k) {
+      const double a = a0 + (a1 - a0) * k / arc_n;
+      pts.push_back(s.p_WB + Eigen::Vector3d(r_in * std::cos(a), r_in * std::sin(a), 0.0));
+    }
+    std::vector<cv::Point> px;
+    if (!ProjectAll(view, pts, &px)) continue;
+    polys.push_back(px);
+    colors.push_back(SudColor(s.sud_values[i]));
+  }
+  Blend(bgr, BoundsOf(polys, 2, bgr->size()), 0.75, [&](cv::Mat& m, const cv::Point& off) {
+    for (size_t i = 0; i < polys.size(); ++i) {
+      const std::vector<std::vector<cv::Point>> one{Offset(polys[i], off)};
+      cv::fillPoly(m, one, colors[i], cv::LINE_AA, kShift);
+    }
+  });
+}
+
+void DrawWedge(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  std::vector<Eigen::Vector3d> pts{s.p_WC};
+  const int n = 24;
+  for (int k = 0; k <= n; ++k) {
+    const double a = s.head_yaw_W_rad - 0.5 * s.hfov_rad + s.hfov_rad * k / n;
+    pts.push_back(s.p_WC + s.fov_length_m * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0));
+  }
+  std::vector<cv::Point> px;
+  if (!ProjectAll(view, pts, &px)) return;
+  const std::vector<std::vector<cv::Point>> polys{px};
+  Blend(bgr, BoundsOf(polys, 3, bgr->size()), 0.35, [&](cv::Mat& m, const cv::Point& off) {
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{Offset(px, off)}, OverlayColors::Wedge(),
+                 cv::LINE_AA, kShift);
+  });
+  cv::polylines(*bgr, polys, true, OverlayColors::Wedge(), 1, cv::LINE_AA, kShift);
+}
+
+void DrawTrail(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  const size_t n = s.trail_W.size();
+  Eigen::Vector2d a, b;
+  for (size_t i = 1; i < n; ++i) {
+    if (!view.Project(s.trail_W[i - 1], &a) || !view.Project(s.trail_W[i], &b)) continue;
+    const double w = static_cast<double>(i) / static_cast<double>(n);  // newer: brighter
+    const cv::Scalar c(255.0 * (0.3 + 0.7 * w), 255.0 * (0.3 + 0.7 * w), 255.0 * (0.3 + 0.7 * w));
+    cv::line(*bgr, ToPt(a), ToPt(b), c, 2, cv::LINE_AA, kShift);
+  }
+}
+
+void DrawCandidates(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  std::vector<std::pair<std::vector<cv::Point>, cv::Scalar>> lines;
+  for (const auto& c : s.candidates) {
+    std::vector<cv::Point> px;
+    if (!ProjectAll(view, {s.candidates_from_W, c.end_W}, &px)) continue;
+    cv::Scalar col(150, 150, 150);
+    if (c.status == OverlayCandidate::Status::kSafe) col = cv::Scalar(60, 220, 60);
+    if (c.status == OverlayCandidate::Status::kUnsafe) col = cv::Scalar(60, 60, 230);
+    lines.emplace_back(px, col);
+  }
+  std::vector<std::vector<cv::Point>> all;
+  for (const auto& l : lines) all.push_back(l.first);
+  Blend(bgr, BoundsOf(all, 3, bgr->size()), 0.5, [&](cv::Mat& m, const cv::Point& off) {
+    for (const auto& l : lines) {
+      cv::line(m, l.first[0] + off, l.first[1] + off, l.second, 1, cv::LINE_AA, kShift);
+      cv::circle(m, l.first[1] + off, static_cast<int>(2 * kScale), l.second, cv::FILLED,
+                 cv::LINE_AA, kShift);
+    }
+  });
+}
+
+void DrawChosen(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (s.chosen_W.size() < 2) return;
+  std::vector<cv::Point> px;
+  if (!ProjectAll(view, s.chosen_W, &px)) return;
+  cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{px}, false, cv::Scalar(0, 0, 0), 5,
+                cv::LINE_AA, kShift);
+  cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{px}, false, OverlayColors::Chosen(), 3,
+                cv::LINE_AA, kShift);
+}
+
+void DrawGoal(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (!s.has_goal) return;
+  std::vector<cv::Point> ring, ground, stem;
+  const Eigen::Vector3d g0(s.goal_W.x(), s.goal_W.y(), 0.0);
+  if (ProjectAll(view, Circle(g0, 0.3), &ground)) {
+    cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{ground}, true, OverlayColors::Goal(), 1,
+                  cv::LINE_AA, kShift);
+  }
+  if (ProjectAll(view, {g0, s.goal_W}, &stem)) {
+    cv::line(*bgr, stem[0], stem[1], OverlayColors::Goal(), 1, cv::LINE_AA, kShift);
+  }
+  if (ProjectAll(view, Circle(s.goal_W, 0.2), &ring)) {
+    cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{ring}, OverlayColors::Goal(),
+                 cv::LINE_AA, kShift);
+    cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{ring}, true, cv::Scalar(255, 255, 255),
+                  2, cv::LINE_AA, kShift);
+  }
+}
+
+void DrawTracks(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  for (const auto& tr : s.tracks) {
+    const double z = tr.ground_z_m;
+    std::vector<cv::Point> foot, now, next, arrow;
+    const bool ok_foot = ProjectAll(
+        view, Circle(Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z), tr.radius_m), &foot);
+    // ellipses wider than kMaxEllipseM (long-unseen tracks) say nothing useful: left out
+    auto small = [](const Eigen::Matrix2d& P) {
+      return 2.0 * std::sqrt(std::max(
+                       0.0, 0.5 * (P.trace() + std::hypot(P(0, 0) - P(1, 1), 2.0 * P(0, 1))))) <=
+             kMaxEllipseM;
+    };
+    const bool ok_now = small(tr.cov_now) &&
+                        ProjectAll(view, Ellipse2Sigma(tr.p_now_W.head<2>(), tr.cov_now, z), &now);
+    const bool ok_next =
+        small(tr.cov_next) &&
+        ProjectAll(view, Ellipse2Sigma(tr.p_next_W.head<2>(), tr.cov_next, z), &next);
+    const bool ok_arrow = ProjectAll(view,
+                                     {Eigen::Vector3d(tr.p_now_W.x(), tr.p_now_W.y(), z),
+                                      Eigen::Vector3d(tr.p_next_W.x(), tr.p_next_W.y(), z)},
+                                     &arrow);
+    const cv::Scalar c_foot_grey(120, 120, 120), c_now_grey(170, 170, 170);
+    if (tr.faded) {
+      // not seen lately: footprint and current ellipse only, grey and faint
+      Blend(bgr, BoundsOf({foot, now}, 4, bgr->size()), 0.45,
+            [&](cv::Mat& m, const cv::Point& off) {
+              if (ok_foot)
+                cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(foot, off)}, true,
+                              c_foot_grey, 1, cv::LINE_AA, kShift);
+              if (ok_now)
+                cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(now, off)}, true,
+                              c_now_grey, 2, cv::LINE_AA, kShift);
+            });
+      continue;
+    }
+    // +1 s: translucent ellipse and an arrow from now
+    Blend(bgr, BoundsOf({next, arrow}, 4, bgr->size()), 0.5, [&](cv::Mat& m, const cv::Point& off) {
+      if (ok_next)
+        cv::polylines(m, std::vector<std::vector<cv::Point>>{Offset(next, off)}, true,
+                      OverlayColors::EllipseNext(), 1, cv::LINE_AA, kShift);
+      if (ok_arrow)
+        cv::arrowedLine(m, arrow[0] + off, arrow[1] + off, OverlayColors::EllipseNext(), 2,
+                        cv::LINE_AA, kShift, 0.25);
+    });
+    if (ok_foot)
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{foot}, true,
+                    cv::Scalar(255, 255, 255), 1, cv::LINE_AA, kShift);
+    if (ok_now)
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{now}, true,
+                    OverlayColors::EllipseNow(), 2, cv::LINE_AA, kShift);
+  }
+}
+
+void DrawRobot(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  // a shadow stem to the ground, four arms and rotor discs, a heading tick
+  std::vector<cv::Point> stem;
+  if (ProjectAll(view, {Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0), s.p_WB}, &stem)) {
+    cv::line(*bgr, stem[0], stem[1], cv::Scalar(40, 40, 40), 1, cv::LINE_AA, kShift);
+    cv::circle(*bgr, stem[0], static_cast<int>(3 * kScale), cv::Scalar(40, 40, 40), cv::FILLED,
+               cv::LINE_AA, kShift);
+  }
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(s.body_yaw_rad).toRotationMatrix();
+  const std::array<Eigen::Vector2d, 4> rotors{
+      Eigen::Vector2d(0.13, -0.22), Eigen::Vector2d(-0.13, 0.20), Eigen::Vector2d(0.13, 0.22),
+      Eigen::Vector2d(-0.13, -0.20)};
+  Eigen::Vector2d c;
+  if (!view.Project(s.p_WB, &c)) return;
+  for (const auto& r : rotors) {
+    const Eigen::Vector2d q = s.p_WB.head<2>() + R * r;
+    std::vector<cv::Point> disc;
+    const Eigen::Vector3d q3(q.x(), q.y(), s.p_WB.z());
+    std::vector<cv::Point> arm;
+    if (ProjectAll(view, {s.p_WB, q3}, &arm)) {
+      cv::line(*bgr, arm[0], arm[1], cv::Scalar(20, 20, 20), 3, cv::LINE_AA, kShift);
+    }
+    if (ProjectAll(view, Circle(q3, 0.09, 16), &disc)) {
+      cv::fillPoly(*bgr, std::vector<std::vector<cv::Point>>{disc}, cv::Scalar(210, 210, 210),
+                   cv::LINE_AA, kShift);
+      cv::polylines(*bgr, std::vector<std::vector<cv::Point>>{disc}, true, cv::Scalar(20, 20, 20),
+                    1, cv::LINE_AA, kShift);
+    }
+  }
+  cv::circle(*bgr, ToPt(c), static_cast<int>(4 * kScale), cv::Scalar(0, 80, 255), cv::FILLED,
+             cv::LINE_AA, kShift);
+}
+
+void DrawInset(const OverlayState& s, cv::Mat* bgr) {
+  if (s.depth_width <= 0 || s.depth_height <= 0 ||
+      s.depth_m.size() != static_cast<size_t>(s.depth_width) * s.depth_height) {
+    return;
+  }
+  const int margin = std::max(4, bgr->cols / 128);
+  const int w = std::max(16, bgr->cols / 4);
+  const int h = std::max(12, w * s.depth_height / s.depth_width);
+  if (w + 2 * margin > bgr->cols || h + 2 * margin > bgr->rows) return;
+  // near: warm, far: cold; no depth: black
+  cv::Mat gray(s.depth_height, s.depth_width, CV_8UC1);
+  cv::Mat invalid(s.depth_height, s.depth_width, CV_8UC1, cv::Scalar(0));
+  for (int v = 0; v < s.depth_height; ++v) {
+    for (int u = 0; u < s.depth_width; ++u) {
+      const float d = s.depth_m[static_cast<size_t>(v) * s.depth_width + u];
+      const bool ok = std::isfinite(d) && d > 0.0f;
+      const double x = ok ? std::clamp(1.0 - d / s.max_depth_m, 0.0, 1.0) : 0.0;
+      gray.at<uint8_t>(v, u) = static_cast<uint8_t>(std::lround(255.0 * x));
+      invalid.at<uint8_t>(v, u) = ok ? 0 : 255;
+    }
+  }
+  cv::Mat color;
+  cv::applyColorMap(gray, color, cv::COLORMAP_TURBO);
+  color.setTo(cv::Scalar(0, 0, 0), invalid);
+  const cv::Rect roi(bgr->cols - margin - w, margin, w, h);
+  cv::Mat dst = (*bgr)(roi);
+  cv::resize(color, dst, dst.size(), 0.0, 0.0, cv::INTER_NEAREST);
+  const double sx = static_cast<double>(w) / s.depth_width,
+               sy = static_cast<double>(h) / s.depth_height;
+  for (const auto& b : s.boxes) {
+    const cv::Point p0(static_cast<int>(std::lround(b.u_min * sx)),
+                       static_cast<int>(std::lround(b.v_min * sy)));
+    const cv::Point p1(static_cast<int>(std::lround(b.u_max * sx)),
+                       static_cast<int>(std::lround(b.v_max * sy)));
+    cv::rectangle(dst, p0, p1, cv::Scalar(255, 255, 255), 2, cv::LINE_8);
+    cv::rectangle(dst, p0, p1, OverlayColors::EllipseNow(), 1, cv::LINE_8);
+  }
+  cv::rectangle(*bgr, roi, cv::Scalar(255, 255, 255), 1);
+  const double fs = 0.4 * bgr->rows / 720.0 + 0.1;
+  cv::putText(*bgr, "depth + detections",
+              cv::Point(roi.x + 4, roi.y + roi.height + static_cast<int>(16 * fs / 0.5)),
+              cv::FONT_HERSHEY_SIMPLEX, fs, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+}
+
+void DrawStatus(const OverlayState& s, cv::Mat* bgr) {
+  char line[256];
+  std::snprintf(line, sizeof(line), "t %.1f s   %s   %.2f m/s   collisions %d   crashes %d", s.t_s,
+                s.paradigm.c_str(), s.speed_mps, s.collisions, s.crashes);
+  const double fs = 0.7 * bgr->rows / 720.0;
+  const int thick = std::max(1, static_cast<int>(std::lround(2.0 * bgr->rows / 720.0)));
+  int base = 0;
+  const cv::Size ts = cv::getTextSize(line, cv::FONT_HERSHEY_SIMPLEX, fs, thick, &base);
+  const int pad = std::max(3, bgr->rows / 90);
+  const cv::Rect bar(0, bgr->rows - ts.height - base - 2 * pad,
+                     std::min(bgr->cols, ts.width + 2 * pad), ts.height + base + 2 * pad);
+  Blend(bgr, bar & cv::Rect(0, 0, bgr->cols, bgr->rows), 0.6,
+        [&](cv::Mat& m, const cv::Point&) { m.setTo(cv::Scalar(0, 0, 0)); });
+  cv::putText(*bgr, line, cv::Point(pad, bgr->rows - pad - base), cv::FONT_HERSHEY_SIMPLEX, fs,
+              cv::Scalar(255, 255, 255), thick, cv::LINE_AA);
+}
+
+void DrawLegend(const OverlayState& s, cv::Mat* bgr) {
+  if (!s.legend) return;
+  const double k = bgr->rows / 720.0;
+  const double fs = 0.45 * k;
+  const int row = std::max(8, static_cast<int>(std::lround(20 * k)));
+  const int sw = std::max(8, static_cast<int>(std::lround(28 * k)));  // swatch width
+  struct Item {
+    const char* text;
+    cv::Scalar color;
+    int kind;  // 0 line, 1 filled box, 2 ring
+  };
+  const Item items[] = {
+      {"chosen primitive", OverlayColors::Chosen(), 0},
+      {"candidates: safe / unchecked / unsafe", cv::Scalar(60, 220, 60), 0},
+      {"camera FOV (true head yaw)", OverlayColors::Wedge(), 1},
+      {"track 2-sigma now / +1 s", OverlayColors::EllipseNow(), 2},
+      {"SUD: 0 (red) .. 1 (green)", SudColor(1.0), 1},
+      {"goal", OverlayColors::Goal(), 1},
+  };
+  const int n = static_cast<int>(sizeof(items) / sizeof(items[0]));
+  int width = 0, base = 0;
+  for (const Item& it : items) {
+    width = std::max(width, cv::getTextSize(it.text, cv::FONT_HERSHEY_SIMPLEX, fs, 1, &base).width);
+  }
+  const int pad = std::max(3, row / 4);
+  const cv::Rect box(bgr->cols - width - sw - 4 * pad, bgr->rows - n * row - 2 * pad,
+                     width + sw + 3 * pad, n * row + pad);
+  if (box.x < 0 || box.y < 0) return;
+  Blend(bgr, box, 0.55, [&](cv::Mat& m, const cv::Point&) { m.setTo(cv::Scalar(0, 0, 0)); });
+  for (int i = 0; i < n; ++i) {
+    const int y = box.y + pad + i * row + row / 2;
+    const int x = box.x + pad;
+    const Item& it = items[i];
+    if (it.kind == 0 && i == 1) {
+      const int third = sw / 3;
+      cv::line(*bgr, {x, y}, {x + third, y}, cv::Scalar(60, 220, 60), 2, cv::LINE_AA);
+      cv::line(*bgr, {x + third, y}, {x + 2 * third, y}, cv::Scalar(150, 150, 150), 2, cv::LINE_AA);
+      cv::line(*bgr, {x + 2 * third, y}, {x + sw, y}, cv::Scalar(60, 60, 230), 2, cv::LINE_AA);
+    } else if (it.kind == 0) {
+      cv::line(*bgr, {x, y}, {x + sw, y}, it.color, 3, cv::LINE_AA);
+    } else if (it.kind == 1) {
+      cv::rectangle(*bgr, cv::Rect(x, y - row / 3, sw, 2 * (row / 3)), it.color, cv::FILLED);
+    } else {
+      cv::ellipse(*bgr, cv::Point(x + sw / 4, y), cv::Size(sw / 4, row / 3), 0.0, 0.0, 360.0,
+                  it.color, 2, cv::LINE_AA);
+      cv::ellipse(*bgr, cv::Point(x + 3 * sw / 4, y), cv::Size(sw / 4, row / 3), 0.0, 0.0, 360.0,
+                  OverlayColors::EllipseNext(), 1, cv::LINE_AA);
+    }
+    cv::putText(*bgr, it.text, cv::Point(x + sw + pad, y + row / 4), cv::FONT_HERSHEY_SIMPLEX, fs,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
+}
+
+void DrawFlash(const OverlayState& s, cv::Mat* bgr) {
+  const bool crash = s.since_crash_s >= 0.0 && s.since_crash_s < s.flash_s;
+  const bool coll = s.since_collision_s >= 0.0 && s.since_collision_s < s.flash_s;
+  if (!crash && !coll) return;
+  const int t = std::max(4, bgr->rows / 60);
+  cv::rectangle(*bgr, cv::Rect(0, 0, bgr->cols, bgr->rows),
+                crash ? OverlayColors::Crash() : OverlayColors::Collision(), 2 * t);
+}
+
+// a file descriptor closed when it goes out of scope
+struct Fd {
+  int fd = -1;
+  Fd() = default;
+  explicit Fd(int f) : fd(f) {}
+  Fd(const Fd&) = delete;
+  Fd& operator=(const Fd&) = delete;
+  ~Fd() { Close(); }
+  void Close() {
+    if (fd >= 0) ::close(fd);
+    fd = -1;
+  }
+};
+
+std::string ErrnoText(int err) { return std::strerror(err); }
+
+// starts `ffmpeg args...` with the given stdin, stdout and stderr (-1:
+// /dev/null), default SIGPIPE and no blocked signals; the child's pid. Throws
+// std::runtime_error naming tools/bootstrap when ffmpeg is not on PATH.
+pid_t SpawnFfmpeg(const std::vector<std::string>& args, int in_fd, int out_fd, int err_fd) {
+  std::vector<std::string> words = {"ffmpeg"};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+
+  // redirections (the pipe ends are close-on-exec; dup2 clears that on 0..2)
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  const std::array<std::pair<int, int>, 3> io = {
+      {{in_fd, O_RDONLY}, {out_fd, O_WRONLY}, {err_fd, O_WRONLY}}};
+  for (int target = 0; target < 3; ++target) {
+    const auto [fd, flags] = io[static_cast<size_t>(target)];
+    if (fd >= 0)
+      posix_spawn_file_actions_adddup2(&fa, fd, target);
+    else
+      posix_spawn_file_actions_addopen(&fa, target, "/dev/null", flags, 0);
+  }
+  // signals: nothing blocked, SIGPIPE at its default whatever this process does
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, pipe_set;
+  sigemptyset(&none);
+  sigemptyset(&pipe_set);
+  sigaddset(&pipe_set, SIGPIPE);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &pipe_set);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, "ffmpeg", &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  if (rc == ENOENT) {
+    throw std::runtime_error(
+        "video: the ffmpeg program is not on PATH (it encodes the MP4 videos and PNG stills); "
+        "install it with tools/bootstrap (Debian package ffmpeg)");
+  }
+  if (rc != 0) throw std::runtime_error("video: cannot start ffmpeg: " + ErrnoText(rc));
+  return pid;
+}
+
+// waits for the child; its wait status, -1 when it cannot be waited for
+int WaitChild(pid_t pid) {
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return status;
+}
+
+std::string DescribeStatus(int status) {
+  if (status < 0) return "could not be waited for";
+  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "was killed by signal " + std::to_string(WTERMSIG(status));
+  return "ended with wait status " + std::to_string(status);
+}
+
+// writes all n bytes to fd with SIGPIPE blocked in this thread, so a reader
+// that died gives EPIPE rather than ending the process; 0 or the errno
+int WriteAll(int fd, const uint8_t* data, size_t n) {
+  sigset_t pipe_set, old;
+  sigemptyset(&pipe_set);
+  sigaddset(&pipe_set, SIGPIPE);
+  pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
+  int err = 0;
+  while (n > 0) {
+    const ssize_t k = ::write(fd, data, n);
+    if (k < 0) {
+      if (errno == EINTR) continue;
+      err = errno;
+      break;
+    }
+    data += k;
+    n -= static_cast<size_t>(k);
+  }
+  if (err == EPIPE && !sigismember(&old, SIGPIPE)) {
+    // take the SIGPIPE now pending on this thread before unblocking it
+    const timespec zero{0, 0};
+    while (sigtimedwait(&pipe_set, nullptr, &zero) > 0) {
+    }
+  }
+  pthread_sigmask(SIG_SETMASK, &old, nullptr);
+  return err;
+}
+
+// the encoders of this ffmpeg, as `ffmpeg -encoders` lists them
+std::string FfmpegEncoders() {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("video: cannot make a pipe: " + ErrnoText(errno));
+  Fd rd(fds[0]), wr(fds[1]);
+  const pid_t pid = SpawnFfmpeg({"-hide_banner", "-loglevel", "error", "-encoders"}, -1, wr.fd, -1);
+  wr.Close();
+  std::string list;
+  char buf[4096];
+  for (;;) {
+    const ssize_t k = ::read(rd.fd, buf, sizeof(buf));
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) break;
+    list.append(buf, static_cast<size_t>(k));
+  }
+  (void)WaitChild(pid);
+  return list;
+}
+
+// whether the list of FfmpegEncoders() has the encoder `name`
+bool HasEncoder(const std::string& list, const std::string& name) {
+  return list.find(" " + name + " ") != std::string::npos;
+}
+
+// ffmpeg reading raw BGR frames of w x h at fps from its stdin, then the
+// output options in `out_args`; its stderr goes to an unlinked temporary
+// file, read back when it fails
+class FfmpegProcess {
+ public:
+  FfmpegProcess(int w, int h, double fps, const std::vector<std::string>& out_args) {
+    // stderr file
+    std::string name = (std::filesystem::temp_directory_path() / "asaa_ffmpeg_XXXXXX").string();
+    err_.fd = ::mkostemp(name.data(), O_CLOEXEC);
+    if (err_.fd < 0)
+      throw std::runtime_error("video: cannot create a temporary file " + name + ": " +
+                               ErrnoText(errno));
+    ::unlink(name.c_str());
+    // stdin pipe and the command
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0)
+      throw std::runtime_error("video: cannot make a pipe: " + ErrnoText(errno));
+    Fd rd(fds[0]);
+    in_.fd = fds[1];
+    char size[32], rate[32];
+    std::snprintf(size, sizeof(size), "%dx%d", w, h);
+    std::snprintf(rate, sizeof(rate), "%.9g", fps);
+    std::vector<std::string> args = {
+        "-nostdin", "-hide_banner", "-nostats", "-loglevel", "error", "-y",  // quiet, overwrite
+        "-f", "rawvideo", "-pix_fmt", "bgr24", "-video_size", size,         // raw frames
+        "-framerate", rate, "-i", "-"};                                     // on stdin
+    args.insert(args.end(), out_args.begin(), out_args.end());
+    pid_ = SpawnFfmpeg(args, rd.fd, -1, err_.fd);
+    frame_bytes_ = static_cast<size_t>(w) * static_cast<size_t>(h) * 3;
+  }
+  FfmpegProcess(const FfmpegProcess&) = delete;
+  FfmpegProcess& operator=(const FfmpegProcess&) = delete;
+  ~FfmpegProcess() {
+    if (pid_ > 0) (void)Wait();
+  }
+
+  /// Sends one frame (CV_8UC3 of the size given); 0 or the errno of the
+  /// failed write (EPIPE: ffmpeg has stopped).
+  [[nodiscard]] int Write(const cv::Mat& bgr) {
+    if (bgr.type() != CV_8UC3 || bgr.total() * 3 != frame_bytes_)
+      throw std::logic_error("video: frame of the wrong type or size for ffmpeg");
+    const cv::Mat c = bgr.isContinuous() ? bgr : bgr.clone();
+    return WriteAll(in_.fd, c.data, frame_bytes_);
+  }
+
+  /// Closes ffmpeg's stdin and waits for it; empty when it exited with 0,
+  /// else what happened and the end of its stderr.
+  [[nodiscard]] std::string Wait() {
+    in_.Close();
+    const int status = WaitChild(pid_);
+    pid_ = -1;
+    if (status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
+    return "ffmpeg " + DescribeStatus(status) + StderrTail();
+  }
+
+ private:
+  // ": <last lines of ffmpeg's stderr>", or "" when it wrote none
+  std::string StderrTail() const {
+    struct stat st {};
+    if (::fstat(err_.fd, &st) != 0 || st.st_size <= 0) return {};
+    constexpr off_t kTail = 1000;  // bytes
+    const off_t from = std::max<off_t>(0, st.st_size - kTail);
+    std::string text(static_cast<size_t>(st.st_size - from), '\0');
+    const ssize_t k = ::pread(err_.fd, text.data(), text.size(), from);
+    if (k <= 0) return {};
+    text.resize(static_cast<size_t>(k));
+    if (from > 0) text = "..." + text.substr(std::min(text.size(), text.find('\n') + 1));
+    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+    for (char& c : text) {
+      if (c == '\n') c = ' ';
+    }
+    return text.empty() ? std::string() : ": " + text;
+  }
+
+  pid_t pid_ = -1;
+  Fd in_;   // write end of ffmpeg's stdin
+  Fd err_;  // ffmpeg's stderr (unlinked file)
+  size_t frame_bytes_ = 0;
+};
+
+// writes bgr (CV_8UC3) as a PNG file at path with ffmpeg's PNG encoder
+void WritePng(const cv::Mat& bgr, const std::string& path) {
+  FfmpegProcess ff(bgr.cols, bgr.rows, 1.0,
+                   {"-frames:v", "1", "-c:v", "png", "-f", "image2", "-update", "1", path});
+  const int werr = ff.Write(bgr);
+  std::string err = ff.Wait();
+  if (err.empty() && werr != 0) err = ErrnoText(werr);
+  if (!err.empty()) throw std::runtime_error("video: cannot write " + path + ": " + err);
+}
+
+}  // namespace
+
+bool ViewCamera::Project(const Eigen::Vector3d& p_W, Eigen::Vector2d* uv) const {
+  const Eigen::Vector3d p_C = T_WC.inverse() * p_W;
+  if (p_C.x() < 0.05) return false;
+  return K.Project(p_C, uv);
+}
+
+ViewCamera LookAtCamera(const Eigen::Vector3d& eye_W, const Eigen::Vector3d& target_W,
+                        const Eigen::Vector3d& up_W, int width, int height, double hfov_rad) {
+  // C is FLU: x forward, y left = up x forward, z = x cross y
+  const Eigen::Vector3d x = (target_W - eye_W).normalized();
+  Eigen::Vector3d y = up_W.cross(x);
+  if (y.norm() < 1e-9) y = Eigen::Vector3d::UnitZ().cross(x);
+  if (y.norm() < 1e-9) y = Eigen::Vector3d::UnitY();
+  y.normalize();
+  const Eigen::Vector3d z = x.cross(y);
+  ViewCamera v;
+  v.T_WC.linear().col(0) = x;
+  v.T_WC.linear().col(1) = y;
+  v.T_WC.linear().col(2) = z;
+  v.T_WC.translation() = eye_W;
+  v.K = core::CameraIntrinsics::FromFov(width, height, hfov_rad);
+  return v;
+}
+
+void DrawWorldOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  if (bgr->type() != CV_8UC3) throw std::invalid_argument("video: overlays need a CV_8UC3 image");
+  DrawSudRing(s, view, bgr);
+  DrawWedge(s, view, bgr);
+  DrawTrail(s, view, bgr);
+  DrawCandidates(s, view, bgr);
+  DrawChosen(s, view, bgr);
+  DrawTracks(s, view, bgr);
+  DrawGoal(s, view, bgr);
+  DrawRobot(s, view, bgr);
+}
+
+void DrawScreenOverlays(const OverlayState& s, cv::Mat* bgr) {
+  if (bgr->type() != CV_8UC3) throw std::invalid_argument("video: overlays need a CV_8UC3 image");
+  DrawInset(s, bgr);
+  DrawStatus(s, bgr);
+  DrawLegend(s, bgr);
+  DrawFlash(s, bgr);
+}
+
+void DrawFrameOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr) {
+  DrawWorldOverlays(s, view, bgr);
+  DrawScreenOverlays(s, bgr);
+}
+
+void ParseVideoSize(const std::string& wxh, VideoOptions* options) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  std::istringstream is(wxh);
+  if (!(is >> w >> x >> h) || (x != 'x' && x != 'X') || (is >> rest)) {
+    throw std::invalid_argument("video size \"" + wxh + "\": expected WxH, e.g. 1280x720");
+  }
+  options->width = w;
+  options->height = h;
+}
+
+std::string StillFileName(double t_s) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "still_%.1f.png", t_s);
+  return buf;
+}
+
+std::string VideoLinksMarkdown(const std::string& run_dir) {
+  namespace fs = std::filesystem;
+  const fs::path dir(run_dir);
+  if (!fs::is_directory(dir)) return "";
+  // links relative to the folder that holds the run folder (where the report is)
+  const fs::path name = fs::path(run_dir).lexically_normal().filename().empty()
+                            ? fs::path(run_dir).lexically_normal().parent_path().filename()
+                            : fs::path(run_dir).lexically_normal().filename();
+  std::vector<std::pair<double, std::string>> stills;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string f = e.path().filename().string();
+    if (f.rfind("still_", 0) == 0 && f.size() > 10 && f.substr(f.size() - 4) == ".png") {
+      stills.emplace_back(std::atof(f.substr(6, f.size() - 10).c_str()), f);
+    }
+  }
+  std::sort(stills.begin(), stills.end());
+  std::ostringstream os;
+  if (fs::exists(dir / "video.mp4"))
+    os << "[video](" << (name / "video.mp4").generic_string() << ")";
+  for (const auto& [t, f] : stills) {
+    if (os.tellp() > 0) os << "  ";
+    char label[64];
+    std::snprintf(label, sizeof(label), "still at %.1f s", t);
+    os << "![" << label << "](" << (name / f).generic_string() << ")";
+  }
+  return os.str();
+}
+
+// feeds frames to ffmpeg on a worker thread, in order, at most kQueue frames behind
+struct VideoRecorder::Writer {
+  static constexpr size_t kQueue = 4;
+  std::unique_ptr<FfmpegProcess> ffmpeg;
+  std::thread worker;
+  std::mutex mu;
+  std::condition_variable has_frame, has_space;
+  std::deque<cv::Mat> queue;
+  bool stop = false;
+  std::atomic<int> write_errno{0};  // of the first failed write; later frames are dropped
+
+  void Start() {
+    worker = std::thread([this] {
+      for (;;) {
+        cv::Mat f;
+        {
+          std::unique_lock<std::mutex> lk(mu);
+          has_frame.wait(lk, [this] { return stop || !queue.empty(); });
+          if (queue.empty()) return;
+          f = std::move(queue.front());
+          queue.pop_front();
+        }
+        has_space.notify_one();
+        if (write_errno.load() != 0) continue;
+        const int err = ffmpeg->Write(f);
+        if (err != 0) write_errno.store(err);
+      }
+    });
+  }
+  [[nodiscard]] bool Failed() const { return write_errno.load() != 0; }
+  void Push(cv::Mat f) {
+    std::unique_lock<std::mutex> lk(mu);
+    has_space.wait(lk, [this] { return queue.size() < kQueue; });
+    queue.push_back(std::move(f));
+    has_frame.notify_one();
+  }
+  // sends the queued frames, ends the input and waits for ffmpeg; empty on
+  // success, else what went wrong
+  [[nodiscard]] std::string Close() {
+    {
+      std::lock_guard<std::mutex> lk(mu);
+      stop = true;
+    }
+    has_frame.notify_one();
+    if (worker.joinable()) worker.join();
+    std::string err = ffmpeg->Wait();
+    const int werr = write_errno.load();
+    if (werr != 0) {
+      const std::string lost = "it stopped reading frames (" + ErrnoText(werr) + ")";
+      err = err.empty() ? "ffmpeg: " + lost : err + "; " + lost;
+    }
+    return err;
+  }
+};
+
+// the collision clips: the recent ticks and the clips being written
+struct VideoRecorder::ClipState {
+  struct Frame {
+    OverlayState s;
+    std::vector<PedestrianState> peds;  // where they were at s.t_s
+  };
+  struct Clip {
+    std::string path, tmp_path;
+    double t_begin_s = 0.0, t_end_s = 0.0;  // the window (s)
+    double last_t_s = -1e300;               // the newest frame sent (s)
+    ViewSmoothing view;                     // its own chase camera, from the window's start
+    std::unique_ptr<Writer> writer;
+  };
+  std::deque<Frame> ring;  // the ticks of the last clip_before_s + event_window_s, oldest first
+  std::vector<Clip> open;  // clips whose window has not ended, in encounter order
+  int encounters_seen = 0;
+};
+
+std::string ClipFileName(int n, double t_s) {
+  char buf[64];
+  std::snprintf(buf, sizeof(buf), "collision_%d_t%.1f.mp4", n, t_s);
+  return buf;
+}
+
+VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& options)
+    : world_(world), opt_(options) {
+  namespace fs = std::filesystem;
+  if (opt_.width < 16 || opt_.height < 16 || opt_.width > 7680 || opt_.height > 4320 ||
+      opt_.width % 2 != 0 || opt_.height % 2 != 0) {
+    throw std::invalid_argument(
+        "video: size " + std::to_string(opt_.width) + "x" + std::to_string(opt_.height) +
+        " not supported: width and height must be even, 16..7680 x 16..4320");
+  }
+  if (!(opt_.fps > 0.0 && opt_.fps <= 240.0)) {
+    throw std::invalid_argument("video: fps must be in (0, 240]");
+  }
+  if (opt_.max_clips < 0 ||
+      (opt_.max_clips > 0 && (opt_.clip_dir.empty() || !opt_.path.empty() || !opt_.stills.empty())) ||
+      !(opt_.clip_before_s >= 0.0 && opt_.clip_before_s <= 60.0) ||
+      !(opt_.clip_after_s >= 0.0 && opt_.clip_after_s <= 60.0)) {
+    throw std::invalid_argument(
+        "video: clips need max_clips >= 0, a clip folder, before/after times in [0, 60] s and a "
+        "recorder of their own (no video path, no stills)");
+  }
+  if (opt_.view != "chase" && opt_.view != "birdseye") {
+    throw std::invalid_argument("video: view \"" + opt_.view +
+                                "\" unknown: expected chase or birdseye");
+  }
+  stills_sorted_ = opt_.stills;
+  std::sort(stills_sorted_.begin(), stills_sorted_.end());
+  if (opt_.still_dir.empty()) {
+    opt_.still_dir =
+        opt_.path.empty() ? std::string(".") : fs::path(opt_.path).parent_path().string();
+    if (opt_.still_dir.empty()) opt_.still_dir = ".";
+  }
+  auto make_dir = [](const fs::path& d) {
+    std::error_code ec;
+    if (!d.empty()) fs::create_directories(d, ec);
+    if (ec)
+      throw std::runtime_error("video: cannot create folder " + d.string() + ": " + ec.message());
+  };
+  if (!stills_sorted_.empty()) make_dir(opt_.still_dir);
+  if (!opt_.path.empty()) {
+    make_dir(fs::path(opt_.path).parent_path());
+    // written beside the final name under a hidden one (same extension for ffmpeg)
+    const fs::path final_path(opt_.path);
+    tmp_path_ = (final_path.parent_path() /
+                 ("." + final_path.stem().string() + ".tmp" + final_path.extension().string()))
+                    .string();
+    {
+      // fail here, not at the first frame, when the folder is not writable
+      Fd probe(::open(tmp_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644));
+      if (probe.fd < 0)
+        throw std::runtime_error("video: cannot write " + tmp_path_ + ": " + ErrnoText(errno));
+    }
+  }
+  // no empty temporary left behind when ffmpeg is missing or does not start
+  try {
+    // ffmpeg encodes both; asked once, so a missing one fails here, not mid-run
+    const std::string encoders = opt_.path.empty() && stills_sorted_.empty() && opt_.max_clips <= 0
+                                     ? std::string()
+                                     : FfmpegEncoders();
+    if (!stills_sorted_.empty() && !HasEncoder(encoders, "png"))
+      throw std::runtime_error("video: ffmpeg has no PNG encoder (for the stills)");
+
+    if (!opt_.path.empty() || opt_.max_clips > 0) {
+      // H.264 (libx264, tag avc1) when this ffmpeg has it, else MPEG-4 Part 2 (mp4v)
+      if (HasEncoder(encoders, "libx264")) {
+        codec_ = "avc1";
+        encode_args_ = {"-c:v", "libx264", "-preset", "veryfast"};
+      } else {
+        codec_ = "mp4v";
+        encode_args_ = {"-c:v", "mpeg4", "-q:v", "3"};
+        warnings_.push_back(
+            "video: no H.264 encoder (libx264) in ffmpeg; wrote MPEG-4 Part 2 (mp4v)");
+      }
+      for (const char* a : {"-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
+        encode_args_.emplace_back(a);
+    }
+    if (!opt_.path.empty()) writer_ = OpenWriter(tmp_path_);
+  } catch (const std::exception&) {
+    std::error_code ec;
+    if (!tmp_path_.empty()) fs::remove(tmp_path_, ec);
+    throw;
+  }
+  // the Renderer is made at the first frame, after the loop's own: the first
+  // OSMesa context of the process fixes llvmpipe's thread count for all
+}
+
+VideoRecorder::~VideoRecorder() {
+  // an error of the video shows only through an explicit Finish
+  try {
+    Finish();
+  } catch (const std::exception&) {
+  }
+}
+
+void VideoRecorder::CloseVideo() {
+  const std::unique_ptr<Writer> w = std::move(writer_);
+  const std::string err = w->Close();
+  std::error_code ec;
+  if (!err.empty()) {
+    std::filesystem::remove(tmp_path_, ec);
+    throw std::runtime_error("video: cannot write " + opt_.path + ": " + err);
+  }
+  std::filesystem::rename(tmp_path_, opt_.path, ec);
+  if (ec)
+    warnings_.push_back("video: cannot rename " + tmp_path_ + " to " + opt_.path + ": " +
+                        ec.message());
+}
+
+std::unique_ptr<VideoRecorder::Writer> VideoRecorder::OpenWriter(const std::string& path) {
+  std::vector<std::string> args = encode_args_;
+  args.push_back(path);
+  auto w = std::make_unique<Writer>();
+  w->ffmpeg = std::make_unique<FfmpegProcess>(opt_.width, opt_.height, opt_.fps, args);
+  w->Start();
+  return w;
+}
+
+void VideoRecorder::ClipStep(const ClosedLoop& loop, const TaskState& task, bool tick) {
+  namespace fs = std::filesystem;
+  if (!clip_) clip_ = std::make_unique<ClipState>();
+  ClipState& c = *clip_;
+  const double t = loop.Time();
+  // keep this tick's state; drop what no new clip can need (an encounter
+  // is known up to event_window_s after its first contact)
+  if (tick) {
+    c.ring.push_back({Capture(loop, task), loop.world().Pedestrians()});
+    const double keep_s = opt_.clip_before_s + loop.setup().physics.event_window_s + 2.0 / opt_.fps;
+    while (c.ring.size() > 1 && c.ring.front().s.t_s < t - keep_s) c.ring.pop_front();
+  }
+  // a clip for each encounter begun, up to max_clips
+  while (c.encounters_seen < static_cast<int>(task.encounter_t_s.size())) {
+    const double t0 = task.encounter_t_s[static_cast<size_t>(c.encounters_seen)];
+    ++c.encounters_seen;
+    if (c.encounters_seen > opt_.max_clips) continue;
+    std::error_code ec;
+    fs::create_directories(opt_.clip_dir, ec);
+    if (ec) throw std::runtime_error("video: cannot create folder " + opt_.clip_dir + ": " + ec.message());
+    ClipState::Clip clip;
+    const std::string name = ClipFileName(c.encounters_seen, t0);
+    clip.path = (fs::path(opt_.clip_dir) / name).string();
+    clip.tmp_path = (fs::path(opt_.clip_dir) / ("." + fs::path(name).stem().string() + ".tmp.mp4")).string();
+    clip.t_begin_s = t0 - opt_.clip_before_s;
+    clip.t_end_s = t0 + opt_.clip_after_s;
+    clip.writer = OpenWriter(clip.tmp_path);
+    c.open.push_back(std::move(clip));
+  }
+  // each open clip: the kept frames of its window it has not had yet
+  for (ClipState::Clip& clip : c.open) {
+    std::swap(view_, clip.view);
+    for (const ClipState::Frame& f : c.ring) {
+      if (f.s.t_s <= clip.last_t_s || f.s.t_s < clip.t_begin_s - kTickEps || f.s.t_s > clip.t_end_s + kTickEps)
+        continue;
+      if (clip.writer->Failed()) break;
+      clip.writer->Push(Compose(f.peds, f.s));
+      clip.last_t_s = f.s.t_s;
+    }
+    std::swap(view_, clip.view);
+  }
+  CloseClips(false);
+}
+
+void VideoRecorder::CloseClips(bool all) {
+  if (!clip_) return;
+  std::vector<ClipState::Clip>& open = clip_->open;
+  const double t = clip_->ring.empty() ? 0.0 : clip_->ring.back().s.t_s;
+  std::string error;
+  for (auto it = open.begin(); it != open.end();) {
+    if (!all && t + kTickEps < it->t_end_s) {
+      ++it;
+      continue;
+    }
+    const std::string err = it->writer->Close();
+    std::error_code ec;
+    if (err.empty()) {
+      std::filesystem::rename(it->tmp_path, it->path, ec);
+      if (ec) {
+        error = "video: cannot rename " + it->tmp_path + " to " + it->path + ": " + ec.message();
+      } else {
+        clips_written_.push_back(it->path);
+      }
+    } else {
+      std::filesystem::remove(it->tmp_path, ec);
+      error = "video: cannot write " + it->path + ": " + err;
+    }
+    it = open.erase(it);
+  }
+  if (!error.empty()) {
+    for (ClipState::Clip& c : open) {
+      (void)c.writer->Close();
+      std::error_code ec;
+      std::filesystem::remove(c.tmp_path, ec);
+    }
+    open.clear();
+    throw std::runtime_error(error);
+  }
+}
+
+void VideoRecorder::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  for (size_t i = next_still_; i < stills_sorted_.size(); ++i) {
+    char buf[96];
+    std::snprintf(buf, sizeof(buf), "video: no still at %.1f s: the run ended before",
+                  stills_sorted_[i]);
+    warnings_.push_back(buf);
+  }
+  if (writer_) CloseVideo();
+  CloseClips(true);
+}
+
+OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& task) {
+  OverlayState s;
+  const World& world = loop.world();
+  const double t = loop.Time();
+  const core::RobotSnapshot robot = loop.robot().Snapshot(t);
+  s.t_s = t;
+  s.paradigm = core::ToString(robot.paradigm);
+
+  // robot (truth)
+  const QuadState& q = world.Quad();
+  s.p_WB = q.p_WB;
+  s.body_yaw_rad = YawOf(q.q_WB.normalized().toRotationMatrix());
+  const Eigen::Isometry3d T_WC = CameraPoseFromQuad(q, world.Vehicle());
+  s.p_WC = T_WC.translation();
+  s.head_yaw_W_rad = YawOf(T_WC.linear());
+  s.hfov_rad = loop.sensors().Intrinsics().HorizontalFov();
+  s.speed_mps = q.v_WB.norm();
+  for (const auto& tp : trail_) s.trail_W.push_back(tp.second);
+
+  // planner: chosen primitive bright, the others faint
+  const core::PlanResult& plan = robot.status.last_plan;
+  s.candidates_from_W = s.p_WB;
+  if (plan.has_path && plan.chosen >= 0) {
+    const double T = plan.primitive.Duration();
+    const int n = std::max(2, static_cast<int>(std::ceil(T / 0.05)) + 1);
+    for (int i = 0; i < n; ++i) s.chosen_W.push_back(plan.primitive.Position(T * i / (n - 1)));
+    s.candidates_from_W = plan.primitive.Position(0.0);
+  }
+  for (size_t i = 0; i < plan.candidates.size(); ++i) {
+    if (static_cast<int>(i) == plan.chosen) continue;
+    const core::PlanCandidate& c = plan.candidates[i];
+    OverlayCandidate oc;
+    oc.end_W = c.end_W;
+    oc.status =
+        !c.checked ? OverlayCandidate::Status::kUnchecked
+                   : (c.safe ? OverlayCandidate::Status::kSafe : OverlayCandidate::Status::kUnsafe);
+    s.candidates.push_back(oc);
+  }
+  s.has_goal = true;
+  s.goal_W = task.goal_W;
+
+  // tracker: the predictions the planner checks against (eq:Sigma)
+  for (const core::ObstaclePrediction& o : robot.predictions) {
+    OverlayTrack ot;
+    ot.id = o.id;
+    ot.p_now_W = o.CentreAt(t);
+    ot.p_next_W = o.CentreAt(t + kPredictAheadS);
+    ot.cov_now = o.CovarianceAt(t).topLeftCorner<2, 2>();
+    ot.cov_next = o.CovarianceAt(t + kPredictAheadS).topLeftCorner<2, 2>();
+    ot.radius_m = o.radius_m > 0.0 ? o.radius_m : 0.25;
+    ot.ground_z_m = 0.0;
+    ot.faded = t - o.last_seen_s > kFadeAfterS;
+    s.tracks.push_back(ot);
+  }
+
+  // SUD, normalised to [0, 1]
+  const double lo = robot.sud_l_min, hi = robot.sud_l_max;
+  for (double v : robot.sud_values) s.sud_values.push_back(hi > lo ? (v - lo) / (hi - lo) : v);
+  s.sud_dirs_rad = robot.sud_dirs_W;
+  s.sud_step_rad = robot.sud_values.empty() ? 0.0 : 2.0 * kPi / static_cast<double>(robot.sud_values.size());
+
+  // inset: the noisy depth the robot got last, or the truth frame before that
+  if (last_depth_w_ > 0) {
+    s.depth_width = last_depth_w_;
+    s.depth_height = last_depth_h_;
+    s.depth_m = last_depth_;
+  } else if (loop.sensors().LastFrame().width > 0) {
+    const DepthIdFrame& f = loop.sensors().LastFrame();
+    s.depth_width = f.width;
+    s.depth_height = f.height;
+    s.depth_m = f.depth_m;
+  }
+  s.boxes = last_boxes_;
+  s.max_depth_m = loop.sensors().Params().stereo.max_depth_m;
+
+  s.collisions = collisions_;
+  s.crashes = crashes_;
+  s.since_collision_s = collisions_ > 0 ? t - last_collision_s_ : -1.0;
+  s.since_crash_s = crashes_ > 0 ? t - last_crash_s_ : -1.0;
+  return s;
+}
+
+ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
+  const double hfov = 70.0 * kPi / 180.0;
+  const Eigen::Vector2d lo = world_.bounds.min, hi = world_.bounds.max;
+  if (opt_.view == "birdseye") {
+    // the whole world when it fits under 20 m of height, else follow the robot
+    const double vfov = 2.0 * std::atan(std::tan(0.5 * hfov) * opt_.height / opt_.width);
+    const Eigen::Vector2d half = 0.5 * (hi - lo);
+    const double h_fit =
+        1.05 * std::max(half.x() / std::tan(0.5 * hfov), half.y() / std::tan(0.5 * vfov));
+    Eigen::Vector3d centre(0.5 * (lo.x() + hi.x()), 0.5 * (lo.y() + hi.y()), 0.0);
+    double h = h_fit;
+    if (h_fit > 20.0) {
+      h = 12.0;
+      const double dt = view_.init ? std::max(0.0, s.t_s - view_.t_s) : 0.0;
+      const double a = view_.init ? 1.0 - std::exp(-dt / 0.5) : 1.0;
+      view_.focus_W += a * (Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0) - view_.focus_W);
+      view_.init = true;
+      view_.t_s = s.t_s;
+      centre = view_.focus_W;
+    }
+    return LookAtCamera(centre + Eigen::Vector3d(0.0, 0.0, h), centre, Eigen::Vector3d::UnitY(),
+                        opt_.width, opt_.height, hfov);
+  }
+  // chase: behind the robot along its (smoothed) body yaw, high above, looking down at it
+  const double dt = view_.init ? std::max(0.0, s.t_s - view_.t_s) : 0.0;
+  if (!view_.init) {
+    view_.focus_W = s.p_WB;
+    view_.yaw_rad = s.body_yaw_rad;
+  } else {
+    const double a_p = 1.0 - std::exp(-dt / 0.4);
+    const double a_y = 1.0 - std::exp(-dt / 1.5);
+    view_.focus_W += a_p * (s.p_WB - view_.focus_W);
+    view_.yaw_rad = WrapPi(view_.yaw_rad + a_y * WrapPi(s.body_yaw_rad - view_.yaw_rad));
+  }
+  view_.init = true;
+  view_.t_s = s.t_s;
+  const Eigen::Vector3d fwd(std::cos(view_.yaw_rad), std::sin(view_.yaw_rad), 0.0);
+  const Eigen::Vector3d target = view_.focus_W + 1.2 * fwd - Eigen::Vector3d(0.0, 0.0, 0.5);
+  const Eigen::Vector3d eye = view_.focus_W - 3.2 * fwd + Eigen::Vector3d(0.0, 0.0, 6.5);
+  return LookAtCamera(eye, target, Eigen::Vector3d::UnitZ(), opt_.width, opt_.height, hfov);
+}
+
+cv::Mat VideoRecorder::Compose(const ClosedLoop& loop, const OverlayState& s) {
+  return Compose(loop.world().Pedestrians(), s);
+}
+
+cv::Mat VideoRecorder::Compose(const std::vector<PedestrianState>& peds, const OverlayState& s) {
+  const ViewCamera view = ViewFor(s);
+  if (!renderer_)
+    renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, -1, 0.1, 300.0);
+  renderer_->SetPedestrians(peds);
+  renderer_->RenderColor(view.T_WC, view.K, &rgb_);
+  cv::Mat frame;
+  cv::cvtColor(cv::Mat(opt_.height, opt_.width, CV_8UC3, rgb_.data()), frame, cv::COLOR_RGB2BGR);
+  DrawFrameOverlays(s, view, &frame);
+  return frame;
+}
+
+void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
+  if (finished_) return;
+  const double t = loop.Time();
+
+  // per-step bookkeeping: events, newest depth image and boxes
+  if (task.collision_now) {
+    ++collisions_;
+    last_collision_s_ = t;
+  }
+  if (task.crash_now) {
+    ++crashes_;
+    last_crash_s_ = t;
+    trail_.clear();  // the robot was put back: no line across the jump
+  }
+  const SensorOutbox& out = loop.StepMessages();
+  if (!out.depth_images.empty()) {
+    const core::DepthImage& d = out.depth_images.back();
+    last_depth_ = d.depth_m;
+    last_depth_w_ = d.K.width;
+    last_depth_h_ = d.K.height;
+  }
+  if (!out.detections.empty()) last_boxes_ = out.detections.back().boxes;
+  if (trail_.empty() || t - trail_.back().first >= 1.0 / 30.0 - kTickEps) {
+    trail_.emplace_back(t, loop.world().Quad().p_WB);
+    while (trail_.front().first < t - kTrailS) trail_.pop_front();
+  }
+
+  const bool on_tick = t + kTickEps >= static_cast<double>(next_tick_) / opt_.fps;
+  if (opt_.max_clips > 0) {
+    // clips only: the whole video and stills are other recorders' work
+    ClipStep(loop, task, on_tick);
+    while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
+    return;
+  }
+  const bool tick = writer_ && on_tick;
+  const bool still =
+      next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_];
+  if (!tick && !still) return;
+
+  const OverlayState s = Capture(loop, task);
+  const cv::Mat frame = Compose(loop, s);
+  if (tick) {
+    if (writer_->Failed()) {
+      finished_ = true;
+      CloseVideo();  // throws with ffmpeg's own message
+    }
+    writer_->Push(frame);
+    ++frames_;
+    while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
+  }
+  while (next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_]) {
+    const std::string path =
+        (std::filesystem::path(opt_.still_dir) / StillFileName(stills_sorted_[next_still_]))
+            .string();
+    const std::string tmp = path + ".tmp.png";
+    std::error_code ec;
+    try {
+      WritePng(frame, tmp);
+    } catch (const std::exception&) {
+      std::filesystem::remove(tmp, ec);
+      throw;
+    }
+    std::filesystem::rename(tmp, path, ec);
+    if (ec)
+      throw std::runtime_error("video: cannot rename " + tmp + " to " + path + ": " + ec.message());
+    stills_written_.push_back(path);
+    ++next_still_;
+  }
+}
+
+}  // namespace asaa::sim

@@ -1,0 +1,243 @@
+#pragma once
+// Off-screen episode videos (DESIGN "Who uses it"): a chase or bird's-eye
+// view of the world rendered with its own OSMesa Renderer, overlays in the
+// style of the paper's figures (FOV wedge, trail, primitives, goal, tracks
+// with 2-sigma ellipses, SUD ring), a depth inset with the detector's boxes
+// and a status line; H.264 MP4 at 30 frames per second of sim time, PNG
+// stills on request, both encoded by the ffmpeg program (frames piped to
+// it). Collision clips (max_clips > 0): the overlay state of the last
+// clip_before_s kept in a ring buffer at the frame rate and rendered only
+// for the window of each collision encounter, clip_before_s before its first
+// contact to clip_after_s after it. The recorder only reads the loop's
+// state: recording changes no metric.
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "core/units.hpp"
+#include "core/messages.hpp"
+#include "sim/meters/task_state.hpp"
+#include "sim/config/world_config.hpp"
+#include "sim/physics/world_state.hpp"
+
+namespace asaa::sim {
+
+class ClosedLoop;
+class Renderer;
+
+struct VideoOptions {
+  int width = 1280;            // frame width (px)
+  int height = 720;            // frame height (px)
+  double fps = 30.0;           // frames per second of sim time (Hz)
+  std::string path;            // MP4 file; empty: no video, stills only
+  std::vector<double> stills;  // sim times of PNG stills (s)
+  std::string still_dir;       // folder of the stills; empty: the folder of `path`
+  std::string view = "chase";  // "chase" (behind and above the robot) or "birdseye" (top-down)
+  int max_clips = 0;           // > 0: a clip of each of the first max_clips collision encounters
+  std::string clip_dir;        // folder of the clips (created when the first is written)
+  double clip_before_s = 3.0;  // a clip starts this long before the encounter's first contact (s)
+  double clip_after_s = 1.0;   // and ends this long after it (s)
+};
+
+/// A virtual camera for the main view: pose T_WC (C is FLU, x along the
+/// optical axis) and pinhole intrinsics, the convention of core/messages.hpp.
+struct ViewCamera {
+  Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+  core::CameraIntrinsics K;
+  /// Pixel of p_W; false when behind the camera (closer than 5 cm along x).
+  [[nodiscard]] bool Project(const Eigen::Vector3d& p_W, Eigen::Vector2d* uv) const;
+};
+
+/// A look-at camera at eye_W looking at target_W, image up close to up_W.
+ViewCamera LookAtCamera(const Eigen::Vector3d& eye_W, const Eigen::Vector3d& target_W,
+                        const Eigen::Vector3d& up_W, int width, int height, double hfov_rad);
+
+/// One tracked obstacle as the video shows it.
+struct OverlayTrack {
+  int id = -1;
+  Eigen::Vector3d p_now_W = Eigen::Vector3d::Zero();              // predicted centre now (m)
+  Eigen::Vector3d p_next_W = Eigen::Vector3d::Zero();             // predicted centre at +1 s (m)
+  Eigen::Matrix2d cov_now = Eigen::Matrix2d::Identity() * 0.01;   // horizontal covariance (m^2)
+  Eigen::Matrix2d cov_next = Eigen::Matrix2d::Identity() * 0.01;  // at +1 s (m^2)
+  double radius_m = 0.25;
+  double ground_z_m = 0.0;  // height of the plane the ellipses are drawn in (m)
+  bool faded = false;       // not seen for more than 0.5 s
+};
+
+/// A rejected or unchosen planner candidate: a straight line start -> end.
+struct OverlayCandidate {
+  Eigen::Vector3d end_W = Eigen::Vector3d::Zero();
+  enum class Status { kSafe, kUnchecked, kUnsafe } status = Status::kUnchecked;
+};
+
+/// Everything the overlays draw, filled from the closed loop by the
+/// recorder; DrawFrameOverlays is a pure function of it (testable alone).
+struct OverlayState {
+  double t_s = 0.0;
+  std::string paradigm;
+  // robot (truth)
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  double body_yaw_rad = 0.0;
+  Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // camera position (m)
+  double head_yaw_W_rad = 0.0;                     // true camera yaw in W (rad)
+  double hfov_rad = 80.0 * core::kPi / 180.0;
+  double fov_length_m = 2.0;  // wedge length (m)
+  double speed_mps = 0.0;
+  std::vector<Eigen::Vector3d> trail_W;  // last 3 s, oldest first (m)
+  // planner
+  std::vector<Eigen::Vector3d> chosen_W;  // chosen primitive, sampled (m)
+  Eigen::Vector3d candidates_from_W = Eigen::Vector3d::Zero();
+  std::vector<OverlayCandidate> candidates;
+  bool has_goal = false;
+  Eigen::Vector3d goal_W = Eigen::Vector3d::Zero();
+  // tracker
+  std::vector<OverlayTrack> tracks;
+  // SUD: values in [0, 1] at world yaws sud_dirs_rad, each sector sud_step_rad wide
+  std::vector<double> sud_values;
+  std::vector<double> sud_dirs_rad;
+  double sud_step_rad = 0.0;
+  // inset: depth (row-major, metres, <= 0 or NaN: none) and the detector's boxes
+  int depth_width = 0, depth_height = 0;
+  std::vector<float> depth_m;
+  std::vector<core::BoundingBox> boxes;
+  double max_depth_m = 8.0;  // colour scale (m)
+  // status line and flashes
+  int collisions = 0;
+  int crashes = 0;
+  double since_collision_s = -1.0;  // time since the last collision began (s), < 0: none
+  double since_crash_s = -1.0;      // time since the last crash began (s), < 0: none
+  double flash_s = 0.3;             // flash duration (s)
+  bool legend = true;               // a key to the overlays, bottom right
+};
+
+/// Colours of the overlays (BGR), exposed for tests.
+struct OverlayColors {
+  static cv::Scalar Wedge() { return {0, 230, 255}; }
+  static cv::Scalar EllipseNow() { return {255, 0, 255}; }
+  static cv::Scalar EllipseNext() { return {200, 120, 255}; }
+  static cv::Scalar Chosen() { return {255, 255, 0}; }
+  static cv::Scalar Goal() { return {60, 20, 220}; }
+  static cv::Scalar Collision() { return {0, 140, 255}; }
+  static cv::Scalar Crash() { return {0, 0, 255}; }
+};
+
+/// World-space overlays (wedge, trail, candidates, chosen primitive, goal,
+/// tracks and ellipses, SUD ring, robot marker) drawn onto bgr (CV_8UC3,
+/// the view's size) through the view camera.
+void DrawWorldOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr);
+/// Screen-space parts: depth inset (top right) with boxes, status line,
+/// collision/crash flash border.
+void DrawScreenOverlays(const OverlayState& s, cv::Mat* bgr);
+/// Both of the above.
+void DrawFrameOverlays(const OverlayState& s, const ViewCamera& view, cv::Mat* bgr);
+
+/// Parses "WxH" (e.g. "1280x720") into options->width, height; throws
+/// std::invalid_argument naming the expected form.
+void ParseVideoSize(const std::string& wxh, VideoOptions* options);
+
+/// File name of the still at sim time t: "still_<t with 1 decimal>.png".
+std::string StillFileName(double t_s);
+
+/// File name of the clip of collision encounter n (1-based, the row of
+/// collisions.csv) begun at sim time t: "collision_<n>_t<t with 1 decimal>.mp4".
+std::string ClipFileName(int n, double t_s);
+
+/// Markdown links (relative to run_dir's parent's report, i.e. "<dir name>/video.mp4")
+/// to video.mp4 and the still_*.png present in a run folder; empty when none.
+std::string VideoLinksMarkdown(const std::string& run_dir);
+
+class VideoRecorder {
+ public:
+  /// Starts ffmpeg on the video file (when options.path is set). Throws
+  /// std::invalid_argument on bad options, std::runtime_error when the file
+  /// cannot be written or ffmpeg is not on PATH.
+  VideoRecorder(const WorldConfig& world, const VideoOptions& options);
+  ~VideoRecorder();
+  VideoRecorder(const VideoRecorder&) = delete;
+  VideoRecorder& operator=(const VideoRecorder&) = delete;
+
+  /// Called after every physics step (EpisodeOptions::observer). Renders a
+  /// frame when sim time passes the next 1/fps tick or a still's time; with
+  /// clips, keeps the tick's state and renders the windows of the encounters
+  /// begun (TaskState::encounter_t_s).
+  /// Throws std::runtime_error when ffmpeg fails (with the end of its stderr).
+  void OnStep(const ClosedLoop& loop, const TaskState& task);
+  /// Closes the file (written as a hidden temporary, renamed to `path`
+  /// here); further OnStep calls are ignored. Throws std::runtime_error when
+  /// ffmpeg did not exit cleanly (the temporary is removed).
+  void Finish();
+
+  [[nodiscard]] int FramesWritten() const { return frames_; }
+  [[nodiscard]] const std::vector<std::string>& StillsWritten() const { return stills_written_; }
+  /// Paths of the collision clips finished so far, in encounter order.
+  [[nodiscard]] const std::vector<std::string>& ClipsWritten() const { return clips_written_; }
+  /// The codec tag in use: "avc1" (H.264) or "mp4v" (MPEG-4 Part 2, when
+  /// ffmpeg has no libx264); empty without a video file.
+  [[nodiscard]] const std::string& Codec() const { return codec_; }
+  /// Warnings (e.g. the H.264 fallback), for metrics.json.
+  [[nodiscard]] const std::vector<std::string>& Warnings() const { return warnings_; }
+
+  /// The state the overlays draw, from the loop (exposed for tests).
+  OverlayState Capture(const ClosedLoop& loop, const TaskState& task);
+  /// The main view camera for the robot state in `s` (smoothed over calls).
+  ViewCamera ViewFor(const OverlayState& s);
+  /// Renders the world and the overlays into a BGR frame.
+  cv::Mat Compose(const ClosedLoop& loop, const OverlayState& s);
+  /// The same with the pedestrians where they were at s.t_s.
+  cv::Mat Compose(const std::vector<PedestrianState>& peds, const OverlayState& s);
+
+ private:
+  struct Writer;
+  struct ClipState;
+  // the smoothed main view: the video's, or one clip's
+  struct ViewSmoothing {
+    bool init = false;
+    double t_s = 0.0;
+    Eigen::Vector3d focus_W = Eigen::Vector3d::Zero();
+    double yaw_rad = 0.0;
+  };
+  // ends ffmpeg and renames the file; throws on its failure
+  void CloseVideo();
+  // a writer of an H.264 (or MPEG-4) MP4 at path
+  std::unique_ptr<Writer> OpenWriter(const std::string& path);
+  // clips: keeps this tick's state, starts the clips of new encounters,
+  // renders the frames of the open ones and closes those that are done
+  void ClipStep(const ClosedLoop& loop, const TaskState& task, bool tick);
+  // renders and closes every open clip (at the end of the run)
+  void CloseClips(bool all);
+  WorldConfig world_;
+  VideoOptions opt_;
+  std::unique_ptr<Renderer> renderer_;
+  std::unique_ptr<Writer> writer_;
+  std::string codec_;
+  std::string tmp_path_;  // the file being written, renamed to opt_.path by Finish
+  std::vector<std::string> warnings_;
+  std::int64_t next_tick_ = 0;  // index of the next frame tick
+  size_t next_still_ = 0;       // index into the sorted stills
+  std::vector<double> stills_sorted_;
+  std::vector<std::string> stills_written_;
+  std::vector<std::string> encode_args_;  // ffmpeg output options before the file name
+  std::unique_ptr<ClipState> clip_;       // with max_clips > 0
+  std::vector<std::string> clips_written_;
+  int frames_ = 0;
+  bool finished_ = false;
+  // task state kept between calls
+  int collisions_ = 0, crashes_ = 0;
+  double last_collision_s_ = -1e9, last_crash_s_ = -1e9;
+  std::deque<std::pair<double, Eigen::Vector3d>> trail_;  // (t, p_WB)
+  std::vector<float> last_depth_;
+  int last_depth_w_ = 0, last_depth_h_ = 0;
+  std::vector<core::BoundingBox> last_boxes_;
+  ViewSmoothing view_;  // smoothed chase camera
+  std::vector<uint8_t> rgb_;
+};
+
+}  // namespace asaa::sim

@@ -1,0 +1,57 @@
+#pragma once
+// For the map's tests and benchmarks: a depth image of axis-aligned boxes
+// seen from camera pose T_WC (C: FLU, x optical), by slab ray casts through
+// each pixel centre; a walk over every voxel of a map's window.
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/map/local_map.hpp"
+#include "core/messages.hpp"
+
+namespace asaa::core::testing {
+
+/// f(i) for every voxel index i of the map's window, x fastest.
+template <class F>
+void ForEachWindowVoxel(const LocalMap& map, F&& f) {
+  const Eigen::Vector3i o = map.OriginIndex();
+  const int n = map.Size();
+  for (int z = 0; z < n; ++z)
+    for (int y = 0; y < n; ++y)
+      for (int x = 0; x < n; ++x) f(Eigen::Vector3i(o + Eigen::Vector3i(x, y, z)));
+}
+
+/// Pixels whose nearest hit is at or beyond max_depth_m stay 0 (no return).
+inline DepthImage RenderAxisBoxes(const std::vector<Eigen::AlignedBox3d>& boxes,
+                                  const Eigen::Isometry3d& T_WC, int w, int h, double hfov_rad,
+                                  double max_depth_m = std::numeric_limits<double>::infinity()) {
+  DepthImage img;
+  img.K = CameraIntrinsics::FromFov(w, h, hfov_rad);
+  img.depth_m.assign(static_cast<size_t>(w) * h, 0.f);
+  const Eigen::Vector3d o = T_WC.translation();
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      const Eigen::Vector3d dir = T_WC.linear() * img.K.BackProject(u + 0.5, v + 0.5, 1.0);  // x_C = 1
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& b : boxes) {
+        double t0 = 0.0, t1 = best;
+        for (int a = 0; a < 3; ++a) {
+          double ta = (b.min()[a] - o[a]) / dir[a], tb = (b.max()[a] - o[a]) / dir[a];
+          if (ta > tb) std::swap(ta, tb);
+          t0 = std::max(t0, ta);
+          t1 = std::min(t1, tb);
+        }
+        if (t0 <= t1) best = std::min(best, t0);
+      }
+      if (std::isfinite(best) && best < max_depth_m)
+        img.depth_m[static_cast<size_t>(v) * w + u] = static_cast<float>(best);
+    }
+  return img;
+}
+
+}  // namespace asaa::core::testing

@@ -1,2 +1,0 @@
-# tests/sim/loop.cmake: the metrics side of asaa_sim_loop (map-quality meter)
-asaa_test(map_quality_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/map_quality_test.cpp LIBS asaa_sim_loop)
