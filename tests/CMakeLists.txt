@@ -14,6 +14,7 @@ add_test(NAME sim_arrows
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/sense.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/map.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/avoid.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sim/io.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/config.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/physics.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/sim/sensors.cmake)
