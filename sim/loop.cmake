@@ -6,5 +6,5 @@ add_library(asaa_sim_loop STATIC
   ${CMAKE_CURRENT_LIST_DIR}/metrics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/map_quality.cpp)
 target_include_directories(asaa_sim_loop PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(asaa_sim_loop PUBLIC asaa_core asaa_sim_physics asaa_sim_sensors)
+target_link_libraries(asaa_sim_loop PUBLIC asaa_core asaa_sim_physics asaa_sim_sensors asaa_sim_io)
 asaa_target_defaults(asaa_sim_loop)

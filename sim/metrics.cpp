@@ -2,38 +2,13 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 
-#include <unistd.h>
+#include "sim/io/json.hpp"
 
 namespace asaa::sim {
 namespace {
 
-std::string Quote(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof(buf), "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out + "\"";
-}
-
 // "no value" (not finite) is null in JSON and an empty cell in CSV
-std::string JsonNumber(double v) { return std::isfinite(v) ? FormatDouble(v) : "null"; }
 std::string CsvNumber(double v) { return std::isfinite(v) ? FormatDouble(v) : ""; }
 
 struct Field {
@@ -52,7 +27,7 @@ std::vector<Field> Fields(const RunMetrics& m) {
   auto integer = [](const std::string& n, long long v) {
     return Field{n, std::to_string(v), std::to_string(v), false};
   };
-  auto str = [](const std::string& n, const std::string& v) { return Field{n, Quote(v), v, false}; };
+  auto str = [](const std::string& n, const std::string& v) { return Field{n, JsonQuote(v), v, false}; };
   return {
       str("scenario", m.scenario),
       str("paradigm", m.paradigm),
@@ -94,33 +69,23 @@ std::vector<Field> Fields(const RunMetrics& m) {
 }
 
 std::string Json(const RunMetrics& m, bool wall_clock) {
-  std::ostringstream os;
-  os << "{\n";
+  JsonObject o;
   for (const Field& f : Fields(m)) {
     if (f.wall_clock && !wall_clock) continue;
-    os << "  " << Quote(f.name) << ": " << f.json << ",\n";
+    o.Raw(f.name, f.json);
   }
-  os << "  \"warning_messages\": [";
-  for (std::size_t i = 0; i < m.warning_messages.size(); ++i) {
-    os << (i ? ", " : "") << Quote(m.warning_messages[i]);
-  }
-  os << "],\n  \"collisions_by_cause\": {";
-  for (std::size_t i = 0; i < CollisionCauses().size(); ++i) {
-    const std::string& c = CollisionCauses()[i];
-    os << (i ? ", " : "") << Quote(c) << ": " << Cause(m, c);
-  }
-  os << "}";
+  std::vector<std::string> messages;
+  for (const std::string& w : m.warning_messages) messages.push_back(JsonQuote(w));
+  o.Raw("warning_messages", JsonInlineList(messages));
+  JsonObject causes;
+  for (const std::string& c : CollisionCauses()) causes.Integer(c, Cause(m, c));
+  o.Raw("collisions_by_cause", causes.Inline());
   if (wall_clock) {
-    os << ",\n  \"timings_us\": {";
-    bool first = true;
-    for (const auto& [k, v] : m.timings_us) {
-      os << (first ? "" : ", ") << Quote(k) << ": " << JsonNumber(v);
-      first = false;
-    }
-    os << "}";
+    JsonObject timings;
+    for (const auto& [k, v] : m.timings_us) timings.Number(k, v);
+    o.Raw("timings_us", timings.Inline());
   }
-  os << "\n}\n";
-  return os.str();
+  return o.Lines();
 }
 
 }  // namespace
@@ -129,17 +94,6 @@ std::string CsvFixed(double v, int decimals) {
   if (!std::isfinite(v)) return "";
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  return buf;
-}
-
-std::string FormatDouble(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  for (int precision = 6; precision <= 17; ++precision) {
-    std::snprintf(buf, sizeof(buf), "%.*g", precision, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
   return buf;
 }
 
@@ -202,77 +156,6 @@ std::vector<std::string> MetricRow(const RunMetrics& m) {
   std::vector<std::string> row;
   for (const Field& f : Fields(m)) row.push_back(f.csv);
   return row;
-}
-
-std::map<std::string, std::string> ParseFlatJson(const std::string& text) {
-  std::map<std::string, std::string> out;
-  std::size_t i = 0;
-  auto skip = [&] {
-    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
-  };
-  auto read_string = [&]() {
-    std::string s;
-    ++i;  // opening quote
-    while (i < text.size() && text[i] != '"') {
-      if (text[i] == '\\' && i + 1 < text.size()) {
-        ++i;
-        const char c = text[i];
-        s += c == 'n' ? '\n' : c == 't' ? '\t' : c;
-      } else {
-        s += text[i];
-      }
-      ++i;
-    }
-    ++i;  // closing quote
-    return s;
-  };
-  skip();
-  if (i >= text.size() || text[i] != '{') throw std::runtime_error("metrics JSON: expected '{'");
-  ++i;
-  while (true) {
-    skip();
-    if (i >= text.size()) throw std::runtime_error("metrics JSON: unexpected end");
-    if (text[i] == '}') break;
-    if (text[i] == ',') { ++i; continue; }
-    if (text[i] != '"') throw std::runtime_error("metrics JSON: expected a key");
-    const std::string key = read_string();
-    skip();
-    if (i >= text.size() || text[i] != ':') throw std::runtime_error("metrics JSON: expected ':'");
-    ++i;
-    skip();
-    if (text[i] == '"') {
-      out[key] = read_string();
-    } else if (text[i] == '[' || text[i] == '{') {
-      // nested values are skipped (balanced brackets, strings respected)
-      int depth = 0;
-      do {
-        if (text[i] == '"') { read_string(); continue; }
-        if (text[i] == '[' || text[i] == '{') ++depth;
-        if (text[i] == ']' || text[i] == '}') --depth;
-        ++i;
-      } while (i < text.size() && depth > 0);
-    } else {
-      const std::size_t start = i;
-      while (i < text.size() && text[i] != ',' && text[i] != '}' && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
-      out[key] = text.substr(start, i - start);
-    }
-  }
-  return out;
-}
-
-void WriteFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) throw std::runtime_error(path + ": cannot write file");
-    f << content;
-    f.flush();
-    if (!f) throw std::runtime_error(path + ": write failed");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(path + ": cannot rename the temporary file into place");
-  }
 }
 
 }  // namespace asaa::sim

@@ -100,17 +100,9 @@ struct RunMetrics {
 const std::vector<std::string>& MetricColumns();
 /// Values of one run in the order of MetricColumns().
 std::vector<std::string> MetricRow(const RunMetrics& m);
-/// Parses metrics.json written by ToJson (flat scalar keys only) into name -> text value.
-std::map<std::string, std::string> ParseFlatJson(const std::string& text);
-
-/// Shortest decimal text that reads back to the same double ("inf", "nan" as strings).
-std::string FormatDouble(double v);
+/// metrics.json is read back with ParseFlatJson (sim/io/json.hpp).
 /// A CSV cell with `decimals` places; empty for "no value" (not finite, e.g.
 /// the clearance to pedestrians in a world without any). JSON writes null.
 std::string CsvFixed(double v, int decimals);
-
-/// Writes `content` to `path` through a temporary file and a rename, so a
-/// killed process never leaves a half-written file.
-void WriteFileAtomic(const std::string& path, const std::string& content);
 
 }  // namespace asaa::sim

@@ -6,5 +6,5 @@ add_library(asaa_sim_video STATIC
 target_include_directories(asaa_sim_video PUBLIC ${PROJECT_SOURCE_DIR})
 asaa_target_defaults(asaa_sim_video)
 target_link_libraries(asaa_sim_video
-  PUBLIC asaa_sim_loop asaa_sim_sensors OpenCV::core
+  PUBLIC asaa_sim_loop asaa_sim_sensors asaa_sim_io OpenCV::core
   PRIVATE OpenCV::imgproc Threads::Threads)

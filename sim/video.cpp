@@ -25,17 +25,16 @@
 #include "sim/loop.hpp"
 #include "sim/renderer.hpp"
 #include "sim/sensors.hpp"
+#include "sim/io/file.hpp"
+#include "sim/io/process.hpp"
 #include "core/angles.hpp"
 
 #include <fcntl.h>
 #include <pthread.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-extern char** environ;  // NOLINT: the environment handed to ffmpeg
 
 namespace asaa::sim {
 namespace {
@@ -475,59 +474,32 @@ struct Fd {
 
 std::string ErrnoText(int err) { return std::strerror(err); }
 
-// starts `ffmpeg args...` with the given stdin, stdout and stderr (-1:
-// /dev/null), default SIGPIPE and no blocked signals; the child's pid. Throws
-// std::runtime_error naming tools/bootstrap when ffmpeg is not on PATH.
-pid_t SpawnFfmpeg(const std::vector<std::string>& args, int in_fd, int out_fd, int err_fd) {
-  std::vector<std::string> words = {"ffmpeg"};
-  words.insert(words.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& w : words) argv.push_back(w.data());
-  argv.push_back(nullptr);
-
-  // redirections (the pipe ends are close-on-exec; dup2 clears that on 0..2)
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  const std::array<std::pair<int, int>, 3> io = {
-      {{in_fd, O_RDONLY}, {out_fd, O_WRONLY}, {err_fd, O_WRONLY}}};
-  for (int target = 0; target < 3; ++target) {
-    const auto [fd, flags] = io[static_cast<size_t>(target)];
-    if (fd >= 0)
-      posix_spawn_file_actions_adddup2(&fa, fd, target);
-    else
-      posix_spawn_file_actions_addopen(&fa, target, "/dev/null", flags, 0);
-  }
-  // signals: nothing blocked, SIGPIPE at its default whatever this process does
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  sigset_t none, pipe_set;
-  sigemptyset(&none);
-  sigemptyset(&pipe_set);
-  sigaddset(&pipe_set, SIGPIPE);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setsigdefault(&attr, &pipe_set);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, "ffmpeg", &fa, &attr, argv.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc == ENOENT) {
-    throw std::runtime_error(
+// why ffmpeg could not be started (the errno of its exec)
+std::runtime_error FfmpegStartError(int err) {
+  if (err == ENOENT) {
+    return std::runtime_error(
         "video: the ffmpeg program is not on PATH (it encodes the MP4 videos and PNG stills); "
         "install it with tools/bootstrap (Debian package ffmpeg)");
   }
-  if (rc != 0) throw std::runtime_error("video: cannot start ffmpeg: " + ErrnoText(rc));
-  return pid;
+  return std::runtime_error("video: cannot start ffmpeg: " + ErrnoText(err));
 }
 
-// waits for the child; its wait status, -1 when it cannot be waited for
-int WaitChild(pid_t pid) {
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return -1;
+// starts `ffmpeg args...` with the given stdin, stdout and stderr (-1:
+// /dev/null); the child's pid. Throws std::runtime_error naming
+// tools/bootstrap when ffmpeg is not on PATH.
+pid_t SpawnFfmpeg(const std::vector<std::string>& args, int in_fd, int out_fd, int err_fd) {
+  std::vector<std::string> argv = {"ffmpeg"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ChildOptions o;
+  o.stdin_fd = in_fd >= 0 ? in_fd : kChildDevNull;
+  o.stdout_fd = out_fd >= 0 ? out_fd : kChildDevNull;
+  o.stderr_fd = err_fd >= 0 ? err_fd : kChildDevNull;
+  const Child child = StartChild(argv, o);
+  if (child.exec_errno != 0) {
+    (void)WaitChild(child.pid);
+    throw FfmpegStartError(child.exec_errno);
   }
-  return status;
+  return child.pid;
 }
 
 std::string DescribeStatus(int status) {
@@ -567,22 +539,9 @@ int WriteAll(int fd, const uint8_t* data, size_t n) {
 
 // the encoders of this ffmpeg, as `ffmpeg -encoders` lists them
 std::string FfmpegEncoders() {
-  int fds[2];
-  if (::pipe2(fds, O_CLOEXEC) != 0)
-    throw std::runtime_error("video: cannot make a pipe: " + ErrnoText(errno));
-  Fd rd(fds[0]), wr(fds[1]);
-  const pid_t pid = SpawnFfmpeg({"-hide_banner", "-loglevel", "error", "-encoders"}, -1, wr.fd, -1);
-  wr.Close();
-  std::string list;
-  char buf[4096];
-  for (;;) {
-    const ssize_t k = ::read(rd.fd, buf, sizeof(buf));
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) break;
-    list.append(buf, static_cast<size_t>(k));
-  }
-  (void)WaitChild(pid);
-  return list;
+  const Captured c = RunCapture({"ffmpeg", "-hide_banner", "-loglevel", "error", "-encoders"}, false);
+  if (c.exec_errno != 0) throw FfmpegStartError(c.exec_errno);
+  return c.output;
 }
 
 // whether the list of FfmpegEncoders() has the encoder `name`
@@ -956,7 +915,7 @@ void VideoRecorder::CloseVideo() {
     std::filesystem::remove(tmp_path_, ec);
     throw std::runtime_error("video: cannot write " + opt_.path + ": " + err);
   }
-  std::filesystem::rename(tmp_path_, opt_.path, ec);
+  MoveIntoPlace(tmp_path_, opt_.path, &ec);
   if (ec)
     warnings_.push_back("video: cannot rename " + tmp_path_ + " to " + opt_.path + ": " +
                         ec.message());
@@ -1028,7 +987,7 @@ void VideoRecorder::CloseClips(bool all) {
     const std::string err = it->writer->Close();
     std::error_code ec;
     if (err.empty()) {
-      std::filesystem::rename(it->tmp_path, it->path, ec);
+      MoveIntoPlace(it->tmp_path, it->path, &ec);
       if (ec) {
         error = "video: cannot rename " + it->tmp_path + " to " + it->path + ": " + ec.message();
       } else {
@@ -1280,7 +1239,7 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
       std::filesystem::remove(tmp, ec);
       throw;
     }
-    std::filesystem::rename(tmp, path, ec);
+    MoveIntoPlace(tmp, path, &ec);
     if (ec)
       throw std::runtime_error("video: cannot rename " + tmp + " to " + path + ": " + ec.message());
     stills_written_.push_back(path);

@@ -19,6 +19,8 @@
 #include "core/sud.hpp"
 #include "core/tracker.hpp"
 #include "scenarios/episode.hpp"
+#include "sim/io/file.hpp"
+#include "sim/io/json.hpp"
 #include "sim/metrics.hpp"
 #include "sim/pedestrians.hpp"
 #include "sim/renderer.hpp"

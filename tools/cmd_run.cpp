@@ -13,6 +13,7 @@
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
+#include "sim/io/file.hpp"
 #include "sim/metrics.hpp"
 #include "sim/video.hpp"
 #include "tools/commands.hpp"

@@ -3,10 +3,6 @@
 // `asaa slurm status DIR`: a sweep as a Slurm array job, one task per shard,
 // then a merge + report job (see tools/slurm.hpp for the folder layout).
 
-#include <sys/types.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -21,7 +17,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "sim/metrics.hpp"
+#include "sim/io/file.hpp"
+#include "sim/io/process.hpp"
 #include "tools/commands.hpp"
 #include "tools/slurm.hpp"
 #include "tools/sweep.hpp"
@@ -35,41 +32,9 @@ namespace {
 /// Runs argv (searched on PATH), stdout and stderr into *output; its exit
 /// status, 127 when it cannot be started, 128 + signal when killed.
 int RunCapture(const std::vector<std::string>& argv, std::string* output) {
-  int fds[2];
-  if (::pipe(fds) != 0) throw std::runtime_error(std::string("pipe failed: ") + std::strerror(errno));
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) {
-    ::close(fds[0]);
-    ::dup2(fds[1], 1);
-    ::dup2(fds[1], 2);
-    ::close(fds[1]);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    ::execvp(args[0], args.data());
-    const std::string msg = "cannot run " + argv[0] + ": " + std::strerror(errno) + "\n";
-    const ssize_t w = ::write(2, msg.data(), msg.size());
-    (void)w;
-    ::_exit(127);
-  }
-  ::close(fds[1]);
-  output->clear();
-  char buf[4096];
-  while (true) {
-    const ssize_t n = ::read(fds[0], buf, sizeof(buf));
-    if (n > 0) {
-      output->append(buf, static_cast<std::size_t>(n));
-    } else if (n == 0 || errno != EINTR) {
-      break;
-    }
-  }
-  ::close(fds[0]);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 1;
+  sim::Captured c = sim::RunCapture(argv, true);
+  *output = std::move(c.output);
+  return c.exit_code;
 }
 
 std::string Joined(const std::vector<std::string>& argv) {
@@ -96,13 +61,13 @@ std::string Sbatch(const std::vector<std::string>& args) {
 /// it differs from the running one.
 bool CopySelf(const std::string& dst, bool keep_existing) {
   const fs::path self = fs::read_symlink("/proc/self/exe");
-  if (keep_existing && fs::exists(dst)) return ReadTextFile(dst) == ReadTextFile(self.string());
-  const std::string tmp = dst + ".tmp." + std::to_string(::getpid());
+  if (keep_existing && fs::exists(dst)) return sim::ReadTextFile(dst) == sim::ReadTextFile(self.string());
+  const std::string tmp = sim::TempPathFor(dst);
   fs::remove(tmp);
   fs::copy_file(self, tmp);
   fs::permissions(tmp, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                            fs::perms::others_read | fs::perms::others_exec);
-  fs::rename(tmp, dst);
+  sim::MoveIntoPlace(tmp, dst);
   return true;
 }
 
@@ -228,7 +193,7 @@ void AddSlurmCommand(CLI::App& app) {
       throw std::runtime_error(out + " holds a sweep that `asaa slurm` did not submit: choose another --out");
     }
     if (resubmit) {
-      if (!fs::exists(out + "/plan.csv") || ReadTextFile(out + "/plan.csv") != plan_text) {
+      if (!fs::exists(out + "/plan.csv") || sim::ReadTextFile(out + "/plan.csv") != plan_text) {
         throw std::runtime_error(out + " holds a sweep of another plan (" + previous.experiment_path +
                                  ", or the experiment changed since): choose another --out");
       }
@@ -285,8 +250,8 @@ void AddSlurmCommand(CLI::App& app) {
     if (!all && !todo.empty()) array_args.push_back("--array=" + todo_list);
     array_args.push_back(array_path);
     if (opt->dry_run) {
-      os << "\n==> " << array_path << " <==\n" << ReadTextFile(array_path);
-      os << "\n==> " << merge_path << " <==\n" << ReadTextFile(merge_path);
+      os << "\n==> " << array_path << " <==\n" << sim::ReadTextFile(array_path);
+      os << "\n==> " << merge_path << " <==\n" << sim::ReadTextFile(merge_path);
       os << "\ndry run, nothing submitted; to submit by hand:\n";
       if (!todo.empty()) os << "  sbatch " << Joined(array_args) << "\n";
       os << "  sbatch " << (todo.empty() ? "" : "--dependency=afterany:<array job id> ") << merge_path << "\n";

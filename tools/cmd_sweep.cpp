@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "tools/commands.hpp"
+#include "tools/merge.hpp"
 #include "tools/sweep.hpp"
 
 namespace asaa::tools {

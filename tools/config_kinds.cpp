@@ -4,7 +4,7 @@
 
 #include "scenarios/episode.hpp"
 #include "sim/world_config.hpp"
-#include "tools/sweep.hpp"
+#include "tools/experiment.hpp"
 
 namespace asaa::tools {
 

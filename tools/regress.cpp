@@ -8,7 +8,10 @@
 #include <set>
 #include <stdexcept>
 
+#include "sim/io/file.hpp"
+#include "sim/io/json.hpp"
 #include "sim/metrics.hpp"
+#include "tools/sweep.hpp"
 
 namespace asaa::tools {
 
@@ -69,17 +72,18 @@ std::map<std::string, RegressSums> SumGroups(const std::vector<SummaryRow>& rows
 }
 
 std::string BaselineJson(const std::string& experiment, const std::map<std::string, RegressSums>& sums) {
-  std::string s = "{\n  \"experiment\": \"" + experiment + "\"";
+  sim::JsonObject o;
+  o.String("experiment", experiment);
   for (const auto& [group, g] : sums) {
-    for (const std::string& m : Metrics()) s += ",\n  \"" + group + "/" + m + "\": " + Num(Get(g, m));
+    for (const std::string& m : Metrics()) o.Raw(group + "/" + m, Num(Get(g, m)));
   }
-  return s + "\n}\n";
+  return o.Lines();
 }
 
 std::map<std::string, RegressSums> ReadBaseline(const std::string& path) {
   std::map<std::string, std::string> flat;
   try {
-    flat = sim::ParseFlatJson(ReadTextFile(path));
+    flat = sim::ParseFlatJson(sim::ReadTextFile(path));
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": not a baseline file (" + e.what() + ")");
   }

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "tools/experiment_config.hpp"
-#include "tools/sweep.hpp"
+#include "tools/summary.hpp"
 
 namespace asaa::tools {
 

@@ -10,10 +10,11 @@
 #include <set>
 #include <sstream>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include "sim/io/file.hpp"
+#include "sim/io/json.hpp"
+#include "sim/io/process.hpp"
 #include "sim/metrics.hpp"
+#include "tools/csv.hpp"
 #include "tools/report_html.hpp"
 
 #ifndef ASAA_SOURCE_DIR
@@ -68,29 +69,6 @@ double Total(const std::vector<double>& v) {
     if (std::isfinite(x)) s += x;
   }
   return s;
-}
-
-/// Runs a program with the sweep's stdout/stderr; its exit code, 127 when
-/// it cannot start, 128 + signal when killed.
-int RunProgram(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::cout.flush();
-  std::cerr.flush();
-  const pid_t pid = ::fork();
-  if (pid < 0) return 127;
-  if (pid == 0) {
-    ::execvp(args[0], args.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return 127;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return 127;
 }
 
 }  // namespace
@@ -382,8 +360,8 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
     } else {
       // Debian's python3 first (python3-matplotlib belongs to it), then python3 on PATH
       const bool debian = fs::exists("/usr/bin/python3");
-      int rc = RunProgram({debian ? "/usr/bin/python3" : "python3", script, dir});
-      if (debian && (rc == 3 || rc == 127)) rc = RunProgram({"python3", script, dir});
+      int rc = sim::RunProgram({debian ? "/usr/bin/python3" : "python3", script, dir});
+      if (debian && (rc == 3 || rc == 127)) rc = sim::RunProgram({"python3", script, dir});
       if (rc == 127) {
         figures_note = "python3 is not installed (apt-get install python3-matplotlib)";
       } else if (rc == 3) {
@@ -415,7 +393,7 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
     media.insert(media.end(), here.begin(), here.end());
   }
   std::string wall;
-  if (fs::exists(dir + "/wall_clock.csv")) wall = ReadTextFile(dir + "/wall_clock.csv");
+  if (fs::exists(dir + "/wall_clock.csv")) wall = sim::ReadTextFile(dir + "/wall_clock.csv");
   const std::string path = dir + "/summary.md";
   sim::WriteFileAtomic(path, ReportMarkdown(rows, options, figures, media, wall));
   return WriteReportHtml(dir, options, figures, figures_note);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tools/stats.hpp"
-#include "tools/sweep.hpp"
+#include "tools/summary.hpp"
 
 namespace asaa::tools {
 

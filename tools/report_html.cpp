@@ -11,8 +11,12 @@
 #include <sstream>
 
 #include "scenarios/episode.hpp"
+#include "sim/io/file.hpp"
+#include "sim/io/json.hpp"
 #include "sim/metrics.hpp"
 #include "tools/claims.hpp"
+#include "tools/csv.hpp"
+#include "tools/sweep.hpp"
 
 namespace asaa::tools {
 
@@ -460,16 +464,16 @@ std::string WriteReportHtml(const std::string& dir, const ReportOptions& options
                             const std::vector<std::string>& figures, const std::string& figures_note) {
   HtmlReportInputs in;
   in.rows = ReadSummary(dir + "/summary.csv");
-  if (fs::exists(dir + "/sweep.json")) in.sweep = sim::ParseFlatJson(ReadTextFile(dir + "/sweep.json"));
-  if (fs::exists(dir + "/experiment.yaml")) in.experiment_yaml = ReadTextFile(dir + "/experiment.yaml");
-  if (fs::exists(dir + "/wall_clock.csv")) in.wall_clock_csv = ReadTextFile(dir + "/wall_clock.csv");
+  if (fs::exists(dir + "/sweep.json")) in.sweep = sim::ParseFlatJson(sim::ReadTextFile(dir + "/sweep.json"));
+  if (fs::exists(dir + "/experiment.yaml")) in.experiment_yaml = sim::ReadTextFile(dir + "/experiment.yaml");
+  if (fs::exists(dir + "/wall_clock.csv")) in.wall_clock_csv = sim::ReadTextFile(dir + "/wall_clock.csv");
   for (const std::string& f : figures) {
     in.figures.emplace_back(fs::path(f).stem().string(), ReadBytes(dir + "/" + f));
   }
   in.figures_note = figures_note;
   for (const SummaryRow& r : in.rows) {
     const fs::path run = fs::path(dir) / "runs" / r.run_id;
-    if (fs::exists(run / "collisions.csv")) in.collisions[r.run_id] = ParseCsv(ReadTextFile((run / "collisions.csv").string()));
+    if (fs::exists(run / "collisions.csv")) in.collisions[r.run_id] = ParseCsv(sim::ReadTextFile((run / "collisions.csv").string()));
     if (!fs::is_directory(run / "clips")) continue;
     for (const auto& e : fs::directory_iterator(run / "clips")) {
       const std::string f = e.path().filename().string();

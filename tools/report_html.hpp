@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "tools/report.hpp"
-#include "tools/sweep.hpp"
+#include "tools/summary.hpp"
 
 namespace asaa::tools {
 

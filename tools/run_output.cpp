@@ -8,6 +8,8 @@
 
 #include <unistd.h>
 
+#include "sim/io/file.hpp"
+
 namespace asaa::tools {
 
 void ProveWritable(const std::string& file, const std::string& option) {

@@ -6,7 +6,10 @@
 #include <iostream>
 #include <stdexcept>
 
-#include "sim/metrics.hpp"
+#include "sim/io/file.hpp"
+#include "sim/io/json.hpp"
+#include "tools/csv.hpp"
+#include "tools/summary.hpp"
 
 namespace asaa::tools {
 
@@ -40,15 +43,6 @@ std::string CommonDirectives(const SlurmJob& job) {
   if (!job.time_limit.empty()) s += "#SBATCH --time=" + job.time_limit + "\n";
   for (const std::string& a : job.sbatch_args) s += "#SBATCH " + a + "\n";
   return s;
-}
-
-std::string JsonQuote(const std::string& v) {
-  std::string s = "\"";
-  for (char c : v) {
-    if (c == '"' || c == '\\') s += '\\';
-    s += c;
-  }
-  return s + "\"";
 }
 
 const char kSubmissionsHeader[] = "time_utc,array_job,array_tasks,merge_job";
@@ -158,15 +152,19 @@ std::string ParseSbatchJobId(const std::string& output) {
 }
 
 std::string SlurmRecordJson(const SlurmRecord& r) {
-  return "{\n  \"experiment\": " + JsonQuote(r.experiment_path) + ",\n  \"experiment_name\": " +
-         JsonQuote(r.experiment_name) + ",\n  \"workdir\": " + JsonQuote(r.workdir) + ",\n  \"tasks\": " +
-         std::to_string(r.tasks) + ",\n  \"cpus_per_task\": " + std::to_string(r.cpus_per_task) + "\n}\n";
+  return sim::JsonObject()
+      .String("experiment", r.experiment_path)
+      .String("experiment_name", r.experiment_name)
+      .String("workdir", r.workdir)
+      .Integer("tasks", r.tasks)
+      .Integer("cpus_per_task", r.cpus_per_task)
+      .Lines();
 }
 
 bool ReadSlurmRecord(const std::string& dir, SlurmRecord* r) {
   const std::string path = dir + "/slurm/slurm.json";
   if (!fs::exists(path)) return false;
-  const auto m = sim::ParseFlatJson(ReadTextFile(path));
+  const auto m = sim::ParseFlatJson(sim::ReadTextFile(path));
   auto get = [&](const char* key) {
     const auto it = m.find(key);
     if (it == m.end()) throw std::runtime_error(path + ": no \"" + std::string(key) + "\"");
@@ -185,7 +183,7 @@ std::vector<SlurmSubmission> ReadSubmissions(const std::string& dir) {
   const std::string path = dir + "/slurm/submissions.csv";
   std::vector<SlurmSubmission> out;
   if (!fs::exists(path)) return out;
-  const auto rows = ParseCsv(ReadTextFile(path));
+  const auto rows = ParseCsv(sim::ReadTextFile(path));
   for (std::size_t i = 1; i < rows.size(); ++i) {
     if (rows[i].size() != 4) throw std::runtime_error(path + ":" + std::to_string(i + 1) + ": expected 4 fields");
     out.push_back(SlurmSubmission{rows[i][0], rows[i][1], rows[i][2], rows[i][3]});
@@ -195,7 +193,7 @@ std::vector<SlurmSubmission> ReadSubmissions(const std::string& dir) {
 
 void AppendSubmission(const std::string& dir, const SlurmSubmission& s) {
   const std::string path = dir + "/slurm/submissions.csv";
-  std::string text = fs::exists(path) ? ReadTextFile(path) : std::string(kSubmissionsHeader) + "\n";
+  std::string text = fs::exists(path) ? sim::ReadTextFile(path) : std::string(kSubmissionsHeader) + "\n";
   text += s.time_utc + "," + s.array_job + "," + CsvField(s.array_tasks) + "," + s.merge_job + "\n";
   sim::WriteFileAtomic(path, text);
 }

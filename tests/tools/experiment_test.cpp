@@ -1,6 +1,5 @@
-// Experiment files: strict loading with file:line:col errors, seeds, grid
-// and variants, run ids, run order and shards; the report and regress logic
-// on synthetic rows.
+// tools/experiment: strict loading of experiment files with file:line:col
+// errors, seeds, grid and variants, run ids, run order and shards.
 
 #include <filesystem>
 #include <fstream>
@@ -13,9 +12,7 @@
 #include "tests/testing/scratch_dir.hpp"
 
 #include "sim/yaml_config.hpp"
-#include "tools/regress.hpp"
-#include "tools/report.hpp"
-#include "tools/sweep.hpp"
+#include "tools/experiment.hpp"
 
 #include <unistd.h>
 
@@ -186,118 +183,6 @@ TEST(Experiment, CommittedFilesLoad) {
   }
   EXPECT_GE(street_asaa, 12);  // the paper's 12 runs per paradigm
   EXPECT_EQ(arena_asaa, 10);   // x 10 goal changes (task.goal_changes=10) = 100
-}
-
-SummaryRow Row(const std::string& id, const std::string& status, double collisions, double moving,
-               double crashes, double speed) {
-  SummaryRow r;
-  r.run_id = id;
-  std::string v;
-  EXPECT_TRUE(ParseRunId(id, &r.scenario, &r.paradigm, &v, &r.seed));
-  r.variant = v;
-  r.values = {{"status", status},
-              {"collisions", std::to_string(collisions)},
-              {"collisions_moving", std::to_string(moving)},
-              {"crashes", std::to_string(crashes)},
-              {"mean_speed_mps", std::to_string(speed)},
-              {"failure_reason", status == "failed" ? "exit status 3" : ""}};
-  return r;
-}
-
-TEST(Report, PairedChangeAgainstYawVelocity) {
-  std::vector<SummaryRow> rows;
-  for (int s = 1; s <= 4; ++s) {
-    rows.push_back(Row("street__asaa__base__s" + std::to_string(s), "ok", 1, 1, 0, 1.5));
-    rows.push_back(Row("street__yaw_velocity__base__s" + std::to_string(s), "ok", 4, 2, 1, 1.0));
-  }
-  rows.push_back(Row("street__asaa__base__s5", "failed", 0, 0, 0, 0));
-  ReportOptions o;
-  const std::string md = ReportMarkdown(rows, o);
-  EXPECT_THAT(md, HasSubstr("## street"));
-  EXPECT_THAT(md, HasSubstr("| asaa | 5 | 1 | 1.00 [1.00, 1.00] (4) | 1.00 [1.00, 1.00] (4) |"));
-  // collisions -75%, moving -50%, crashes -100%, speed +50%, exact since each pair has the same ratio
-  EXPECT_THAT(md, HasSubstr("| asaa | 4 | -75% [-75%, -75%] | -50% [-50%, -50%] | -100% [-100%, -100%] | "
-                            "+50% [+50%, +50%] |"));
-  EXPECT_THAT(md, HasSubstr("`street__asaa__base__s5`: exit status 3"));
-  EXPECT_EQ(md, ReportMarkdown(rows, o));  // deterministic
-}
-
-TEST(Regress, ToleranceAndVerdicts) {
-  std::map<std::string, RegressSums> base, now;
-  base["street/asaa"] = RegressSums{2, 0, 4, 2, 0};
-  now["street/asaa"] = RegressSums{2, 0, 6, 5, 0};
-  RegressTolerance tol;  // abs 2, rel 0.5
-  std::vector<RegressLine> lines = CompareToBaseline(now, base, tol);
-  auto find = [&](const std::string& m) {
-    for (const RegressLine& l : lines) {
-      if (l.metric == m) return l;
-    }
-    return RegressLine{};
-  };
-  EXPECT_FALSE(find("collisions").regression);  // 6 <= 4 + max(2, 2)
-  EXPECT_EQ(find("collisions").allowed, 6.0);
-  EXPECT_TRUE(find("collisions_moving").regression);  // 5 > 2 + 2
-  EXPECT_EQ(find("collisions_moving").verdict, "REGRESSION");
-  now["street/asaa"].failed = 1;
-  lines = CompareToBaseline(now, base, tol);
-  EXPECT_TRUE(find("failed").regression);
-  now.erase("street/asaa");
-  now["street/yaw_velocity"] = RegressSums{2, 0, 0, 0, 0};
-  lines = CompareToBaseline(now, base, tol);
-  ASSERT_EQ(lines.size(), 2u);
-  EXPECT_TRUE(lines[0].regression);
-  EXPECT_TRUE(lines[1].regression);
-}
-
-TEST(Regress, BaselineRoundTrips) {
-  std::map<std::string, RegressSums> sums;
-  sums["street/asaa"] = RegressSums{3, 0, 5, 2, 1};
-  sums["arena/no_sync/yaw_velocity"] = RegressSums{1, 1, 0, 0, 0};
-  const std::string path = TempFile("baseline.json", BaselineJson("x", sums));
-  const auto back = ReadBaseline(path);
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back.at("street/asaa").collisions, 5.0);
-  EXPECT_EQ(back.at("street/asaa").crashes, 1.0);
-  EXPECT_EQ(back.at("arena/no_sync/yaw_velocity").failed, 1);
-  const std::string bad = TempFile("bad_baseline.json", "{\"street/asaa/colisions\": 3}\n");
-  try {
-    ReadBaseline(bad);
-    FAIL();
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), HasSubstr("unknown key \"street/asaa/colisions\""));
-  }
-}
-
-TEST(Csv, QuotesAndParsesBack) {
-  const std::string text = "a," + CsvField("x,y") + "," + CsvField("say \"hi\"\nbye") + "\n1,2,3\n";
-  const auto rows = ParseCsv(text);
-  ASSERT_EQ(rows.size(), 2u);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"a", "x,y", "say \"hi\"\nbye"}));
-  EXPECT_EQ(rows[1], (std::vector<std::string>{"1", "2", "3"}));
-}
-
-// the ETA weighs runs by what they are: arena runs of 600 s are not street runs of 40 s
-TEST(SweepEta, EachRunCountsItsOwnKindOfTime) {
-  auto run = [](const std::string& scenario, double timeout) {
-    PlannedRun r;
-    r.scenario = scenario;
-    r.variant = "base";
-    r.timeout_s = timeout;
-    return r;
-  };
-  const std::vector<PlannedRun> runs = {run("street", 120), run("street", 120), run("arena", 600),
-                                        run("arena", 600)};
-  std::vector<RunProgress> p(4);
-  p[0] = {true, 10.0, 40.0};
-  p[1] = {true, 10.0, 40.0};
-  p[2] = {false, 30.0, 0.0};  // running for 30 s
-  // no arena run finished: its timeout at 20 s of wall per 80 s of sim = 150 s each
-  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), ((150.0 - 30.0) + 150.0) / 2.0);
-  // once one has finished, the others of its kind take as long
-  p[2] = {true, 200.0, 500.0};
-  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 200.0 / 2.0);
-  p[3] = {true, 190.0, 480.0};
-  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 0.0);
 }
 
 }  // namespace

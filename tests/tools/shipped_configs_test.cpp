@@ -15,7 +15,7 @@
 #include "sim/world_config.hpp"
 #include "sim/yaml_config.hpp"
 #include "tools/experiment_config.hpp"
-#include "tools/sweep.hpp"
+#include "tools/experiment.hpp"
 
 namespace asaa {
 namespace {

@@ -22,6 +22,7 @@
 
 #include "tests/testing/scratch_dir.hpp"
 
+#include "sim/io/json.hpp"
 #include "sim/metrics.hpp"
 #include "tools/sweep.hpp"
 
@@ -309,6 +310,30 @@ TEST(Sweep, MalformedExperimentFailsBeforeRunning) {
   EXPECT_EQ(Asaa({"sweep", path, "--out", Root() + "/bad"}, &out), 2);
   EXPECT_THAT(out, HasSubstr("error: " + path + ":4:5: scenarios[0].seedz: unknown key"));
   EXPECT_FALSE(fs::exists(Root() + "/bad/runs"));
+}
+
+// the ETA weighs runs by what they are: arena runs of 600 s are not street runs of 40 s
+TEST(SweepEta, EachRunCountsItsOwnKindOfTime) {
+  auto run = [](const std::string& scenario, double timeout) {
+    PlannedRun r;
+    r.scenario = scenario;
+    r.variant = "base";
+    r.timeout_s = timeout;
+    return r;
+  };
+  const std::vector<PlannedRun> runs = {run("street", 120), run("street", 120), run("arena", 600),
+                                        run("arena", 600)};
+  std::vector<RunProgress> p(4);
+  p[0] = {true, 10.0, 40.0};
+  p[1] = {true, 10.0, 40.0};
+  p[2] = {false, 30.0, 0.0};  // running for 30 s
+  // no arena run finished: its timeout at 20 s of wall per 80 s of sim = 150 s each
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), ((150.0 - 30.0) + 150.0) / 2.0);
+  // once one has finished, the others of its kind take as long
+  p[2] = {true, 200.0, 500.0};
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 200.0 / 2.0);
+  p[3] = {true, 190.0, 480.0};
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 0.0);
 }
 
 }  // namespace

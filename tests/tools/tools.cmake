@@ -1,9 +1,16 @@
-# tests/tools: experiment files, sweeps (kill + resume, failures, shards),
-# bootstrap statistics, report and regress.
+# tests/tools: experiment files, CSV, summaries, the process pool, sweeps
+# (kill + resume, failures, shards), merges, bootstrap statistics, report and regress.
 asaa_test(tools_stats_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/stats_test.cpp
   ${PROJECT_SOURCE_DIR}/tools/stats.cpp)
 target_include_directories(tools_stats_test PRIVATE ${PROJECT_SOURCE_DIR})
+# one test program per unit of asaa_tools
 asaa_test(tools_experiment_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/experiment_test.cpp LIBS asaa_tools)
+asaa_test(tools_csv_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/csv_test.cpp LIBS asaa_tools)
+asaa_test(tools_summary_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/summary_test.cpp LIBS asaa_tools)
+asaa_test(tools_process_pool_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/process_pool_test.cpp LIBS asaa_tools)
+asaa_test(tools_merge_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/merge_test.cpp LIBS asaa_tools)
+asaa_test(tools_report_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/report_test.cpp LIBS asaa_tools)
+asaa_test(tools_regress_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/regress_test.cpp LIBS asaa_tools)
 # the paper's claims and their verdict rule; the report page's encoders
 asaa_test(tools_claims_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/claims_test.cpp LIBS asaa_tools)
 # drives the built `asaa` binary (sweep, merge, report, regress as a user would)
