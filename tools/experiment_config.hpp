@@ -2,7 +2,7 @@
 // The schema of an experiment file (experiments/*.yaml): scenarios x
 // paradigms x seeds x parameter overrides (a grid and/or named variants),
 // video selectors and regression tolerances. Loaded strictly by
-// asaa::config (LoadExperiment in tools/sweep.hpp adds the checks that span
+// asaa::config (LoadExperiment in tools/experiment.hpp adds the checks that span
 // fields: unique names, non-empty lists).
 //
 //   name: paper

@@ -87,16 +87,7 @@ BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& ke
 
 std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows) {
   std::vector<ReportGroup> groups;
-  for (const SummaryRow& r : rows) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const ReportGroup& g) {
-      return g.scenario == r.scenario && g.variant == r.variant && g.paradigm == r.paradigm;
-    });
-    if (it == groups.end()) {
-      groups.push_back(ReportGroup{r.scenario, r.variant, r.paradigm, {}});
-      it = groups.end() - 1;
-    }
-    it->rows.push_back(&r);
-  }
+  for (const RowGroup& g : GroupRows(rows)) groups.push_back(ReportGroup{g.scenario, g.variant, g.paradigm, g.rows});
   return groups;
 }
 

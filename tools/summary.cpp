@@ -39,6 +39,21 @@ bool SummaryRow::Missing() const {
   return it != values.end() && it->second == "missing";
 }
 
+std::vector<RowGroup> GroupRows(const std::vector<SummaryRow>& rows) {
+  std::vector<RowGroup> groups;
+  for (const SummaryRow& r : rows) {
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const RowGroup& g) {
+      return g.scenario == r.scenario && g.variant == r.variant && g.paradigm == r.paradigm;
+    });
+    if (it == groups.end()) {
+      groups.push_back(RowGroup{r.scenario, r.variant, r.paradigm, {}});
+      it = groups.end() - 1;
+    }
+    it->rows.push_back(&r);
+  }
+  return groups;
+}
+
 std::vector<std::string> SummaryColumns() {
   std::vector<std::string> c = {"run_id", "variant"};
   for (const std::string& m : sim::MetricColumns()) {
@@ -172,30 +187,27 @@ struct TableGroup {
 
 std::vector<TableGroup> TableGroups(const std::vector<SummaryRow>& rows) {
   std::vector<TableGroup> groups;
-  for (const SummaryRow& r : rows) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const TableGroup& g) {
-      return g.scenario == r.scenario && g.variant == r.variant && g.paradigm == r.paradigm;
-    });
-    if (it == groups.end()) {
-      groups.push_back(TableGroup{r.scenario, r.variant, r.paradigm});
-      it = groups.end() - 1;
+  for (const RowGroup& rg : GroupRows(rows)) {
+    TableGroup g{rg.scenario, rg.variant, rg.paradigm};
+    for (const SummaryRow* r : rg.rows) {
+      ++g.runs;
+      if (r->Failed()) {
+        ++g.failed;
+        continue;
+      }
+      ++g.ok;
+      g.collisions += r->Number("collisions");
+      g.moving += r->Number("collisions_moving");
+      g.crashes += r->Number("crashes");
+      g.speed += r->Number("mean_speed_mps");
+      g.goals += r->Number("goals_reached");
+      for (size_t c = 0; c < sim::CollisionCauses().size(); ++c)
+        g.causes[c] += r->Number("collisions_" + sim::CollisionCauses()[c]);
+      g.hover += r->Number("hover_fraction");
+      g.precision += r->Number("map_precision");
+      g.recall += r->Number("map_recall");
     }
-    ++it->runs;
-    if (r.Failed()) {
-      ++it->failed;
-      continue;
-    }
-    ++it->ok;
-    it->collisions += r.Number("collisions");
-    it->moving += r.Number("collisions_moving");
-    it->crashes += r.Number("crashes");
-    it->speed += r.Number("mean_speed_mps");
-    it->goals += r.Number("goals_reached");
-    for (size_t c = 0; c < sim::CollisionCauses().size(); ++c)
-      it->causes[c] += r.Number("collisions_" + sim::CollisionCauses()[c]);
-    it->hover += r.Number("hover_fraction");
-    it->precision += r.Number("map_precision");
-    it->recall += r.Number("map_recall");
+    groups.push_back(g);
   }
   return groups;
 }

@@ -27,6 +27,14 @@ struct SummaryRow {
   [[nodiscard]] bool Missing() const;  // status "missing": planned, no result
 };
 
+/// The rows of one scenario x variant x paradigm.
+struct RowGroup {
+  std::string scenario, variant, paradigm;
+  std::vector<const SummaryRow*> rows;  // into the rows given, in their order
+};
+/// The groups of these rows, in first-appearance order.
+std::vector<RowGroup> GroupRows(const std::vector<SummaryRow>& rows);
+
 /// The columns of summary.csv: run_id, variant, MetricColumns() less wall-clock.
 std::vector<std::string> SummaryColumns();
 /// Reads DIR/summary.csv; throws std::runtime_error.

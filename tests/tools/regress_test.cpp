@@ -18,13 +18,6 @@ namespace {
 
 using ::testing::HasSubstr;
 
-std::string TempFile(const std::string& name, const std::string& text) {
-  static const test::ScratchDir dir("regress_test");  // removed at exit
-  const std::string path = dir / name;
-  std::ofstream(path) << text;
-  return path;
-}
-
 TEST(Regress, ToleranceAndVerdicts) {
   std::map<std::string, RegressSums> base, now;
   base["street/asaa"] = RegressSums{2, 0, 4, 2, 0};
@@ -56,13 +49,16 @@ TEST(Regress, BaselineRoundTrips) {
   std::map<std::string, RegressSums> sums;
   sums["street/asaa"] = RegressSums{3, 0, 5, 2, 1};
   sums["arena/no_sync/yaw_velocity"] = RegressSums{1, 1, 0, 0, 0};
-  const std::string path = TempFile("baseline.json", BaselineJson("x", sums));
+  const test::ScratchDir dir("regress_test");
+  const std::string path = dir / "baseline.json";
+  std::ofstream(path) << BaselineJson("x", sums);
   const auto back = ReadBaseline(path);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back.at("street/asaa").collisions, 5.0);
   EXPECT_EQ(back.at("street/asaa").crashes, 1.0);
   EXPECT_EQ(back.at("arena/no_sync/yaw_velocity").failed, 1);
-  const std::string bad = TempFile("bad_baseline.json", "{\"street/asaa/colisions\": 3}\n");
+  const std::string bad = dir / "bad_baseline.json";
+  std::ofstream(bad) << "{\"street/asaa/colisions\": 3}\n";
   try {
     ReadBaseline(bad);
     FAIL();

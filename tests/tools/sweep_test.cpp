@@ -4,6 +4,7 @@
 // the rest complete; regress passes on its own baseline and fails on one
 // edited to be better than the code; report writes summary.md.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,7 +24,9 @@
 #include "tests/testing/scratch_dir.hpp"
 
 #include "sim/io/json.hpp"
+#include "sim/io/process.hpp"
 #include "sim/metrics.hpp"
+#include "tools/summary.hpp"
 #include "tools/sweep.hpp"
 
 namespace asaa::tools {
@@ -53,32 +56,24 @@ void Write(const std::string& path, const std::string& text) {
 pid_t Start(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> argv = {ASAA_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> a;
-    for (std::string& s : argv) a.push_back(s.data());
-    a.push_back(nullptr);
-    execv(a[0], a.data());
-    _exit(127);
-  }
-  return pid;
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  sim::ChildOptions o;
+  o.stdin_fd = sim::kChildInherit;
+  o.stdout_fd = fd >= 0 ? fd : sim::kChildInherit;
+  o.stderr_fd = o.stdout_fd;
+  o.own_process_group = true;
+  const sim::Child child = sim::StartChild(argv, o);
+  if (fd >= 0) close(fd);
+  return child.pid;
 }
 
 /// Runs `asaa args...`; its exit code (128 + signal when killed) and output.
 int Asaa(const std::vector<std::string>& args, std::string* output = nullptr) {
   const std::string log = Root() + "/log." + std::to_string(getpid()) + ".txt";
   fs::create_directories(Root());
-  const pid_t pid = Start(args, log);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = sim::WaitChild(Start(args, log));
   if (output) *output = Slurp(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return sim::ExitCode(status, 127);
 }
 
 // 2 paradigms x 2 seeds of a half-second street episode
