@@ -1,6 +1,7 @@
 # sim/: the world. Truth lives here; core/ never links against it.
 # One library per folder; the closed loop (loop.*) sits at the top.
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/io/io.cmake)            # asaa_sim_io: child processes, atomic files, JSON; std only
 include(${CMAKE_CURRENT_SOURCE_DIR}/config/config.cmake)    # asaa_config: the YAML archive, world schema
 include(${CMAKE_CURRENT_SOURCE_DIR}/physics/physics.cmake)  # asaa_sim_physics: ODE quadrotor, Bullet, pedestrians
 include(${CMAKE_CURRENT_SOURCE_DIR}/render/render.cmake)    # asaa_sim_render: OSMesa renderer
@@ -11,4 +12,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/video/video.cmake)      # asaa_sim_video: ep
 
 add_library(asaa_sim INTERFACE)
 target_link_libraries(asaa_sim INTERFACE asaa_sim_video asaa_sim_meters asaa_sim_loop asaa_sim_sensors
-                      asaa_sim_render asaa_sim_physics asaa_config)
+                      asaa_sim_render asaa_sim_physics asaa_config asaa_sim_io)

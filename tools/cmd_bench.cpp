@@ -19,6 +19,8 @@
 #include "core/gaze/sud.hpp"
 #include "core/perception/tracker.hpp"
 #include "scenarios/episode.hpp"
+#include "sim/io/file.hpp"
+#include "sim/io/json.hpp"
 #include "sim/meters/metrics.hpp"
 #include "sim/physics/pedestrians.hpp"
 #include "sim/render/renderer.hpp"

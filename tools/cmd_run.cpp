@@ -14,6 +14,7 @@
 
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
+#include "sim/io/file.hpp"
 #include "sim/meters/metrics.hpp"
 #include "sim/video/video.hpp"
 #include "tools/commands.hpp"

@@ -4,6 +4,7 @@
 // the rest complete; regress passes on its own baseline and fails on one
 // edited to be better than the code; report writes summary.md.
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -22,7 +23,10 @@
 
 #include "tests/testing/scratch_dir.hpp"
 
+#include "sim/io/json.hpp"
+#include "sim/io/process.hpp"
 #include "sim/meters/metrics.hpp"
+#include "tools/summary.hpp"
 #include "tools/sweep.hpp"
 
 namespace asaa::tools {
@@ -52,32 +56,24 @@ void Write(const std::string& path, const std::string& text) {
 pid_t Start(const std::vector<std::string>& args, const std::string& log) {
   std::vector<std::string> argv = {ASAA_BINARY};
   argv.insert(argv.end(), args.begin(), args.end());
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);
-    FILE* f = std::fopen(log.c_str(), "w");
-    if (f) {
-      dup2(fileno(f), 1);
-      dup2(fileno(f), 2);
-    }
-    std::vector<char*> a;
-    for (std::string& s : argv) a.push_back(s.data());
-    a.push_back(nullptr);
-    execv(a[0], a.data());
-    _exit(127);
-  }
-  return pid;
+  const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  sim::ChildOptions o;
+  o.stdin_fd = sim::kChildInherit;
+  o.stdout_fd = fd >= 0 ? fd : sim::kChildInherit;
+  o.stderr_fd = o.stdout_fd;
+  o.own_process_group = true;
+  const sim::Child child = sim::StartChild(argv, o);
+  if (fd >= 0) close(fd);
+  return child.pid;
 }
 
 /// Runs `asaa args...`; its exit code (128 + signal when killed) and output.
 int Asaa(const std::vector<std::string>& args, std::string* output = nullptr) {
   const std::string log = Root() + "/log." + std::to_string(getpid()) + ".txt";
   fs::create_directories(Root());
-  const pid_t pid = Start(args, log);
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const int status = sim::WaitChild(Start(args, log));
   if (output) *output = Slurp(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return sim::ExitCode(status, 127);
 }
 
 // 2 paradigms x 2 seeds of a half-second street episode
@@ -309,6 +305,30 @@ TEST(Sweep, MalformedExperimentFailsBeforeRunning) {
   EXPECT_EQ(Asaa({"sweep", path, "--out", Root() + "/bad"}, &out), 2);
   EXPECT_THAT(out, HasSubstr("error: " + path + ":4:5: scenarios[0].seedz: unknown key"));
   EXPECT_FALSE(fs::exists(Root() + "/bad/runs"));
+}
+
+// the ETA weighs runs by what they are: arena runs of 600 s are not street runs of 40 s
+TEST(SweepEta, EachRunCountsItsOwnKindOfTime) {
+  auto run = [](const std::string& scenario, double timeout) {
+    PlannedRun r;
+    r.scenario = scenario;
+    r.variant = "base";
+    r.timeout_s = timeout;
+    return r;
+  };
+  const std::vector<PlannedRun> runs = {run("street", 120), run("street", 120), run("arena", 600),
+                                        run("arena", 600)};
+  std::vector<RunProgress> p(4);
+  p[0] = {true, 10.0, 40.0};
+  p[1] = {true, 10.0, 40.0};
+  p[2] = {false, 30.0, 0.0};  // running for 30 s
+  // no arena run finished: its timeout at 20 s of wall per 80 s of sim = 150 s each
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), ((150.0 - 30.0) + 150.0) / 2.0);
+  // once one has finished, the others of its kind take as long
+  p[2] = {true, 200.0, 500.0};
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 200.0 / 2.0);
+  p[3] = {true, 190.0, 480.0};
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 0.0);
 }
 
 }  // namespace
