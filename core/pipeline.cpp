@@ -45,22 +45,16 @@ bool UsesMultiObjective(Paradigm p) { return p == Paradigm::kAsaa || p == Paradi
 
 namespace {
 
-// the modules' parameters that come from the one gaze rate limit and the calibration
-TimeSyncParams SyncParamsOf(const PipelineParams& p) {
-  TimeSyncParams s = p.time_sync;
-  s.image_delay_s = p.calibration.image_delay_s;
-  return s;
-}
-ServoParams ServoParamsOf(const PipelineParams& p) {
-  ServoParams s = p.servo;
-  s.rate_max_rad_s = p.gaze_rate_max_rad_s;
-  s.encoder_resolution_deg = p.calibration.encoder_step_deg;
-  return s;
-}
-FlightControllerParams ControlParamsOf(const PipelineParams& p) {
-  FlightControllerParams c = p.control;
-  c.gravity_mps2 = p.calibration.gravity_mps2;
-  return c;
+// the modules' parameters that come from the one gaze rate limit and the
+// calibration (each is a key of its own nowhere else)
+PipelineParams WithCalibration(PipelineParams p) {
+  p.time_sync.image_delay_s = p.calibration.image_delay_s;
+  p.servo.rate_max_rad_s = p.gaze_rate_max_rad_s;
+  p.servo.encoder_resolution_deg = p.calibration.encoder_step_deg;
+  p.control.gravity_mps2 = p.calibration.gravity_mps2;
+  p.sud.depth_range_m = p.calibration.depth_range_m;
+  p.lifting.max_depth_m = p.calibration.depth_range_m;
+  return p;
 }
 
 GazeParams GazeParamsFor(const PipelineParams& p, Paradigm paradigm) {
@@ -73,18 +67,18 @@ GazeParams GazeParamsFor(const PipelineParams& p, Paradigm paradigm) {
 }  // namespace
 
 Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
-    : params_(params),
+    : params_(WithCalibration(params)),
       vehicle_(vehicle),
       paradigm_(ParseParadigm(params.paradigm)),
-      sync_(SyncParamsOf(params)),
-      sud_(params.sud),
+      sync_(params_.time_sync),
+      sud_(params_.sud),
       gaze_(MakeGazePlanner(UsesMultiObjective(paradigm_) ? "multi_objective" : "velocity",
                             GazeParamsFor(params, paradigm_))),
       tracker_(params.tracker),
       map_(params.map),
       planner_(params.planner),
-      controller_(ControlParamsOf(params), vehicle),
-      servo_(ServoParamsOf(params)),
+      controller_(params_.control, vehicle),
+      servo_(params_.servo),
       yaw_limiter_(params.gaze_rate_max_rad_s) {}
 
 RobotSnapshot Pipeline::Snapshot(double t_s) const {

@@ -57,6 +57,7 @@ struct RobotCalibration {
   double image_delay_s = 0.03;       // T_delay, capture to driver stamp (s, Sec. IV-B)
   double encoder_step_deg = 0.088;   // head encoder step (deg)
   double gravity_mps2 = kGravity_mps2;  // (m/s^2)
+  double depth_range_m = 10.0;       // L_h, the camera's valid depth (m, Sec. III-A)
 };
 
 /// Everything the robot stack is configured with, shared by all paradigms

@@ -93,12 +93,14 @@ struct CalibrationConfig {
   std::optional<double> image_delay_s;     // T_delay (s); null: rates.image_delay_s
   std::optional<double> encoder_step_deg;  // head encoder step (deg); null: encoder.resolution_deg
   std::optional<double> gravity_mps2;      // (m/s^2); null: physics.gravity_mps2
+  std::optional<double> depth_range_m;     // L_h, valid depth (m); null: stereo.max_depth_m
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("image_delay_s", &image_delay_s, Check().In(0.0, 1.0));
     a->Visit("encoder_step_deg", &encoder_step_deg, Check().In(0.0, 10.0));
     a->Visit("gravity_mps2", &gravity_mps2, Check().In(0.0, 100.0));
+    a->Visit("depth_range_m", &depth_range_m, Check().In(0.1, 1000.0));
   }
 };
 
@@ -135,6 +137,7 @@ struct ScenarioConfig {
     robot.calibration.image_delay_s = calibration.image_delay_s.value_or(rates.image_delay_s);
     robot.calibration.encoder_step_deg = calibration.encoder_step_deg.value_or(sensors.encoder.resolution_deg);
     robot.calibration.gravity_mps2 = calibration.gravity_mps2.value_or(physics.gravity_mps2);
+    robot.calibration.depth_range_m = calibration.depth_range_m.value_or(sensors.stereo.max_depth_m);
     physics.dt_s = 1.0 / rates.physics_hz;
     sensors.camera.rate_hz = rates.camera_hz;
     sensors.camera.capture_delay_s = rates.image_delay_s;

@@ -20,7 +20,8 @@ struct SudParams {
   double l_miss = -0.05;              // increment of a direction out of view, eq:hit (-)
   double l_min = 0.0;                 // lower bound, eq:update (-)
   double l_max = 1.0;                 // upper bound, eq:update (-)
-  double depth_range_m = 10.0;        // L_h, valid depth distance of the camera (m)
+  double depth_range_m = 10.0;        // L_h, valid depth distance of the camera (m); the
+                                      // pipeline sets it from its calibration, not a key of its own
   // which directions get l_hit (eq:hit): "nearest" only the direction nearest
   // the camera axis; "half_fov" every d_i with |d_i - xi_0| <= theta_h / 2, as
   // printed. With theta_h >= 2 delta (80 deg against 22.5 deg) "half_fov"
@@ -40,7 +41,6 @@ struct SudParams {
     a->Visit("l_miss", &l_miss, Check().AtMost(0.0));
     a->Visit("l_min", &l_min, Check());
     a->Visit("l_max", &l_max, Check());
-    a->Visit("depth_range_m", &depth_range_m, Check().Positive());
     a->Visit("hit_rule", &hit_rule, Check().OneOf({"half_fov", "nearest"}));
   }
 };

@@ -15,7 +15,8 @@ namespace asaa::core {
 struct LiftingParams {
   int window_half_px = 3;           // depth window around the box centre: (2h+1)^2 pixels (px)
   double min_depth_m = 0.2;         // depths below are invalid (m)
-  double max_depth_m = 10.0;        // depths above are invalid (m)
+  double max_depth_m = 10.0;        // depths above are invalid: L_h (m), set by the pipeline
+                                    // from its calibration, not a key of its own
   double min_valid_fraction = 0.3;  // of the window's pixels with valid depth, else no result (-)
   // people stand on the floor (z = 0): the cylinder spans [0, top of the box], at
   // least min_person_height_m tall (boxes cut by the image border or occluders
@@ -28,7 +29,6 @@ struct LiftingParams {
   void Serialize(Archive* a) {
     a->Visit("window_half_px", &window_half_px, Check().In(0, 50));
     a->Visit("min_depth_m", &min_depth_m, Check().NonNegative());
-    a->Visit("max_depth_m", &max_depth_m, Check().Positive());
     a->Visit("min_valid_fraction", &min_valid_fraction, Check().In(0.0, 1.0));
     a->Visit("person_on_floor", &person_on_floor);
     a->Visit("min_person_height_m", &min_person_height_m, Check().In(0.1, 5.0));

@@ -25,14 +25,17 @@ TEST(ScenarioConfig, TheCalibrationEqualsTheTruthAndFollowsItUnderSet) {
   EXPECT_EQ(c0.image_delay_s, plain.config.rates.image_delay_s);
   EXPECT_EQ(c0.encoder_step_deg, plain.config.sensors.encoder.resolution_deg);
   EXPECT_EQ(c0.gravity_mps2, plain.config.physics.gravity_mps2);
+  EXPECT_EQ(c0.depth_range_m, plain.config.sensors.stereo.max_depth_m);
 
   const LoadedScenario moved = LoadScenario(
-      "scenarios/street.yaml", {"rates.image_delay_s=0.05", "encoder.resolution_deg=0.5", "physics.gravity_mps2=3.7"});
+      "scenarios/street.yaml", {"rates.image_delay_s=0.05", "encoder.resolution_deg=0.5", "physics.gravity_mps2=3.7",
+                                "stereo.max_depth_m=6"});
   const core::RobotCalibration& c1 = moved.config.robot.calibration;
   EXPECT_EQ(c1.image_delay_s, 0.05);
   EXPECT_EQ(moved.config.sensors.camera.capture_delay_s, 0.05);
   EXPECT_EQ(c1.encoder_step_deg, 0.5);
   EXPECT_EQ(c1.gravity_mps2, 3.7);
+  EXPECT_EQ(c1.depth_range_m, 6.0);
 }
 
 TEST(ScenarioConfig, ASetCalibrationIsAnErrorAgainstTheTruth) {
@@ -44,7 +47,7 @@ TEST(ScenarioConfig, ASetCalibrationIsAnErrorAgainstTheTruth) {
   EXPECT_EQ(sc.config.robot.calibration.gravity_mps2, 9.7);
   EXPECT_EQ(sc.config.physics.gravity_mps2, 9.81);
   // what was set is dumped, the rest stays null and loads back the same
-  EXPECT_THAT(sc.resolved_yaml, HasSubstr("calibration:\n  image_delay_s: 0.02\n  encoder_step_deg: ~\n  gravity_mps2: 9.7\n"));
+  EXPECT_THAT(sc.resolved_yaml, HasSubstr("calibration:\n  image_delay_s: 0.02\n  encoder_step_deg: ~\n  gravity_mps2: 9.7\n  depth_range_m: ~\n"));
   const ScenarioConfig back = config::LoadYamlString<ScenarioConfig>(config::DumpYaml(sc.config), "dump");
   EXPECT_EQ(config::DumpYaml(back), config::DumpYaml(sc.config));
 }
@@ -124,11 +127,11 @@ std::set<std::string> KeyPaths(const std::string& dump) {
 TEST(ScenarioConfig, ADumpNamesEachParameterOnce) {
   const std::set<std::string> keys = KeyPaths(LoadScenario("scenarios/street.yaml").resolved_yaml);
   for (const char* gone : {"servo.rate_max_rad_s", "servo.encoder_resolution_deg", "time_sync.image_delay_s",
-                           "control.gravity_mps2"}) {
+                           "control.gravity_mps2", "sud.depth_range_m", "lifting.max_depth_m"}) {
     EXPECT_EQ(keys.count(gone), 0u) << gone;
   }
   for (const char* kept : {"gaze_rate_max_rad_s", "calibration.image_delay_s", "calibration.encoder_step_deg",
-                           "calibration.gravity_mps2", "rates.image_delay_s", "encoder.resolution_deg",
+                           "calibration.gravity_mps2", "calibration.depth_range_m", "rates.image_delay_s", "encoder.resolution_deg",
                            "physics.gravity_mps2", "servo.kp", "time_sync.interpolate"}) {
     EXPECT_EQ(keys.count(kept), 1u) << kept;
   }
