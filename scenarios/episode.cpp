@@ -238,6 +238,8 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   Eigen::Vector3d p_prev = task.start_W;
   bool reached = false;
 
+  sim::LoopTimer& timer = loop.timer();
+  if (options.loop_cpu != nullptr) timer.Start();
   while (loop.Time() < end_s - 0.5 * dt) {
     loop.Step();
     const double t = loop.Time();
@@ -276,17 +278,21 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
       p_prev = s.p_W;
     }
 
-    // clearances
-    if (loop.StepIndex() % clearance_every == 0) {
+    // clearances (Bullet distance queries, timed as collisions)
+    const bool clearance_due = loop.StepIndex() % clearance_every == 0;
+    const bool safe_due = loop.StepIndex() % safe_every == 0;
+    if (clearance_due || safe_due) timer.Mark(sim::LoopModule::kOther);
+    if (clearance_due) {
       m.min_clearance_static_m = std::min(m.min_clearance_static_m, loop.world().ClearanceStatic());
       m.min_clearance_pedestrian_m =
           std::min(m.min_clearance_pedestrian_m, loop.world().ClearancePedestrian());
     }
-    if (loop.StepIndex() % safe_every == 0 && !loop.world().InContact() &&
+    if (safe_due && !loop.world().InContact() &&
         loop.world().ClearanceStatic() > 0.3 && loop.world().ClearancePedestrian() > 0.3) {
       safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
       while (safe.size() > 64) safe.pop_front();
     }
+    if (clearance_due || safe_due) timer.Mark(sim::LoopModule::kCollisions);
 
     // time each nearby pedestrian spends inside the camera's horizontal FOV
     if (loop.StepIndex() % fov_every == 0) {
@@ -329,6 +335,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   }
 
   // totals
+  if (options.loop_cpu != nullptr) *options.loop_cpu = timer.Stop();
   meter.Finish(&m);
   m.sim_time_s = loop.Time();
   m.goal_changes = ts.goal_changes;

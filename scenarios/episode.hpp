@@ -49,6 +49,9 @@ struct EpisodeOptions {
   double duration_s = 0.0;      // > 0: stop after this much sim time (smoke tests)
   /// Called after every physics step (videos); may be empty.
   std::function<void(const sim::ClosedLoop&, const TaskState&)> observer;
+  /// When set, the loop's CPU split per module (sim/loop_timer.hpp) over the
+  /// steps is measured and written here (`asaa bench`); timing changes no result.
+  sim::LoopCpu* loop_cpu = nullptr;
 };
 
 /// Runs one episode and returns its metrics (status "failed" with a reason

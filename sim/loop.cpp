@@ -22,6 +22,8 @@ ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup) {
   control_every_ = StepsPerPeriod(robot.rates.control_hz, dt);
   servo_every_ = StepsPerPeriod(robot.rates.servo_hz, dt);
   world_->SetHeadLocked(!core::UsesServo(robot_->paradigm()));
+  world_->SetTimer(&timer_);
+  sensors_->SetTimer(&timer_);
   rotors_.omega_rad_s.fill(setup_.vehicle.HoverOmega(setup_.physics.gravity_mps2));
 }
 
@@ -42,11 +44,30 @@ void ClosedLoop::Step() {
   for (const auto& m : outbox_.poses) robot_->OnPose(m);
   for (const auto& m : outbox_.autopilot) robot_->OnAutopilotState(m);
   for (const auto& m : outbox_.head_angles) robot_->OnHeadAngle(m);
-  for (const auto& m : outbox_.depth_images) robot_->OnDepth(m);
-  for (const auto& m : outbox_.detections) robot_->OnDetections(m);
+  for (const auto& m : outbox_.depth_images) {
+    // the map and the gaze by the robot's own timers, the rest of the call as other
+    timer_.MarkCpu(LoopModule::kOther);
+    const core::ModuleTimings before = robot_->timings();
+    robot_->OnDepth(m);
+    timer_.Mark(LoopModule::kOther);
+    const core::ModuleTimings& after = robot_->timings();
+    timer_.Move(LoopModule::kOther, LoopModule::kMap, after.map_us - before.map_us);
+    timer_.Move(LoopModule::kOther, LoopModule::kGaze,
+                after.sud_us - before.sud_us + after.gaze_us - before.gaze_us);
+    timer_.MarkCpu(LoopModule::kOther);
+  }
+  for (const auto& m : outbox_.detections) {
+    timer_.MarkCpu(LoopModule::kOther);
+    robot_->OnDetections(m);
+    timer_.MarkCpu(LoopModule::kTracker);
+  }
 
   // robot periodic work
-  if (step_ % planner_every_ == 0) robot_->StepPlanner(t);
+  if (step_ % planner_every_ == 0) {
+    timer_.MarkCpu(LoopModule::kOther);
+    robot_->StepPlanner(t);
+    timer_.MarkCpu(LoopModule::kPlanner);
+  }
   if (step_ % control_every_ == 0) rotors_ = robot_->StepControl(t, control_every_ * dt);
   if (step_ % servo_every_ == 0) head_ = robot_->StepServo(t, servo_every_ * dt);
 

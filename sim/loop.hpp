@@ -13,6 +13,7 @@
 #include "core/vehicle.hpp"
 #include "sim/physics_params.hpp"
 #include "sim/sensor_params.hpp"
+#include "sim/loop_timer.hpp"
 #include "sim/sensors.hpp"
 #include "sim/world.hpp"
 #include "sim/world_config.hpp"
@@ -52,6 +53,8 @@ class ClosedLoop {
   core::Pipeline& robot() { return *robot_; }
   const core::Pipeline& robot() const { return *robot_; }
   const LoopSetup& setup() const { return setup_; }
+  /// The CPU split per module of the steps (off until timer().Start()).
+  LoopTimer& timer() { return timer_; }
 
   /// Puts the robot back at a safe hovering state (after a crash).
   void ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad);
@@ -67,6 +70,7 @@ class ClosedLoop {
   core::HeadCommand head_;
   SensorOutbox outbox_;
   std::vector<CollisionEvent> events_;
+  LoopTimer timer_;  // instrumentation only: reads clocks, changes nothing
 };
 
 }  // namespace asaa::sim

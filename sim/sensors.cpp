@@ -93,6 +93,10 @@ core::PoseStamped Sensors::NoisyPose(double t, const QuadState& quad, std::mt199
 }
 
 void Sensors::Capture(double t, const QuadState& quad, const std::vector<PedestrianState>& peds) {
+  auto mark = [this](LoopModule m, bool cpu) {
+    if (timer_ != nullptr) cpu ? timer_->MarkCpu(m) : timer_->Mark(m);
+  };
+  mark(LoopModule::kOther, true);  // the work before the capture
   const Eigen::Isometry3d T_WC = CameraPoseFromQuad(quad, vehicle_);
   renderer_->SetPedestrians(peds);
   // the instance ids are rendered only for the captures the detector sees
@@ -102,6 +106,7 @@ void Sensors::Capture(double t, const QuadState& quad, const std::vector<Pedestr
   } else {
     renderer_->RenderDepth(T_WC, K_, &frame_);
   }
+  mark(LoopModule::kRender, true);
   last_capture_s_ = t;
   core::DepthImage img;
   img.stamp_s = t + p_.camera.capture_delay_s;
@@ -121,8 +126,10 @@ void Sensors::Capture(double t, const QuadState& quad, const std::vector<Pedestr
   } else {
     renderer_->RenderColor(T_WC, K_, &left_);
     renderer_->RenderColor(RightCameraPose(T_WC, p_.stereo.baseline_m), K_, &right_);
+    mark(LoopModule::kRender, false);
     matcher_->Compute(left_, right_, &img.depth_m);
   }
+  mark(LoopModule::kNoise, true);
   pending_depth_.push_back(std::move(img));
   if (detect) {
     core::Detections d;

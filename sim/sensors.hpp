@@ -15,6 +15,7 @@
 #include "core/vehicle.hpp"
 #include "sim/depth_model.hpp"
 #include "sim/detector_model.hpp"
+#include "sim/loop_timer.hpp"
 #include "sim/renderer.hpp"
 #include "sim/sensor_params.hpp"
 #include "sim/stereo_matcher.hpp"
@@ -64,6 +65,8 @@ class Sensors {
   double LastCaptureTime() const { return last_capture_s_; }
   const SensorParams& Params() const { return p_; }
   Renderer& GetRenderer() { return *renderer_; }
+  /// Captures mark their rendering and depth noise on `timer` (may be null).
+  void SetTimer(LoopTimer* timer) { timer_ = timer; }
 
  private:
   // fires at t0 + k period; skips ahead rather than bursting when behind
@@ -92,6 +95,7 @@ class Sensors {
   std::deque<core::DepthImage> pending_depth_;
   std::vector<std::vector<float>> spare_depth_;  // buffers back from Recycle
   std::deque<core::Detections> pending_det_;
+  LoopTimer* timer_ = nullptr;  // instrumentation only
 };
 
 }  // namespace asaa::sim

@@ -15,6 +15,7 @@
 #include "core/messages.hpp"
 #include "core/vehicle.hpp"
 #include "sim/collision_world.hpp"
+#include "sim/loop_timer.hpp"
 #include "sim/pedestrians.hpp"
 #include "sim/physics_params.hpp"
 #include "sim/quadrotor.hpp"
@@ -76,6 +77,8 @@ class World {
   void ResetQuad(const Eigen::Vector3d& p_WB, double yaw_rad, const Eigen::Vector3d& v_WB);
   /// Yaw paradigms: hinge locked at 0.
   void SetHeadLocked(bool locked);
+  /// Step() marks its pedestrians, collisions and physics on `timer` (may be null).
+  void SetTimer(LoopTimer* timer) { timer_ = timer; }
 
   [[nodiscard]] const WorldConfig& Config() const { return config_; }
   [[nodiscard]] const core::VehicleParams& Vehicle() const { return vehicle_; }
@@ -112,6 +115,7 @@ class World {
   std::vector<CollisionEvent> released_;
   mutable std::int64_t clearance_step_static_ = -1, clearance_step_ped_ = -1;
   mutable double clearance_static_ = 0.0, clearance_ped_ = 0.0;
+  LoopTimer* timer_ = nullptr;  // instrumentation only
 };
 
 }  // namespace asaa::sim

@@ -1,13 +1,21 @@
 // `asaa bench [--json FILE]`: the paper's Table Tabel:TimeConsumption (Intel
-// Atom x7) beside our timings for the same work, plus render-only frames/s
-// and the closed-loop real-time factor on the street with `asaa`.
+// Atom x7) beside our timings for the same work, plus render-only frames/s,
+// the closed-loop real-time factor on the street with `asaa` and that loop's
+// CPU split per module (sim/loop_timer.hpp).
+// `asaa bench --scaling [--json FILE] [--plot PNG]`: how the loop's CPU per
+// simulated second, per module, grows with the pedestrians, the image size
+// and the map size, one short episode per point.
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <random>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -21,6 +29,7 @@
 #include "scenarios/episode.hpp"
 #include "sim/metrics.hpp"
 #include "sim/pedestrians.hpp"
+#include "sim/loop_timer.hpp"
 #include "sim/renderer.hpp"
 #include "tools/commands.hpp"
 
@@ -53,7 +62,45 @@ struct BenchResult {
   double sud_us = 0, gaze_us = 0, tracker_ms = 0, map_ms = 0, planner_ms = 0;
   double render_fps = 0, real_time_factor = 0, render_bound_ratio = 0;
   double camera_hz = 30;
+  sim::LoopCpu loop_cpu;  // the CPU split of the closed-loop run of median speed
+  double loop_sim_s = 0;  // its sim time (s)
 };
+
+// "module  CPU ms per sim s  share" rows of one closed-loop split
+std::string SplitTable(const sim::LoopCpu& c, double sim_s) {
+  std::string out;
+  char line[160];
+  for (int i = 0; i < sim::kLoopModules; ++i) {
+    const double s = c.module_cpu_s[static_cast<size_t>(i)];
+    std::snprintf(line, sizeof(line), "  %-12s %9.2f ms  %5.1f%%\n",
+                  sim::LoopModuleName(static_cast<sim::LoopModule>(i)), 1e3 * s / sim_s,
+                  c.cpu_s > 0 ? 100.0 * s / c.cpu_s : 0.0);
+    out += line;
+  }
+  std::snprintf(line, sizeof(line), "  %-12s %9.2f ms  100.0%%  (wall %.2f ms)\n", "total",
+                1e3 * c.cpu_s / sim_s, 1e3 * c.wall_s / sim_s);
+  return out + line;
+}
+
+// {"map": ms, ..., "total": ms}: CPU ms per simulated second
+std::string SplitJson(const sim::LoopCpu& c, double sim_s) {
+  std::string out = "{";
+  for (int i = 0; i < sim::kLoopModules; ++i) {
+    out += std::string(i ? ", " : "") + "\"" + sim::LoopModuleName(static_cast<sim::LoopModule>(i)) +
+           "\": " + sim::FormatDouble(1e3 * c.module_cpu_s[static_cast<size_t>(i)] / sim_s);
+  }
+  return out + ", \"total\": " + sim::FormatDouble(1e3 * c.cpu_s / sim_s) + "}";
+}
+
+// the 1-minute load average (shared machines: say how loaded it was)
+double LoadAverage() {
+  double l = -1.0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = -1.0;
+    std::fclose(f);
+  }
+  return l;
+}
 
 BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
   BenchResult b;
@@ -210,13 +257,190 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
     eo.paradigm = "asaa";
     eo.seed = 1;
     eo.duration_s = loop_seconds;
-    std::vector<double> rtf;
-    for (int r = 0; r < 3; ++r) rtf.push_back(scenarios::RunEpisode(sc, eo).real_time_factor);
-    std::sort(rtf.begin(), rtf.end());
-    b.real_time_factor = rtf[1];
+    struct Run {
+      double rtf, sim_s;
+      sim::LoopCpu cpu;
+    };
+    std::vector<Run> runs;
+    for (int r = 0; r < 3; ++r) {
+      Run run{};
+      eo.loop_cpu = &run.cpu;
+      const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
+      run.rtf = m.real_time_factor;
+      run.sim_s = m.sim_time_s;
+      runs.push_back(run);
+    }
+    std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& c) { return a.rtf < c.rtf; });
+    b.real_time_factor = runs[1].rtf;
+    b.loop_cpu = runs[1].cpu;
+    b.loop_sim_s = runs[1].sim_s;
     b.render_bound_ratio = b.real_time_factor / (b.render_fps / b.camera_hz);
   }
   return b;
+}
+
+// one point of `bench --scaling`: an axis, its value and the overrides that give it
+struct ScalingPoint {
+  std::string axis;   // "pedestrians", "image" or "map"
+  std::string value;  // as requested: "30", "320x240", "64"
+  std::vector<std::string> sets;
+  int pedestrians = 0, width = 0, height = 0, map_voxels = 0;  // what the run flew
+  double sim_s = 0.0;
+  sim::LoopCpu cpu;  // of the repetition with the median CPU time
+};
+
+std::vector<std::string> SplitList(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+int ParseInt(const std::string& flag, const std::string& text) {
+  size_t used = 0;
+  int v = 0;
+  try {
+    v = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || v < 0) throw CLI::ValidationError(flag, "expected integers >= 0, got \"" + text + "\"");
+  return v;
+}
+
+struct ScalingOptions {
+  std::string scenario;
+  std::string pedestrians = "0,10,30,100,300";
+  std::string images = "160x120,320x240,640x480";
+  std::string maps = "32,64,128";
+  double seconds = 3.0;
+  int reps = 3;
+};
+
+// the points of the three axes, each against the scenario's defaults elsewhere
+std::vector<ScalingPoint> ScalingPoints(const ScalingOptions& o, const sim::WorldConfig& world) {
+  std::vector<ScalingPoint> points;
+  auto add = [&points](const std::string& axis, const std::string& value, std::vector<std::string> sets) {
+    ScalingPoint p;
+    p.axis = axis;
+    p.value = value;
+    p.sets = std::move(sets);
+    points.push_back(std::move(p));
+  };
+  int base = 0;  // the world's pedestrians at density_scale 1
+  for (const sim::PedestrianGroupConfig& g : world.pedestrian_groups) base += g.count;
+  for (const std::string& v : SplitList(o.pedestrians)) {
+    const int n = ParseInt("--pedestrians", v);
+    if (base == 0 && n > 0) throw CLI::ValidationError("--pedestrians", "the world has no pedestrian groups to scale");
+    const double scale = base > 0 ? static_cast<double>(n) / base : 0.0;
+    if (scale > 10.0)
+      throw CLI::ValidationError("--pedestrians", "at most 10x the world's " + std::to_string(base) + ", got " + v);
+    add("pedestrians", v, {"world.density_scale=" + sim::FormatDouble(scale)});
+  }
+  for (const std::string& v : SplitList(o.images)) {
+    const size_t x = v.find('x');
+    if (x == std::string::npos) throw CLI::ValidationError("--images", "expected WxH sizes, got \"" + v + "\"");
+    const int w = ParseInt("--images", v.substr(0, x)), h = ParseInt("--images", v.substr(x + 1));
+    add("image", v, {"camera.width=" + std::to_string(w), "camera.height=" + std::to_string(h)});
+  }
+  for (const std::string& v : SplitList(o.maps)) {
+    const int n = ParseInt("--maps", v);
+    int log2 = 0;
+    while ((1 << log2) < n) ++log2;
+    if ((1 << log2) != n) throw CLI::ValidationError("--maps", "expected powers of two (voxels per axis), got " + v);
+    add("map", v, {"map.size_log2=" + std::to_string(log2)});
+  }
+  return points;
+}
+
+// flies every point `reps` times for `seconds` of sim time (street, asaa, seed 1)
+void RunScaling(const ScalingOptions& o, std::vector<ScalingPoint>* points) {
+  for (ScalingPoint& p : *points) {
+    const scenarios::LoadedScenario sc = scenarios::LoadScenario(o.scenario, p.sets);
+    p.pedestrians = static_cast<int>(sc.world.TotalPedestrians());
+    p.width = sc.config.sensors.camera.width;
+    p.height = sc.config.sensors.camera.height;
+    p.map_voxels = 1 << sc.config.robot.map.size_log2;
+    scenarios::EpisodeOptions eo;
+    eo.paradigm = "asaa";
+    eo.seed = 1;
+    eo.duration_s = o.seconds;
+    std::vector<std::pair<sim::LoopCpu, double>> reps;
+    for (int r = 0; r < o.reps; ++r) {
+      sim::LoopCpu cpu;
+      eo.loop_cpu = &cpu;
+      const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
+      reps.emplace_back(cpu, m.sim_time_s);
+    }
+    std::sort(reps.begin(), reps.end(), [](const auto& a, const auto& b) { return a.first.cpu_s < b.first.cpu_s; });
+    p.cpu = reps[reps.size() / 2].first;
+    p.sim_s = reps[reps.size() / 2].second;
+    std::cerr << "bench --scaling: " << p.axis << " " << p.value << " done\n";
+  }
+}
+
+std::string ScalingTable(const std::vector<ScalingPoint>& points) {
+  std::string out = "axis         value      total";
+  char cell[64];
+  for (int i = 0; i < sim::kLoopModules; ++i) {
+    std::snprintf(cell, sizeof(cell), " %11s", sim::LoopModuleName(static_cast<sim::LoopModule>(i)));
+    out += cell;
+  }
+  out += "\n";
+  for (const ScalingPoint& p : points) {
+    std::snprintf(cell, sizeof(cell), "%-12s %-9s %7.1f", p.axis.c_str(), p.value.c_str(), 1e3 * p.cpu.cpu_s / p.sim_s);
+    out += cell;
+    for (double s : p.cpu.module_cpu_s) {
+      std::snprintf(cell, sizeof(cell), " %11.1f", 1e3 * s / p.sim_s);
+      out += cell;
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+std::string ScalingJson(const ScalingOptions& o, const std::vector<ScalingPoint>& points, double load) {
+  using sim::FormatDouble;
+  std::string j = "{\n  \"scenario\": \"" + o.scenario + "\",\n  \"paradigm\": \"asaa\",\n  \"seed\": 1" +
+                  ",\n  \"sim_seconds\": " + FormatDouble(o.seconds) + ",\n  \"reps\": " + std::to_string(o.reps) +
+                  ",\n  \"load_average\": " + FormatDouble(load) +
+                  ",\n  \"unit\": \"CPU ms per simulated second\",\n  \"modules\": [";
+  for (int i = 0; i < sim::kLoopModules; ++i)
+    j += std::string(i ? ", " : "") + "\"" + sim::LoopModuleName(static_cast<sim::LoopModule>(i)) + "\"";
+  j += "],\n  \"points\": [";
+  for (size_t k = 0; k < points.size(); ++k) {
+    const ScalingPoint& p = points[k];
+    j += std::string(k ? "," : "") + "\n    {\"axis\": \"" + p.axis + "\", \"value\": \"" + p.value +
+         "\", \"pedestrians\": " + std::to_string(p.pedestrians) + ", \"width\": " + std::to_string(p.width) +
+         ", \"height\": " + std::to_string(p.height) + ", \"map_voxels_per_axis\": " + std::to_string(p.map_voxels) +
+         ", \"sim_s\": " + FormatDouble(p.sim_s) + ", \"wall_ms_per_s\": " + FormatDouble(1e3 * p.cpu.wall_s / p.sim_s) +
+         ",\n     \"cpu_ms_per_s\": " + SplitJson(p.cpu, p.sim_s) + "}";
+  }
+  return j + "\n  ]\n}\n";
+}
+
+// tools/bench_figure.py beside the sources (or beside build/ of this binary)
+std::string FindBenchFigureScript() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  if (std::string(ASAA_SOURCE_DIR).size() > 0) candidates.push_back(fs::path(ASAA_SOURCE_DIR) / "tools" / "bench_figure.py");
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "tools" / "bench_figure.py");
+  for (const fs::path& p : candidates) {
+    if (fs::exists(p)) return p.string();
+  }
+  return "";
+}
+
+// a word for the shell, in single quotes
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
 }
 
 }  // namespace
@@ -226,13 +450,55 @@ void AddBenchCommand(CLI::App& app) {
     std::string json;
     std::string scenario = "scenarios/street.yaml";
     double seconds = 20.0;
+    bool scaling = false;
+    ScalingOptions sc;
+    std::string plot;
   };
   auto opt = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("bench", "Per-module timings beside the paper's Table, render bound, real-time factor");
+  CLI::App* cmd = app.add_subcommand("bench", "Per-module timings beside the paper's Table, render bound, real-time factor, the loop's CPU split; --scaling: its growth with the work");
   cmd->add_option("--json", opt->json, "Also write the figures to this JSON file");
-  cmd->add_option("--scenario", opt->scenario, "Scenario for the render and closed-loop figures")->default_val(opt->scenario);
+  cmd->add_option("--scenario", opt->scenario, "Scenario for the render, closed-loop and scaling figures")->default_val(opt->scenario);
   cmd->add_option("--seconds", opt->seconds, "Sim time of each of the three closed-loop runs (s)")->default_val(20.0)->check(CLI::PositiveNumber);
+  cmd->add_flag("--scaling", opt->scaling, "Instead: the loop's CPU per sim second, per module, against pedestrians, image size and map size");
+  cmd->add_option("--scaling-seconds", opt->sc.seconds, "--scaling: sim time of each episode (s)")->default_val(3.0)->check(CLI::PositiveNumber);
+  cmd->add_option("--reps", opt->sc.reps, "--scaling: episodes per point (the median by CPU time is kept)")->default_val(3)->check(CLI::Range(1, 99));
+  cmd->add_option("--pedestrians", opt->sc.pedestrians, "--scaling: pedestrian counts (world.density_scale times the world's groups)")->default_val(opt->sc.pedestrians);
+  cmd->add_option("--images", opt->sc.images, "--scaling: image sizes WxH (camera.width, camera.height)")->default_val(opt->sc.images);
+  cmd->add_option("--maps", opt->sc.maps, "--scaling: map voxels per axis, powers of two (map.size_log2)")->default_val(opt->sc.maps);
+  cmd->add_option("--plot", opt->plot, "--scaling: write the figure here (default: the --json path with .png, else bench_scaling.png)");
   cmd->callback([opt] {
+    if (opt->scaling) {
+      opt->sc.scenario = opt->scenario;
+      const double load0 = LoadAverage();
+      std::vector<ScalingPoint> points = ScalingPoints(opt->sc, scenarios::LoadScenario(opt->scenario).world);
+      RunScaling(opt->sc, &points);
+      const double load = std::max(load0, LoadAverage());
+      char head[256];
+      std::snprintf(head, sizeof(head),
+                    "closed loop (%s, asaa, seed 1): CPU ms per simulated second, by module\n"
+                    "(%.1f s of sim time per point, median of %d by CPU; load average %.2f)\n",
+                    opt->scenario.c_str(), opt->sc.seconds, opt->sc.reps, load);
+      std::cout << head << ScalingTable(points);
+      const std::string json = ScalingJson(opt->sc, points, load);
+      std::string json_path = opt->json;
+      std::string plot = opt->plot;
+      if (plot.empty()) plot = json_path.empty() ? "bench_scaling.png" : std::filesystem::path(json_path).replace_extension(".png").string();
+      if (json_path.empty()) json_path = std::filesystem::path(plot).replace_extension(".json").string();
+      sim::WriteFileAtomic(json_path, json);
+      const std::string script = FindBenchFigureScript();
+      const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+      const int rc = script.empty() ? -1
+                                    : std::system((ShellQuote(py) + " " + ShellQuote(script) + " " +
+                                                   ShellQuote(json_path) + " " + ShellQuote(plot)).c_str());
+      if (rc == 0) {
+        std::cout << "wrote " << json_path << " and " << plot << "\n";
+      } else {
+        std::cout << "wrote " << json_path << "; no figure ("
+                  << (script.empty() ? "tools/bench_figure.py not found" : "tools/bench_figure.py failed; needs python3-matplotlib")
+                  << ")\n";
+      }
+      return;
+    }
     const BenchResult b = RunBench(opt->scenario, opt->seconds);
     char buf[2048];
     std::snprintf(buf, sizeof(buf),
@@ -250,6 +516,10 @@ void AddBenchCommand(CLI::App& app) {
                   b.render_fps, b.real_time_factor, b.camera_hz, b.render_fps / b.camera_hz,
                   100.0 * b.render_bound_ratio);
     std::cout << buf;
+    std::snprintf(buf, sizeof(buf),
+                  "closed loop CPU split (the median run, %.0f s; load average %.2f): CPU ms per sim second\n",
+                  b.loop_sim_s, LoadAverage());
+    std::cout << buf << SplitTable(b.loop_cpu, b.loop_sim_s);
     if (!opt->json.empty()) {
       using sim::FormatDouble;
       const std::string json = "{\n  \"sud_us\": " + FormatDouble(b.sud_us) +
@@ -260,6 +530,7 @@ void AddBenchCommand(CLI::App& app) {
                                ",\n  \"render_fps\": " + FormatDouble(b.render_fps) +
                                ",\n  \"real_time_factor\": " + FormatDouble(b.real_time_factor) +
                                ",\n  \"render_bound_ratio\": " + FormatDouble(b.render_bound_ratio) +
+                               ",\n  \"loop_cpu_ms_per_s\": " + SplitJson(b.loop_cpu, b.loop_sim_s) +
                                "\n}\n";
       sim::WriteFileAtomic(opt->json, json);
     }
