@@ -23,6 +23,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenarios.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/integration/integration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tools.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm.cmake)
 
