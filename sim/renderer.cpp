@@ -572,6 +572,9 @@ struct Renderer::Impl {
   std::vector<PedEntry> peds;
   std::vector<PartInst> inst_scratch;
   std::vector<uint8_t> rgba_scratch;
+  // the instance buffer of the last id frame while depth-only frames go out
+  // with none: handed back whole, so the next id frame needs no zero-fill
+  std::vector<int32_t> spare_instance;
 
   void MakeCurrent() {
     if (!OSMesaMakeCurrent(ctx, dummy.data(), GL_UNSIGNED_BYTE, 4, 4))
@@ -900,9 +903,13 @@ void Renderer::RenderDepthPass(const Eigen::Isometry3d& T_WC, const core::Camera
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
   gl.ReadPixels(0, 0, width_, height_, GL_RED, GL_FLOAT, out->depth_m.data());
   if (!with_instance) {
-    out->instance.clear();  // keeps its capacity for the next id frame
+    if (out->instance.size() == n) m.spare_instance.swap(out->instance);
+    out->instance.clear();
     return;
   }
+  // every pixel is read back: a buffer of the right size needs no zero-fill
+  // (resize after clear would write 4 n bytes first)
+  if (out->instance.size() != n && m.spare_instance.size() == n) out->instance.swap(m.spare_instance);
   out->instance.resize(n);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT1);
   gl.ReadPixels(0, 0, width_, height_, GL_RED_INTEGER, GL_INT, out->instance.data());
