@@ -183,51 +183,88 @@ double DepthModel::DropoutFraction(double z_m, double v_cam_mps) const {
   return std::clamp(f, 0.0, p_.blur_dropout_max);
 }
 
+namespace {
+
+// what the pixel loop reads, fixed for a frame
+struct PixelLoop {
+  const float* depth;
+  float* out;
+  size_t n;
+  double z_min, z_lo, z_hi, fb, sd, q, inv_q, t_table;
+  const float* z_of_step;
+  uint64_t drop_threshold;
+};
+
+// the pixel loop, compiled once per combination of the frame-constant
+// switches (dropout, noise, quantisation) so that none is tested per pixel;
+// the same operations in the same order as with the tests
+template <bool kDrop, bool kNoise, bool kQuant>
+void NoisyPixels(const PixelLoop& a, const Ziggurat& gauss, Bits32* bits_in) {
+  Bits32 bits = *bits_in;  // a local copy stays in registers
+  for (size_t i = 0; i < a.n; ++i) {
+    a.out[i] = 0.0f;
+    // no return (sky) or out of range: no depth and no random numbers drawn
+    const double z = a.depth[i];
+    if (!(z >= a.z_min && z <= a.z_hi)) continue;
+    if (kDrop && bits.Next() < a.drop_threshold) continue;
+    double d = a.fb / z;
+    if (kNoise) d += a.sd * gauss.Sample(&bits);
+    if (kQuant) {
+      // round to the nearest step (halves away from zero); 0 steps: no depth
+      const double t = d * a.inv_q;
+      if (!(t >= 0.5)) continue;
+      if (t < a.t_table) {
+        a.out[i] = a.z_of_step[static_cast<int64_t>(t + 0.5)];
+        continue;
+      }
+      d = Round(t) * a.q;
+    }
+    if (!(d > 0.0)) continue;
+    const double zm = a.fb / d;
+    if (zm < a.z_lo || zm > a.z_hi) continue;
+    a.out[i] = static_cast<float>(zm);
+  }
+  *bits_in = bits;
+}
+
+}  // namespace
+
 void DepthModel::Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::mt19937_64* rng,
                        std::vector<float>* depth_out) const {
   const size_t n = truth.depth_m.size();
   depth_out->resize(n);
-  float* out = depth_out->data();
-  const float* depth = truth.depth_m.data();
   const double w = std::abs(v_cam_rot_rad_s);
   // with rotation only, the smear rate |v_cam| / z = |omega| is the same for
   // every pixel: so is the dropout fraction, and the blur disparity error.
   const double dropout = DropoutFraction(1.0, w);
   const double blur_d = fb_ * BlurError(1.0, w);  // disparity std (px), z-independent
-  const double sd = std::sqrt(p_.disparity_sigma_px * p_.disparity_sigma_px + blur_d * blur_d);
-  const double q = p_.disparity_quant_px;
-  const double inv_q = q > 0.0 ? 1.0 / q : 0.0;
-  const double fb = fb_, z_hi = p_.max_depth_m;
-  const double z_lo = p_.min_depth_m;
+  PixelLoop a{};
+  a.depth = truth.depth_m.data();
+  a.out = depth_out->data();
+  a.n = n;
+  a.sd = std::sqrt(p_.disparity_sigma_px * p_.disparity_sigma_px + blur_d * blur_d);
+  a.q = p_.disparity_quant_px;
+  a.inv_q = a.q > 0.0 ? 1.0 / a.q : 0.0;
+  a.fb = fb_;
+  a.z_hi = p_.max_depth_m;
+  a.z_lo = p_.min_depth_m;
   // z >= z_min: a return (z > 0) at or beyond min_depth_m (which may be 0)
-  const double z_min = std::max(z_lo, std::numeric_limits<double>::denorm_min());
-  const float* z_of_step = z_of_step_.data();
-  const double t_table = static_cast<double>(z_of_step_.size()) - 0.5;  // table ends
+  a.z_min = std::max(a.z_lo, std::numeric_limits<double>::denorm_min());
+  a.z_of_step = z_of_step_.data();
+  a.t_table = static_cast<double>(z_of_step_.size()) - 0.5;  // table ends
+  a.drop_threshold = static_cast<uint64_t>(std::llround(dropout * 4294967296.0));
   const Ziggurat& gauss = Gaussian();
   Bits32 bits((*rng)());
-  const auto drop_threshold = static_cast<uint64_t>(std::llround(dropout * 4294967296.0));
-  for (size_t i = 0; i < n; ++i) {
-    out[i] = 0.0f;
-    // no return (sky) or out of range: no depth and no random numbers drawn
-    const double z = depth[i];
-    if (!(z >= z_min && z <= z_hi)) continue;
-    if (drop_threshold > 0 && bits.Next() < drop_threshold) continue;
-    double d = fb / z;
-    if (sd > 0.0) d += sd * gauss.Sample(&bits);
-    if (q > 0.0) {
-      // round to the nearest step (halves away from zero); 0 steps: no depth
-      const double t = d * inv_q;
-      if (!(t >= 0.5)) continue;
-      if (t < t_table) {
-        out[i] = z_of_step[static_cast<int64_t>(t + 0.5)];
-        continue;
-      }
-      d = Round(t) * q;
-    }
-    if (!(d > 0.0)) continue;
-    const double zm = fb / d;
-    if (zm < z_lo || zm > z_hi) continue;
-    out[i] = static_cast<float>(zm);
+  const int kind = (a.drop_threshold > 0 ? 4 : 0) | (a.sd > 0.0 ? 2 : 0) | (a.q > 0.0 ? 1 : 0);
+  switch (kind) {
+    case 0: NoisyPixels<false, false, false>(a, gauss, &bits); break;
+    case 1: NoisyPixels<false, false, true>(a, gauss, &bits); break;
+    case 2: NoisyPixels<false, true, false>(a, gauss, &bits); break;
+    case 3: NoisyPixels<false, true, true>(a, gauss, &bits); break;
+    case 4: NoisyPixels<true, false, false>(a, gauss, &bits); break;
+    case 5: NoisyPixels<true, false, true>(a, gauss, &bits); break;
+    case 6: NoisyPixels<true, true, false>(a, gauss, &bits); break;
+    default: NoisyPixels<true, true, true>(a, gauss, &bits); break;
   }
 }
 
