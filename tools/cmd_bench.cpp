@@ -1,13 +1,12 @@
 // `asaa bench [--json FILE]`: the paper's Table Tabel:TimeConsumption (Intel
 // Atom x7) beside our timings for the same work, plus render-only frames/s,
 // the closed-loop real-time factor on the street with `asaa` and that loop's
-// CPU split per module (sim/loop_timer.hpp).
+// CPU split per module (sim/loop_timer.hpp), all on the thread's CPU time.
 // `asaa bench --scaling [--json FILE] [--plot PNG]`: how the loop's CPU per
 // simulated second, per module, grows with the pedestrians, the image size
 // and the map size, one short episode per point.
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -18,6 +17,8 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include <time.h>
 
 #include <CLI/CLI.hpp>
 
@@ -36,16 +37,22 @@
 namespace asaa::tools {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// the calling thread's CPU time (s): on a shared machine, wall times grow
+// with the load, CPU times much less
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
-// median over `reps` repetitions of the mean time of `inner` calls (us)
+// median over `reps` repetitions of the mean CPU time of `inner` calls (us)
 template <class F>
 double MedianMicros(int reps, int inner, F&& f) {
   std::vector<double> t;
   for (int r = 0; r < reps; ++r) {
-    const auto t0 = Clock::now();
+    const double t0 = ThreadCpuSeconds();
     for (int i = 0; i < inner; ++i) f(i);
-    t.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count() / inner);
+    t.push_back(1e6 * (ThreadCpuSeconds() - t0) / inner);
   }
   std::sort(t.begin(), t.end());
   return t[t.size() / 2];
@@ -61,6 +68,7 @@ Eigen::Isometry3d CameraAt(const Eigen::Vector3d& p_W, double yaw) {
 struct BenchResult {
   double sud_us = 0, gaze_us = 0, tracker_ms = 0, map_ms = 0, planner_ms = 0;
   double render_fps = 0, real_time_factor = 0, render_bound_ratio = 0;
+  double cpu_real_time_factor = 0;  // sim time / the loop thread's CPU time
   double camera_hz = 30;
   sim::LoopCpu loop_cpu;  // the CPU split of the closed-loop run of median speed
   double loop_sim_s = 0;  // its sim time (s)
@@ -274,7 +282,9 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
     b.real_time_factor = runs[1].rtf;
     b.loop_cpu = runs[1].cpu;
     b.loop_sim_s = runs[1].sim_s;
-    b.render_bound_ratio = b.real_time_factor / (b.render_fps / b.camera_hz);
+    // both on CPU time: the render-only frames against the loop's
+    b.cpu_real_time_factor = b.loop_cpu.cpu_s > 0 ? b.loop_sim_s / b.loop_cpu.cpu_s : 0.0;
+    b.render_bound_ratio = b.cpu_real_time_factor / (b.render_fps / b.camera_hz);
   }
   return b;
 }
@@ -508,12 +518,12 @@ void AddBenchCommand(CLI::App& app) {
                   "tracker (MOT)       0.7 ms            %8.4f ms          %6.0fx\n"
                   "map building        49.4 ms           %8.3f ms          %6.0fx\n"
                   "path planning       52.3 ms           %8.3f ms          %6.0fx\n"
-                  "render (street and crowd, as the loop)%8.0f frames/s\n"
-                  "closed loop (street, asaa; median of 3)%7.2fx real time\n"
-                  "render-only bound at %.0f Hz           %8.2fx real time (loop reaches %.0f%%)\n",
+                  "render (street and crowd, as the loop)%8.0f frames/s (CPU time)\n"
+                  "closed loop (street, asaa; median of 3)%7.2fx real time (wall), %.2fx on CPU time\n"
+                  "render-only bound at %.0f Hz           %8.2fx real time (loop reaches %.0f%% on CPU time)\n",
                   b.sud_us, 3.1 / b.sud_us, b.gaze_us, 19.7 / b.gaze_us, b.tracker_ms,
                   0.7 / b.tracker_ms, b.map_ms, 49.4 / b.map_ms, b.planner_ms, 52.3 / b.planner_ms,
-                  b.render_fps, b.real_time_factor, b.camera_hz, b.render_fps / b.camera_hz,
+                  b.render_fps, b.real_time_factor, b.cpu_real_time_factor, b.camera_hz, b.render_fps / b.camera_hz,
                   100.0 * b.render_bound_ratio);
     std::cout << buf;
     std::snprintf(buf, sizeof(buf),
@@ -529,6 +539,7 @@ void AddBenchCommand(CLI::App& app) {
                                ",\n  \"planner_ms\": " + FormatDouble(b.planner_ms) +
                                ",\n  \"render_fps\": " + FormatDouble(b.render_fps) +
                                ",\n  \"real_time_factor\": " + FormatDouble(b.real_time_factor) +
+                               ",\n  \"cpu_real_time_factor\": " + FormatDouble(b.cpu_real_time_factor) +
                                ",\n  \"render_bound_ratio\": " + FormatDouble(b.render_bound_ratio) +
                                ",\n  \"loop_cpu_ms_per_s\": " + SplitJson(b.loop_cpu, b.loop_sim_s) +
                                "\n}\n";
