@@ -35,6 +35,9 @@ int StepsPerPeriod(double rate_hz, double dt_s);
 class ClosedLoop {
  public:
   explicit ClosedLoop(const LoopSetup& setup);
+  // the world and the sensors hold a pointer to timer_: never copied or moved
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
 
   /// Advances one physics step: sensor messages in, robot periodic work,
   /// commands out, physics. Collision events of the step go to StepEvents().
