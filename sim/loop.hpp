@@ -13,6 +13,7 @@
 #include "core/vehicle.hpp"
 #include "sim/physics/physics_params.hpp"
 #include "sim/sensors/sensor_params.hpp"
+#include "sim/loop_timer.hpp"
 #include "sim/sensors/sensors.hpp"
 #include "sim/physics/world.hpp"
 #include "sim/config/world_config.hpp"
@@ -34,6 +35,9 @@ int StepsPerPeriod(double rate_hz, double dt_s);
 class ClosedLoop {
  public:
   explicit ClosedLoop(const LoopSetup& setup);
+  // the world and the sensors hold a pointer to timer_: never copied or moved
+  ClosedLoop(const ClosedLoop&) = delete;
+  ClosedLoop& operator=(const ClosedLoop&) = delete;
 
   /// Advances one physics step: sensor messages in, robot periodic work,
   /// commands out, physics. Collision events of the step go to StepEvents().
@@ -52,6 +56,8 @@ class ClosedLoop {
   core::Pipeline& robot() { return *robot_; }
   const core::Pipeline& robot() const { return *robot_; }
   const LoopSetup& setup() const { return setup_; }
+  /// The CPU split per module of the steps (off until timer().Start()).
+  LoopTimer& timer() { return timer_; }
 
   /// Puts the robot back at a safe hovering state (after a crash).
   void ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad);
@@ -67,6 +73,7 @@ class ClosedLoop {
   core::HeadCommand head_;
   SensorOutbox outbox_;
   std::vector<CollisionEvent> events_;
+  LoopTimer timer_;  // instrumentation only: reads clocks, changes nothing
 };
 
 }  // namespace asaa::sim
