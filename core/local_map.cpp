@@ -13,8 +13,6 @@ namespace asaa::core {
 
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
 // internal invariant: abort with file:line
 #define ASAA_MAP_DEMAND(cond)                                                         \
   do {                                                                                \
@@ -54,9 +52,8 @@ uint64_t HashKey(uint64_t k) {  // splitmix64 finaliser
   return k;
 }
 
-}  // namespace
-
-LocalMap::LocalMap(const MapParams& params) : params_(params) {
+// params, or std::invalid_argument naming the first inconsistent one
+const MapParams& Checked(const MapParams& params) {
   if (params.size_log2 < 2 || params.size_log2 > 9)
     throw std::invalid_argument("map.size_log2: expected an integer in [2, 9], got " +
                                 std::to_string(params.size_log2));
@@ -77,23 +74,17 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
   if (!(params.log_odds_min < params.free_threshold && params.free_threshold <= params.occupied_threshold))
     throw std::invalid_argument(
         "map.free_threshold: expected a number in (map.log_odds_min, map.occupied_threshold]");
-  log2_ = params.size_log2;
-  n_ = 1 << log2_;
-  mask_ = n_ - 1;
-  const double t_vox = params.truncation_m / params.resolution_m;
-  trunc2_vox_ = static_cast<float>(t_vox * t_vox);
+  return params;
+}
+
+}  // namespace
+
+LocalMap::LocalMap(const MapParams& params)
+    : params_(Checked(params)),
+      win_(params.size_log2),
+      field_(params.size_log2, params.truncation_m / params.resolution_m) {
   threshold_ = static_cast<float>(params.occupied_threshold);
   free_threshold_ = static_cast<float>(params.free_threshold);
-  // reach: the largest offset (voxels) whose square is below the truncation
-  reach_vox_ = 0;
-  while (static_cast<float>((reach_vox_ + 1) * (reach_vox_ + 1)) < trunc2_vox_ && reach_vox_ < n_ - 1) ++reach_vox_;
-  sq_.resize(static_cast<size_t>(2 * reach_vox_ + 1));
-  for (int d = -reach_vox_; d <= reach_vox_; ++d) sq_[d + reach_vox_] = static_cast<float>(d * d);
-  // per dy^2 + dz^2 below the truncation, the largest |dx| that stays below it
-  reach_x_.assign(static_cast<size_t>(2 * reach_vox_ * reach_vox_ + 2 * reach_vox_ + 1), 0);
-  for (size_t q = 0; q < reach_x_.size(); ++q)
-    while (static_cast<float>(q + (reach_x_[q] + 1) * (reach_x_[q] + 1)) < trunc2_vox_ && reach_x_[q] < reach_vox_)
-      ++reach_x_[q];
   // the cube of possible end voxels around the camera voxel (side^3 bits, at
   // most 2^24: side <= 256, a coordinate in 8 bits)
   const int reach_end = static_cast<int>(std::ceil(params.max_range_m / params.resolution_m)) + 2;
@@ -102,20 +93,8 @@ LocalMap::LocalMap(const MapParams& params) : params_(params) {
   const size_t end_words = (static_cast<size_t>(end_side_) * end_side_ * end_side_ + 63) / 64;
   end_bits_.assign(end_words, 0);
   end_hit_bits_.assign(end_words, 0);
-  const size_t cells = size_t{1} << (3 * log2_);
-  log_odds_.assign(cells, 0.f);
-  edt2_.assign(cells, kInf);
-  flags_.assign(cells, 0);
-  const size_t pitch = static_cast<size_t>(n_ + 2 * reach_vox_);
-  pass_z_.assign(pitch * pitch * n_, kInf);
-  pass_y_.assign(pitch * pitch * n_, kInf);
-  const size_t blocks = size_t{1} << (3 * (log2_ - kBlockLog2));
-  block_out_.assign(blocks, 0);
-  block_y_.assign(blocks, 0);
-  block_z_.assign(blocks, 0);
-  row_acc_.assign(n_, 0.f);
-  off_y_.assign(n_, 0);
-  off_z_.assign(n_, 0);
+  log_odds_.assign(win_.Cells(), 0.f);
+  flags_.assign(win_.Cells(), 0);
 }
 
 Eigen::Vector3i LocalMap::IndexOf(const Eigen::Vector3d& p_W) const {
@@ -127,22 +106,9 @@ Eigen::Vector3d LocalMap::CentreOf(const Eigen::Vector3i& i) const {
   return (i.cast<double>().array() + 0.5) * params_.resolution_m;
 }
 
-bool LocalMap::ContainsIndex(const Eigen::Vector3i& i) const {
-  const Eigen::Vector3i r = i - origin_;
-  return static_cast<unsigned>(r.x()) < static_cast<unsigned>(n_) &&
-         static_cast<unsigned>(r.y()) < static_cast<unsigned>(n_) &&
-         static_cast<unsigned>(r.z()) < static_cast<unsigned>(n_);
-}
+bool LocalMap::ContainsIndex(const Eigen::Vector3i& i) const { return win_.ContainsIndex(i); }
 
 bool LocalMap::Contains(const Eigen::Vector3d& p_W) const { return ContainsIndex(IndexOf(p_W)); }
-
-Eigen::Vector3i LocalMap::IndexOfStorage(size_t s) const {
-  const int sx = static_cast<int>(s) & mask_;
-  const int sy = static_cast<int>(s >> log2_) & mask_;
-  const int sz = static_cast<int>(s >> (2 * log2_));
-  return {origin_.x() + ((sx - origin_.x()) & mask_), origin_.y() + ((sy - origin_.y()) & mask_),
-          origin_.z() + ((sz - origin_.z()) & mask_)};
-}
 
 float LocalMap::LogOdds(const Eigen::Vector3i& i) const {
   ASAA_MAP_DEMAND(ContainsIndex(i));
@@ -151,12 +117,12 @@ float LocalMap::LogOdds(const Eigen::Vector3i& i) const {
 
 float LocalMap::SquaredDistanceVoxels(const Eigen::Vector3i& i) const {
   ASAA_MAP_DEMAND(ContainsIndex(i));
-  return edt2_[Storage(i)];
+  return field_.SquaredVoxels(Storage(i));
 }
 
 double LocalMap::DistanceAt(size_t s) const {
-  const float e = edt2_[s];
-  if (!(e < trunc2_vox_)) return params_.truncation_m;
+  const float e = field_.SquaredVoxels(s);
+  if (!(e < field_.Truncation2())) return params_.truncation_m;
   return std::min(params_.truncation_m, std::sqrt(static_cast<double>(e)) * params_.resolution_m);
 }
 
@@ -185,8 +151,8 @@ bool LocalMap::DistanceGradient(const Eigen::Vector3d& p_W, double* d, Eigen::Ve
 }
 
 void LocalMap::CopyOccupancy(OccupancyBits* out) const {
-  out->origin = origin_;
-  out->size_log2 = log2_;
+  out->origin = win_.origin;
+  out->size_log2 = win_.log2;
   out->resolution_m = params_.resolution_m;
   out->bits.assign((log_odds_.size() + 63) / 64, 0);
   for (size_t s = 0; s < log_odds_.size(); ++s)
@@ -228,53 +194,19 @@ void LocalMap::SetOccupied(const Eigen::Vector3d& p_W, bool occupied) {
   const size_t s = Storage(i);
   const bool was = Occupied(s);
   log_odds_[s] = static_cast<float>(occupied ? params_.log_odds_max : params_.log_odds_min);
-  if (was != occupied) NoteChange(i, occupied);
+  if (was != occupied) field_.NoteChange(i, occupied);
 }
 
 void LocalMap::Clear() {
   std::fill(log_odds_.begin(), log_odds_.end(), 0.f);
-  std::fill(edt2_.begin(), edt2_.end(), kInf);
-  added_.clear();
-  removed_.clear();
-  stale_.clear();
-  all_dirty_ = false;
+  field_.Clear();
 }
 
 void LocalMap::ForEachOccupied(const std::function<void(const Eigen::Vector3d& centre_W)>& f) const {
-  for (int z = origin_.z(); z < origin_.z() + n_; ++z)
-    for (int y = origin_.y(); y < origin_.y() + n_; ++y)
-      for (int x = origin_.x(); x < origin_.x() + n_; ++x)
+  for (int z = win_.origin.z(); z < win_.origin.z() + win_.n; ++z)
+    for (int y = win_.origin.y(); y < win_.origin.y() + win_.n; ++y)
+      for (int x = win_.origin.x(); x < win_.origin.x() + win_.n; ++x)
         if (Occupied(Storage(x, y, z))) f(CentreOf({x, y, z}));
-}
-
-// voxel i became occupied (its field reach is to be lowered) or free (the
-// voxels that had it as their nearest are to be recomputed)
-void LocalMap::NoteChange(const Eigen::Vector3i& i, bool occupied) {
-  if (all_dirty_) return;
-  std::vector<Eigen::Vector3i>& list = occupied ? added_ : removed_;
-  if (list.size() >= kMaxChanges) {
-    MarkAllDirty();
-    return;
-  }
-  list.push_back(i);
-}
-
-// the field over the index box b is to be recomputed
-void LocalMap::NoteStale(const Box& b) {
-  if (all_dirty_) return;
-  if (stale_.size() >= kMaxChanges) {
-    MarkAllDirty();
-    return;
-  }
-  stale_.push_back(b);
-}
-
-// too many changes to track one by one: the next update recomputes everything
-void LocalMap::MarkAllDirty() {
-  added_.clear();
-  removed_.clear();
-  stale_.clear();
-  all_dirty_ = true;
 }
 
 // clear (unknown, field at the cap) every voxel of the window whose index
@@ -282,26 +214,26 @@ void LocalMap::MarkAllDirty() {
 // changes the field of the voxels within reach that stay
 void LocalMap::ClearSlab(int axis, int lo, int hi) {
   const size_t cells = log_odds_.size();
-  const size_t stride = size_t{1} << (axis * log2_);
+  const size_t stride = size_t{1} << (axis * win_.log2);
   for (int i = lo; i <= hi; ++i) {
-    const size_t sa = static_cast<size_t>(i & mask_) * stride;
+    const size_t sa = static_cast<size_t>(i & win_.mask) * stride;
     // walk all storage cells with this coordinate along `axis`
-    for (size_t base = 0; base < cells; base += stride * n_)
+    for (size_t base = 0; base < cells; base += stride * win_.n)
       for (size_t k = 0; k < stride; ++k) {
         const size_t st = base + sa + k;
-        if (Occupied(st)) NoteChange(IndexOfStorage(st), false);
+        if (Occupied(st)) field_.NoteChange(win_.IndexOfStorage(st), false);
         log_odds_[st] = 0.f;
-        edt2_[st] = kInf;
+        field_.ClearSlot(st);
       }
   }
 }
 
 void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
-  const Eigen::Vector3i new_origin = IndexOf(p_W) - Eigen::Vector3i::Constant(n_ / 2);
-  const Eigen::Vector3i d = new_origin - origin_;
+  const Eigen::Vector3i new_origin = IndexOf(p_W) - Eigen::Vector3i::Constant(win_.n / 2);
+  const Eigen::Vector3i d = new_origin - win_.origin;
   if (d.isZero()) return;
-  if ((d.array().abs() >= n_).any()) {
-    origin_ = new_origin;
+  if ((d.array().abs() >= win_.n).any()) {
+    win_.origin = new_origin;
     Clear();
     return;
   }
@@ -309,36 +241,13 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
   // the entering ones: unknown, field at the cap)
   for (int a = 0; a < 3; ++a) {
     if (d[a] == 0) continue;
-    const int leave_lo = d[a] > 0 ? origin_[a] : origin_[a] + n_ + d[a];
-    const int leave_hi = d[a] > 0 ? origin_[a] + d[a] - 1 : origin_[a] + n_ - 1;
+    const int leave_lo = d[a] > 0 ? win_.origin[a] : win_.origin[a] + win_.n + d[a];
+    const int leave_hi = d[a] > 0 ? win_.origin[a] + d[a] - 1 : win_.origin[a] + win_.n - 1;
     ClearSlab(a, leave_lo, leave_hi);
   }
-  origin_ = new_origin;
-  // entering voxels within reach of an occupied voxel need their field: the
-  // part of each entering slab within reach of an occupied voxel of the band
-  // next to it is recomputed
-  const Eigen::Vector3i new_hi = new_origin + Eigen::Vector3i::Constant(n_ - 1);
-  for (int a = 0; a < 3; ++a) {
-    if (d[a] == 0) continue;
-    Box enter;
-    enter.lo = new_origin;
-    enter.hi = new_hi;
-    enter.lo[a] = d[a] > 0 ? new_hi[a] - d[a] + 1 : new_origin[a];
-    enter.hi[a] = d[a] > 0 ? new_hi[a] : new_origin[a] - d[a] - 1;
-    Box band = enter;
-    band.lo[a] = d[a] > 0 ? std::max(new_origin[a], enter.lo[a] - reach_vox_) : enter.hi[a] + 1;
-    band.hi[a] = d[a] > 0 ? enter.lo[a] - 1 : std::min(new_hi[a], enter.hi[a] + reach_vox_);
-    if (band.Empty()) continue;
-    for (int z = band.lo.z(); z <= band.hi.z(); ++z)
-      for (int y = band.lo.y(); y <= band.hi.y(); ++y)
-        for (int x = band.lo.x(); x <= band.hi.x(); ++x) {
-          if (!Occupied(Storage(x, y, z))) continue;
-          Box b;
-          b.lo = (Eigen::Vector3i(x, y, z) - Eigen::Vector3i::Constant(reach_vox_)).cwiseMax(enter.lo);
-          b.hi = (Eigen::Vector3i(x, y, z) + Eigen::Vector3i::Constant(reach_vox_)).cwiseMin(enter.hi);
-          if (!b.Empty()) NoteStale(b);
-        }
-  }
+  win_.origin = new_origin;
+  // entering voxels within reach of an occupied voxel need their field
+  field_.NoteEntering(win_, d, Occupancy());
 }
 
 // walk the voxels of the segment from s (voxel units) to the centre of voxel
@@ -353,12 +262,12 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
   // clip the segment to the map box: none to do with s and the end voxel's
   // centre inside it (every axis' entry parameter is then <= 0 and its exit
   // one >= 1, rounding included, as the centre is half a voxel inside)
-  const bool s_inside = (s.array() >= origin_.cast<double>().array()).all() &&
-                        (s.array() < (origin_.array() + n_).cast<double>()).all();
+  const bool s_inside = (s.array() >= win_.origin.cast<double>().array()).all() &&
+                        (s.array() < (win_.origin.array() + win_.n).cast<double>()).all();
   double t0 = 0.0, t1 = 1.0;
   if (!(s_inside && end_inside)) {
     for (int a = 0; a < 3; ++a) {
-      const double lo = origin_[a], hi = origin_[a] + n_;
+      const double lo = win_.origin[a], hi = win_.origin[a] + win_.n;
       if (std::abs(dir[a]) < 1e-12) {
         if (s[a] < lo || s[a] >= hi) return;
         continue;
@@ -370,8 +279,8 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     }
     if (t0 > t1) return;
   }
-  const Eigen::Vector3i lo_i = origin_;
-  const Eigen::Vector3i hi_i = origin_ + Eigen::Vector3i::Constant(n_ - 1);
+  const Eigen::Vector3i lo_i = win_.origin;
+  const Eigen::Vector3i hi_i = win_.origin + Eigen::Vector3i::Constant(win_.n - 1);
   auto clamp_floor = [&](const Eigen::Vector3d& p) {
     Eigen::Vector3i i(FloorToInt(p.x()), FloorToInt(p.y()), FloorToInt(p.z()));
     return Eigen::Vector3i(i.cwiseMax(lo_i).cwiseMin(hi_i));
@@ -400,7 +309,7 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     const int step = first[k] > c[k] ? 1 : (first[k] < c[k] ? -1 : 0);
     const int rem = std::abs(first[k] - c[k]);
     steps += rem;
-    inc[k] = step * (ptrdiff_t{1} << (k * log2_));
+    inc[k] = step * (ptrdiff_t{1} << (k * win_.log2));
     if (step == 0) {
       tau[k] = tau_last[k] = kDone;
       dtau[k] = 0;
@@ -418,7 +327,7 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
   }
   const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
   // the box of voxels flagged this frame
-  const Eigen::Vector3i rc = c - origin_, rf = first - origin_;
+  const Eigen::Vector3i rc = c - win_.origin, rf = first - win_.origin;
   flag_lo_ = flag_lo_.cwiseMin(rc.cwiseMin(rf));
   flag_hi_ = flag_hi_.cwiseMax(rc.cwiseMax(rf));
   uint8_t* flags = flags_.data();
@@ -765,7 +674,7 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   }
 
   // cast one ray per endpoint voxel, flagging free / hit voxels
-  flag_lo_ = Eigen::Vector3i::Constant(n_);
+  flag_lo_ = Eigen::Vector3i::Constant(win_.n);
   flag_hi_ = Eigen::Vector3i::Constant(-1);
   const Eigen::Vector3d s_vox = p_WC * inv_res;
   const double merge_vox = params_.ray_merge_range_m * inv_res;
@@ -796,8 +705,8 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   const float lo_max = static_cast<float>(params_.log_odds_max);
   for (int rz = flag_lo_.z(); rz <= flag_hi_.z(); ++rz)
     for (int ry = flag_lo_.y(); ry <= flag_hi_.y(); ++ry) {
-      uint8_t* row = flags_.data() + Relative(origin_ + Eigen::Vector3i(0, ry, rz));
-      const size_t syz = Storage(0, origin_.y() + ry, origin_.z() + rz);
+      uint8_t* row = flags_.data() + Relative(win_.origin + Eigen::Vector3i(0, ry, rz));
+      const size_t syz = Storage(0, win_.origin.y() + ry, win_.origin.z() + rz);
       for (int rx = flag_lo_.x(); rx <= flag_hi_.x(); ++rx) {
         if (rx + 8 <= flag_hi_.x() + 1 && (rx & 7) == 0) {
           uint64_t word = 0;
@@ -810,16 +719,16 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
         const uint8_t f = row[rx];
         if (f == 0) continue;
         row[rx] = 0;
-        const size_t st = syz | static_cast<size_t>((origin_.x() + rx) & mask_);
+        const size_t st = syz | static_cast<size_t>((win_.origin.x() + rx) & win_.mask);
         const bool was = Occupied(st);
         float& l = log_odds_[st];
         l = (f & kHit) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
-        if (Occupied(st) != was) NoteChange(origin_ + Eigen::Vector3i(rx, ry, rz), !was);
+        if (Occupied(st) != was) field_.NoteChange(win_.origin + Eigen::Vector3i(rx, ry, rz), !was);
       }
     }
 
   // voxels inside the pedestrians' boxes are set free (Sec. III-E)
-  const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
+  const Eigen::Vector3i win_hi = win_.origin + Eigen::Vector3i::Constant(win_.n - 1);
   for (const auto& box : exclusion_W) {
     if (box.isEmpty()) continue;
     // voxels whose centre lies in the box
@@ -828,7 +737,7 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
       lo[a] = static_cast<int>(std::ceil(box.min()[a] * inv_res - 0.5));
       hi[a] = FloorToInt(box.max()[a] * inv_res - 0.5);
     }
-    lo = lo.cwiseMax(origin_);
+    lo = lo.cwiseMax(win_.origin);
     hi = hi.cwiseMin(win_hi);
     for (int z = lo.z(); z <= hi.z(); ++z)
       for (int y = lo.y(); y <= hi.y(); ++y)
@@ -836,322 +745,16 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
           const size_t st = Storage(x, y, z);
           const bool was = Occupied(st);
           log_odds_[st] = lo_min;  // observed free, as the authors' removePointCloud
-          if (was) NoteChange(Eigen::Vector3i(x, y, z), false);
+          if (was) field_.NoteChange(Eigen::Vector3i(x, y, z), false);
         }
   }
 }
 
-void LocalMap::UpdateDistanceField() {
-  if (!all_dirty_ && added_.empty() && removed_.empty() && stale_.empty()) return;
-  // blocks to recompute (window-relative)
-  uint8_t* om = block_out_.data();
-  const int nb = n_ >> kBlockLog2;
-  std::fill(block_out_.begin(), block_out_.end(), all_dirty_ ? 1 : 0);
-  bool any = all_dirty_;
-  const Eigen::Vector3i win_hi = origin_ + Eigen::Vector3i::Constant(n_ - 1);
-  auto mark = [&](const Box& b) {
-    const Eigen::Vector3i lo = b.lo.cwiseMax(origin_) - origin_;
-    const Eigen::Vector3i hi = b.hi.cwiseMin(win_hi) - origin_;
-    if ((lo.array() > hi.array()).any()) return;
-    any = true;
-    for (int bz = lo.z() >> kBlockLog2; bz <= hi.z() >> kBlockLog2; ++bz)
-      for (int by = lo.y() >> kBlockLog2; by <= hi.y() >> kBlockLog2; ++by)
-        for (int bx = lo.x() >> kBlockLog2; bx <= hi.x() >> kBlockLog2; ++bx) om[bx + nb * (by + nb * bz)] = 1;
-  };
-  auto cube = [&](const Eigen::Vector3i& c) {
-    Box b;
-    b.lo = c - Eigen::Vector3i::Constant(reach_vox_);
-    b.hi = c + Eigen::Vector3i::Constant(reach_vox_);
-    return b;
-  };
-  // calls f(row, y, z, x_lo, x_hi, dyz) for each row (y, z) of the map within
-  // reach of c: the voxels (x_lo..x_hi, y, z), row the storage of (0, y, z), at
-  // squared distance dyz + (x - c.x)^2 below the truncation
-  auto for_reach = [&](const Eigen::Vector3i& c, auto&& f) {
-    const Eigen::Vector3i lo = (c - Eigen::Vector3i::Constant(reach_vox_)).cwiseMax(origin_);
-    const Eigen::Vector3i hi = (c + Eigen::Vector3i::Constant(reach_vox_)).cwiseMin(win_hi);
-    for (int z = lo.z(); z <= hi.z(); ++z)
-      for (int y = lo.y(); y <= hi.y(); ++y) {
-        const int dyz = (y - c.y()) * (y - c.y()) + (z - c.z()) * (z - c.z());
-        if (!(static_cast<float>(dyz) < trunc2_vox_)) continue;
-        const int xr = reach_x_[dyz];  // largest |dx| with dyz + dx^2 below the truncation
-        const int x_lo = std::max(lo.x(), c.x() - xr), x_hi = std::min(hi.x(), c.x() + xr);
-        if (x_lo <= x_hi) f(Storage(0, y, z), y, z, x_lo, x_hi, dyz);
-      }
-  };
-  if (!all_dirty_) {
-    for (const Box& b : stale_) mark(b);
-    // a voxel that became free: recompute the blocks of the voxels that had it
-    // as a nearest obstacle (the field still holds the last update's values);
-    // many of them: the blocks within its reach
-    const bool check_removed = removed_.size() <= kMaxDirect;
-    for (const Eigen::Vector3i& c : removed_) {
-      if (ContainsIndex(c) && Occupied(Storage(c))) continue;  // occupied again
-      if (!check_removed) {
-        mark(cube(c));
-        continue;
-      }
-      for_reach(c, [&](size_t row, int y, int z, int x_lo, int x_hi, int dyz) {
-        const float dyzf = static_cast<float>(dyz);
-        // storage is contiguous along x up to the wrap
-        for (int a = x_lo; a <= x_hi;) {
-          const int b = std::min(x_hi, a + (mask_ - (a & mask_)));
-          const float* e = edt2_.data() + (row | static_cast<size_t>(a & mask_));
-          const float* q = sq_.data() + (a - c.x() + reach_vox_);
-          int nearest = 0;  // (a count, which vectorises)
-          for (int i = 0; i <= b - a; ++i) nearest += e[i] == dyzf + q[i];
-          if (nearest > 0) {
-            const int oy = (y - origin_.y()) >> kBlockLog2, oz = (z - origin_.z()) >> kBlockLog2;
-            for (int i = 0; i <= b - a; ++i)
-              if (e[i] == dyzf + q[i]) om[((a + i - origin_.x()) >> kBlockLog2) + nb * (oy + nb * oz)] = 1;
-            any = true;
-          }
-          a = b + 1;
-        }
-      });
-    }
-    // a voxel that became occupied: the field within its reach is at most the
-    // squared distance to it (exact there unless recomputed anyway); many of
-    // them: recompute the blocks within reach
-    const bool direct_added = added_.size() <= kMaxDirect;
-    for (const Eigen::Vector3i& c : added_) {
-      if (!ContainsIndex(c) || !Occupied(Storage(c))) continue;  // free again or gone
-      if (!direct_added) {
-        mark(cube(c));
-        continue;
-      }
-      for_reach(c, [&](size_t row, int, int, int x_lo, int x_hi, int dyz) {
-        const float dyzf = static_cast<float>(dyz);
-        // storage is contiguous along x up to the wrap
-        for (int a = x_lo; a <= x_hi;) {
-          const int b = std::min(x_hi, a + (mask_ - (a & mask_)));
-          float* e = edt2_.data() + (row | static_cast<size_t>(a & mask_));
-          const float* q = sq_.data() + (a - c.x() + reach_vox_);
-          for (int i = 0; i <= b - a; ++i) e[i] = std::min(e[i], dyzf + q[i]);
-          a = b + 1;
-        }
-      });
-    }
-  }
-  added_.clear();
-  removed_.clear();
-  stale_.clear();
-  all_dirty_ = false;
-  if (any) UpdateBlocks();
-}
+void LocalMap::UpdateDistanceField() { field_.Update(win_, Occupancy()); }
 
 void LocalMap::RecomputeDistanceField() {
-  MarkAllDirty();
+  field_.MarkAllDirty();
   UpdateDistanceField();
-}
-
-namespace {
-
-// acc[i] = min over d in [d_lo, d_hi] of src[i + d * stride] + d^2, i in [0, len);
-// three offsets a pass (the min of values that are never NaN nor -0 does not
-// depend on the order)
-void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len, float* acc) {
-  std::fill(acc, acc + len, kInf);
-  int d = d_lo;
-  for (; d + 2 <= d_hi; d += 3) {
-    const float* p0 = src + d * stride;
-    const float* p1 = p0 + stride;
-    const float* p2 = p1 + stride;
-    const float c0 = static_cast<float>(d * d), c1 = static_cast<float>((d + 1) * (d + 1)),
-                c2 = static_cast<float>((d + 2) * (d + 2));
-    for (int i = 0; i < len; ++i) acc[i] = std::min(std::min(acc[i], p0[i] + c0), std::min(p1[i] + c1, p2[i] + c2));
-  }
-  for (; d <= d_hi; ++d) {
-    const float* p = src + d * stride;
-    const float c = static_cast<float>(d * d);
-    for (int i = 0; i < len; ++i) acc[i] = std::min(acc[i], p[i] + c);
-  }
-}
-
-}  // namespace
-
-// exact separable EDF over the output blocks (window-relative, kBlock^3
-// voxels each): along z from the binary occupancy, then along y and x; each
-// pass is a min over |d| <= reach of f(p + d) + d^2 (a farther term cannot be
-// below the truncation) and computes exactly the blocks the next one reads;
-// rows of consecutive blocks along x are processed together
-void LocalMap::UpdateBlocks() {
-  const int nb = n_ >> kBlockLog2;
-  const int w = reach_vox_;
-  const int kb = (w + kBlock - 1) >> kBlockLog2;  // reach in blocks
-  const uint8_t* om = block_out_.data();
-  uint8_t* ym = block_y_.data();
-  uint8_t* zm = block_z_.data();
-  auto bidx = [nb](int bx, int by, int bz) { return bx + nb * (by + nb * bz); };
-
-  // block box of the output blocks (lo, hi inclusive)
-  Eigen::Vector3i olo = Eigen::Vector3i::Constant(nb), ohi = Eigen::Vector3i::Constant(-1);
-  for (int bz = 0; bz < nb; ++bz)
-    for (int by = 0; by < nb; ++by)
-      for (int bx = 0; bx < nb; ++bx)
-        if (om[bidx(bx, by, bz)]) {
-          olo = olo.cwiseMin(Eigen::Vector3i(bx, by, bz));
-          ohi = ohi.cwiseMax(Eigen::Vector3i(bx, by, bz));
-        }
-  if (olo.x() > ohi.x()) return;
-  // y-pass blocks: output blocks grown along x; z-pass blocks: those grown along y
-  const Eigen::Vector3i ylo(std::max(0, olo.x() - kb), olo.y(), olo.z());
-  const Eigen::Vector3i yhi(std::min(nb - 1, ohi.x() + kb), ohi.y(), ohi.z());
-  const Eigen::Vector3i zlo(ylo.x(), std::max(0, olo.y() - kb), olo.z());
-  const Eigen::Vector3i zhi(yhi.x(), std::min(nb - 1, ohi.y() + kb), ohi.z());
-  std::fill(block_y_.begin(), block_y_.end(), 0);
-  std::fill(block_z_.begin(), block_z_.end(), 0);
-  // dst over [lo, hi]: src grown by kb blocks along axis (0: x, 1: y)
-  auto grow = [&](const uint8_t* src, uint8_t* dst, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi,
-                  int axis) {
-    for (int bz = lo.z(); bz <= hi.z(); ++bz)
-      for (int by = lo.y(); by <= hi.y(); ++by)
-        for (int bx = lo.x(); bx <= hi.x(); ++bx) {
-          Eigen::Vector3i b(bx, by, bz);
-          const int c = b[axis];
-          uint8_t any = 0;
-          for (b[axis] = std::max(0, c - kb); b[axis] <= std::min(nb - 1, c + kb); ++b[axis])
-            any |= src[bidx(b.x(), b.y(), b.z())];
-          dst[bidx(bx, by, bz)] = any;
-        }
-  };
-  grow(om, ym, ylo, yhi, 0);
-  grow(ym, zm, zlo, zhi, 1);
-
-  // storage offsets of the window-relative indices along y and z; along x
-  // storage is contiguous from relative x = 0 up to the seam, and from it on
-  int* syo = off_y_.data();
-  int* szo = off_z_.data();
-  for (int r = 0; r < n_; ++r) {
-    syo[r] = ((origin_.y() + r) & mask_) << log2_;
-    szo[r] = ((origin_.z() + r) & mask_) << (2 * log2_);
-  }
-  const int ox = origin_.x() & mask_;
-  const int seam = (n_ - ox) & mask_;  // relative x stored at storage x = 0 (0: no seam)
-  auto sx_of = [&](int rx) { return (ox + rx) & mask_; };
-  // calls f(x_lo, x_hi) for the parts of [x_lo, x_hi) on either side of the seam
-  auto split = [&](int x_lo, int x_hi, auto&& f) {
-    if (seam > x_lo && seam < x_hi) {
-      f(x_lo, seam);
-      f(seam, x_hi);
-    } else {
-      f(x_lo, x_hi);
-    }
-  };
-  // calls f(by, bz, x_lo, x_hi) for each run of consecutive marked blocks along x in the block box
-  auto for_runs = [&](const uint8_t* m, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi, auto&& f) {
-    for (int bz = lo.z(); bz <= hi.z(); ++bz)
-      for (int by = lo.y(); by <= hi.y(); ++by)
-        for (int bx = lo.x(); bx <= hi.x();) {
-          if (!m[bidx(bx, by, bz)]) {
-            ++bx;
-            continue;
-          }
-          int bx1 = bx + 1;
-          while (bx1 <= hi.x() && m[bidx(bx1, by, bz)]) ++bx1;
-          f(by, bz, bx << kBlockLog2, bx1 << kBlockLog2);
-          bx = bx1;
-        }
-  };
-  // scratch layout: x fastest, x and y padded by the reach with +inf
-  const int pitch = n_ + 2 * w;
-  const size_t slab = static_cast<size_t>(pitch) * pitch;
-  auto sidx = [&](int rx, int ry, int rz) {
-    return static_cast<size_t>(rx + w) + static_cast<size_t>(ry + w) * pitch + static_cast<size_t>(rz) * slab;
-  };
-  const float* lo = log_odds_.data();
-  float* zd = pass_z_.data();
-  float* yd = pass_y_.data();
-  float* acc = row_acc_.data();
-  const float thr = threshold_;
-  const float t2 = trunc2_vox_;
-  const float fbig = static_cast<float>(4 * n_ + 4);
-
-  // pass z on the binary occupancy: squared distance to the nearest occupied
-  // voxel along z, by a forward and a backward scan, for each run of block
-  // columns (along x) holding z-pass blocks, over the z blocks of any of them
-  for (int by = zlo.y(); by <= zhi.y(); ++by)
-    for (int bx = zlo.x(); bx <= zhi.x();) {
-      auto column_z = [&](int cx, int* z0, int* z1) {
-        *z0 = nb;
-        *z1 = -1;
-        for (int bz = zlo.z(); bz <= zhi.z(); ++bz)
-          if (zm[bidx(cx, by, bz)]) {
-            *z0 = std::min(*z0, bz);
-            *z1 = bz;
-          }
-        return *z1 >= 0;
-      };
-      int bz0 = 0, bz1 = 0;
-      if (!column_z(bx, &bz0, &bz1)) {
-        ++bx;
-        continue;
-      }
-      int bxe = bx + 1;
-      for (int c0 = 0, c1 = 0; bxe <= zhi.x() && column_z(bxe, &c0, &c1); ++bxe) {
-        bz0 = std::min(bz0, c0);
-        bz1 = std::max(bz1, c1);
-      }
-      const int z_lo = bz0 << kBlockLog2, z_hi = ((bz1 + 1) << kBlockLog2) - 1;
-      const int zs = std::max(0, z_lo - w), ze = std::min(n_ - 1, z_hi + w);
-      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry)
-        split(bx << kBlockLog2, bxe << kBlockLog2, [&](int a, int b) {
-          const int len = b - a;
-          const float* base = lo + syo[ry] + sx_of(a);
-          // forward: distance to the last occupied z
-          std::fill(acc, acc + len, -fbig);
-          for (int z = zs; z <= ze; ++z) {
-            const float* p = base + szo[z];
-            const float zf = static_cast<float>(z);
-            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
-            if (z >= z_lo && z <= z_hi) {
-              float* out = zd + sidx(a, ry, z);
-              for (int i = 0; i < len; ++i) out[i] = zf - acc[i];
-            }
-          }
-          // backward: the nearer of the two, squared, +inf at the truncation
-          std::fill(acc, acc + len, fbig);
-          for (int z = ze; z >= zs; --z) {
-            const float* p = base + szo[z];
-            const float zf = static_cast<float>(z);
-            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
-            if (z >= z_lo && z <= z_hi) {
-              float* out = zd + sidx(a, ry, z);
-              for (int i = 0; i < len; ++i) {
-                const float d = std::min(out[i], acc[i] - zf);
-                const float d2 = d * d;
-                out[i] = d2 < t2 ? d2 : kInf;
-              }
-            }
-          }
-        });
-      bx = bxe;
-    }
-
-  // pass y: min over dy of the z pass at y + dy plus dy^2
-  for_runs(ym, ylo, yhi, [&](int by, int bz, int x_lo, int x_hi) {
-    for (int rz = bz << kBlockLog2; rz < (bz + 1) << kBlockLog2; ++rz)
-      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry) {
-        const size_t at = sidx(x_lo, ry, rz);
-        MinPlusRows(zd + at, pitch, -w, w, x_hi - x_lo, acc);
-        std::copy(acc, acc + (x_hi - x_lo), yd + at);
-      }
-  });
-
-  // pass x into the field: min over dx of the y pass at x + dx plus dx^2
-  float* edt = edt2_.data();
-  for_runs(om, olo, ohi, [&](int by, int bz, int x_lo, int x_hi) {
-    for (int rz = bz << kBlockLog2; rz < (bz + 1) << kBlockLog2; ++rz)
-      for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry) {
-        MinPlusRows(yd + sidx(x_lo, ry, rz), 1, -w, w, x_hi - x_lo, acc);
-        float* out = edt + (syo[ry] | szo[rz]);
-        split(x_lo, x_hi, [&](int a, int b) {
-          float* o = out + sx_of(a);
-          const float* in = acc + (a - x_lo);
-          for (int i = 0; i < b - a; ++i) o[i] = in[i] < t2 ? in[i] : kInf;
-        });
-      }
-  });
 }
 
 std::vector<Eigen::AlignedBox3d> ExclusionBoxes(const std::vector<ObstaclePrediction>& obstacles, double t,

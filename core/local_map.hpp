@@ -1,20 +1,9 @@
 #pragma once
 // Egocentric local occupancy map (ewok-style ring buffer, the paper's ref.
-// Ringbuffer) with its truncated Euclidean distance field (Sec. III-E).
-//
-// Index conventions: voxel index i = floor(p / res) per axis; the map covers
-// the index box [origin, origin + N) with N = 2^size_log2; a voxel is stored
-// at (i & (N - 1)) per axis, x fastest, so recentring moves no memory.
-// Occupancy is a clamped log-odds per voxel (0 = unknown, > threshold =
-// occupied). The distance field holds, per voxel, the squared distance (in
-// voxels^2) from its centre to the nearest occupied voxel centre, exact and
-// truncated. It is kept up to date from the occupancy changes since the last
-// update: a voxel that became occupied lowers the field within reach
-// directly; one that became free (or left the map) has the blocks of 4^3
-// voxels that had it as their nearest recomputed, as have the voxels entering
-// the map next to occupied ones; a recomputation is separable (a binary scan
-// along z, then min-plus passes along y and x over the offsets below the
-// truncation), so the field equals a full recomputation bit for bit.
+// Ringbuffer, see core/voxel_window.hpp) with its truncated Euclidean distance
+// field (Sec. III-E, core/distance_field.hpp), kept up to date from the
+// occupancy changes. Occupancy is a clamped log-odds per voxel (0 = unknown,
+// > threshold = occupied).
 
 #include <cstdint>
 #include <functional>
@@ -23,10 +12,12 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/distance_field.hpp"
 #include "core/messages.hpp"
 #include "core/obstacle.hpp"
 #include "core/serialize.hpp"
 #include "core/static_distance.hpp"
+#include "core/voxel_window.hpp"
 
 namespace asaa::core {
 
@@ -146,9 +137,9 @@ class LocalMap : public StaticDistance {
   void Clear();
 
   /// Index of the lowest-corner voxel.
-  [[nodiscard]] Eigen::Vector3i OriginIndex() const { return origin_; }
+  [[nodiscard]] Eigen::Vector3i OriginIndex() const { return win_.origin; }
   /// Voxels per axis.
-  [[nodiscard]] int Size() const { return n_; }
+  [[nodiscard]] int Size() const { return win_.n; }
   /// Voxel edge (m).
   [[nodiscard]] double Resolution() const { return params_.resolution_m; }
   [[nodiscard]] const MapParams& Params() const { return params_; }
@@ -169,63 +160,27 @@ class LocalMap : public StaticDistance {
   void ForEachOccupied(const std::function<void(const Eigen::Vector3d& centre_W)>& f) const;
 
  private:
-  struct Box {  // inclusive index box; empty when lo > hi on any axis
-    Eigen::Vector3i lo{1, 1, 1};
-    Eigen::Vector3i hi{0, 0, 0};
-    [[nodiscard]] bool Empty() const { return (lo.array() > hi.array()).any(); }
-  };
-
-  [[nodiscard]] size_t Storage(int ix, int iy, int iz) const {
-    return static_cast<size_t>(ix & mask_) | (static_cast<size_t>(iy & mask_) << log2_) |
-           (static_cast<size_t>(iz & mask_) << (2 * log2_));
-  }
-  [[nodiscard]] size_t Storage(const Eigen::Vector3i& i) const { return Storage(i.x(), i.y(), i.z()); }
-  [[nodiscard]] Eigen::Vector3i IndexOfStorage(size_t s) const;
+  [[nodiscard]] size_t Storage(int ix, int iy, int iz) const { return win_.Storage(ix, iy, iz); }
+  [[nodiscard]] size_t Storage(const Eigen::Vector3i& i) const { return win_.Storage(i); }
   // window-relative index (x fastest, no wrap) of voxel index i inside the map
-  [[nodiscard]] size_t Relative(const Eigen::Vector3i& i) const {
-    const Eigen::Vector3i r = i - origin_;
-    return static_cast<size_t>(r.x()) | (static_cast<size_t>(r.y()) << log2_) |
-           (static_cast<size_t>(r.z()) << (2 * log2_));
-  }
+  [[nodiscard]] size_t Relative(const Eigen::Vector3i& i) const { return win_.Relative(i); }
   [[nodiscard]] bool Occupied(size_t s) const { return log_odds_[s] > threshold_; }
+  [[nodiscard]] OccupancyView Occupancy() const { return {log_odds_.data(), threshold_}; }
   [[nodiscard]] double DistanceAt(size_t s) const;
   void ClearSlab(int axis, int lo, int hi);
-  void NoteChange(const Eigen::Vector3i& i, bool occupied);
-  void NoteStale(const Box& b);
-  void MarkAllDirty();
   void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit, double merge_tau);
-  void UpdateBlocks();
   size_t EndpointSlot(uint64_t key);
   void GrowEndpointHash();
 
-  static constexpr int kBlockLog2 = 2;  // field blocks of kBlock^3 voxels
-  static constexpr int kBlock = 1 << kBlockLog2;
-  static constexpr size_t kMaxChanges = size_t{1} << 16;  // beyond: recompute the whole field
-  // beyond: recompute the blocks within reach of each change (on street frames,
-  // hundreds of changes a frame, recomputing is the cheaper from ~100 on)
-  static constexpr size_t kMaxDirect = 128;
-
-
   // parameters and derived constants
   MapParams params_;
-  int log2_ = 6;
-  int n_ = 64;
-  int mask_ = 63;
-  int reach_vox_ = 6;        // largest offset d with d^2 < trunc2_vox_: reach of the field (voxels)
-  std::vector<int> reach_x_;  // (2 reach^2 + 2 reach + 1) per dy^2 + dz^2: largest |dx| within reach
-  std::vector<float> sq_;     // (2 reach + 1) d^2 for d in [-reach, reach]
-  float trunc2_vox_ = 44.f;  // (truncation / res)^2 (voxels^2)
   float threshold_ = 0.f;
   float free_threshold_ = -0.4f;
 
   // state
-  Eigen::Vector3i origin_ = Eigen::Vector3i::Zero();
+  VoxelWindow win_;              // size and origin
   std::vector<float> log_odds_;  // (N^3), storage order
-  std::vector<float> edt2_;      // (N^3), squared distance (voxels^2), +inf beyond truncation
-  std::vector<Eigen::Vector3i> added_;    // voxels that became occupied since the last field update
-  std::vector<Eigen::Vector3i> removed_;  // voxels that became free (or left the map) since then
-  std::vector<Box> stale_;                // index boxes whose field is to be recomputed
-  bool all_dirty_ = false;                // the whole field is stale (too many changes)
+  DistanceField field_;          // of the occupancy, pending the changes since its last update
 
   // scratch, reused between calls
   static constexpr uint8_t kFree = 1, kHit = 2;  // bits of flags_
@@ -247,11 +202,6 @@ class LocalMap : public StaticDistance {
   CameraIntrinsics far_k_;           // the intrinsics far_scale_ is for
   std::vector<uint64_t> row_keys_;   // (3 x width) end voxel keys of two grid rows and one between
   std::vector<int> row_cols_;        // (width) columns of one row to back-project
-  std::vector<float> pass_z_, pass_y_;  // ((N + 2 reach)^2 x N) results of the z and y passes,
-                                        // window-relative, x fastest, +inf padding in x and y
-  std::vector<uint8_t> block_out_, block_y_, block_z_;  // ((N / kBlock)^3) blocks each pass computes
-  std::vector<float> row_acc_;          // (N) one row of a pass
-  std::vector<int> off_y_, off_z_;      // (N) storage offsets of window-relative indices
 };
 
 /// Boxes of size params.clear_box_m centred on each tracked obstacle's
