@@ -1,4 +1,5 @@
-// The truncated EDF of LocalMap against brute-force nearest-occupied search.
+// The truncated EDF (DistanceField, and as LocalMap keeps it) against
+// brute-force nearest-occupied search and full recomputation.
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/distance_field.hpp"
 #include "core/local_map.hpp"
 #include "tests/core/box_scene.hpp"
 
@@ -91,6 +93,85 @@ void ExpectSameField(const LocalMap& a, const LocalMap& b) {
         const float ea = a.SquaredDistanceVoxels(i), eb = b.SquaredDistanceVoxels(i);
         ASSERT_TRUE(ea == eb || (std::isinf(ea) && std::isinf(eb))) << i.transpose() << ": " << ea << " " << eb;
       }
+}
+
+// a bare occupancy grid (log-odds 1 occupied, 0 not) over a window, with its field
+struct Grid {
+  VoxelWindow w;
+  std::vector<float> log_odds;
+  DistanceField field;
+  Grid(int log2, double truncation_vox) : w(log2), log_odds(w.Cells(), 0.f), field(log2, truncation_vox) {}
+  [[nodiscard]] OccupancyView View() const { return {log_odds.data(), 0.f}; }
+  // set voxel index i (inside) and note the change
+  void Set(const Eigen::Vector3i& i, bool occupied) {
+    float& l = log_odds[w.Storage(i)];
+    if ((l > 0.f) != occupied) field.NoteChange(i, occupied);
+    l = occupied ? 1.f : 0.f;
+  }
+  // move the origin by shift (|shift| < N per axis): leaving voxels cleared, as LocalMap does
+  void Shift(const Eigen::Vector3i& shift) {
+    const Eigen::Vector3i old = w.origin;
+    for (int z = old.z(); z < old.z() + w.n; ++z)
+      for (int y = old.y(); y < old.y() + w.n; ++y)
+        for (int x = old.x(); x < old.x() + w.n; ++x) {
+          const Eigen::Vector3i i(x, y, z), r = i - old - shift;
+          if ((r.array() >= 0).all() && (r.array() < w.n).all()) continue;  // stays
+          if (log_odds[w.Storage(i)] > 0.f) field.NoteChange(i, false);
+          log_odds[w.Storage(i)] = 0.f;
+          field.ClearSlot(w.Storage(i));
+        }
+    w.origin += shift;
+    field.NoteEntering(w, shift, View());
+  }
+};
+
+// every voxel of g's field equals the brute-force squared distance to its nearest occupied voxel
+void ExpectGridMatchesBruteForce(const Grid& g, double truncation_vox, int* checked_below) {
+  std::vector<Eigen::Vector3i> occ;
+  for (int z = 0; z < g.w.n; ++z)
+    for (int y = 0; y < g.w.n; ++y)
+      for (int x = 0; x < g.w.n; ++x) {
+        const Eigen::Vector3i i = g.w.origin + Eigen::Vector3i(x, y, z);
+        if (g.log_odds[g.w.Storage(i)] > 0.f) occ.push_back(i);
+      }
+  for (int z = 0; z < g.w.n; ++z)
+    for (int y = 0; y < g.w.n; ++y)
+      for (int x = 0; x < g.w.n; ++x) {
+        const Eigen::Vector3i i = g.w.origin + Eigen::Vector3i(x, y, z);
+        int best = std::numeric_limits<int>::max();
+        for (const auto& q : occ) best = std::min(best, (q - i).squaredNorm());
+        const float e = g.field.SquaredVoxels(g.w.Storage(i));
+        if (best < truncation_vox * truncation_vox) {
+          ASSERT_EQ(e, static_cast<float>(best)) << i.transpose();
+          ++*checked_below;
+        } else {
+          ASSERT_TRUE(std::isinf(e)) << i.transpose();
+        }
+      }
+}
+
+TEST(DistanceFieldTest, BareFieldEqualsBruteForceWhileTheWindowMoves) {
+  std::mt19937_64 rng(21);
+  std::uniform_int_distribution<int> shift(-5, 5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked_below = 0;
+  for (const double truncation_vox : {2.5, 4.5, 6.67}) {
+    Grid g(4, truncation_vox);
+    g.w.origin = Eigen::Vector3i(-7, 3, 100);
+    for (int step = 0; step < 12; ++step) {
+      // random changes (some steps many, handled block-wise), then a move
+      const int changes = step % 4 == 0 ? 400 : 6;
+      std::uniform_int_distribution<int> cell(0, g.w.n - 1);
+      for (int k = 0; k < changes; ++k)
+        g.Set(g.w.origin + Eigen::Vector3i(cell(rng), cell(rng), cell(rng)), u(rng) < 0.6);
+      g.field.Update(g.w, g.View());
+      ExpectGridMatchesBruteForce(g, truncation_vox, &checked_below);
+      g.Shift(Eigen::Vector3i(shift(rng), shift(rng), shift(rng)));
+      g.field.Update(g.w, g.View());
+      ExpectGridMatchesBruteForce(g, truncation_vox, &checked_below);
+    }
+  }
+  EXPECT_GT(checked_below, 10000);
 }
 
 TEST(DistanceFieldTest, EqualsBruteForceOnRandomGrids) {
