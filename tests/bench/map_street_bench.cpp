@@ -5,7 +5,8 @@
 // the true pedestrians within the detector's 10 m, centred at half their
 // height as the tracker places them. The first 10 frames warm the map; an
 // iteration inserts the other 60 (InsertDepth + UpdateDistanceField, as
-// core/pipeline.cpp) into a copy of the warm map. Counters: frame_time (s per
+// core/pipeline.cpp) into a copy of the warm map; the insertion and the field
+// are also timed alone. Counters: frame_time (s per
 // frame) and a checksum of the final map (log-odds and field) to compare
 // builds bit for bit (print it exactly with --benchmark_format=json).
 
@@ -163,6 +164,20 @@ void BM_StreetFramesInsertOnly(benchmark::State& state) {
   });
 }
 BENCHMARK(BM_StreetFramesInsertOnly)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
+
+// UpdateDistanceField alone on the same frames (Recenter and InsertDepth of
+// each frame untimed): the field's share of a frame
+void BM_StreetFramesFieldOnly(benchmark::State& state) {
+  const std::vector<Frame>& frames = StreetFrames();
+  TimeFrames(state, frames, [&state](const Frame& f, core::LocalMap* map) {
+    state.PauseTiming();
+    map->Recenter(f.T_WC.translation());
+    map->InsertDepth(f.depth, f.T_WC, f.exclusion_W);
+    state.ResumeTiming();
+    map->UpdateDistanceField();
+  });
+}
+BENCHMARK(BM_StreetFramesFieldOnly)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
 
 }  // namespace
 }  // namespace asaa
