@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "core/cpu_dispatch.hpp"
+
 namespace asaa::core {
 
 namespace {
@@ -12,7 +14,7 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 // acc[i] = min over d in [d_lo, d_hi] of src[i + d * stride] + d^2, i in [0, len);
 // three offsets a pass (the min of values that are never NaN nor -0 does not
 // depend on the order)
-void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len, float* acc) {
+ASAA_CLONE_AVX2 void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len, float* acc) {
   std::fill(acc, acc + len, kInf);
   int d = d_lo;
   for (; d + 2 <= d_hi; d += 3) {
@@ -27,6 +29,40 @@ void MinPlusRows(const float* src, ptrdiff_t stride, int d_lo, int d_hi, int len
     const float* p = src + d * stride;
     const float c = static_cast<float>(d * d);
     for (int i = 0; i < len; ++i) acc[i] = std::min(acc[i], p[i] + c);
+  }
+}
+
+// one row segment of the z pass: out[z * slab + i] for z in [z_lo, z_hi], the
+// squared distance along z (+inf at the truncation t2) from the voxel i of
+// log-odds row base + off_z[z] to the nearest occupied one (above thr) in
+// [zs, ze]; fbig beyond any distance; acc (len) scratch
+ASAA_CLONE_AVX2 void ScanZ(const float* base, const int* off_z, int zs, int ze, int z_lo, int z_hi, int len,
+                           float thr, float t2, float fbig, float* out_row, size_t slab, float* acc) {
+  // forward: distance to the last occupied z
+  std::fill(acc, acc + len, -fbig);
+  for (int z = zs; z <= ze; ++z) {
+    const float* p = base + off_z[z];
+    const float zf = static_cast<float>(z);
+    for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
+    if (z >= z_lo && z <= z_hi) {
+      float* out = out_row + static_cast<size_t>(z) * slab;
+      for (int i = 0; i < len; ++i) out[i] = zf - acc[i];
+    }
+  }
+  // backward: the nearer of the two, squared, +inf at the truncation
+  std::fill(acc, acc + len, fbig);
+  for (int z = ze; z >= zs; --z) {
+    const float* p = base + off_z[z];
+    const float zf = static_cast<float>(z);
+    for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
+    if (z >= z_lo && z <= z_hi) {
+      float* out = out_row + static_cast<size_t>(z) * slab;
+      for (int i = 0; i < len; ++i) {
+        const float d = std::min(out[i], acc[i] - zf);
+        const float d2 = d * d;
+        out[i] = d2 < t2 ? d2 : kInf;
+      }
+    }
   }
 }
 
@@ -369,35 +405,8 @@ void DistanceField::PassZ(const VoxelWindow& w, const OccupancyView& occ, const 
       const int zs = std::max(0, z_lo - r), ze = std::min(n_ - 1, z_hi + r);
       for (int ry = by << kBlockLog2; ry < (by + 1) << kBlockLog2; ++ry)
         SplitAtSeam(seam, bx << kBlockLog2, bxe << kBlockLog2, [&](int a, int b) {
-          const int len = b - a;
-          const float* base = lo + off_y_[ry] + ((ox + a) & w.mask);
-          float* out_row = pass_z_.data() + static_cast<size_t>(a + r) + static_cast<size_t>(ry + r) * pitch;
-          // forward: distance to the last occupied z
-          std::fill(acc, acc + len, -fbig);
-          for (int z = zs; z <= ze; ++z) {
-            const float* p = base + off_z_[z];
-            const float zf = static_cast<float>(z);
-            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
-            if (z >= z_lo && z <= z_hi) {
-              float* out = out_row + static_cast<size_t>(z) * slab;
-              for (int i = 0; i < len; ++i) out[i] = zf - acc[i];
-            }
-          }
-          // backward: the nearer of the two, squared, +inf at the truncation
-          std::fill(acc, acc + len, fbig);
-          for (int z = ze; z >= zs; --z) {
-            const float* p = base + off_z_[z];
-            const float zf = static_cast<float>(z);
-            for (int i = 0; i < len; ++i) acc[i] = p[i] > thr ? zf : acc[i];
-            if (z >= z_lo && z <= z_hi) {
-              float* out = out_row + static_cast<size_t>(z) * slab;
-              for (int i = 0; i < len; ++i) {
-                const float d = std::min(out[i], acc[i] - zf);
-                const float d2 = d * d;
-                out[i] = d2 < t2 ? d2 : kInf;
-              }
-            }
-          }
+          ScanZ(lo + off_y_[ry] + ((ox + a) & w.mask), off_z_.data(), zs, ze, z_lo, z_hi, b - a, thr, t2, fbig,
+                pass_z_.data() + static_cast<size_t>(a + r) + static_cast<size_t>(ry + r) * pitch, slab, acc);
         });
       bx = bxe;
     }

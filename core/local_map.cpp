@@ -336,25 +336,19 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
   const int64_t d0 = dtau[0], d1 = dtau[1], d2 = dtau[2];
   const int64_t l0 = tau_last[0], l1 = tau_last[1], l2 = tau_last[2];
   int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
+  const ptrdiff_t i0 = inc[0], i1 = inc[1], i2 = inc[2];
   for (; steps > 0; --steps) {
-    // axis of the nearest crossing, then its next crossing (or done after its last)
-    int64_t ta;
-    if (u0 < std::min(u1, u2)) {
-      ta = u0;
-      const int64_t next = u0 + d0;
-      u0 = next > l0 ? kDone : next;
-      st += inc[0];
-    } else if (u1 < u2) {
-      ta = u1;
-      const int64_t next = u1 + d1;
-      u1 = next > l1 ? kDone : next;
-      st += inc[1];
-    } else {
-      ta = u2;
-      const int64_t next = u2 + d2;
-      u2 = next > l2 ? kDone : next;
-      st += inc[2];
-    }
+    // axis of the nearest crossing, then its next crossing (or done after its
+    // last); selects, not branches: the axis pattern defeats the predictor
+    const bool a0 = u0 < std::min(u1, u2);
+    const bool a1 = !a0 && u1 < u2;
+    const bool a2 = !a0 && !a1;
+    const int64_t ta = a0 ? u0 : (a1 ? u1 : u2);
+    st += a0 ? i0 : (a1 ? i1 : i2);
+    const int64_t n0 = u0 + d0, n1 = u1 + d1, n2 = u2 + d2;
+    u0 = a0 ? (n0 > l0 ? kDone : n0) : u0;
+    u1 = a1 ? (n1 > l1 ? kDone : n1) : u1;
+    u2 = a2 ? (n2 > l2 ? kDone : n2) : u2;
     const uint8_t f = flags[st];
     // merge: stop at a voxel already freed this frame once near the camera
     if ((f & kFree) && ta > merge_fix) break;
@@ -593,10 +587,14 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   uint32_t* ends = ends_.data();
   size_t n_ends = 0;
   // the keys of one row in order (branch free in the cube: a repeated key
-  // sets the bits it has set, and is listed past the end of the list)
+  // sets the bits it has set, and is listed past the end of the list); a key
+  // equal to the one before changes nothing and is skipped
   auto insert_keys = [&](const uint64_t* keys, int n) {
+    uint64_t last = kNoKey;
     for (int j = 0; j < n; ++j) {
       const uint64_t key = keys[j];
+      if (key == last) continue;
+      last = key;
       if (key == kNoKey) continue;
       const uint64_t k = key & ~kHitBit;
       const Eigen::Vector3i c = UnpackKey(k) - end_lo_;
