@@ -417,12 +417,18 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   }
   endpoints_.clear();
 
-  // depth -> points -> endpoint voxels (one per voxel; a hit wins over free-only)
-  const Eigen::Matrix3d R_WC = T_WC.linear();
-  const Eigen::Vector3d p_WC = T_WC.translation();
-  const double inv_res = 1.0 / params_.resolution_m;
-  const double min_r2 = params_.min_range_m * params_.min_range_m;
-  const double max_r2 = params_.max_range_m * params_.max_range_m;
+  // depth -> points -> end voxels (one per voxel; a hit wins over free-only)
+  PrepareColumns(K, T_WC.linear());
+  PruneBoxes(K, T_WC, exclusion_W);
+  const size_t n_ends = CollectEndVoxels(depth, T_WC);
+  CastRays(T_WC.translation(), n_ends);
+  ApplyFlags();
+  ClearBoxes(exclusion_W);
+}
+
+// the per-column and per-pixel tables of back-projection for intrinsics K
+// and camera rotation R_WC
+void LocalMap::PrepareColumns(const CameraIntrinsics& K, const Eigen::Matrix3d& R_WC) {
   const int w_px = K.width, h_px = K.height;
   // a pixel centre (u + 0.5, v + 0.5) at depth x has p_C = x (1, a_u, b_v)
   // (CameraIntrinsics::BackProject), so p_W = p_WC + x (R_WC.col(0) +
@@ -455,6 +461,14 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
         far_scale_[static_cast<size_t>(v) * w_px + u] = params_.max_range_m / std::sqrt(row_q + col_a2_[u]);
     }
   }
+}
+
+// rects_: the exclusion boxes a hit point can lie in, with their pixel rectangles
+void LocalMap::PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry3d& T_WC,
+                          const std::vector<Eigen::AlignedBox3d>& exclusion_W) {
+  const Eigen::Matrix3d R_WC = T_WC.linear();
+  const Eigen::Vector3d p_WC = T_WC.translation();
+  const int w_px = K.width, h_px = K.height;
   // exclusion boxes pruned per frame to those a hit point can lie in, each
   // with a conservative pixel rectangle (inclusive) holding every pixel whose
   // point can: a hit point is within max range of the camera, in front of it
@@ -464,11 +478,7 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   // error, ~1e-14 m, moves it under 1e-8 px); a box reaching behind that
   // plane keeps the whole image. A pixel tests only the boxes whose
   // rectangle holds it, which drops exactly the points testing all would
-  struct BoxRect {
-    const Eigen::AlignedBox3d* box;
-    int u0, u1, v0, v1;
-  };
-  std::vector<BoxRect> rects;
+  rects_.clear();
   {
     constexpr double kFront = 1e-3;  // (m)
     const double reach2 = (params_.max_range_m + 1e-6) * (params_.max_range_m + 1e-6);
@@ -519,18 +529,29 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
         r.v1 = std::min(r.v1, h_px - 1);
         if (r.u0 > r.u1 || r.v0 > r.v1) continue;
       }
-      rects.push_back(r);
+      rects_.push_back(r);
     }
   }
+}
+
+// the end voxels of the frame's points, deduplicated, listed in ends_ (their
+// count returned; end_lo_ set) and endpoints_ (those outside the cube)
+size_t LocalMap::CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC) {
+  const CameraIntrinsics& K = depth.K;
+  const Eigen::Matrix3d R_WC = T_WC.linear();
+  const Eigen::Vector3d p_WC = T_WC.translation();
+  const double inv_res = 1.0 / params_.resolution_m;
+  const double min_r2 = params_.min_range_m * params_.min_range_m;
+  const double max_r2 = params_.max_range_m * params_.max_range_m;
+  const int w_px = K.width, h_px = K.height;
   // the end voxel key of pixel (u, v) (kHitBit set for a hit), kNoKey without one
   constexpr uint64_t kHitBit = uint64_t{1} << 63;
   constexpr uint64_t kNoKey = ~uint64_t{0};
   Eigen::Vector3d row_dir = Eigen::Vector3d::Zero();
   double row_q = 1.0;
   const double* row_far = far_scale_.data();  // far_scale_ of the row
-  std::vector<const BoxRect*> row_rects;  // the rectangles holding the row
-  int row_u_lo = 0, row_u_hi = -1;         // the span of their columns
-  row_rects.reserve(rects.size());
+  std::vector<const BoxRect*>& row_rects = row_rects_;  // the rectangles holding the row
+  int row_u_lo = 0, row_u_hi = -1;                       // the span of their columns
   auto set_row = [&](int v) {
     const double b = -(v + 0.5 - K.cy) / K.fy;
     row_dir = R_WC.col(0) + b * R_WC.col(2);
@@ -539,7 +560,7 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     row_rects.clear();
     row_u_lo = w_px;
     row_u_hi = -1;
-    for (const BoxRect& r : rects)
+    for (const BoxRect& r : rects_)
       if (v >= r.v0 && v <= r.v1) {
         row_rects.push_back(&r);
         row_u_lo = std::min(row_u_lo, r.u0);
@@ -670,8 +691,17 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
       v0 = v1;
     }
   }
+  return n_ends;
+}
 
-  // cast one ray per endpoint voxel, flagging free / hit voxels
+// one ray per end voxel (the first n_ends of ends_, then endpoints_) from the
+// camera at p_WC, flagging free / hit voxels; the cube's bits cleared
+void LocalMap::CastRays(const Eigen::Vector3d& p_WC, size_t n_ends) {
+  const double inv_res = 1.0 / params_.resolution_m;
+  const unsigned side = static_cast<unsigned>(end_side_);
+  uint64_t* end_bits = end_bits_.data();
+  uint64_t* hit_bits = end_hit_bits_.data();
+  const uint32_t* ends = ends_.data();
   flag_lo_ = Eigen::Vector3i::Constant(win_.n);
   flag_hi_ = Eigen::Vector3i::Constant(-1);
   const Eigen::Vector3d s_vox = p_WC * inv_res;
@@ -694,9 +724,11 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
     hit_bits[e >> 6] &= ~bit;
   }
   for (const uint32_t slot : endpoints_) cast(UnpackKey(hash_keys_[slot]), hash_hit_[slot] != 0);
+}
 
-  // apply one log-odds update per flagged voxel (hit wins over free), in
-  // memory order over the box of the flags, 8 flags at a time
+// one log-odds update per flagged voxel (hit wins over free), in memory
+// order over the box of the flags, 8 flags at a time; the flags cleared
+void LocalMap::ApplyFlags() {
   const float hit_lo = static_cast<float>(params_.log_odds_hit);
   const float miss_lo = static_cast<float>(params_.log_odds_miss);
   const float lo_min = static_cast<float>(params_.log_odds_min);
@@ -724,8 +756,12 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
         if (Occupied(st) != was) field_.NoteChange(win_.origin + Eigen::Vector3i(rx, ry, rz), !was);
       }
     }
+}
 
-  // voxels inside the pedestrians' boxes are set free (Sec. III-E)
+// voxels inside the pedestrians' boxes are set free (Sec. III-E)
+void LocalMap::ClearBoxes(const std::vector<Eigen::AlignedBox3d>& exclusion_W) {
+  const double inv_res = 1.0 / params_.resolution_m;
+  const float lo_min = static_cast<float>(params_.log_odds_min);
   const Eigen::Vector3i win_hi = win_.origin + Eigen::Vector3i::Constant(win_.n - 1);
   for (const auto& box : exclusion_W) {
     if (box.isEmpty()) continue;

@@ -168,7 +168,14 @@ class LocalMap : public StaticDistance {
   [[nodiscard]] OccupancyView Occupancy() const { return {log_odds_.data(), threshold_}; }
   [[nodiscard]] double DistanceAt(size_t s) const;
   void ClearSlab(int axis, int lo, int hi);
+  void PrepareColumns(const CameraIntrinsics& K, const Eigen::Matrix3d& R_WC);
+  void PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry3d& T_WC,
+                  const std::vector<Eigen::AlignedBox3d>& exclusion_W);
+  [[nodiscard]] size_t CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC);
+  void CastRays(const Eigen::Vector3d& p_WC, size_t n_ends);
   void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit, double merge_tau);
+  void ApplyFlags();
+  void ClearBoxes(const std::vector<Eigen::AlignedBox3d>& exclusion_W);
   size_t EndpointSlot(uint64_t key);
   void GrowEndpointHash();
 
@@ -202,6 +209,12 @@ class LocalMap : public StaticDistance {
   CameraIntrinsics far_k_;           // the intrinsics far_scale_ is for
   std::vector<uint64_t> row_keys_;   // (3 x width) end voxel keys of two grid rows and one between
   std::vector<int> row_cols_;        // (width) columns of one row to back-project
+  struct BoxRect {  // an exclusion box and the pixel rectangle (inclusive) its hit points can lie in
+    const Eigen::AlignedBox3d* box;
+    int u0, u1, v0, v1;
+  };
+  std::vector<BoxRect> rects_;               // this frame's, see PruneBoxes
+  std::vector<const BoxRect*> row_rects_;    // those holding the current image row
 };
 
 /// Boxes of size params.clear_box_m centred on each tracked obstacle's
