@@ -62,8 +62,9 @@ class DistanceField {
   static constexpr int kBlock = 1 << kBlockLog2;
   static constexpr size_t kMaxChanges = size_t{1} << 16;  // beyond: recompute the whole field
   // beyond: recompute the blocks within reach of each change (on street frames,
-  // hundreds of changes a frame, recomputing is the cheaper from ~100 on)
-  static constexpr size_t kMaxDirect = 128;
+  // hundreds of changes a frame, recomputing is the cheaper from ~30 on:
+  // bench_map_street FieldOnly ~10% faster at 32 than at 128, 512 ~50% slower)
+  static constexpr size_t kMaxDirect = 32;
 
   // block boxes (lo, hi inclusive) of one recomputation: the output blocks,
   // those the y pass computes (grown along x), those the z pass computes
