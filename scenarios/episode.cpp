@@ -16,6 +16,7 @@
 
 #include "core/units.hpp"
 #include "sim/meters/encounter_meter.hpp"
+#include "sim/meters/episode_meter.hpp"
 #include "sim/config/yaml_config.hpp"
 
 #ifndef ASAA_GIT_REVISION
@@ -222,20 +223,14 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   const double dt = cfg.physics.dt_s;
   const double end_s = options.duration_s > 0.0 ? std::min(options.duration_s, task.timeout_s)
                                                 : task.timeout_s;
-  const int clearance_every = sim::StepsPerPeriod(100.0, dt);
-  const int fov_every = sim::StepsPerPeriod(30.0, dt);
   const int safe_every = sim::StepsPerPeriod(4.0, dt);
   const double hfov = loop.sensors().Intrinsics().HorizontalFov();
   const double fov_range_m = cfg.sensors.stereo.max_depth_m;
 
-  sim::EncounterMeter meter(scenario.world, hfov, fov_range_m);
+  sim::EncounterMeter encounters(scenario.world, hfov, fov_range_m);
+  sim::EpisodeMeter meter(dt, hfov, fov_range_m, task.start_W);
   std::deque<SafeState> safe;
   safe.push_back({0.0, task.start_W, start_yaw});
-  std::map<int, std::pair<double, double>> fov_time;  // id -> (in range, in FOV) seconds
-  std::set<int> confirmed_ids;  // tracks the robot ever confirmed
-  double hover_s = 0.0;
-  double flying_s = 0.0, flying_in_fov_s = 0.0;  // time above 0.3 m/s, and with the velocity in the FOV
-  Eigen::Vector3d p_prev = task.start_W;
   bool reached = false;
 
   sim::LoopTimer& timer = loop.timer();
@@ -260,57 +255,30 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
       break;
     }
 
-    // progress
-    m.distance_m += (q.p_WB - p_prev).norm();
-    p_prev = q.p_WB;
-    const core::PipelineDebug& dbg = loop.robot().debug();
-    if (dbg.hovering_no_path) hover_s += dt;
+    meter.Progress(loop, q);
 
     // collision encounters and crashes, with their circumstances
-    meter.OnStep(loop, loop.StepEvents());
-    ts.collision_now = meter.CollisionNow();
-    ts.crash_now = meter.CrashNow();
-    while (ts.encounter_t_s.size() < meter.Records().size())
-      ts.encounter_t_s.push_back(meter.Records()[ts.encounter_t_s.size()].t_s);
+    encounters.OnStep(loop, loop.StepEvents());
+    ts.collision_now = encounters.CollisionNow();
+    ts.crash_now = encounters.CrashNow();
+    while (ts.encounter_t_s.size() < encounters.Records().size())
+      ts.encounter_t_s.push_back(encounters.Records()[ts.encounter_t_s.size()].t_s);
     if (ts.crash_now) {
       const SafeState s = ResetState(safe, t - task.safe_state_age_s, loop.world().Pedestrians());
       loop.ResetRobot(s.p_W, s.yaw_rad);
-      p_prev = s.p_W;
+      meter.OnReset(s.p_W);
     }
+    meter.Sample(loop, q, &timer);
 
-    // clearances (Bullet distance queries, timed as collisions)
-    const bool clearance_due = loop.StepIndex() % clearance_every == 0;
-    const bool safe_due = loop.StepIndex() % safe_every == 0;
-    if (clearance_due || safe_due) timer.Mark(sim::LoopModule::kOther);
-    if (clearance_due) {
-      m.min_clearance_static_m = std::min(m.min_clearance_static_m, loop.world().ClearanceStatic());
-      m.min_clearance_pedestrian_m =
-          std::min(m.min_clearance_pedestrian_m, loop.world().ClearancePedestrian());
-    }
-    if (safe_due && !loop.world().InContact() &&
-        loop.world().ClearanceStatic() > 0.3 && loop.world().ClearancePedestrian() > 0.3) {
-      safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
-      while (safe.size() > 64) safe.pop_front();
-    }
-    if (clearance_due || safe_due) timer.Mark(sim::LoopModule::kCollisions);
-
-    // time each nearby pedestrian spends inside the camera's horizontal FOV
-    if (loop.StepIndex() % fov_every == 0) {
-      for (int id : loop.robot().Snapshot(t).confirmed_track_ids) confirmed_ids.insert(id);
-      const double cam_yaw = YawOf(q.q_WH);
-      const double period = fov_every * dt;
-      for (const sim::PedestrianState& p : loop.world().Pedestrians()) {
-        const Eigen::Vector2d d = p.p_W - q.p_WB.head<2>();
-        if (d.norm() > fov_range_m) continue;
-        auto& [in_range, in_fov] = fov_time[p.id];
-        in_range += period;
-        if (std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), cam_yaw)) <= 0.5 * hfov) in_fov += period;
+    // safe states to reset to (Bullet distance queries, timed as collisions)
+    if (loop.StepIndex() % safe_every == 0) {
+      timer.Mark(sim::LoopModule::kOther);
+      if (!loop.world().InContact() && loop.world().ClearanceStatic() > 0.3 &&
+          loop.world().ClearancePedestrian() > 0.3) {
+        safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
+        while (safe.size() > 64) safe.pop_front();
       }
-      const Eigen::Vector2d v = q.v_WB.head<2>();
-      if (v.norm() > 0.3) {
-        flying_s += period;
-        if (std::abs(core::AngleDiff(std::atan2(v.y(), v.x()), cam_yaw)) <= 0.5 * hfov) flying_in_fov_s += period;
-      }
+      timer.Mark(sim::LoopModule::kCollisions);
     }
 
     // task logic
@@ -334,38 +302,13 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
 
   // totals
   if (options.loop_cpu != nullptr) *options.loop_cpu = timer.Stop();
-  meter.Finish(&m);
+  encounters.Finish(&m);
   m.sim_time_s = loop.Time();
   m.goal_changes = ts.goal_changes;
-  m.mean_speed_mps = m.sim_time_s > 0.0 ? m.distance_m / m.sim_time_s : 0.0;
-  m.hover_fraction = m.sim_time_s > 0.0 ? hover_s / m.sim_time_s : 0.0;
-  double fov_sum = 0.0;
-  int fov_n = 0;
-  for (const auto& [id, times] : fov_time) {
-    if (times.first < 1.0) continue;
-    fov_sum += times.second / times.first;
-    ++fov_n;
-  }
-  m.pedestrian_fov_fraction = fov_n > 0 ? fov_sum / fov_n : 0.0;
-  m.flight_dir_fov_fraction = flying_s > 0.0 ? flying_in_fov_s / flying_s : 0.0;
-  const core::PipelineDebug& dbg = loop.robot().debug();
-  m.depth_frames = dbg.depth_frames;
-  m.detection_frames = dbg.detections_frames;
-  m.tracks_confirmed = static_cast<int>(confirmed_ids.size());
-  if (dbg.sync_failures > 0) {
-    m.Warn(std::to_string(dbg.sync_failures) + " sensor messages dropped for lack of a synced pose");
-  }
+  meter.Finish(loop, &m);
   if (m.status == "ok" && task.type == "street" && !reached && options.duration_s <= 0.0) {
     m.status = "timeout";
   }
-  const core::ModuleTimings& tm = loop.robot().timings();
-  auto mean = [](double sum, int n) { return n > 0 ? sum / n : 0.0; };
-  m.timings_us["sud"] = mean(tm.sud_us, tm.sud_n);
-  m.timings_us["gaze"] = mean(tm.gaze_us, tm.gaze_n);
-  m.timings_us["tracker"] = mean(tm.tracker_us, tm.tracker_n);
-  m.timings_us["map"] = mean(tm.map_us, tm.map_n);
-  m.timings_us["planner"] = mean(tm.planner_us, tm.planner_n);
-  m.timings_us["control"] = mean(tm.control_us, tm.control_n);
   m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   m.real_time_factor = m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0;
   return m;

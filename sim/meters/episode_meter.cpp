@@ -1,0 +1,87 @@
+#include "sim/meters/episode_meter.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/units.hpp"
+
+namespace asaa::sim {
+
+EpisodeMeter::EpisodeMeter(double dt_s, double hfov_rad, double fov_range_m, const Eigen::Vector3d& p_start_W)
+    : dt_s_(dt_s),
+      hfov_rad_(hfov_rad),
+      fov_range_m_(fov_range_m),
+      clearance_every_(StepsPerPeriod(100.0, dt_s)),
+      fov_every_(StepsPerPeriod(30.0, dt_s)),
+      p_prev_W_(p_start_W),
+      min_static_m_(RunMetrics{}.min_clearance_static_m),
+      min_pedestrian_m_(RunMetrics{}.min_clearance_pedestrian_m) {}
+
+void EpisodeMeter::Progress(const ClosedLoop& loop, const QuadState& q) {
+  distance_m_ += (q.p_WB - p_prev_W_).norm();
+  p_prev_W_ = q.p_WB;
+  if (loop.robot().debug().hovering_no_path) hover_s_ += dt_s_;
+}
+
+void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer* timer) {
+  // clearances (Bullet distance queries, timed as collisions)
+  if (loop.StepIndex() % clearance_every_ == 0) {
+    timer->Mark(LoopModule::kOther);
+    min_static_m_ = std::min(min_static_m_, loop.world().ClearanceStatic());
+    min_pedestrian_m_ = std::min(min_pedestrian_m_, loop.world().ClearancePedestrian());
+    timer->Mark(LoopModule::kCollisions);
+  }
+
+  // time each nearby pedestrian spends inside the camera's horizontal FOV
+  if (loop.StepIndex() % fov_every_ != 0) return;
+  for (int id : loop.robot().Snapshot(loop.Time()).confirmed_track_ids) confirmed_ids_.insert(id);
+  const double cam_yaw = core::YawOf(q.q_WH);
+  const double period = fov_every_ * dt_s_;
+  for (const PedestrianState& p : loop.world().Pedestrians()) {
+    const Eigen::Vector2d d = p.p_W - q.p_WB.head<2>();
+    if (d.norm() > fov_range_m_) continue;
+    auto& [in_range, in_fov] = fov_time_[p.id];
+    in_range += period;
+    if (std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), cam_yaw)) <= 0.5 * hfov_rad_) in_fov += period;
+  }
+  const Eigen::Vector2d v = q.v_WB.head<2>();
+  if (v.norm() > 0.3) {
+    flying_s_ += period;
+    if (std::abs(core::AngleDiff(std::atan2(v.y(), v.x()), cam_yaw)) <= 0.5 * hfov_rad_) flying_in_fov_s_ += period;
+  }
+}
+
+void EpisodeMeter::Finish(const ClosedLoop& loop, RunMetrics* m) const {
+  m->distance_m = distance_m_;
+  m->min_clearance_static_m = min_static_m_;
+  m->min_clearance_pedestrian_m = min_pedestrian_m_;
+  m->mean_speed_mps = m->sim_time_s > 0.0 ? m->distance_m / m->sim_time_s : 0.0;
+  m->hover_fraction = m->sim_time_s > 0.0 ? hover_s_ / m->sim_time_s : 0.0;
+  double fov_sum = 0.0;
+  int fov_n = 0;
+  for (const auto& [id, times] : fov_time_) {
+    if (times.first < 1.0) continue;
+    fov_sum += times.second / times.first;
+    ++fov_n;
+  }
+  m->pedestrian_fov_fraction = fov_n > 0 ? fov_sum / fov_n : 0.0;
+  m->flight_dir_fov_fraction = flying_s_ > 0.0 ? flying_in_fov_s_ / flying_s_ : 0.0;
+  const core::PipelineDebug& dbg = loop.robot().debug();
+  m->depth_frames = dbg.depth_frames;
+  m->detection_frames = dbg.detections_frames;
+  m->tracks_confirmed = static_cast<int>(confirmed_ids_.size());
+  if (dbg.sync_failures > 0) {
+    m->Warn(std::to_string(dbg.sync_failures) + " sensor messages dropped for lack of a synced pose");
+  }
+  const core::ModuleTimings& tm = loop.robot().timings();
+  auto mean = [](double sum, int n) { return n > 0 ? sum / n : 0.0; };
+  m->timings_us["sud"] = mean(tm.sud_us, tm.sud_n);
+  m->timings_us["gaze"] = mean(tm.gaze_us, tm.gaze_n);
+  m->timings_us["tracker"] = mean(tm.tracker_us, tm.tracker_n);
+  m->timings_us["map"] = mean(tm.map_us, tm.map_n);
+  m->timings_us["planner"] = mean(tm.planner_us, tm.planner_n);
+  m->timings_us["control"] = mean(tm.control_us, tm.control_n);
+}
+
+}  // namespace asaa::sim

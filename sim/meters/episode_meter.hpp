@@ -1,0 +1,55 @@
+#pragma once
+// The run's own bookkeeping, beside the metric definitions (metrics.hpp):
+// distance flown, time hovering for lack of a path, clearances, how much of
+// the time the camera saw nearby people and the flight direction, and the
+// robot's counters. A measurement: it reads the world's truth and the
+// robot's published state, and changes neither.
+
+#include <map>
+#include <set>
+#include <utility>
+
+#include <Eigen/Core>
+
+#include "sim/loop.hpp"
+#include "sim/meters/metrics.hpp"
+
+namespace asaa::sim {
+
+class EpisodeMeter {
+ public:
+  /// hfov_rad, fov_range_m: the camera's horizontal field of view and the
+  /// range within which a person in it counts as seen. The periods are in
+  /// physics steps of dt_s: clearances at 100 Hz, coverage at 30 Hz.
+  EpisodeMeter(double dt_s, double hfov_rad, double fov_range_m, const Eigen::Vector3d& p_start_W);
+
+  // After every loop step, with the robot's state q at the step's end (its
+  // truth; the episode may corrupt it for fault injection):
+  /// distance and hover time, before a crash reset;
+  void Progress(const ClosedLoop& loop, const QuadState& q);
+  /// the robot was put back at p_W (a crash reset): that jump is not flown;
+  void OnReset(const Eigen::Vector3d& p_W) { p_prev_W_ = p_W; }
+  /// clearances and camera coverage, after a reset (the clearance queries
+  /// are timed as collisions on `timer`).
+  void Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer* timer);
+
+  /// Fills distance_m, min_clearance_*, mean_speed_mps, hover_fraction,
+  /// pedestrian_fov_fraction, flight_dir_fov_fraction, depth_frames,
+  /// detection_frames, tracks_confirmed, timings_us and the sync warning;
+  /// m->sim_time_s must be set.
+  void Finish(const ClosedLoop& loop, RunMetrics* m) const;
+
+ private:
+  double dt_s_;
+  double hfov_rad_, fov_range_m_;
+  int clearance_every_, fov_every_;
+  Eigen::Vector3d p_prev_W_;
+  double distance_m_ = 0.0;
+  double hover_s_ = 0.0;
+  double min_static_m_, min_pedestrian_m_;
+  std::map<int, std::pair<double, double>> fov_time_;  // id -> (in range, in FOV) seconds
+  std::set<int> confirmed_ids_;                        // tracks the robot ever confirmed
+  double flying_s_ = 0.0, flying_in_fov_s_ = 0.0;      // above 0.3 m/s, and with the velocity in the FOV
+};
+
+}  // namespace asaa::sim
