@@ -63,8 +63,8 @@ TEST(Json, ReaderKeepsNumberTextAndSkipsNestedValues) {
   EXPECT_EQ(m.count("nested"), 0u);
   EXPECT_EQ(m.count("list"), 0u);
   EXPECT_EQ(m.at("after"), "2");
-  EXPECT_THROW(ParseFlatJson("[1]"), std::runtime_error);
-  EXPECT_THROW(ParseFlatJson("{\"a\": 1,"), std::runtime_error);
+  EXPECT_THROW((void)ParseFlatJson("[1]"), std::runtime_error);
+  EXPECT_THROW((void)ParseFlatJson("{\"a\": 1,"), std::runtime_error);
 }
 
 }  // namespace
