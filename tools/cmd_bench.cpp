@@ -95,12 +95,11 @@ std::string SplitTable(const sim::LoopCpu& c, double sim_s) {
 
 // {"map": ms, ..., "total": ms}: CPU ms per simulated second
 std::string SplitJson(const sim::LoopCpu& c, double sim_s) {
-  std::string out = "{";
+  sim::JsonObject o;
   for (int i = 0; i < sim::kLoopModules; ++i) {
-    out += std::string(i ? ", " : "") + "\"" + sim::LoopModuleName(static_cast<sim::LoopModule>(i)) +
-           "\": " + sim::FormatDouble(1e3 * c.module_cpu_s[static_cast<size_t>(i)] / sim_s);
+    o.Number(sim::LoopModuleName(static_cast<sim::LoopModule>(i)), 1e3 * c.module_cpu_s[static_cast<size_t>(i)] / sim_s);
   }
-  return out + ", \"total\": " + sim::FormatDouble(1e3 * c.cpu_s / sim_s) + "}";
+  return o.Number("total", 1e3 * c.cpu_s / sim_s).Inline();
 }
 
 // the 1-minute load average (shared machines: say how loaded it was)
@@ -416,23 +415,33 @@ std::string ScalingTable(const std::vector<ScalingPoint>& points) {
 }
 
 std::string ScalingJson(const ScalingOptions& o, const std::vector<ScalingPoint>& points, double load) {
-  using sim::FormatDouble;
-  std::string j = "{\n  \"scenario\": \"" + o.scenario + "\",\n  \"paradigm\": \"asaa\",\n  \"seed\": 1" +
-                  ",\n  \"sim_seconds\": " + FormatDouble(o.seconds) + ",\n  \"reps\": " + std::to_string(o.reps) +
-                  ",\n  \"load_average\": " + FormatDouble(load) +
-                  ",\n  \"unit\": \"CPU ms per simulated second\",\n  \"modules\": [";
+  std::vector<std::string> modules, rows;
   for (int i = 0; i < sim::kLoopModules; ++i)
-    j += std::string(i ? ", " : "") + "\"" + sim::LoopModuleName(static_cast<sim::LoopModule>(i)) + "\"";
-  j += "],\n  \"points\": [";
-  for (size_t k = 0; k < points.size(); ++k) {
-    const ScalingPoint& p = points[k];
-    j += std::string(k ? "," : "") + "\n    {\"axis\": \"" + p.axis + "\", \"value\": \"" + p.value +
-         "\", \"pedestrians\": " + std::to_string(p.pedestrians) + ", \"width\": " + std::to_string(p.width) +
-         ", \"height\": " + std::to_string(p.height) + ", \"map_voxels_per_axis\": " + std::to_string(p.map_voxels) +
-         ", \"sim_s\": " + FormatDouble(p.sim_s) + ", \"wall_ms_per_s\": " + FormatDouble(1e3 * p.cpu.wall_s / p.sim_s) +
-         ",\n     \"cpu_ms_per_s\": " + SplitJson(p.cpu, p.sim_s) + "}";
+    modules.push_back(sim::JsonQuote(sim::LoopModuleName(static_cast<sim::LoopModule>(i))));
+  for (const ScalingPoint& p : points) {
+    rows.push_back(sim::JsonObject()
+                       .String("axis", p.axis)
+                       .String("value", p.value)
+                       .Integer("pedestrians", p.pedestrians)
+                       .Integer("width", p.width)
+                       .Integer("height", p.height)
+                       .Integer("map_voxels_per_axis", p.map_voxels)
+                       .Number("sim_s", p.sim_s)
+                       .Number("wall_ms_per_s", 1e3 * p.cpu.wall_s / p.sim_s)
+                       .Raw("cpu_ms_per_s", SplitJson(p.cpu, p.sim_s))
+                       .Inline());
   }
-  return j + "\n  ]\n}\n";
+  return sim::JsonObject()
+      .String("scenario", o.scenario)
+      .String("paradigm", "asaa")
+      .Integer("seed", 1)
+      .Number("sim_seconds", o.seconds)
+      .Integer("reps", o.reps)
+      .Number("load_average", load)
+      .String("unit", "CPU ms per simulated second")
+      .Raw("modules", sim::JsonInlineList(modules))
+      .Raw("points", sim::JsonInlineList(rows))
+      .Lines();
 }
 
 // tools/bench_figure.py beside the sources (or beside build/ of this binary)
@@ -525,18 +534,18 @@ void AddBenchCommand(CLI::App& app) {
                   b.loop_sim_s, LoadAverage());
     std::cout << buf << SplitTable(b.loop_cpu, b.loop_sim_s);
     if (!opt->json.empty()) {
-      using sim::FormatDouble;
-      const std::string json = "{\n  \"sud_us\": " + FormatDouble(b.sud_us) +
-                               ",\n  \"gaze_us\": " + FormatDouble(b.gaze_us) +
-                               ",\n  \"tracker_ms\": " + FormatDouble(b.tracker_ms) +
-                               ",\n  \"map_ms\": " + FormatDouble(b.map_ms) +
-                               ",\n  \"planner_ms\": " + FormatDouble(b.planner_ms) +
-                               ",\n  \"render_fps\": " + FormatDouble(b.render_fps) +
-                               ",\n  \"real_time_factor\": " + FormatDouble(b.real_time_factor) +
-                               ",\n  \"cpu_real_time_factor\": " + FormatDouble(b.cpu_real_time_factor) +
-                               ",\n  \"render_bound_ratio\": " + FormatDouble(b.render_bound_ratio) +
-                               ",\n  \"loop_cpu_ms_per_s\": " + SplitJson(b.loop_cpu, b.loop_sim_s) +
-                               "\n}\n";
+      const std::string json = sim::JsonObject()
+                                   .Number("sud_us", b.sud_us)
+                                   .Number("gaze_us", b.gaze_us)
+                                   .Number("tracker_ms", b.tracker_ms)
+                                   .Number("map_ms", b.map_ms)
+                                   .Number("planner_ms", b.planner_ms)
+                                   .Number("render_fps", b.render_fps)
+                                   .Number("real_time_factor", b.real_time_factor)
+                                   .Number("cpu_real_time_factor", b.cpu_real_time_factor)
+                                   .Number("render_bound_ratio", b.render_bound_ratio)
+                                   .Raw("loop_cpu_ms_per_s", SplitJson(b.loop_cpu, b.loop_sim_s))
+                                   .Lines();
       sim::WriteFileAtomic(opt->json, json);
     }
   });
