@@ -43,13 +43,6 @@ bool UsesServo(Paradigm p);
 /// True when the gaze target comes from the multi-objective planner.
 bool UsesMultiObjective(Paradigm p);
 
-/// Rates of the robot-side loops (Hz); scenario files set them in `rates`.
-struct RobotRates {
-  double planner_hz = 20.0;   // path planning (DESIGN)
-  double control_hz = 250.0;  // position/attitude/rate cascade
-  double servo_hz = 100.0;    // head servo PID
-};
-
 /// What the robot was told about its own hardware (a calibration file): the
 /// scenario's `calibration:` section, each value equal to the truth unless
 /// set. The intrinsics arrive with every image (DepthImage::K).
@@ -64,7 +57,6 @@ struct RobotCalibration {
 /// except the one `paradigm` key.
 struct PipelineParams {
   std::string paradigm = "asaa";
-  RobotRates rates;
   SudParams sud;
   GazeParams gaze;
   TimeSyncParams time_sync;
@@ -134,7 +126,8 @@ class Pipeline {
   void OnDepth(const DepthImage& image);
   void OnDetections(const Detections& detections);
 
-  /// Periodic work, called by the loop at the rates of `params().rates`.
+  /// Periodic work, called by the loop on its schedule (rates.planner_hz,
+  /// control_hz, servo_hz); dt_s is the period the command is held.
   void StepPlanner(double t_s);
   RotorCommand StepControl(double t_s, double dt_s);
   HeadCommand StepServo(double t_s, double dt_s);

@@ -45,6 +45,8 @@ double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
 // a crash reset puts the robot at least this far from every pedestrian's
 // body axis, beyond their radius: the rotor tips (0.3 m) and a margin (m)
 constexpr double kResetClearanceM = 0.6;
+// safe states to reset to are sampled at this rate, on the loop's schedule (Hz)
+constexpr double kSafeStateHz = 4.0;
 
 // between the scenario and the world in a resolved configuration
 const std::string kWorldSeparator = "\n---\n";
@@ -196,6 +198,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
 
   sim::LoopSetup setup;
   setup.world = scenario.world;
+  setup.rates = cfg.rates;
   setup.physics = cfg.physics;
   setup.sensors = cfg.sensors;
   setup.vehicle = cfg.vehicle;
@@ -223,12 +226,12 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   const double dt = cfg.physics.dt_s;
   const double end_s = options.duration_s > 0.0 ? std::min(options.duration_s, task.timeout_s)
                                                 : task.timeout_s;
-  const int safe_every = sim::StepsPerPeriod(4.0, dt);
+  const sim::Ticker safe_tick(kSafeStateHz, cfg.rates.physics_hz, "safe-state sampling");
   const double hfov = loop.sensors().Intrinsics().HorizontalFov();
   const double fov_range_m = cfg.sensors.stereo.max_depth_m;
 
   sim::EncounterMeter encounters(scenario.world, hfov, fov_range_m);
-  sim::EpisodeMeter meter(dt, hfov, fov_range_m, task.start_W);
+  sim::EpisodeMeter meter(cfg.rates, hfov, fov_range_m, task.start_W);
   std::deque<SafeState> safe;
   safe.push_back({0.0, task.start_W, start_yaw});
   bool reached = false;
@@ -271,7 +274,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
     meter.Sample(loop, q, &timer);
 
     // safe states to reset to (Bullet distance queries, timed as collisions)
-    if (loop.StepIndex() % safe_every == 0) {
+    if (safe_tick.At(loop.StepIndex())) {
       timer.Mark(sim::LoopModule::kOther);
       if (!loop.world().InContact() && loop.world().ClearanceStatic() > 0.3 &&
           loop.world().ClearancePedestrian() > 0.3) {

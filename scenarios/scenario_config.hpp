@@ -13,6 +13,7 @@
 #include "core/serialize.hpp"
 #include "core/vehicle.hpp"
 #include "sim/physics/physics_params.hpp"
+#include "sim/schedule.hpp"
 #include "sim/sensors/sensor_params.hpp"
 #include "sim/config/world_config.hpp"
 
@@ -55,45 +56,30 @@ struct TaskConfig {
 };
 
 /// Every rate and delay of the loop, in one place (paper Sec. IV-B and V-B
-/// values as defaults). ScenarioConfig::Resolve() copies them into the module parameters.
-struct RatesConfig {
-  double physics_hz = 1000.0;         // fixed physics step (Hz)
-  double camera_hz = 30.0;            // depth frames (Sec. IV-B)
-  double image_delay_s = 0.03;        // capture to driver stamp (s)
-  double detector_hz = 15.0;          // detector output rate (Hz)
-  double detector_latency_s = 0.18;   // capture to detections (s, Sec. V-B)
-  double pose_hz = 100.0;             // body pose estimate (Sec. IV-B)
-  double autopilot_hz = 500.0;        // the flight controller's own state estimate (Hz)
-  double encoder_hz = 50.0;           // head angle (Sec. IV-B)
-  double planner_hz = 20.0;           // path planning (Hz)
-  double control_hz = 250.0;          // position/attitude/rate cascade (Hz)
-  double servo_hz = 100.0;            // head servo PID (Hz)
+/// values as defaults): the rates are the loop's schedule (sim::LoopRates);
+/// ScenarioConfig::Resolve() copies the delays into the sensor parameters.
+struct RatesConfig : sim::LoopRates {
+  double image_delay_s = 0.03;       // capture to driver stamp (s)
+  double detector_latency_s = 0.18;  // capture to detections (s, Sec. V-B)
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("physics_hz", &physics_hz, Check().In(100.0, 100000.0));
-    a->Visit("camera_hz", &camera_hz, Check().In(1.0, 1000.0));
+    sim::LoopRates::Serialize(a);
     a->Visit("image_delay_s", &image_delay_s, Check().In(0.0, 1.0));
-    a->Visit("detector_hz", &detector_hz, Check().In(0.1, 1000.0));
     a->Visit("detector_latency_s", &detector_latency_s, Check().In(0.0, 5.0));
-    a->Visit("pose_hz", &pose_hz, Check().In(1.0, 10000.0));
-    a->Visit("autopilot_hz", &autopilot_hz, Check().In(10.0, 10000.0));
-    a->Visit("encoder_hz", &encoder_hz, Check().In(1.0, 10000.0));
-    a->Visit("planner_hz", &planner_hz, Check().In(1.0, 200.0));
-    a->Visit("control_hz", &control_hz, Check().In(50.0, 2000.0));
-    a->Visit("servo_hz", &servo_hz, Check().In(10.0, 2000.0));
   }
 };
 
 /// The robot's calibration (core::RobotCalibration). A value left null is
 /// measured equal to the truth named beside it, and follows that truth when
 /// it is set; a number sets a calibration error. The intrinsics come with
-/// every image, from the camera (`camera:`).
+/// every image, as the camera driver's (fov_deg, null: `camera.fov_deg`).
 struct CalibrationConfig {
   std::optional<double> image_delay_s;     // T_delay (s); null: rates.image_delay_s
   std::optional<double> encoder_step_deg;  // head encoder step (deg); null: encoder.resolution_deg
   std::optional<double> gravity_mps2;      // (m/s^2); null: physics.gravity_mps2
   std::optional<double> depth_range_m;     // L_h, valid depth (m); null: stereo.max_depth_m
+  std::optional<double> fov_deg;           // the intrinsics' horizontal FOV (deg); null: camera.fov_deg
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -101,6 +87,7 @@ struct CalibrationConfig {
     a->Visit("encoder_step_deg", &encoder_step_deg, Check().In(0.0, 10.0));
     a->Visit("gravity_mps2", &gravity_mps2, Check().In(0.0, 100.0));
     a->Visit("depth_range_m", &depth_range_m, Check().In(0.1, 1000.0));
+    a->Visit("fov_deg", &fov_deg, Check().In(10.0, 170.0));
   }
 };
 
@@ -131,24 +118,17 @@ struct ScenarioConfig {
 
   ScenarioConfig() { Resolve(); }
 
-  /// Copies `rates` into the sensor, physics and robot parameters, and the
-  /// calibration (each null value from its truth) into the robot's.
+  /// Sets the physics step from `rates`, copies its delays into the sensor
+  /// parameters, and the calibration (each null value from its truth) into the robot's.
   void Resolve() {
     robot.calibration.image_delay_s = calibration.image_delay_s.value_or(rates.image_delay_s);
     robot.calibration.encoder_step_deg = calibration.encoder_step_deg.value_or(sensors.encoder.resolution_deg);
     robot.calibration.gravity_mps2 = calibration.gravity_mps2.value_or(physics.gravity_mps2);
     robot.calibration.depth_range_m = calibration.depth_range_m.value_or(sensors.stereo.max_depth_m);
+    sensors.camera.info_fov_deg = calibration.fov_deg;
     physics.dt_s = 1.0 / rates.physics_hz;
-    sensors.camera.rate_hz = rates.camera_hz;
     sensors.camera.capture_delay_s = rates.image_delay_s;
-    sensors.detector.rate_hz = rates.detector_hz;
     sensors.detector.latency_s = rates.detector_latency_s;
-    sensors.pose.rate_hz = rates.pose_hz;
-    sensors.pose.autopilot_rate_hz = rates.autopilot_hz;
-    sensors.encoder.rate_hz = rates.encoder_hz;
-    robot.rates.planner_hz = rates.planner_hz;
-    robot.rates.control_hz = rates.control_hz;
-    robot.rates.servo_hz = rates.servo_hz;
   }
 
   template <typename Archive>

@@ -2,24 +2,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace asaa::sim {
 
-int StepsPerPeriod(double rate_hz, double dt_s) {
-  return std::max(1, static_cast<int>(std::lround(1.0 / (rate_hz * dt_s))));
-}
-
-ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup) {
+ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup), schedule_(setup.rates) {
+  if (setup_.physics.dt_s != schedule_.dt_s)
+    throw std::invalid_argument("loop: physics.dt_s must be 1 / rates.physics_hz");
   world_ = std::make_unique<World>(setup_.world, setup_.physics, setup_.vehicle, setup_.seed);
   // the sensors' noise has its own stream, distinct from the pedestrians'
-  sensors_ = std::make_unique<Sensors>(setup_.sensors, setup_.world, setup_.vehicle,
+  sensors_ = std::make_unique<Sensors>(setup_.sensors, setup_.world, setup_.vehicle, schedule_,
                                        setup_.seed * 0x9E3779B97F4A7C15ULL + 17);
   const core::PipelineParams& robot = setup_.robot;
   robot_ = std::make_unique<core::Pipeline>(robot, setup_.vehicle);
-  const double dt = setup_.physics.dt_s;
-  planner_every_ = StepsPerPeriod(robot.rates.planner_hz, dt);
-  control_every_ = StepsPerPeriod(robot.rates.control_hz, dt);
-  servo_every_ = StepsPerPeriod(robot.rates.servo_hz, dt);
   world_->SetHeadLocked(!core::UsesServo(robot_->paradigm()));
   world_->SetTimer(&timer_);
   sensors_->SetTimer(&timer_);
@@ -39,7 +34,7 @@ void ClosedLoop::Step() {
 
   // world -> robot: the messages that arrive now (the last step's are consumed)
   sensors_->Recycle(&outbox_);
-  sensors_->Step(t, world_->Quad(), world_->Pedestrians(), &outbox_);
+  sensors_->Step(step_, t, world_->Quad(), world_->Pedestrians(), &outbox_);
   for (const auto& m : outbox_.poses) robot_->OnPose(m);
   for (const auto& m : outbox_.autopilot) robot_->OnAutopilotState(m);
   for (const auto& m : outbox_.head_angles) robot_->OnHeadAngle(m);
@@ -62,15 +57,18 @@ void ClosedLoop::Step() {
   }
 
   // robot periodic work
-  if (step_ % planner_every_ == 0) {
+  if (schedule_.planner.At(step_)) {
     timer_.MarkCpu(LoopModule::kOther);
     robot_->StepPlanner(t);
     timer_.MarkCpu(LoopModule::kPlanner);
   }
-  if (step_ % control_every_ == 0) rotors_ = robot_->StepControl(t, control_every_ * dt);
-  if (step_ % servo_every_ == 0) head_ = robot_->StepServo(t, servo_every_ * dt);
+  if (schedule_.control.At(step_))
+    rotors_ = robot_->StepControl(t, schedule_.control.StepsToNext(step_) * dt);
+  if (schedule_.servo.At(step_)) head_ = robot_->StepServo(t, schedule_.servo.StepsToNext(step_) * dt);
 
-  // robot -> world
+  // robot -> world: the pedestrians catch up on the period since their last tick
+  if (step_ > 0 && schedule_.pedestrians.At(step_))
+    world_->StepPedestrians(schedule_.pedestrians.StepsSincePrevious(step_) * dt);
   world_->Step(rotors_, head_);
   events_ = world_->TakeNewEvents();
   ++step_;

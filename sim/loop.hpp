@@ -1,8 +1,8 @@
 #pragma once
 // The fixed-step multi-rate closed loop (DESIGN "One loop, two sides"): the
 // world and its sensors on one side, the robot stack on the other, passing
-// only timestamped messages. Every rate is an integer number of physics
-// steps, so the schedule is exact and the run deterministic.
+// only timestamped messages. Every periodic activity ticks on whole physics
+// steps of the one schedule (sim/schedule.hpp), so the run is deterministic.
 
 #include <cstdint>
 #include <memory>
@@ -12,6 +12,7 @@
 #include "core/pipeline.hpp"
 #include "core/vehicle.hpp"
 #include "sim/physics/physics_params.hpp"
+#include "sim/schedule.hpp"
 #include "sim/sensors/sensor_params.hpp"
 #include "sim/loop_timer.hpp"
 #include "sim/sensors/sensors.hpp"
@@ -22,15 +23,13 @@ namespace asaa::sim {
 
 struct LoopSetup {
   WorldConfig world;
+  LoopRates rates;  // physics.dt_s must be 1 / rates.physics_hz
   PhysicsParams physics;
   SensorParams sensors;
   core::VehicleParams vehicle;
   core::PipelineParams robot;
   std::uint64_t seed = 1;
 };
-
-/// Converts a rate to a whole number of physics steps (at least 1).
-int StepsPerPeriod(double rate_hz, double dt_s);
 
 class ClosedLoop {
  public:
@@ -56,6 +55,8 @@ class ClosedLoop {
   core::Pipeline& robot() { return *robot_; }
   const core::Pipeline& robot() const { return *robot_; }
   const LoopSetup& setup() const { return setup_; }
+  /// The ticks of every channel (sensors, robot, pedestrians).
+  const Schedule& schedule() const { return schedule_; }
   /// The CPU split per module of the steps (off until timer().Start()).
   LoopTimer& timer() { return timer_; }
 
@@ -64,10 +65,10 @@ class ClosedLoop {
 
  private:
   LoopSetup setup_;
+  Schedule schedule_;
   std::unique_ptr<World> world_;
   std::unique_ptr<Sensors> sensors_;
   std::unique_ptr<core::Pipeline> robot_;
-  int planner_every_ = 1, control_every_ = 1, servo_every_ = 1;
   std::int64_t step_ = 0;
   core::RotorCommand rotors_;
   core::HeadCommand head_;

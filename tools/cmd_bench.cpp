@@ -117,7 +117,7 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
   const scenarios::LoadedScenario sc = scenarios::LoadScenario(scenario_path);
   const core::PipelineParams& rp = sc.config.robot;
   const sim::CameraParams& cam = sc.config.sensors.camera;
-  b.camera_hz = cam.rate_hz;
+  b.camera_hz = sc.config.rates.camera_hz;
   const core::CameraIntrinsics K =
       core::CameraIntrinsics::FromFov(cam.width, cam.height, cam.fov_deg * M_PI / 180.0);
   std::mt19937_64 rng(42);
@@ -240,10 +240,10 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
     const int id_every = std::max(1, static_cast<int>(std::lround(b.camera_hz / sc.config.rates.detector_hz)));
     sim::Pedestrians crowd(sc.world, sc.config.physics, 1);
     std::vector<std::vector<sim::PedestrianState>> snapshots;
+    const sim::Schedule sched(sc.config.rates);  // the crowd stepped as the loop steps it
+    const double ped_dt = static_cast<double>(sched.pedestrians.StepsToNext(0)) * sched.dt_s;
     for (int k = 0; k < 300; ++k) {
       snapshots.push_back(crowd.States());
-      const sim::PhysicsParams& ph = sc.config.physics;  // stepped as the world steps it
-      const double ped_dt = ph.dt_s * ph.ped_update_every;
       for (double t = 0.0; t < dt; t += ped_dt) crowd.Step(ped_dt);
     }
     sim::DepthIdFrame f;

@@ -72,11 +72,12 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
   collision_now_ = crash_now_ = false;
   const double t = loop.Time();
   const std::int64_t k = loop.StepIndex();
-  if (snapshot_every_ == 0) {
-    // the periods in physics steps: snapshots 20 Hz, occupancy 10 Hz, map quality 1 Hz
-    snapshot_every_ = StepsPerPeriod(20.0, loop.setup().physics.dt_s);
-    occupancy_every_ = StepsPerPeriod(10.0, loop.setup().physics.dt_s);
-    quality_every_ = StepsPerPeriod(1.0, loop.setup().physics.dt_s);
+  if (!started_) {
+    const double physics_hz = loop.setup().rates.physics_hz;
+    snapshot_tick_ = Ticker(20.0, physics_hz, "encounter meter snapshots");
+    occupancy_tick_ = Ticker(10.0, physics_hz, "encounter meter occupancy");
+    quality_tick_ = Ticker(1.0, physics_hz, "encounter meter map quality");
+    started_ = true;
   }
   // the planner's flag at every change, so "had a path at first contact" is exact
   const bool has_path = loop.robot().debug().has_path;
@@ -87,8 +88,8 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
                            [&](const std::pair<double, bool>& c) { return c.first >= t - 3.0; });
     if (it != path_changes_.begin()) path_changes_.erase(path_changes_.begin(), it - 1);
   }
-  if (history_.empty() || k % snapshot_every_ == 0) TakeSnapshot(loop);
-  if (occupancy_.empty() || k % occupancy_every_ == 0) {
+  if (history_.empty() || snapshot_tick_.At(k)) TakeSnapshot(loop);
+  if (occupancy_.empty() || occupancy_tick_.At(k)) {
     if (occupancy_.size() > 1 && occupancy_.front().t_s < t - kOccupancyKeepS) {
       occupancy_.push_back(std::move(occupancy_.front()));  // reuse the oldest buffer
       occupancy_.pop_front();
@@ -99,7 +100,7 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
     loop.robot().map().CopyOccupancy(&occupancy_.back().bits);
   }
   // the map against the truth, at 1 Hz
-  if (k % quality_every_ == 0) {
+  if (quality_tick_.At(k)) {
     const MapQualitySample q =
         MeasureMapQuality(loop.robot().map(), world_, loop.world().Quad().p_WB, kRecallRadiusM);
     precision_sum_ += q.Precision();

@@ -67,7 +67,10 @@ class EncounterMeter {
   const WorldConfig& world_;
   double hfov_rad_ = 0.0;
   double fov_range_m_ = 0.0;
-  int snapshot_every_ = 0, occupancy_every_ = 0, quality_every_ = 0;  // physics steps, set at the first step
+  // the sampling, on the loop's schedule (set at the first step): snapshots
+  // at 20 Hz, occupancy at 10 Hz, map quality at 1 Hz
+  bool started_ = false;
+  Ticker snapshot_tick_, occupancy_tick_, quality_tick_;
   std::deque<Snapshot> history_;          // the last 1.5 s
   std::deque<OccupancyAt> occupancy_;     // the last 0.8 s at 10 Hz
   std::vector<std::pair<double, bool>> path_changes_;  // (time, has_path) at each change

@@ -8,12 +8,13 @@
 
 namespace asaa::sim {
 
-EpisodeMeter::EpisodeMeter(double dt_s, double hfov_rad, double fov_range_m, const Eigen::Vector3d& p_start_W)
-    : dt_s_(dt_s),
+EpisodeMeter::EpisodeMeter(const LoopRates& rates, double hfov_rad, double fov_range_m,
+                           const Eigen::Vector3d& p_start_W)
+    : dt_s_(1.0 / rates.physics_hz),
       hfov_rad_(hfov_rad),
       fov_range_m_(fov_range_m),
-      clearance_every_(StepsPerPeriod(100.0, dt_s)),
-      fov_every_(StepsPerPeriod(30.0, dt_s)),
+      clearance_(kClearanceHz, rates.physics_hz, "episode meter clearances"),
+      coverage_(kCoverageHz, rates.physics_hz, "episode meter coverage"),
       p_prev_W_(p_start_W),
       min_static_m_(RunMetrics{}.min_clearance_static_m),
       min_pedestrian_m_(RunMetrics{}.min_clearance_pedestrian_m) {}
@@ -26,7 +27,8 @@ void EpisodeMeter::Progress(const ClosedLoop& loop, const QuadState& q) {
 
 void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer* timer) {
   // clearances (Bullet distance queries, timed as collisions)
-  if (loop.StepIndex() % clearance_every_ == 0) {
+  const std::int64_t k = loop.StepIndex();
+  if (clearance_.At(k)) {
     timer->Mark(LoopModule::kOther);
     min_static_m_ = std::min(min_static_m_, loop.world().ClearanceStatic());
     min_pedestrian_m_ = std::min(min_pedestrian_m_, loop.world().ClearancePedestrian());
@@ -34,10 +36,10 @@ void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer*
   }
 
   // time each nearby pedestrian spends inside the camera's horizontal FOV
-  if (loop.StepIndex() % fov_every_ != 0) return;
+  if (!coverage_.At(k)) return;
   for (int id : loop.robot().Snapshot(loop.Time()).confirmed_track_ids) confirmed_ids_.insert(id);
   const double cam_yaw = core::YawOf(q.q_WH);
-  const double period = fov_every_ * dt_s_;
+  const double period = coverage_.StepsToNext(k) * dt_s_;  // until the next sample
   for (const PedestrianState& p : loop.world().Pedestrians()) {
     const Eigen::Vector2d d = p.p_W - q.p_WB.head<2>();
     if (d.norm() > fov_range_m_) continue;

@@ -18,10 +18,13 @@ namespace asaa::sim {
 
 class EpisodeMeter {
  public:
+  // the sampling of the measurements, on the loop's schedule (sim/schedule.hpp)
+  static constexpr double kClearanceHz = 100.0;  // minimum clearances
+  static constexpr double kCoverageHz = 30.0;    // camera coverage of people and of the flight direction
+
   /// hfov_rad, fov_range_m: the camera's horizontal field of view and the
-  /// range within which a person in it counts as seen. The periods are in
-  /// physics steps of dt_s: clearances at 100 Hz, coverage at 30 Hz.
-  EpisodeMeter(double dt_s, double hfov_rad, double fov_range_m, const Eigen::Vector3d& p_start_W);
+  /// range within which a person in it counts as seen.
+  EpisodeMeter(const LoopRates& rates, double hfov_rad, double fov_range_m, const Eigen::Vector3d& p_start_W);
 
   // After every loop step, with the robot's state q at the step's end (its
   // truth; the episode may corrupt it for fault injection):
@@ -42,7 +45,7 @@ class EpisodeMeter {
  private:
   double dt_s_;
   double hfov_rad_, fov_range_m_;
-  int clearance_every_, fov_every_;
+  Ticker clearance_, coverage_;
   Eigen::Vector3d p_prev_W_;
   double distance_m_ = 0.0;
   double hover_s_ = 0.0;

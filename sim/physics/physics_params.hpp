@@ -48,7 +48,6 @@ struct PhysicsParams {
   double ped_interaction_range_m = 4.0; // interactions ignored beyond this distance (m)
   double ped_speed_cap = 1.3;           // speed limited to this times the desired speed (-)
   double ped_waypoint_radius_m = 1.0;   // a waypoint within this is reached (m)
-  int ped_update_every = 10;            // pedestrians stepped every N physics steps (-)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -71,7 +70,6 @@ struct PhysicsParams {
     a->Visit("ped_interaction_range_m", &ped_interaction_range_m, Check().Positive());
     a->Visit("ped_speed_cap", &ped_speed_cap, Check().In(1.0, 5.0));
     a->Visit("ped_waypoint_radius_m", &ped_waypoint_radius_m, Check().Positive());
-    a->Visit("ped_update_every", &ped_update_every, Check().In(1, 1000));
   }
 };
 

@@ -34,14 +34,16 @@ World::World(const WorldConfig& world, const PhysicsParams& physics,
 
 World::~World() = default;
 
+void World::StepPedestrians(double dt_s) {
+  if (timer_ != nullptr) timer_->Mark(LoopModule::kOther);  // the caller's work before
+  peds_.Step(dt_s);
+  if (timer_ != nullptr) timer_->Mark(LoopModule::kPedestrians);
+  collision_.SetPedestrians(peds_.States());
+}
+
 void World::Step(const core::RotorCommand& rotors, const core::HeadCommand& head) {
   const double dt = physics_.dt_s;
   if (timer_ != nullptr) timer_->Mark(LoopModule::kOther);  // the caller's work before
-  if (steps_ % physics_.ped_update_every == 0 && steps_ > 0) {
-    peds_.Step(dt * physics_.ped_update_every);
-    if (timer_ != nullptr) timer_->Mark(LoopModule::kPedestrians);
-    collision_.SetPedestrians(peds_.States());
-  }
   collision_.SetRobotPose(quad_.State().p_WB, quad_.State().q_WB);
   ProcessContacts();
   if (timer_ != nullptr) timer_->Mark(LoopModule::kCollisions);

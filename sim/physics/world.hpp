@@ -50,9 +50,11 @@ class World {
   World(const World&) = delete;
   World& operator=(const World&) = delete;
 
-  /// One physics step of dt_s: pedestrians (every ped_update_every steps),
-  /// contacts and their penalty response and events, rotor lag and forces,
-  /// dWorldStep.
+  /// Advances the pedestrians by dt_s (the loop calls it at rates.pedestrian_hz,
+  /// before the step it applies to).
+  void StepPedestrians(double dt_s);
+  /// One physics step of dt_s: contacts and their penalty response and
+  /// events, rotor lag and forces, dWorldStep.
   void Step(const core::RotorCommand& rotors, const core::HeadCommand& head);
 
   [[nodiscard]] double Time() const { return t_s_; }

@@ -1,10 +1,11 @@
 #pragma once
-// Rates and delays (rate_hz, capture_delay_s, latency_s, autopilot_rate_hz)
-// are not read from these sections: scenario files set them in one place,
-// the `rates` section (scenarios/scenario_config.hpp).
+// The delays (capture_delay_s, latency_s) are not read from these sections,
+// and the rates are the loop's schedule (sim/schedule.hpp): scenario files
+// set both in one place, the `rates` section (scenarios/scenario_config.hpp).
 // Parameters of the simulated sensors: camera, stereo depth model, detector,
 // pose and encoder streams (paper Sec. IV-A, IV-B, V-B).
 
+#include <optional>
 #include <string>
 
 #include "core/serialize.hpp"
@@ -15,7 +16,10 @@ struct CameraParams {
   int width = 320;                // image width (px)
   int height = 240;               // image height (px)
   double fov_deg = 80.0;          // horizontal field of view (deg)
-  double rate_hz = 30.0;          // capture rate (Hz), Sec. IV-B
+  // the FOV of the intrinsics the driver sends with each image (its camera
+  // info, from the robot's calibration file); unset: fov_deg. Not a key: the
+  // scenario sets it from calibration.fov_deg (deg)
+  std::optional<double> info_fov_deg;
   double capture_delay_s = 0.03;  // driver stamps at arrival = capture + delay (s)
   double near_m = 0.05;           // near clip plane (m)
   double far_m = 30.0;            // far clip plane (m)
@@ -84,7 +88,6 @@ struct StereoParams {
 /// Detector standing in for YOLO (DESIGN "Where the paper is vague").
 struct DetectorParams {
   bool enabled = true;
-  double rate_hz = 15.0;            // detector frame rate (Hz)
   double latency_s = 0.18;          // capture to delivery (s), Sec. V-B
   int min_visible_px = 40;          // fewer visible pixels: no box (px)
   double jitter_px = 2.0;           // std of each box edge (px)
@@ -107,8 +110,8 @@ struct DetectorParams {
   }
 };
 
+/// The robot's pose stream and the autopilot's own state estimate (same noise).
 struct PoseSensorParams {
-  double rate_hz = 100.0;           // pose estimate stream (Hz), Sec. IV-B
   double position_sigma_m = 0.0;    // white position noise (m)
   double yaw_sigma_rad = 0.0;       // white yaw noise (rad)
   double velocity_sigma_mps = 0.0;  // white velocity noise per axis (m/s)
@@ -116,8 +119,6 @@ struct PoseSensorParams {
   // the robot's pose stream describes the state this long ago and is stamped
   // with that time (a VIO latency); the autopilot's estimate is not delayed (s)
   double delay_s = 0.0;
-  double autopilot_rate_hz = 500.0;  // the flight controller's own state estimate (Hz),
-                                     // same noise as the pose stream
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -130,7 +131,6 @@ struct PoseSensorParams {
 };
 
 struct EncoderParams {
-  double rate_hz = 50.0;            // head angle stream (Hz), Sec. IV-B
   double resolution_deg = 0.088;    // quantisation step (deg)
 
   template <typename Archive>

@@ -8,5 +8,5 @@ add_library(asaa_sim_sensors STATIC
 target_include_directories(asaa_sim_sensors PUBLIC ${PROJECT_SOURCE_DIR})
 asaa_target_defaults(asaa_sim_sensors)
 target_link_libraries(asaa_sim_sensors
-  PUBLIC asaa_core_base asaa_sim_render
+  PUBLIC asaa_core_base asaa_sim_render asaa_sim_schedule
   PRIVATE OpenCV::calib3d OpenCV::imgproc OpenCV::core)

@@ -32,20 +32,14 @@ Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleP
   return T_WH * Eigen::Translation3d(vehicle.p_HC);
 }
 
-bool Sensors::Schedule::Due(double t) {
-  if (t + kEps < static_cast<double>(k) * period) return false;
-  ++k;
-  if (t + kEps >= static_cast<double>(k) * period)
-    k = static_cast<long>(std::floor((t + kEps) / period)) + 1;
-  return true;
-}
-
 Sensors::Sensors(const SensorParams& params, const WorldConfig& world,
-                 const core::VehicleParams& vehicle, std::uint64_t seed)
+                 const core::VehicleParams& vehicle, const Schedule& schedule, std::uint64_t seed)
     : p_(params),
       vehicle_(vehicle),
       K_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
                                          params.camera.fov_deg * kPi / 180.0)),
+      K_info_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
+                                              params.camera.info_fov_deg.value_or(params.camera.fov_deg) * kPi / 180.0)),
       renderer_(std::make_unique<Renderer>(world, params.camera.width, params.camera.height,
                                            params.camera.render_threads, params.camera.near_m,
                                            params.camera.far_m)),
@@ -53,16 +47,16 @@ Sensors::Sensors(const SensorParams& params, const WorldConfig& world,
       detector_(params.detector, K_),
       rng_depth_(SubRng(seed, 1)),
       rng_detect_(SubRng(seed, 2)),
-      rng_pose_(SubRng(seed, 3)) {
+      rng_pose_(SubRng(seed, 3)),
+      cam_(schedule.camera),
+      det_(schedule.detector),
+      pose_(schedule.pose),
+      autopilot_(schedule.autopilot),
+      encoder_(schedule.encoder) {
   if (p_.stereo.mode != "model" && p_.stereo.mode != "sgbm" && p_.stereo.mode != "ideal")
     throw std::invalid_argument("sensors: stereo.mode must be one of model, sgbm, ideal; got '" +
                                 p_.stereo.mode + "'");
   if (p_.stereo.mode == "sgbm") matcher_ = std::make_unique<StereoMatcher>(p_.stereo, K_);
-  cam_.period = 1.0 / p_.camera.rate_hz;
-  det_.period = 1.0 / p_.detector.rate_hz;
-  pose_.period = 1.0 / p_.pose.rate_hz;
-  autopilot_.period = 1.0 / p_.pose.autopilot_rate_hz;
-  encoder_.period = 1.0 / p_.encoder.rate_hz;
 }
 
 Sensors::~Sensors() = default;
@@ -92,7 +86,7 @@ core::PoseStamped Sensors::NoisyPose(double t, const QuadState& quad, std::mt199
   return m;
 }
 
-void Sensors::Capture(double t, const QuadState& quad, const std::vector<PedestrianState>& peds) {
+void Sensors::Capture(std::int64_t step, double t, const QuadState& quad, const std::vector<PedestrianState>& peds) {
   auto mark = [this](LoopModule m, bool cpu) {
     if (timer_ != nullptr) cpu ? timer_->MarkCpu(m) : timer_->Mark(m);
   };
@@ -100,7 +94,7 @@ void Sensors::Capture(double t, const QuadState& quad, const std::vector<Pedestr
   const Eigen::Isometry3d T_WC = CameraPoseFromQuad(quad, vehicle_);
   renderer_->SetPedestrians(peds);
   // the instance ids are rendered only for the captures the detector sees
-  const bool detect = p_.detector.enabled && det_.Due(t);
+  const bool detect = p_.detector.enabled && det_.Poll(step);
   if (detect) {
     renderer_->RenderDepthId(T_WC, K_, &frame_);
   } else {
@@ -110,7 +104,7 @@ void Sensors::Capture(double t, const QuadState& quad, const std::vector<Pedestr
   last_capture_s_ = t;
   core::DepthImage img;
   img.stamp_s = t + p_.camera.capture_delay_s;
-  img.K = K_;
+  img.K = K_info_;  // the driver's camera info
   if (!spare_depth_.empty()) {  // a buffer of an image already delivered and consumed
     img.depth_m = std::move(spare_depth_.back());
     spare_depth_.pop_back();
@@ -148,29 +142,29 @@ void Sensors::Recycle(SensorOutbox* out) {
   out->Clear();
 }
 
-void Sensors::Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
+void Sensors::Step(std::int64_t step, double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
                    SensorOutbox* out) {
   if (p_.pose.delay_s > 0.0) {
     // the states of the last delay_s, for the delayed pose stream
     past_.emplace_back(t_s, quad);
     while (past_.size() > 1 && past_[1].first <= t_s - p_.pose.delay_s + kEps) past_.pop_front();
   }
-  if (pose_.Due(t_s)) {
+  if (pose_.At(step)) {
     if (p_.pose.delay_s > 0.0) {
       out->poses.push_back(NoisyPose(past_.front().first, past_.front().second, &rng_pose_));
     } else {
       out->poses.push_back(NoisyPose(t_s, quad, &rng_pose_));
     }
   }
-  if (autopilot_.Due(t_s)) out->autopilot.push_back(NoisyPose(t_s, quad, &rng_pose_));
-  if (encoder_.Due(t_s)) {
+  if (autopilot_.At(step)) out->autopilot.push_back(NoisyPose(t_s, quad, &rng_pose_));
+  if (encoder_.At(step)) {
     core::HeadAngleStamped a;
     a.stamp_s = t_s;
     const double res = p_.encoder.resolution_deg * kPi / 180.0;
     a.angle_rad = res > 0.0 ? std::round(quad.head_angle_rad / res) * res : quad.head_angle_rad;
     out->head_angles.push_back(a);
   }
-  if (cam_.Due(t_s)) Capture(t_s, quad, peds);
+  if (cam_.At(step)) Capture(step, t_s, quad, peds);
   while (!pending_depth_.empty() && pending_depth_.front().stamp_s <= t_s + kEps) {
     out->depth_images.push_back(std::move(pending_depth_.front()));
     pending_depth_.pop_front();

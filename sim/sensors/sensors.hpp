@@ -17,6 +17,7 @@
 #include "sim/sensors/detector_model.hpp"
 #include "sim/loop_timer.hpp"
 #include "sim/render/renderer.hpp"
+#include "sim/schedule.hpp"
 #include "sim/sensors/sensor_params.hpp"
 #include "sim/sensors/stereo_matcher.hpp"
 #include "sim/config/world_config.hpp"
@@ -38,18 +39,21 @@ Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleP
 
 class Sensors {
  public:
+  /// The sensors tick on the schedule's camera, detector, pose, autopilot and
+  /// encoder channels.
   Sensors(const SensorParams& params, const WorldConfig& world,
-          const core::VehicleParams& vehicle, std::uint64_t seed);
+          const core::VehicleParams& vehicle, const Schedule& schedule, std::uint64_t seed);
   ~Sensors();
   Sensors(const Sensors&) = delete;
   Sensors& operator=(const Sensors&) = delete;
 
-  /// Called every physics step. Renders only at the camera rate (instance
-  /// ids only at the detector's rate); appends
+  /// Called every physics step (its index `step`, its time t_s). Renders only
+  /// on camera ticks (instance ids only on the first camera tick at or after
+  /// each detector tick); appends
   /// depth at capture + capture_delay_s (stamped then, as a driver does),
   /// detections at capture + latency_s (for captures at the detector's
   /// rate, empty lists included), pose, autopilot and encoder at their rates.
-  void Step(double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
+  void Step(std::int64_t step, double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
             SensorOutbox* out);
 
   /// Clears `out` (as SensorOutbox::Clear) and keeps the pixel buffers of
@@ -57,6 +61,7 @@ class Sensors {
   /// the messages have been consumed, to render without reallocating.
   void Recycle(SensorOutbox* out);
 
+  /// The camera's true intrinsics (what it renders with).
   const core::CameraIntrinsics& Intrinsics() const { return K_; }
   /// The last rendered truth frame (for videos and metrics); its instance
   /// ids only at the detector's captures, else empty.
@@ -69,26 +74,20 @@ class Sensors {
   void SetTimer(LoopTimer* timer) { timer_ = timer; }
 
  private:
-  // fires at t0 + k period; skips ahead rather than bursting when behind
-  struct Schedule {
-    double period = 1.0;
-    long k = 0;
-    bool Due(double t);
-  };
-
-  void Capture(double t, const QuadState& quad, const std::vector<PedestrianState>& peds);
+  void Capture(std::int64_t step, double t, const QuadState& quad, const std::vector<PedestrianState>& peds);
   core::PoseStamped NoisyPose(double t, const QuadState& quad, std::mt19937_64* rng) const;
 
   SensorParams p_;
   core::VehicleParams vehicle_;
-  core::CameraIntrinsics K_;
+  core::CameraIntrinsics K_;       // the truth: rendering, detector boxes
+  core::CameraIntrinsics K_info_;  // what the driver reports with each image
   std::unique_ptr<Renderer> renderer_;
   DepthModel depth_model_;
   std::unique_ptr<StereoMatcher> matcher_;
   DetectorModel detector_;
   std::mt19937_64 rng_depth_, rng_detect_, rng_pose_;
   std::deque<std::pair<double, QuadState>> past_;  // (time, state) of the last pose.delay_s
-  Schedule cam_, det_, pose_, autopilot_, encoder_;
+  Ticker cam_, det_, pose_, autopilot_, encoder_;
   DepthIdFrame frame_;
   double last_capture_s_ = -1.0;
   std::vector<uint8_t> left_, right_;

@@ -25,6 +25,7 @@
 #include "sim/loop.hpp"
 #include "sim/render/renderer.hpp"
 #include "sim/sensors/sensors.hpp"
+#include "sim/video/ffmpeg.hpp"
 #include "sim/io/file.hpp"
 #include "sim/io/process.hpp"
 #include "core/units.hpp"
@@ -40,7 +41,8 @@ namespace asaa::sim {
 namespace {
 
 using ::asaa::core::kPi;
-constexpr double kTickEps = 1e-6;       // slack on the frame and still times (s)
+constexpr double kTickEps = 1e-6;       // slack on the clip and still times (s)
+constexpr double kTrailHz = 30.0;       // trail points (Hz)
 constexpr double kTrailS = 3.0;         // trail length (s)
 constexpr double kFadeAfterS = 0.5;     // tracks unseen this long are faded (s)
 constexpr double kPredictAheadS = 1.0;  // second predicted position (s)
@@ -48,187 +50,6 @@ constexpr double kPredictAheadS = 1.0;  // second predicted position (s)
 double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 using ::asaa::core::WrapPi;
-
-// a file descriptor closed when it goes out of scope
-struct Fd {
-  int fd = -1;
-  Fd() = default;
-  explicit Fd(int f) : fd(f) {}
-  Fd(const Fd&) = delete;
-  Fd& operator=(const Fd&) = delete;
-  ~Fd() { Close(); }
-  void Close() {
-    if (fd >= 0) ::close(fd);
-    fd = -1;
-  }
-};
-
-std::string ErrnoText(int err) { return std::strerror(err); }
-
-// why ffmpeg could not be started (the errno of its exec)
-std::runtime_error FfmpegStartError(int err) {
-  if (err == ENOENT) {
-    return std::runtime_error(
-        "video: the ffmpeg program is not on PATH (it encodes the MP4 videos and PNG stills); "
-        "install it with tools/bootstrap (Debian package ffmpeg)");
-  }
-  return std::runtime_error("video: cannot start ffmpeg: " + ErrnoText(err));
-}
-
-// starts `ffmpeg args...` with the given stdin, stdout and stderr (-1:
-// /dev/null); the child's pid. Throws std::runtime_error naming
-// tools/bootstrap when ffmpeg is not on PATH.
-pid_t SpawnFfmpeg(const std::vector<std::string>& args, int in_fd, int out_fd, int err_fd) {
-  std::vector<std::string> argv = {"ffmpeg"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  ChildOptions o;
-  o.stdin_fd = in_fd >= 0 ? in_fd : kChildDevNull;
-  o.stdout_fd = out_fd >= 0 ? out_fd : kChildDevNull;
-  o.stderr_fd = err_fd >= 0 ? err_fd : kChildDevNull;
-  const Child child = StartChild(argv, o);
-  if (child.exec_errno != 0) {
-    (void)WaitChild(child.pid);
-    throw FfmpegStartError(child.exec_errno);
-  }
-  return child.pid;
-}
-
-std::string DescribeStatus(int status) {
-  if (status < 0) return "could not be waited for";
-  if (WIFEXITED(status)) return "exited with status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return "was killed by signal " + std::to_string(WTERMSIG(status));
-  return "ended with wait status " + std::to_string(status);
-}
-
-// writes all n bytes to fd with SIGPIPE blocked in this thread, so a reader
-// that died gives EPIPE rather than ending the process; 0 or the errno
-int WriteAll(int fd, const uint8_t* data, size_t n) {
-  sigset_t pipe_set, old;
-  sigemptyset(&pipe_set);
-  sigaddset(&pipe_set, SIGPIPE);
-  pthread_sigmask(SIG_BLOCK, &pipe_set, &old);
-  int err = 0;
-  while (n > 0) {
-    const ssize_t k = ::write(fd, data, n);
-    if (k < 0) {
-      if (errno == EINTR) continue;
-      err = errno;
-      break;
-    }
-    data += k;
-    n -= static_cast<size_t>(k);
-  }
-  if (err == EPIPE && !sigismember(&old, SIGPIPE)) {
-    // take the SIGPIPE now pending on this thread before unblocking it
-    const timespec zero{0, 0};
-    while (sigtimedwait(&pipe_set, nullptr, &zero) > 0) {
-    }
-  }
-  pthread_sigmask(SIG_SETMASK, &old, nullptr);
-  return err;
-}
-
-// the encoders of this ffmpeg, as `ffmpeg -encoders` lists them
-std::string FfmpegEncoders() {
-  const Captured c = RunCapture({"ffmpeg", "-hide_banner", "-loglevel", "error", "-encoders"}, false);
-  if (c.exec_errno != 0) throw FfmpegStartError(c.exec_errno);
-  return c.output;
-}
-
-// whether the list of FfmpegEncoders() has the encoder `name`
-bool HasEncoder(const std::string& list, const std::string& name) {
-  return list.find(" " + name + " ") != std::string::npos;
-}
-
-// ffmpeg reading raw BGR frames of w x h at fps from its stdin, then the
-// output options in `out_args`; its stderr goes to an unlinked temporary
-// file, read back when it fails
-class FfmpegProcess {
- public:
-  FfmpegProcess(int w, int h, double fps, const std::vector<std::string>& out_args) {
-    // stderr file
-    std::string name = (std::filesystem::temp_directory_path() / "asaa_ffmpeg_XXXXXX").string();
-    err_.fd = ::mkostemp(name.data(), O_CLOEXEC);
-    if (err_.fd < 0)
-      throw std::runtime_error("video: cannot create a temporary file " + name + ": " +
-                               ErrnoText(errno));
-    ::unlink(name.c_str());
-    // stdin pipe and the command
-    int fds[2];
-    if (::pipe2(fds, O_CLOEXEC) != 0)
-      throw std::runtime_error("video: cannot make a pipe: " + ErrnoText(errno));
-    Fd rd(fds[0]);
-    in_.fd = fds[1];
-    char size[32], rate[32];
-    std::snprintf(size, sizeof(size), "%dx%d", w, h);
-    std::snprintf(rate, sizeof(rate), "%.9g", fps);
-    std::vector<std::string> args = {
-        "-nostdin", "-hide_banner", "-nostats", "-loglevel", "error", "-y",  // quiet, overwrite
-        "-f", "rawvideo", "-pix_fmt", "bgr24", "-video_size", size,         // raw frames
-        "-framerate", rate, "-i", "-"};                                     // on stdin
-    args.insert(args.end(), out_args.begin(), out_args.end());
-    pid_ = SpawnFfmpeg(args, rd.fd, -1, err_.fd);
-    frame_bytes_ = static_cast<size_t>(w) * static_cast<size_t>(h) * 3;
-  }
-  FfmpegProcess(const FfmpegProcess&) = delete;
-  FfmpegProcess& operator=(const FfmpegProcess&) = delete;
-  ~FfmpegProcess() {
-    if (pid_ > 0) (void)Wait();
-  }
-
-  /// Sends one frame (CV_8UC3 of the size given); 0 or the errno of the
-  /// failed write (EPIPE: ffmpeg has stopped).
-  [[nodiscard]] int Write(const cv::Mat& bgr) {
-    if (bgr.type() != CV_8UC3 || bgr.total() * 3 != frame_bytes_)
-      throw std::logic_error("video: frame of the wrong type or size for ffmpeg");
-    const cv::Mat c = bgr.isContinuous() ? bgr : bgr.clone();
-    return WriteAll(in_.fd, c.data, frame_bytes_);
-  }
-
-  /// Closes ffmpeg's stdin and waits for it; empty when it exited with 0,
-  /// else what happened and the end of its stderr.
-  [[nodiscard]] std::string Wait() {
-    in_.Close();
-    const int status = WaitChild(pid_);
-    pid_ = -1;
-    if (status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) == 0) return {};
-    return "ffmpeg " + DescribeStatus(status) + StderrTail();
-  }
-
- private:
-  // ": <last lines of ffmpeg's stderr>", or "" when it wrote none
-  std::string StderrTail() const {
-    struct stat st {};
-    if (::fstat(err_.fd, &st) != 0 || st.st_size <= 0) return {};
-    constexpr off_t kTail = 1000;  // bytes
-    const off_t from = std::max<off_t>(0, st.st_size - kTail);
-    std::string text(static_cast<size_t>(st.st_size - from), '\0');
-    const ssize_t k = ::pread(err_.fd, text.data(), text.size(), from);
-    if (k <= 0) return {};
-    text.resize(static_cast<size_t>(k));
-    if (from > 0) text = "..." + text.substr(std::min(text.size(), text.find('\n') + 1));
-    while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
-    for (char& c : text) {
-      if (c == '\n') c = ' ';
-    }
-    return text.empty() ? std::string() : ": " + text;
-  }
-
-  pid_t pid_ = -1;
-  Fd in_;   // write end of ffmpeg's stdin
-  Fd err_;  // ffmpeg's stderr (unlinked file)
-  size_t frame_bytes_ = 0;
-};
-
-// writes bgr (CV_8UC3) as a PNG file at path with ffmpeg's PNG encoder
-void WritePng(const cv::Mat& bgr, const std::string& path) {
-  FfmpegProcess ff(bgr.cols, bgr.rows, 1.0,
-                   {"-frames:v", "1", "-c:v", "png", "-f", "image2", "-update", "1", path});
-  const int werr = ff.Write(bgr);
-  std::string err = ff.Wait();
-  if (err.empty() && werr != 0) err = ErrnoText(werr);
-  if (!err.empty()) throw std::runtime_error("video: cannot write " + path + ": " + err);
-}
 
 }  // namespace
 
@@ -248,34 +69,6 @@ std::string StillFileName(double t_s) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "still_%.1f.png", t_s);
   return buf;
-}
-
-std::string VideoLinksMarkdown(const std::string& run_dir) {
-  namespace fs = std::filesystem;
-  const fs::path dir(run_dir);
-  if (!fs::is_directory(dir)) return "";
-  // links relative to the folder that holds the run folder (where the report is)
-  const fs::path name = fs::path(run_dir).lexically_normal().filename().empty()
-                            ? fs::path(run_dir).lexically_normal().parent_path().filename()
-                            : fs::path(run_dir).lexically_normal().filename();
-  std::vector<std::pair<double, std::string>> stills;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    const std::string f = e.path().filename().string();
-    if (f.rfind("still_", 0) == 0 && f.size() > 10 && f.substr(f.size() - 4) == ".png") {
-      stills.emplace_back(std::atof(f.substr(6, f.size() - 10).c_str()), f);
-    }
-  }
-  std::sort(stills.begin(), stills.end());
-  std::ostringstream os;
-  if (fs::exists(dir / "video.mp4"))
-    os << "[video](" << (name / "video.mp4").generic_string() << ")";
-  for (const auto& [t, f] : stills) {
-    if (os.tellp() > 0) os << "  ";
-    char label[64];
-    std::snprintf(label, sizeof(label), "still at %.1f s", t);
-    os << "![" << label << "](" << (name / f).generic_string() << ")";
-  }
-  return os.str();
 }
 
 // feeds frames to ffmpeg on a worker thread, in order, at most kQueue frames behind
@@ -709,6 +502,12 @@ cv::Mat VideoRecorder::Compose(const std::vector<PedestrianState>& peds, const O
 void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
   if (finished_) return;
   const double t = loop.Time();
+  const std::int64_t k = loop.StepIndex();
+  if (!ticking_) {
+    frame_tick_ = Ticker(opt_.fps, loop.setup().rates.physics_hz, "video fps");
+    trail_tick_ = Ticker(kTrailHz, loop.setup().rates.physics_hz, "video trail");
+    ticking_ = true;
+  }
 
   // per-step bookkeeping: events, newest depth image and boxes
   if (task.collision_now) {
@@ -728,16 +527,15 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
     last_depth_h_ = d.K.height;
   }
   if (!out.detections.empty()) last_boxes_ = out.detections.back().boxes;
-  if (trail_.empty() || t - trail_.back().first >= 1.0 / 30.0 - kTickEps) {
+  if (trail_.empty() || trail_tick_.At(k)) {
     trail_.emplace_back(t, loop.world().Quad().p_WB);
     while (trail_.front().first < t - kTrailS) trail_.pop_front();
   }
 
-  const bool on_tick = t + kTickEps >= static_cast<double>(next_tick_) / opt_.fps;
+  const bool on_tick = frame_tick_.Poll(k);
   if (opt_.max_clips > 0) {
     // clips only: the whole video and stills are other recorders' work
     ClipStep(loop, task, on_tick);
-    while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
     return;
   }
   const bool tick = writer_ && on_tick;
@@ -754,7 +552,6 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
     }
     writer_->Push(frame);
     ++frames_;
-    while (static_cast<double>(next_tick_) / opt_.fps <= t + kTickEps) ++next_tick_;
   }
   while (next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_]) {
     const std::string path =

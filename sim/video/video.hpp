@@ -5,7 +5,7 @@
 // with 2-sigma ellipses, SUD ring), a depth inset with the detector's boxes
 // and a status line; H.264 MP4 at 30 frames per second of sim time, PNG
 // stills on request, both encoded by the ffmpeg program (frames piped to
-// it). Collision clips (max_clips > 0): the overlay state of the last
+// it, sim/video/ffmpeg.hpp). Collision clips (max_clips > 0): the overlay state of the last
 // clip_before_s kept in a ring buffer at the frame rate and rendered only
 // for the window of each collision encounter, clip_before_s before its first
 // contact to clip_after_s after it. The recorder only reads the loop's
@@ -27,6 +27,7 @@
 #include "sim/meters/task_state.hpp"
 #include "sim/config/world_config.hpp"
 #include "sim/physics/world_state.hpp"
+#include "sim/schedule.hpp"
 #include "sim/video/overlay.hpp"
 
 namespace asaa::sim {
@@ -58,10 +59,6 @@ std::string StillFileName(double t_s);
 /// File name of the clip of collision encounter n (1-based, the row of
 /// collisions.csv) begun at sim time t: "collision_<n>_t<t with 1 decimal>.mp4".
 std::string ClipFileName(int n, double t_s);
-
-/// Markdown links (relative to run_dir's parent's report, i.e. "<dir name>/video.mp4")
-/// to video.mp4 and the still_*.png present in a run folder; empty when none.
-std::string VideoLinksMarkdown(const std::string& run_dir);
 
 class VideoRecorder {
  public:
@@ -129,7 +126,9 @@ class VideoRecorder {
   std::string codec_;
   std::string tmp_path_;  // the file being written, renamed to opt_.path by Finish
   std::vector<std::string> warnings_;
-  std::int64_t next_tick_ = 0;  // index of the next frame tick
+  // frames at fps and trail points at 30 Hz, on the loop's schedule (set at the first step)
+  bool ticking_ = false;
+  Ticker frame_tick_, trail_tick_;
   size_t next_still_ = 0;       // index into the sorted stills
   std::vector<double> stills_sorted_;
   std::vector<std::string> stills_written_;

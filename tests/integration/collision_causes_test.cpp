@@ -35,6 +35,7 @@ sim::LoopSetup MakeSetup(const sim::WorldConfig& world) {
   const scenarios::LoadedScenario sc = scenarios::LoadScenario("scenarios/street.yaml");
   sim::LoopSetup s;
   s.world = world;
+  s.rates = sc.config.rates;
   s.physics = sc.config.physics;
   s.sensors = sc.config.sensors;
   s.vehicle = sc.config.vehicle;

@@ -36,6 +36,24 @@ TEST(ScenarioConfig, TheCalibrationEqualsTheTruthAndFollowsItUnderSet) {
   EXPECT_EQ(c1.encoder_step_deg, 0.5);
   EXPECT_EQ(c1.gravity_mps2, 3.7);
   EXPECT_EQ(c1.depth_range_m, 6.0);
+  // the intrinsics the driver reports follow the camera unless calibrated
+  EXPECT_FALSE(plain.config.sensors.camera.info_fov_deg.has_value());
+}
+
+TEST(ScenarioConfig, AMiscalibratedFovReachesTheRobotWithTheImages) {
+  const LoadedScenario sc = LoadScenario("scenarios/street.yaml", {"calibration.fov_deg=70", "camera.fov_deg=80"});
+  ASSERT_TRUE(sc.config.sensors.camera.info_fov_deg.has_value());
+  EXPECT_EQ(*sc.config.sensors.camera.info_fov_deg, 70.0);
+  EXPECT_EQ(sc.config.sensors.camera.fov_deg, 80.0);  // the truth renders at 80 deg
+}
+
+TEST(ScenarioConfig, ARateAboveThePhysicsRateIsRefusedAtItsKey) {
+  try {
+    LoadScenario("scenarios/street.yaml", {"rates.control_hz=2000"});
+    FAIL() << "a control rate above the physics rate was taken";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set rates.control_hz=2000: rates.control_hz: expected at most physics_hz (1000.0), got 2000.0"));
+  }
 }
 
 TEST(ScenarioConfig, ASetCalibrationIsAnErrorAgainstTheTruth) {
@@ -127,12 +145,14 @@ std::set<std::string> KeyPaths(const std::string& dump) {
 TEST(ScenarioConfig, ADumpNamesEachParameterOnce) {
   const std::set<std::string> keys = KeyPaths(LoadScenario("scenarios/street.yaml").resolved_yaml);
   for (const char* gone : {"servo.rate_max_rad_s", "servo.encoder_resolution_deg", "time_sync.image_delay_s",
-                           "control.gravity_mps2", "sud.depth_range_m", "lifting.max_depth_m"}) {
+                           "control.gravity_mps2", "sud.depth_range_m", "lifting.max_depth_m",
+                           "physics.ped_update_every"}) {
     EXPECT_EQ(keys.count(gone), 0u) << gone;
   }
   for (const char* kept : {"gaze_rate_max_rad_s", "calibration.image_delay_s", "calibration.encoder_step_deg",
                            "calibration.gravity_mps2", "calibration.depth_range_m", "rates.image_delay_s", "encoder.resolution_deg",
-                           "physics.gravity_mps2", "servo.kp", "time_sync.interpolate"}) {
+                           "physics.gravity_mps2", "servo.kp", "time_sync.interpolate", "rates.pedestrian_hz",
+                           "calibration.fov_deg"}) {
     EXPECT_EQ(keys.count(kept), 1u) << kept;
   }
 }

@@ -67,8 +67,14 @@ WorldConfig WallWorld() {
 PhysicsParams AtRate(double hz) {
   PhysicsParams p;
   p.dt_s = 1.0 / hz;
-  p.ped_update_every = static_cast<int>(std::lround(hz / 100.0));
   return p;
+}
+
+// step k of a 1 kHz loop as ClosedLoop takes it: the pedestrians on their
+// 100 Hz ticks (catching up on the 10 steps before), then the physics step
+void LoopStep(World* w, int k, const core::RotorCommand& rotors, const core::HeadCommand& head) {
+  if (k > 0 && k % 10 == 0) w->StepPedestrians(10 * 1e-3);
+  w->Step(rotors, head);
 }
 
 double Tilt(const QuadState& s) {
@@ -198,7 +204,7 @@ TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
   std::vector<CollisionEvent> events;
   double min_clearance = 1e9;
   for (int k = 0; k < 8000; ++k) {
-    world.Step(ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{});
+    LoopStep(&world, k, ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{});
     for (const auto& e : world.TakeNewEvents()) events.push_back(e);
     min_clearance = std::min(min_clearance, world.ClearancePedestrian());
   }
@@ -226,7 +232,7 @@ std::vector<double> Trace(std::uint64_t seed) {
   LevelHold ctrl(vehicle, 1.5);
   std::vector<double> out;
   for (int k = 0; k < 3000; ++k) {
-    world.Step(ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{0.5});
+    LoopStep(&world, k, ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{0.5});
     out.push_back(world.Quad().p_WB.x());
     out.push_back(world.Quad().head_angle_rad);
     out.push_back(world.Pedestrians()[3].p_W.x());
@@ -286,8 +292,8 @@ TEST(World, TheCrowdDoesNotDependOnTheRobot) {
   LevelHold ctrl_a(vehicle, 1.2), ctrl_b(vehicle, 1.0);
   int contacts_b = 0;
   for (int k = 0; k < 10000; ++k) {
-    a.Step(ctrl_a(a.Quad(), physics.gravity_mps2), core::HeadCommand{});
-    b.Step(ctrl_b(b.Quad(), physics.gravity_mps2), core::HeadCommand{1.0});
+    LoopStep(&a, k, ctrl_a(a.Quad(), physics.gravity_mps2), core::HeadCommand{});
+    LoopStep(&b, k, ctrl_b(b.Quad(), physics.gravity_mps2), core::HeadCommand{1.0});
     contacts_b += b.InContact() ? 1 : 0;
   }
   ASSERT_EQ(a.Pedestrians().size(), 30u);

@@ -12,6 +12,8 @@ namespace {
 
 using testing::kPi;
 
+const Schedule kSchedule{LoopRates{}};  // 1 kHz physics, the default rates
+
 SensorParams SmallParams() {
   SensorParams p;
   p.camera.width = 80;
@@ -37,7 +39,7 @@ struct SimRun {
 SimRun Simulate(const SensorParams& sp, std::uint64_t seed, double T = 2.0) {
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, seed);
+  Sensors s(sp, world, vp, kSchedule, seed);
   SimRun run;
   SensorOutbox out;
   auto peds = Crowd();
@@ -52,7 +54,7 @@ SimRun Simulate(const SensorParams& sp, std::uint64_t seed, double T = 2.0) {
     }
     const double before = s.LastCaptureTime();
     out.Clear();
-    s.Step(t, q, peds, &out);
+    s.Step(k, t, q, peds, &out);
     if (s.LastCaptureTime() != before) run.captures.push_back(s.LastCaptureTime());
     for (auto& m : out.depth_images) {
       EXPECT_NEAR(m.stamp_s, t, 1e-9);  // available exactly at its stamp
@@ -134,7 +136,7 @@ TEST(Sensors, RecyclingTheOutboxChangesNoMessage) {
   const SensorParams sp = SmallParams();
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors a(sp, world, vp, 4), b(sp, world, vp, 4);
+  Sensors a(sp, world, vp, kSchedule, 4), b(sp, world, vp, kSchedule, 4);
   SensorOutbox out_a, out_b;
   const auto peds = Crowd();
   int images = 0;
@@ -144,8 +146,8 @@ TEST(Sensors, RecyclingTheOutboxChangesNoMessage) {
     q.w_WH = {0, 0, 1.5 * std::cos(3.0 * t)};
     a.Recycle(&out_a);
     out_b.Clear();
-    a.Step(t, q, peds, &out_a);
-    b.Step(t, q, peds, &out_b);
+    a.Step(k, t, q, peds, &out_a);
+    b.Step(k, t, q, peds, &out_b);
     ASSERT_EQ(out_a.depth_images.size(), out_b.depth_images.size());
     for (size_t i = 0; i < out_a.depth_images.size(); ++i) {
       EXPECT_EQ(out_a.depth_images[i].depth_m, out_b.depth_images[i].depth_m);
@@ -162,11 +164,11 @@ TEST(Sensors, IdealModeReturnsTruthWithinRange) {
   sp.stereo.mode = "ideal";
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, 1);
+  Sensors s(sp, world, vp, kSchedule, 1);
   SensorOutbox out;
   const QuadState q = testing::QuadAt({0, 0, 1.2}, 0.4, 0.3, vp);
-  s.Step(0.0, q, {}, &out);
-  s.Step(sp.camera.capture_delay_s, q, {}, &out);
+  s.Step(0, 0.0, q, {}, &out);
+  s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
   ASSERT_EQ(out.depth_images.size(), 1u);
   const auto& truth = s.LastFrame().depth_m;
   const auto& d = out.depth_images[0].depth_m;
@@ -181,10 +183,27 @@ TEST(Sensors, IdealModeReturnsTruthWithinRange) {
   EXPECT_TRUE(T_WC.translation().isApprox(q.p_WH + q.q_WH * vp.p_HC, 1e-12));
 }
 
+TEST(Sensors, ImagesCarryTheDriversIntrinsicsTheTruthRendersWithItsOwn) {
+  SensorParams sp = SmallParams();
+  sp.stereo.mode = "ideal";
+  const QuadState q = testing::QuadAt({0, 0, 1.2}, 0.0, 0.0, core::VehicleParams{});
+  for (const double info_deg : {80.0, 70.0}) {
+    sp.camera.info_fov_deg = info_deg;
+    Sensors s(sp, testing::TestWorld(), core::VehicleParams{}, kSchedule, 1);
+    SensorOutbox out;
+    s.Step(0, 0.0, q, {}, &out);
+    s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
+    ASSERT_EQ(out.depth_images.size(), 1u);
+    const auto K_info = core::CameraIntrinsics::FromFov(80, 60, info_deg * kPi / 180.0);
+    EXPECT_EQ(out.depth_images[0].K.fx, K_info.fx);
+    EXPECT_EQ(s.Intrinsics().fx, core::CameraIntrinsics::FromFov(80, 60, 80.0 * kPi / 180.0).fx);
+  }
+}
+
 TEST(Sensors, RejectsAnUnknownStereoMode) {
   SensorParams sp = SmallParams();
   sp.stereo.mode = "lidar";
-  EXPECT_THROW(Sensors(sp, testing::TestWorld(), core::VehicleParams{}, 1), std::invalid_argument);
+  EXPECT_THROW(Sensors(sp, testing::TestWorld(), core::VehicleParams{}, kSchedule, 1), std::invalid_argument);
 }
 
 }  // namespace
@@ -204,11 +223,11 @@ TEST(Sensors, SgbmModeDeliversMatchedDepth) {
   wall.texture = 2;
   world.objects.push_back(wall);
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, 1);
+  Sensors s(sp, world, vp, kSchedule, 1);
   SensorOutbox out;
   const QuadState q = testing::QuadAt({0, 0, 1.5}, 0.0, 0.0, vp);
-  s.Step(0.0, q, {}, &out);
-  s.Step(sp.camera.capture_delay_s, q, {}, &out);
+  s.Step(0, 0.0, q, {}, &out);
+  s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
   ASSERT_EQ(out.depth_images.size(), 1u);
   const auto& d = out.depth_images[0].depth_m;
   const auto& truth = s.LastFrame().depth_m;
@@ -235,7 +254,7 @@ TEST(Sensors, ThePoseStreamsDelayAndNoiseAreTheConfiguredOnes) {
   sp.pose.attitude_sigma_rad = 0.02;
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, 4);
+  Sensors s(sp, world, vp, kSchedule, 4);
   SensorOutbox out;
   double sum2_v = 0.0, sum2_tilt = 0.0;
   int n = 0;
@@ -244,7 +263,7 @@ TEST(Sensors, ThePoseStreamsDelayAndNoiseAreTheConfiguredOnes) {
     QuadState q = testing::QuadAt({t, 0, 1.2}, 0.0, 0.0, vp);  // flying along x at 1 m/s
     q.v_WB = {1.0, 0.0, 0.0};
     out.Clear();
-    s.Step(t, q, {}, &out);
+    s.Step(k, t, q, {}, &out);
     for (const core::PoseStamped& m : out.poses) {
       if (t < sp.pose.delay_s) continue;
       EXPECT_NEAR(m.stamp_s, t - sp.pose.delay_s, 1e-9);  // the state of delay_s ago, stamped then

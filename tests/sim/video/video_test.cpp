@@ -245,20 +245,9 @@ TEST(OverlayTest, DepthInsetIsTopRightWithItsBoxes) {
   EXPECT_GT(box_px, 50);
 }
 
-TEST(VideoTest, StillNamesAndLinks) {
+TEST(VideoTest, StillNames) {
   EXPECT_EQ(StillFileName(12.345), "still_12.3.png");
   EXPECT_EQ(StillFileName(3.0), "still_3.0.png");
-  namespace fs = std::filesystem;
-  const test::ScratchDir scratch("video_links_test");
-  const fs::path dir = fs::path(scratch.path()) / "run_a";
-  fs::create_directories(dir);
-  EXPECT_EQ(VideoLinksMarkdown(dir.string()), "");
-  std::ofstream(dir / "video.mp4") << "x";
-  std::ofstream(dir / "still_10.0.png") << "x";
-  std::ofstream(dir / "still_2.5.png") << "x";
-  EXPECT_EQ(VideoLinksMarkdown(dir.string()),
-            "[video](run_a/video.mp4)  ![still at 2.5 s](run_a/still_2.5.png)  "
-            "![still at 10.0 s](run_a/still_10.0.png)");
 }
 
 TEST(VideoTest, ParsesVideoSizes) {
