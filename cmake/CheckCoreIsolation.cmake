@@ -1,5 +1,5 @@
-# core/ is robot software: it may include only Eigen, the standard library and
-# its own headers. Used at configure time (FATAL_ERROR) and as a CTest test
+# core/ is robot software: it may include only Eigen, the standard library,
+# the compiler's SSE2 intrinsics and its own headers. Used at configure time (FATAL_ERROR) and as a CTest test
 # (cmake -DCORE_DIR=... -P CheckCoreIsolation.cmake). With -DSIM_DIR=...:
 # sim/ includes nothing from scenarios/ or tools/, and from core/ only its
 # top-level headers.
@@ -12,6 +12,9 @@ set(ASAA_STD_HEADERS
   ostream queue random ratio regex set shared_mutex sstream stack stdexcept streambuf
   string string_view system_error thread tuple type_traits typeinfo unordered_map
   unordered_set utility valarray variant vector)
+# the compiler's own SSE/SSE2 intrinsics (x86-64's baseline; no library, and
+# Eigen includes them too), always behind #if defined(__SSE2__) with a plain fallback
+set(ASAA_COMPILER_HEADERS xmmintrin.h emmintrin.h)
 
 # Every "file: #include <header>" under dir whose header `allowed` (a
 # function of the header name that sets ok) refuses, in out_var.
@@ -38,7 +41,8 @@ function(asaa_core_include_ok inc)
     set(ok TRUE PARENT_SCOPE)
   else()
     list(FIND ASAA_STD_HEADERS "${inc}" idx)
-    if(NOT idx EQUAL -1)
+    list(FIND ASAA_COMPILER_HEADERS "${inc}" idx_c)
+    if(NOT idx EQUAL -1 OR NOT idx_c EQUAL -1)
       set(ok TRUE PARENT_SCOPE)
     endif()
   endif()

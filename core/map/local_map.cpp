@@ -9,6 +9,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 namespace asaa::core {
 
 namespace {
@@ -154,9 +158,23 @@ void LocalMap::CopyOccupancy(OccupancyBits* out) const {
   out->origin = win_.origin;
   out->size_log2 = win_.log2;
   out->resolution_m = params_.resolution_m;
-  out->bits.assign((log_odds_.size() + 63) / 64, 0);
-  for (size_t s = 0; s < log_odds_.size(); ++s)
-    if (Occupied(s)) out->bits[s >> 6] |= uint64_t{1} << (s & 63);
+  // N^3 with N >= 4: whole words of 64 voxels; one pass, 4 voxels a compare
+  const size_t words = log_odds_.size() / 64;
+  out->bits.resize(words);
+  const float* v = log_odds_.data();
+  for (size_t w = 0; w < words; ++w, v += 64) {
+    uint64_t word = 0;
+#if defined(__SSE2__)
+    const __m128 thr = _mm_set1_ps(threshold_);
+    for (int q = 0; q < 16; ++q) {
+      const auto m = static_cast<uint64_t>(_mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(v + 4 * q), thr)));
+      word |= m << (4 * q);
+    }
+#else
+    for (int b = 0; b < 64; ++b) word |= static_cast<uint64_t>(v[b] > threshold_) << b;
+#endif
+    out->bits[w] = word;
+  }
 }
 
 bool OccupancyBits::NearOccupied(const Eigen::Vector3d& p_W, int radius_vox) const {

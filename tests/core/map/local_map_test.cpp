@@ -608,6 +608,41 @@ TEST(LocalMapTest, OccupancyBitsRememberWhatWasOccupied) {
   EXPECT_FALSE(bits.NearOccupied({100.0, 0.5, 0.2}, 1));
 }
 
+TEST(LocalMapTest, CopiedOccupancyBitsAgreeWithEveryVoxel) {
+  // the word-at-a-time copy against the map's own per-voxel answer, on maps
+  // of one word (4^3) and of 4096 words (64^3), a third of the voxels set
+  for (const int log2 : {2, 6}) {
+    MapParams p;
+    p.size_log2 = log2;
+    LocalMap map(p);
+    map.Recenter({0.3, -0.2, 1.0});
+    const int n = 1 << log2;
+    const Eigen::Vector3i o = map.OriginIndex();
+    auto centre = [&](int x, int y, int z) {
+      return Eigen::Vector3d((o.x() + x + 0.5) * p.resolution_m, (o.y() + y + 0.5) * p.resolution_m,
+                             (o.z() + z + 0.5) * p.resolution_m);
+    };
+    std::mt19937 rng(log2);
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x)
+          if (rng() % 3 == 0) map.SetOccupied(centre(x, y, z), true);
+    OccupancyBits bits;
+    map.CopyOccupancy(&bits);
+    ASSERT_EQ(bits.bits.size(), static_cast<size_t>(n * n * n / 64));
+    int occupied = 0;
+    for (int z = 0; z < n; ++z)
+      for (int y = 0; y < n; ++y)
+        for (int x = 0; x < n; ++x) {
+          const Eigen::Vector3d c = centre(x, y, z);
+          ASSERT_EQ(bits.NearOccupied(c, 0), map.IsOccupied(c)) << x << " " << y << " " << z;
+          occupied += map.IsOccupied(c) ? 1 : 0;
+        }
+    EXPECT_GT(occupied, n * n * n / 4);
+    EXPECT_LT(occupied, n * n * n / 2);
+  }
+}
+
 TEST(LocalMapTest, OutsideTheMapDistanceReturnsFalse) {
   MapParams p;
   LocalMap map(p);
