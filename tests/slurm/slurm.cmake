@@ -2,16 +2,12 @@
 # (slurm_test.sh starts and stops munged, slurmctld and slurmd itself), and its
 # option checks without a cluster.
 
-# the reference summary is the CI regression sweep's (a `sweep experiments/ci.yaml
-# --jobs 2` by the same binary), so ci.yaml runs once less; the cluster's 2 CPUs
-# take the whole machine, hence RUN_SERIAL
+# nine short runs (tests/data/slurm/tiny.yaml) swept locally as the reference,
+# then submitted twice: the cluster's 2 CPUs take the whole machine, hence RUN_SERIAL
 add_test(NAME slurm_cluster_test
   COMMAND bash ${CMAKE_CURRENT_LIST_DIR}/slurm_test.sh $<TARGET_FILE:asaa>
-          ${PROJECT_BINARY_DIR}/regress-ci/summary.csv
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm_cluster_test PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE
-  FIXTURES_REQUIRED ci_sweep LABELS slurm)
-set_tests_properties(ci_regress PROPERTIES FIXTURES_SETUP ci_sweep)
+set_tests_properties(slurm_cluster_test PROPERTIES TIMEOUT 1500 RUN_SERIAL TRUE LABELS slurm)
 
 # --dry-run writes both scripts and submits nothing (no sbatch needed)
 add_test(NAME slurm_dry_run

@@ -1,18 +1,16 @@
 #!/usr/bin/env bash
 # `asaa slurm` against a real one-node Slurm cluster on 127.0.0.1 (2 CPUs,
 # tests/slurm/local_cluster.sh):
-#   1. experiments/ci.yaml submitted with --tasks 3 merges to a summary.csv
-#      byte-identical to a local `asaa sweep experiments/ci.yaml --jobs 2`;
+#   1. tests/data/slurm/tiny.yaml (9 short runs) submitted with --tasks 3
+#      merges to a summary.csv byte-identical to a local `asaa sweep` of it
+#      with --jobs 2;
 #   2. a second submission with one array task cancelled (scancel) while it
 #      runs merges to a summary naming the runs without a result ("missing"),
 #      `slurm status` counts them, and the same command again resubmits only
 #      that task and ends with the same summary.csv as in 1.
 # Every daemon it started is stopped by its PID and every file removed, on
 # failure too; as root it runs in a network namespace of its own (loopback only).
-#   slurm_test.sh ASAA_BINARY [REFERENCE_SUMMARY_CSV]
-# REFERENCE_SUMMARY_CSV: the summary.csv of a local `sweep experiments/ci.yaml
-# --jobs 2` by the same binary (CTest passes the CI regression sweep's);
-# without it the script runs that sweep itself.
+#   slurm_test.sh ASAA_BINARY
 set -euo pipefail
 # a network namespace of its own, with the loopback interface alone, when the
 # test may make one (root): nothing it starts can be reached from outside;
@@ -29,7 +27,7 @@ fi
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 root=$(cd "$here/../.." && pwd)
 bin=$(realpath "$1")
-reference=${2:-}
+experiment=tests/data/slurm/tiny.yaml
 # shellcheck source=tests/slurm/local_cluster.sh
 source "$here/local_cluster.sh"
 
@@ -74,15 +72,13 @@ job_ids() { sed -n 's/^\(array\|merge\) job \([0-9]*\).*/\2/p' "$1" | tr '\n' ' 
 cluster_start "$tmp/cluster"
 cd "$root"
 
-if [[ -z "$reference" ]]; then
-  "$bin" sweep experiments/ci.yaml --jobs 2 --out "$tmp/local" >"$tmp/local.log" 2>&1 ||
-    fail "the local sweep failed ($(tail -n 5 "$tmp/local.log"))"
-  reference="$tmp/local/summary.csv"
-fi
+"$bin" sweep "$experiment" --jobs 2 --out "$tmp/local" >"$tmp/local.log" 2>&1 ||
+  fail "the local sweep failed ($(tail -n 5 "$tmp/local.log"))"
+reference="$tmp/local/summary.csv"
 [[ -s "$reference" ]] || fail "no reference summary $reference"
 
-# 1. one clean submission: 12 runs in 3 shards, 1 CPU each (2 runs at a time, as --jobs 2)
-"$bin" slurm experiments/ci.yaml --out "$tmp/a" --tasks 3 --cpus-per-task 1 >"$tmp/a.log" 2>&1 ||
+# 1. one clean submission: 9 runs in 3 shards, 1 CPU each (2 runs at a time, as --jobs 2)
+"$bin" slurm "$experiment" --out "$tmp/a" --tasks 3 --cpus-per-task 1 >"$tmp/a.log" 2>&1 ||
   fail "slurm submission failed: $(cat "$tmp/a.log")"
 grep -q '^watch:   squeue -j ' "$tmp/a.log" || fail "no squeue command printed: $(cat "$tmp/a.log")"
 grep -q 'sacct -j ' "$tmp/a.log" || fail "no sacct command printed"
@@ -93,29 +89,29 @@ wait_jobs "${ids[@]}"
 cmp "$tmp/a/summary.csv" "$reference" || fail "the merged summary.csv differs from the local sweep's"
 [[ -s "$tmp/a/summary.md" ]] || fail "no report (summary.md)"
 "$bin" slurm status "$tmp/a" >"$tmp/a.status" 2>&1 || fail "slurm status failed"
-grep -qE '^ +all +12 +12 +0 +0$' "$tmp/a.status" || fail "status after a clean sweep: $(cat "$tmp/a.status")"
+grep -qE '^ +all +9 +9 +0 +0$' "$tmp/a.status" || fail "status after a clean sweep: $(cat "$tmp/a.status")"
 
 # 2. a second submission; task 1 cancelled once it has finished a run
-"$bin" slurm experiments/ci.yaml --out "$tmp/b" --tasks 3 --cpus-per-task 1 >"$tmp/b.log" 2>&1 ||
+"$bin" slurm "$experiment" --out "$tmp/b" --tasks 3 --cpus-per-task 1 >"$tmp/b.log" 2>&1 ||
   fail "slurm submission failed: $(cat "$tmp/b.log")"
 read -r -a ids <<<"$(job_ids "$tmp/b.log")"
-for ((i = 0; i < 600; ++i)); do
+for ((i = 0; i < 6000; ++i)); do
   n=$(find "$tmp/b/shards/1/runs" -mindepth 2 -maxdepth 2 -name metrics.json -not -path '*.tmp.*' 2>/dev/null | wc -l || true)
   ((n >= 1)) && break
-  sleep 1
+  sleep 0.1
 done
 ((n >= 1)) || fail "task 1 finished no run in 10 minutes"
 scancel "${ids[0]}_1"
 wait_jobs "${ids[@]}"
 grep -q ',missing,' "$tmp/b/summary.csv" || fail "the summary does not name the runs without a result"
 "$bin" slurm status "$tmp/b" >"$tmp/b.status" 2>&1 || fail "slurm status failed"
-grep -qE '^ +1 +4 +[1-3] +0 +[1-3]$' "$tmp/b.status" || fail "status after the cancel: $(cat "$tmp/b.status")"
+grep -qE '^ +1 +3 +[1-2] +0 +[1-2]$' "$tmp/b.status" || fail "status after the cancel: $(cat "$tmp/b.status")"
 for k in 2 3; do
-  grep -qE "^ +$k +4 +4 +0 +0\$" "$tmp/b.status" || fail "status of shard $k: $(cat "$tmp/b.status")"
+  grep -qE "^ +$k +3 +3 +0 +0\$" "$tmp/b.status" || fail "status of shard $k: $(cat "$tmp/b.status")"
 done
 
 # the same command again: only task 1, which keeps the run it finished
-"$bin" slurm experiments/ci.yaml --out "$tmp/b" --tasks 3 --cpus-per-task 1 >"$tmp/b2.log" 2>&1 ||
+"$bin" slurm "$experiment" --out "$tmp/b" --tasks 3 --cpus-per-task 1 >"$tmp/b2.log" 2>&1 ||
   fail "resubmission failed: $(cat "$tmp/b2.log")"
 grep -q '^array job [0-9]* (tasks 1)$' "$tmp/b2.log" || fail "the resubmission is not task 1 alone: $(cat "$tmp/b2.log")"
 read -r -a ids <<<"$(job_ids "$tmp/b2.log")"
