@@ -39,6 +39,7 @@ void World::StepPedestrians(double dt_s) {
   peds_.Step(dt_s);
   if (timer_ != nullptr) timer_->Mark(LoopModule::kPedestrians);
   collision_.SetPedestrians(peds_.States());
+  if (timer_ != nullptr) timer_->Mark(LoopModule::kCollisions);
 }
 
 void World::Step(const core::RotorCommand& rotors, const core::HeadCommand& head) {
