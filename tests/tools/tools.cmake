@@ -16,7 +16,11 @@ asaa_test(tools_claims_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/claims_test.cpp LI
 # drives the built `asaa` binary (sweep, merge, report, regress as a user would)
 asaa_test(tools_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_test.cpp LIBS asaa_tools TIMEOUT 600)
 target_compile_definitions(tools_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
-add_dependencies(tools_sweep_test asaa)
+# it drives the binary, so it stays in the normal pass (tools/test --sanitize
+# leaves it out, and the sanitizer build does not build an ASan asaa for it)
+if(NOT ASAA_SANITIZE)
+  add_dependencies(tools_sweep_test asaa)
+endif()
 # the CI regression sweep: collision counts per scenario x paradigm against the
 # committed baseline (exit 1 and a table when they regress)
 add_test(NAME ci_regress
