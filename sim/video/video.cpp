@@ -27,15 +27,9 @@
 #include "sim/sensors/sensors.hpp"
 #include "sim/video/ffmpeg.hpp"
 #include "sim/io/file.hpp"
-#include "sim/io/process.hpp"
 #include "core/units.hpp"
 
 #include <fcntl.h>
-#include <pthread.h>
-#include <signal.h>
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace asaa::sim {
 namespace {
