@@ -12,13 +12,23 @@ function(asaa_target_defaults target)
   endif()
 endfunction()
 
-# asaa_test(NAME SOURCES ... LIBS ...): one GoogleTest executable, registered with CTest.
+# asaa_test(NAME SOURCES ... LIBS ... [UNSANITIZED]): one GoogleTest executable,
+# registered with CTest. UNSANITIZED: not built in the sanitizer build (a
+# closed-loop suite of 3-5 min under ASan, or a test that drives the asaa binary).
 function(asaa_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "UNSANITIZED" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(ASAA_SANITIZE AND T_UNSANITIZED)
+    return()
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ASAA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   asaa_target_defaults(${name})
+  # a test's own sources at -O1: half the compile time of -O3; the code under
+  # test is in the libraries, built at the build type's level
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    target_compile_options(${name} PRIVATE -O1)
+  endif()
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)

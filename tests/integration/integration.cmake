@@ -1,9 +1,9 @@
 # tests/integration: closed-loop tests on the real engines
 asaa_test(closed_loop_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/closed_loop_test.cpp
-  LIBS asaa_scenarios TIMEOUT 600 LABELS integration)
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)
 asaa_test(honesty_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/honesty_test.cpp
-  LIBS asaa_scenarios TIMEOUT 600 LABELS integration)
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)
 asaa_test(collision_causes_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/collision_causes_test.cpp
   LIBS asaa_scenarios TIMEOUT 600 LABELS integration)
 asaa_test(registration_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/registration_test.cpp
-  LIBS asaa_scenarios TIMEOUT 600 LABELS integration)
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)

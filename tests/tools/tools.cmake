@@ -14,11 +14,11 @@ asaa_test(tools_regress_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/regress_test.cpp 
 # the paper's claims and their verdict rule; the report page's encoders
 asaa_test(tools_claims_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/claims_test.cpp LIBS asaa_tools)
 # drives the built `asaa` binary (sweep, merge, report, regress as a user would)
-asaa_test(tools_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_test.cpp LIBS asaa_tools TIMEOUT 600)
-target_compile_definitions(tools_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
-# it drives the binary, so it stays in the normal pass (tools/test --sanitize
-# leaves it out, and the sanitizer build does not build an ASan asaa for it)
-if(NOT ASAA_SANITIZE)
+# (it drives the binary, so it stays in the normal pass: the sanitizer build
+# has neither it nor an ASan asaa)
+asaa_test(tools_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/sweep_test.cpp LIBS asaa_tools TIMEOUT 600 UNSANITIZED)
+if(TARGET tools_sweep_test)
+  target_compile_definitions(tools_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
   add_dependencies(tools_sweep_test asaa)
 endif()
 # the CI regression sweep: collision counts per scenario x paradigm against the
