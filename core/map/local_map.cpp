@@ -72,6 +72,8 @@ const MapParams& Checked(const MapParams& params) {
                                 std::to_string(params.pixel_stride));
   if (!(params.ray_merge_range_m >= 0.0))
     throw std::invalid_argument("map.ray_merge_range_m: expected a number >= 0");
+  if (params.ray_walk != "dda" && params.ray_walk != "bresenham")
+    throw std::invalid_argument("map.ray_walk: expected one of dda, bresenham, got " + params.ray_walk);
   if (!(params.log_odds_min < params.occupied_threshold && params.occupied_threshold < params.log_odds_max))
     throw std::invalid_argument(
         "map.occupied_threshold: expected a number in (map.log_odds_min, map.log_odds_max)");
@@ -89,6 +91,7 @@ LocalMap::LocalMap(const MapParams& params)
       field_(params.size_log2, params.truncation_m / params.resolution_m) {
   threshold_ = static_cast<float>(params.occupied_threshold);
   free_threshold_ = static_cast<float>(params.free_threshold);
+  bresenham_ = params.ray_walk == "bresenham";
   // the cube of possible end voxels around the camera voxel (side^3 bits, at
   // most 2^24: side <= 256, a coordinate in 8 bits)
   const int reach_end = static_cast<int>(std::ceil(params.max_range_m / params.resolution_m)) + 2;
@@ -305,6 +308,15 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
   };
   const Eigen::Vector3i first = clamp_floor(s + t0 * dir);  // camera side
   const Eigen::Vector3i c = end_inside ? end : clamp_floor(s + t1 * dir);  // far side, the walk's start
+  // the box of voxels flagged this frame
+  const Eigen::Vector3i rc = c - win_.origin, rf = first - win_.origin;
+  flag_lo_ = flag_lo_.cwiseMin(rc.cwiseMin(rf));
+  flag_hi_ = flag_hi_.cwiseMax(rc.cwiseMax(rf));
+  flags_[Relative(c)] |= (end_inside && hit) ? kHit : kFree;
+  if (bresenham_) {
+    WalkBresenham(c, first, merge_tau);
+    return;
+  }
 
   // 3-D DDA (Amanatides-Woo) on the reversed line e - tau dir, stepping only
   // along axes that still differ from `first` so it ends exactly there after
@@ -344,13 +356,8 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     }
   }
   const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
-  // the box of voxels flagged this frame
-  const Eigen::Vector3i rc = c - win_.origin, rf = first - win_.origin;
-  flag_lo_ = flag_lo_.cwiseMin(rc.cwiseMin(rf));
-  flag_hi_ = flag_hi_.cwiseMax(rc.cwiseMax(rf));
   uint8_t* flags = flags_.data();
   size_t st = Relative(c);
-  flags[st] |= (end_inside && hit) ? kHit : kFree;
   const int64_t d0 = dtau[0], d1 = dtau[1], d2 = dtau[2];
   const int64_t l0 = tau_last[0], l1 = tau_last[1], l2 = tau_last[2];
   int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
@@ -370,6 +377,41 @@ void LocalMap::CastRay(const Eigen::Vector3d& s, const Eigen::Vector3i& end, boo
     const uint8_t f = flags[st];
     // merge: stop at a voxel already freed this frame once near the camera
     if ((f & kFree) && ta > merge_fix) break;
+    flags[st] = f | kFree;
+  }
+}
+
+// 3-D Bresenham from voxel `far` (already flagged) to voxel `near`, both in
+// the map, as the authors' ewok insertFreeBresenham3D: one voxel per step
+// along the axis of the largest difference, the others following their error
+// terms, ending exactly at `near`; each voxel flagged free. With merge_tau < 1
+// the walk stops at the first voxel already freed this frame past step
+// merge_tau x steps (the line parameter, 1 at the camera)
+void LocalMap::WalkBresenham(const Eigen::Vector3i& far, const Eigen::Vector3i& near, double merge_tau) {
+  const Eigen::Vector3i d = near - far;
+  const Eigen::Vector3i len = d.cwiseAbs();
+  int major = 0;  // ties go to the lowest axis, as ewok's (l >= m && l >= n) chain
+  if (len[1] > len[major]) major = 1;
+  if (len[2] > len[major]) major = 2;
+  const int a = (major + 1) % 3, b = (major + 2) % 3;
+  auto inc = [&](int k) -> ptrdiff_t {
+    return (d[k] < 0 ? -1 : 1) * (ptrdiff_t{1} << (k * win_.log2));
+  };
+  const int l = len[major];
+  const ptrdiff_t inc_m = inc(major), inc_a = inc(a), inc_b = inc(b);
+  const int l2 = 2 * l, a2 = 2 * len[a], b2 = 2 * len[b];
+  int err_a = a2 - l, err_b = b2 - l;
+  const int merge_step = merge_tau < 1.0 ? static_cast<int>(merge_tau * l) : l;
+  uint8_t* flags = flags_.data();
+  size_t st = Relative(far);
+  for (int i = 1; i <= l; ++i) {
+    // ewok's order: the minor axes move (on a positive error), then the major one
+    const bool move_a = err_a > 0, move_b = err_b > 0;
+    st += inc_m + (move_a ? inc_a : 0) + (move_b ? inc_b : 0);
+    err_a += a2 - (move_a ? l2 : 0);
+    err_b += b2 - (move_b ? l2 : 0);
+    const uint8_t f = flags[st];
+    if ((f & kFree) && i > merge_step) break;
     flags[st] = f | kFree;
   }
 }

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -57,6 +58,12 @@ struct MapParams {
   // frame frees ~0.4% fewer voxels than exact and a flight's map ~0.02%,
   // occupancy unchanged (bounds in local_map_test), for ~20% fewer steps (m)
   double ray_merge_range_m = 1.0;
+  // The voxels a ray frees: "dda", every voxel the segment from the camera
+  // to the end voxel's centre crosses (Amanatides-Woo); "bresenham", one per
+  // step of the axis along which the ray is longest, an integer line from the
+  // end voxel to the camera's voxel (the authors' ewok insertFreeBresenham3D;
+  // a street frame frees 2% fewer voxels, the map is ~15% faster; FIDELITY row 36)
+  std::string ray_walk = "dda";
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -75,6 +82,7 @@ struct MapParams {
     a->Visit("clear_box_max_age_s", &clear_box_max_age_s, Check().NonNegative());
     a->Visit("pixel_stride", &pixel_stride, Check().In(1, 16));
     a->Visit("ray_merge_range_m", &ray_merge_range_m, Check().NonNegative());
+    a->Visit("ray_walk", &ray_walk, Check().OneOf({"dda", "bresenham"}));
     a->Order("min_range_m", min_range_m, "max_range_m", max_range_m);
     a->Order("log_odds_min", log_odds_min, "free_threshold", free_threshold);
     a->Order("free_threshold", free_threshold, "occupied_threshold", occupied_threshold, true);
@@ -174,6 +182,7 @@ class LocalMap : public StaticDistance {
   [[nodiscard]] size_t CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC);
   void CastRays(const Eigen::Vector3d& p_WC, size_t n_ends);
   void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit, double merge_tau);
+  void WalkBresenham(const Eigen::Vector3i& far, const Eigen::Vector3i& near, double merge_tau);
   void ApplyFlags();
   void ClearBoxes(const std::vector<Eigen::AlignedBox3d>& exclusion_W);
   size_t EndpointSlot(uint64_t key);
@@ -183,6 +192,7 @@ class LocalMap : public StaticDistance {
   MapParams params_;
   float threshold_ = 0.f;
   float free_threshold_ = -0.4f;
+  bool bresenham_ = false;  // ray_walk == "bresenham"
 
   // state
   VoxelWindow win_;              // size and origin

@@ -125,8 +125,9 @@ double Checksum(const core::LocalMap& map) {
 // the timed frames inserted by insert(frame, map), into a copy of the map
 // warmed by the first frames, once per iteration
 template <class F>
-core::LocalMap TimeFrames(benchmark::State& state, const std::vector<Frame>& frames, F&& insert) {
-  core::LocalMap warm{core::MapParams()};
+core::LocalMap TimeFrames(benchmark::State& state, const std::vector<Frame>& frames, F&& insert,
+                          const core::MapParams& params = core::MapParams()) {
+  core::LocalMap warm{params};
   for (int k = 0; k < kWarmFrames; ++k) Insert(frames[static_cast<size_t>(k)], &warm);
   core::LocalMap map = warm;
   for (auto _ : state) {
@@ -142,18 +143,27 @@ core::LocalMap TimeFrames(benchmark::State& state, const std::vector<Frame>& fra
 }
 
 // InsertDepth + UpdateDistanceField per frame, 60 frames per iteration into
-// a warm map; with the exclusion boxes (arg 1) or without (arg 0)
+// a warm map; with the exclusion boxes (boxes:1) or without (boxes:0), rays
+// walked by map.ray_walk dda (bresenham:0, the default) or bresenham (bresenham:1)
 void BM_StreetFramesInsertAndEdf(benchmark::State& state) {
   std::vector<Frame> frames = StreetFrames();
   if (state.range(0) == 0)
     for (Frame& f : frames) f.exclusion_W.clear();
-  const core::LocalMap map = TimeFrames(state, frames, Insert);
+  core::MapParams params;
+  if (state.range(1) == 1) params.ray_walk = "bresenham";
+  const core::LocalMap map = TimeFrames(state, frames, Insert, params);
   size_t boxes = 0;
   for (const Frame& f : frames) boxes += f.exclusion_W.size();
   state.counters["boxes_per_frame"] = static_cast<double>(boxes) / static_cast<double>(frames.size());
   state.counters["checksum"] = Checksum(map);
 }
-BENCHMARK(BM_StreetFramesInsertAndEdf)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
+BENCHMARK(BM_StreetFramesInsertAndEdf)
+    ->ArgNames({"boxes", "bresenham"})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", Min);
 
 // InsertDepth alone on the same frames (the field left stale)
 void BM_StreetFramesInsertOnly(benchmark::State& state) {

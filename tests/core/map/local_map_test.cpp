@@ -177,6 +177,108 @@ TEST(LocalMapTest, RayFreesTheVoxelsBeforeTheHitAndMarksTheHit) {
   EXPECT_FLOAT_EQ(map.LogOdds(map.IndexOf({1.0, 0.02, 0.03})), static_cast<float>(2 * p.log_odds_miss));
 }
 
+// the voxels of a 3-D Bresenham line from voxel a to voxel b, in order: the
+// integer line of the authors' ewok insertFreeBresenham3D, written out per
+// driving axis as there
+std::vector<Eigen::Vector3i> BresenhamLine(const Eigen::Vector3i& a, const Eigen::Vector3i& b) {
+  std::vector<Eigen::Vector3i> out;
+  Eigen::Vector3i p = a;
+  const Eigen::Vector3i d = b - a;
+  const Eigen::Vector3i step((d.x() < 0) ? -1 : 1, (d.y() < 0) ? -1 : 1, (d.z() < 0) ? -1 : 1);
+  const int l = std::abs(d.x()), m = std::abs(d.y()), n = std::abs(d.z());
+  // drive along axis `k` for `len` steps, the others (i, j) by their errors
+  auto drive = [&](int k, int i, int j, int len, int li, int lj) {
+    int ei = 2 * li - len, ej = 2 * lj - len;
+    for (int s = 0; s < len; ++s) {
+      out.push_back(p);
+      if (ei > 0) {
+        p[i] += step[i];
+        ei -= 2 * len;
+      }
+      if (ej > 0) {
+        p[j] += step[j];
+        ej -= 2 * len;
+      }
+      ei += 2 * li;
+      ej += 2 * lj;
+      p[k] += step[k];
+    }
+  };
+  if (l >= m && l >= n) {
+    drive(0, 1, 2, l, m, n);
+  } else if (m >= l && m >= n) {
+    drive(1, 0, 2, m, l, n);
+  } else {
+    drive(2, 1, 0, n, m, l);
+  }
+  out.push_back(p);
+  return out;
+}
+
+TEST(LocalMapTest, BresenhamRayFreesTheIntegerLineToTheCameraVoxel) {
+  // one pixel on the optical axis: its point is p_WC + depth R_WC.col(0)
+  MapParams p;
+  p.ray_merge_range_m = 0.0;
+  p.ray_walk = "bresenham";
+  std::mt19937 rng(7);
+  // depths keep the end voxel inside the map (3.7 m or more from its centre block)
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), depth(0.3, 3.4);
+  int longest = 0;
+  bool map_contains_all_ends = true;
+  for (int trial = 0; trial < 300; ++trial) {
+    LocalMap map(p);
+    Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+    T_WC.linear() = Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized().toRotationMatrix();
+    T_WC.translation() = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    map.Recenter(T_WC.translation());
+    const double x = depth(rng);
+    const DepthImage img = MakeDepth(1, 1, 1.0, [&](int, int) { return x; });
+    map.InsertDepth(img, T_WC, {});
+    const Eigen::Vector3i end = map.IndexOf(T_WC.translation() + x * T_WC.linear().col(0));
+    map_contains_all_ends = map_contains_all_ends && map.ContainsIndex(end);
+    const std::vector<Eigen::Vector3i> line = BresenhamLine(end, map.IndexOf(T_WC.translation()));
+    ASSERT_EQ(line.back(), map.IndexOf(T_WC.translation()));
+    longest = std::max(longest, static_cast<int>(line.size()));
+    std::set<std::tuple<int, int, int>> on_line;
+    for (const auto& i : line) on_line.insert({i.x(), i.y(), i.z()});
+    // exactly the line's voxels changed: the end one a hit, the others a miss
+    testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
+      const float l = map.LogOdds(i);
+      const float want = i == end ? static_cast<float>(p.log_odds_hit)
+                                  : (on_line.count({i.x(), i.y(), i.z()}) ? static_cast<float>(p.log_odds_miss) : 0.f);
+      ASSERT_EQ(l, want) << "trial " << trial << " voxel " << i.transpose();
+    });
+  }
+  ASSERT_TRUE(map_contains_all_ends);
+  EXPECT_GT(longest, 20);  // rays of several metres were walked
+}
+
+TEST(LocalMapTest, BresenhamAndDdaWalksGiveTheSameHitsAndNearlyTheSameFreeSpace) {
+  MapParams p;
+  p.pixel_stride = 1;
+  p.ray_merge_range_m = 0.0;
+  p.ray_walk = "dda";
+  LocalMap dda(p);
+  p.ray_walk = "bresenham";
+  LocalMap bres(p);
+  const Eigen::Isometry3d T_WC = FlightPose(20);
+  const DepthImage img = RenderScene(T_WC);
+  for (LocalMap* m : {&dda, &bres}) {
+    m->Recenter(T_WC.translation());
+    m->InsertDepth(img, T_WC, {});
+  }
+  const StateDiff d = Compare(dda, bres);
+  ASSERT_GT(d.free_a, 10000);
+  // one frame: a hit wins over any miss in both, so the occupied voxels agree
+  EXPECT_EQ(d.occ_only_a + d.occ_only_b, 0);
+  // a 26-connected line skips the voxels a segment only clips at an edge or
+  // a corner, which the bundle of rays mostly fills in: 2% fewer free voxels
+  // (14,624 against 14,945), 1% of them not freed by the DDA
+  EXPECT_LT(d.free_b, d.free_a);
+  EXPECT_GT(d.free_b, d.free_a * 95 / 100) << d.free_b << " of " << d.free_a;
+  EXPECT_LE(d.free_only_b, d.free_b / 50) << d.free_only_b;
+}
+
 TEST(LocalMapTest, WallInFrontOfTheCameraGivesOccupiedVoxelsAtItsDepth) {
   MapParams p;
   LocalMap map(p);
@@ -697,6 +799,14 @@ TEST(LocalMapTest, BadParametersThrow) {
   p = MapParams();
   p.ray_merge_range_m = -1.0;
   EXPECT_THROW(LocalMap{p}, std::invalid_argument);
+  p = MapParams();
+  p.ray_walk = "voxblox";
+  try {
+    LocalMap{p};
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "map.ray_walk: expected one of dda, bresenham, got voxblox");
+  }
   LocalMap map{MapParams()};
   DepthImage bad;
   bad.K = CameraIntrinsics::FromFov(10, 10, 1.0);
