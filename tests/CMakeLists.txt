@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+asaa_test_pch()
 
 # core/ isolation: includes (and links) nothing but Eigen and the standard library
 add_test(NAME core_isolation
