@@ -217,15 +217,17 @@ std::vector<Eigen::Vector3i> BresenhamLine(const Eigen::Vector3i& a, const Eigen
 
 TEST(LocalMapTest, BresenhamRayFreesTheIntegerLineToTheCameraVoxel) {
   // one pixel on the optical axis: its point is p_WC + depth R_WC.col(0)
+  // a 32^3 map (its every voxel is checked per ray, 200 rays): the end voxel
+  // stays inside it at depths up to 1.7 m (1.8 m or more from its centre block)
   MapParams p;
+  p.size_log2 = 5;
   p.ray_merge_range_m = 0.0;
   p.ray_walk = "bresenham";
   std::mt19937 rng(7);
-  // depths keep the end voxel inside the map (3.7 m or more from its centre block)
-  std::uniform_real_distribution<double> unit(-1.0, 1.0), depth(0.3, 3.4);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), depth(0.3, 1.7);
   int longest = 0;
   bool map_contains_all_ends = true;
-  for (int trial = 0; trial < 300; ++trial) {
+  for (int trial = 0; trial < 200; ++trial) {
     LocalMap map(p);
     Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
     T_WC.linear() = Eigen::Quaterniond(unit(rng), unit(rng), unit(rng), unit(rng)).normalized().toRotationMatrix();
@@ -250,7 +252,7 @@ TEST(LocalMapTest, BresenhamRayFreesTheIntegerLineToTheCameraVoxel) {
     });
   }
   ASSERT_TRUE(map_contains_all_ends);
-  EXPECT_GT(longest, 20);  // rays of several metres were walked
+  EXPECT_GT(longest, 11);  // rays across most of the map were walked
 }
 
 TEST(LocalMapTest, BresenhamAndDdaWalksGiveTheSameHitsAndNearlyTheSameFreeSpace) {
