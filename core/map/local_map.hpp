@@ -62,7 +62,7 @@ struct MapParams {
   // to the end voxel's centre crosses (Amanatides-Woo); "bresenham", one per
   // step of the axis along which the ray is longest, an integer line from the
   // end voxel to the camera's voxel (the authors' ewok insertFreeBresenham3D;
-  // a street frame frees 2% fewer voxels, the map is ~15% faster; FIDELITY row 36)
+  // a street frame frees 2% fewer voxels, the map is 10-17% faster; FIDELITY row 36)
   std::string ray_walk = "dda";
 
   template <typename Archive>
