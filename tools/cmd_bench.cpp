@@ -35,6 +35,7 @@
 #include "sim/physics/pedestrians.hpp"
 #include "sim/loop_timer.hpp"
 #include "sim/render/renderer.hpp"
+#include "sim/sensors/sensors.hpp"
 #include "tools/commands.hpp"
 
 namespace asaa::tools {
@@ -252,10 +253,12 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
       const int i = k++ % 300;
       renderer.SetPedestrians(snapshots[i]);
       const Eigen::Isometry3d T_WC = CameraAt(Eigen::Vector3d(5.0 + dt * i, 0.0, 1.5), 0.0);
-      if (i % id_every == 0) {
-        renderer.RenderDepthId(T_WC, K, &f);
+      const bool detect = i % id_every == 0;
+      const double cull_m = sim::CaptureCullDepth(sc.config.sensors, detect, renderer.PedestrianBoundRadius());
+      if (detect) {
+        renderer.RenderDepthId(T_WC, K, &f, cull_m);
       } else {
-        renderer.RenderDepth(T_WC, K, &f);
+        renderer.RenderDepth(T_WC, K, &f, cull_m);
       }
     });
     b.render_fps = 1e6 / us;

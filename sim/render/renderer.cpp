@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -137,6 +138,10 @@ constexpr int kPedestrianTexture = 2;  // clothing
 constexpr int kPedCylinderSegments = 12;
 constexpr int kPedSphereRings = 6;
 constexpr int kPedSphereSectors = 10;
+// depth culling's margin beyond DepthIdFrame::cull_depth_m: above the z-buffer's
+// resolution (depth^2 / (near 2^24): 1.1 mm at 30 m with near 0.05 m) and the
+// float error of the depth written, at the depths the sensors cull at (m)
+constexpr double kCullSlack = 0.05;
 
 const char* kCommonVs = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
@@ -594,21 +599,27 @@ struct Renderer::Impl {
     gl.VertexAttribPointer(8, 3, GL_FLOAT, GL_FALSE, st, Offset(b + offsetof(PartInst, mz)));
   }
 
+  // objects whose bounding sphere is wholly beyond cull_depth_m (+ kCullSlack) are not drawn
   void DrawScene(GLint mvp_loc, GLint row_loc, const Eigen::Isometry3d& T_WC,
-                 const core::CameraIntrinsics& K) {
+                 const core::CameraIntrinsics& K,
+                 double cull_depth_m = std::numeric_limits<double>::infinity()) {
     const Eigen::Isometry3d T_CW = T_WC.inverse();
     const Eigen::Matrix4f mvp =
         (ProjectionFromIntrinsics(K, near_m, far_m) * T_CW.matrix()).cast<float>();
     gl.UniformMatrix4fv(mvp_loc, 1, GL_FALSE, mvp.data());
     gl.Uniform4f(row_loc, static_cast<float>(T_CW(0, 0)), static_cast<float>(T_CW(0, 1)),
                  static_cast<float>(T_CW(0, 2)), static_cast<float>(T_CW(0, 3)));
-    // frustum culling of bounding spheres (conservative)
+    // frustum culling of bounding spheres (conservative), and depth culling:
+    // a culled object's fragments all lie beyond cull + slack, so none can
+    // win (nor tie, in the 24-bit z-buffer or the float depth) at a pixel
+    // whose depth is at most cull, nor lose to one that was culled
+    const double beyond = cull_depth_m + kCullSlack;
     const double au = std::atan(std::max(K.cx, K.width - K.cx) / K.fx);
     const double av = std::atan(std::max(K.cy, K.height - K.cy) / K.fy);
     const double cu = std::cos(au), su = std::sin(au), cv = std::cos(av), sv = std::sin(av);
     auto visible = [&](const Eigen::Vector3d& c_W, double r) {
       const Eigen::Vector3d c = T_CW * c_W;
-      if (c.x() < near_m - r || c.x() > far_m + r) return false;
+      if (c.x() < near_m - r || c.x() > far_m + r || c.x() - r > beyond) return false;
       if (std::abs(c.y()) * cu - c.x() * su > r) return false;
       if (std::abs(c.z()) * cv - c.x() * sv > r) return false;
       return true;
@@ -863,17 +874,26 @@ void Renderer::SetPedestrians(const std::vector<PedestrianState>& peds) {
 }
 
 void Renderer::RenderDepthId(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
-                             DepthIdFrame* out) {
-  RenderDepthPass(T_WC, K, true, out);
+                             DepthIdFrame* out, double cull_depth_m) {
+  RenderDepthPass(T_WC, K, true, cull_depth_m, out);
 }
 
 void Renderer::RenderDepth(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
-                           DepthIdFrame* out) {
-  RenderDepthPass(T_WC, K, false, out);
+                           DepthIdFrame* out, double cull_depth_m) {
+  RenderDepthPass(T_WC, K, false, cull_depth_m, out);
+}
+
+double Renderer::PedestrianBoundRadius() const {
+  double r = 0.0;
+  for (const Impl::PedEntry& e : impl_->peds) r = std::max(r, e.r);
+  return r;
 }
 
 void Renderer::RenderDepthPass(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
-                               bool with_instance, DepthIdFrame* out) {
+                               bool with_instance, double cull_depth_m, DepthIdFrame* out) {
+  if (!(cull_depth_m > 0.0))
+    throw std::invalid_argument("renderer: cull_depth_m must be > 0 (infinity: none), got " +
+                                std::to_string(cull_depth_m));
   if (K.width != width_ || K.height != height_)
     throw std::invalid_argument("renderer: intrinsics size differs from the renderer's");
   Impl& m = *impl_;
@@ -895,9 +915,10 @@ void Renderer::RenderDepthPass(const Eigen::Isometry3d& T_WC, const core::Camera
   if (with_instance) gl.ClearBufferiv(GL_COLOR, 1, none);
   gl.ClearBufferfv(GL_DEPTH, 0, &one);
   gl.UseProgram(m.prog_depth);
-  m.DrawScene(m.depth_mvp, m.depth_row, T_WC, K);
+  m.DrawScene(m.depth_mvp, m.depth_row, T_WC, K, cull_depth_m);
   out->width = width_;
   out->height = height_;
+  out->cull_depth_m = cull_depth_m;
   const size_t n = static_cast<size_t>(width_) * static_cast<size_t>(height_);
   out->depth_m.resize(n);
   gl.ReadBuffer(GL_COLOR_ATTACHMENT0);

@@ -12,6 +12,7 @@
 // before every call: several may coexist; use each from one thread at a time.
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -39,6 +40,13 @@ struct DepthIdFrame {
   int height = 0;
   std::vector<float> depth_m;      // (m), 0 where nothing (sky)
   std::vector<int32_t> instance;   // kInstance*, see above
+  // rendered without the objects wholly beyond this depth: a pixel whose
+  // depth is in (0, cull_depth_m] in this frame or in the frame with every
+  // object drawn shows the same surface in both, any other is sky or beyond
+  // cull_depth_m in both; but llvmpipe may rasterize an edge pixel
+  // differently (its path through clipping depends on the rest of the batch:
+  // 1 pixel in 9,100 street frames) (m)
+  double cull_depth_m = std::numeric_limits<double>::infinity();
 };
 
 /// One part of the pedestrian shape: a unit shape mapped into W by M_WU.
@@ -68,13 +76,18 @@ class Renderer {
 
   /// Pedestrians drawn by the next renders.
   void SetPedestrians(const std::vector<PedestrianState>& peds);
-  /// Depth (along x of C) and instance id in one pass, read back once.
+  /// Depth (along x of C) and instance id in one pass, read back once. With
+  /// a finite cull_depth_m the objects (static parts and pedestrians) whose
+  /// bounding sphere lies wholly beyond it are not drawn, which the frame
+  /// records (see DepthIdFrame::cull_depth_m): the same surfaces up to that depth.
   void RenderDepthId(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
-                     DepthIdFrame* out);
+                     DepthIdFrame* out,
+                     double cull_depth_m = std::numeric_limits<double>::infinity());
   /// The same depth without the instance id (out->instance left empty): for
   /// captures no detector looks at.
   void RenderDepth(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
-                   DepthIdFrame* out);
+                   DepthIdFrame* out,
+                   double cull_depth_m = std::numeric_limits<double>::infinity());
   /// Lit colour image (h x w x 3, row 0 at the top), textures by texture id.
   void RenderColor(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
                    std::vector<uint8_t>* rgb);
@@ -83,10 +96,13 @@ class Renderer {
   int Height() const { return height_; }
   /// Triangles of the static scene (for benchmarks).
   int StaticTriangles() const;
+  /// The largest bounding-sphere radius of the pedestrians set (m), 0 without any:
+  /// every point of a pedestrian lies within it of the pedestrian's centre.
+  double PedestrianBoundRadius() const;
 
  private:
   void RenderDepthPass(const Eigen::Isometry3d& T_WC, const core::CameraIntrinsics& K,
-                       bool with_instance, DepthIdFrame* out);
+                       bool with_instance, double cull_depth_m, DepthIdFrame* out);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

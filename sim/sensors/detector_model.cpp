@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
+#include <string>
 
 namespace asaa::sim {
 
@@ -26,14 +27,23 @@ double DetectorModel::MissProbability(double z_m, double occluded_fraction) cons
 
 std::vector<core::BoundingBox> DetectorModel::Detect(
     const DepthIdFrame& frame, std::mt19937_64* rng,
-    const std::vector<PedestrianState>* peds) const {
+    const std::vector<PedestrianState>* peds,
+    const std::function<const DepthIdFrame&()>& full_frame) const {
   std::vector<core::BoundingBox> boxes;
   if (!p_.enabled) return boxes;
   const int w = frame.width, h = frame.height;
-  if (frame.instance.size() != static_cast<size_t>(w) * static_cast<size_t>(h))
-    throw std::invalid_argument("detector: the frame has no instance image (rendered depth only)");
+  auto check_ids = [&](const DepthIdFrame& f) {
+    if (f.width != w || f.height != h || f.instance.size() != static_cast<size_t>(w) * static_cast<size_t>(h))
+      throw std::invalid_argument("detector: the frame has no instance image (rendered depth only)");
+  };
+  check_ids(frame);
+  const bool culled = std::isfinite(frame.cull_depth_m);
+  if (culled && !(frame.cull_depth_m >= p_.max_range_m))
+    throw std::invalid_argument("detector: the frame is culled at " + std::to_string(frame.cull_depth_m) +
+                                " m, within detector.max_range_m (" + std::to_string(p_.max_range_m) + ")");
   std::map<int, Blob> blobs;
   int static_px = 0;
+  int static_exact = 0;  // static pixels of depth in (0, cull], the full scene's
   const int32_t* instance = frame.instance.data();
   int last_id = kInstanceNone;
   Blob* last = nullptr;  // the blob of last_id: neighbours mostly share an id
@@ -42,7 +52,11 @@ std::vector<core::BoundingBox> DetectorModel::Detect(
       const size_t i = static_cast<size_t>(v) * w + u;
       const int id = instance[i];
       if (!IsPedestrianInstance(id)) {
-        if (id >= 0) ++static_px;
+        if (id >= 0) {
+          ++static_px;
+          const float z = frame.depth_m[i];
+          static_exact += z > 0.0f && z <= frame.cull_depth_m;
+        }
         continue;
       }
       if (last == nullptr || id != last_id) {
@@ -107,15 +121,28 @@ std::vector<core::BoundingBox> DetectorModel::Detect(
     box.score = std::clamp(1.0 - 0.5 * p_miss, 0.05, 1.0);
     boxes.push_back(box);
   }
-  // rare false positive on static geometry: a person-sized box at a random static pixel
+  // rare false positive on static geometry: a person-sized box at a random
+  // static pixel of the full scene. A culled frame has the full scene's
+  // static pixels within its cull depth; if it has none there, or to place
+  // a box, the full frame is rendered
+  const DepthIdFrame* fp = &frame;
+  auto use_full = [&]() {
+    if (!full_frame) throw std::invalid_argument("detector: a culled frame needs its full frame for false positives");
+    fp = &full_frame();
+    check_ids(*fp);
+    static_px = 0;
+    for (const int32_t id : fp->instance) static_px += id >= 0 && !IsPedestrianInstance(id);
+  };
+  if (p_.false_positive_rate > 0.0 && culled && static_exact == 0) use_full();
   if (p_.false_positive_rate > 0.0 && static_px > 0 && unif(*rng) < p_.false_positive_rate) {
+    if (fp == &frame && culled) use_full();
     std::uniform_int_distribution<int> pick(0, static_px - 1);
     int k = pick(*rng);
-    for (size_t i = 0; i < frame.instance.size(); ++i) {
-      const int id = frame.instance[i];
+    for (size_t i = 0; i < fp->instance.size(); ++i) {
+      const int id = fp->instance[i];
       if (id < 0 || IsPedestrianInstance(id)) continue;
       if (k-- > 0) continue;
-      const double z = std::max(0.5, static_cast<double>(frame.depth_m[i]));
+      const double z = std::max(0.5, static_cast<double>(fp->depth_m[i]));
       const double u = static_cast<double>(i % static_cast<size_t>(w)) + 0.5;
       const double v = static_cast<double>(i / static_cast<size_t>(w)) + 0.5;
       const double bh = K_.fy * 1.7 / z, bw = K_.fx * 0.5 / z;

@@ -26,6 +26,12 @@ struct CameraParams {
   int render_threads = 0;         // llvmpipe worker threads: sets LP_NUM_THREADS if unset, before
                                   // the process's first context (process-wide); 0: rasterize in
                                   // the calling thread, which on one core saves the hand-off (-)
+  // the depth captures skip the objects wholly beyond what the depth model
+  // and the detector can report (CaptureCullDepth): the same surfaces in the
+  // images and boxes, at ~40% less render CPU on the street, but for
+  // llvmpipe's rare edge pixel (DepthIdFrame::cull_depth_m), which moves that
+  // frame's noise stream; false: every object in the frustum is drawn (-)
+  bool range_cull = true;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -36,6 +42,7 @@ struct CameraParams {
     a->Visit("far_m", &far_m, Check().In(1.0, 10000.0));
     a->Order("near_m", near_m, "far_m", far_m);
     a->Visit("render_threads", &render_threads, Check().In(0, 64));
+    a->Visit("range_cull", &range_cull);
   }
 };
 

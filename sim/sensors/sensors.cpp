@@ -1,7 +1,9 @@
 #include "sim/sensors/sensors.hpp"
 #include "core/units.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace asaa::sim {
@@ -23,6 +25,12 @@ void SensorOutbox::Clear() {
   head_angles.clear();
   depth_images.clear();
   detections.clear();
+}
+
+double CaptureCullDepth(const SensorParams& p, bool detect, double ped_bound_r) {
+  if (!p.camera.range_cull) return std::numeric_limits<double>::infinity();
+  const double det = detect && p.detector.enabled ? DetectorModel::CullDepth(p.detector, ped_bound_r) : 0.0;
+  return std::max(p.stereo.max_depth_m, det);
 }
 
 Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleParams& vehicle) {
@@ -95,10 +103,11 @@ void Sensors::Capture(std::int64_t step, double t, const QuadState& quad, const 
   renderer_->SetPedestrians(peds);
   // the instance ids are rendered only for the captures the detector sees
   const bool detect = p_.detector.enabled && det_.Poll(step);
+  const double cull_m = CaptureCullDepth(p_, detect, renderer_->PedestrianBoundRadius());
   if (detect) {
-    renderer_->RenderDepthId(T_WC, K_, &frame_);
+    renderer_->RenderDepthId(T_WC, K_, &frame_, cull_m);
   } else {
-    renderer_->RenderDepth(T_WC, K_, &frame_);
+    renderer_->RenderDepth(T_WC, K_, &frame_, cull_m);
   }
   mark(LoopModule::kRender, true);
   last_capture_s_ = t;
@@ -129,7 +138,10 @@ void Sensors::Capture(std::int64_t step, double t, const QuadState& quad, const 
     core::Detections d;
     d.image_stamp_s = t + p_.camera.capture_delay_s;
     d.arrival_s = t + p_.detector.latency_s;
-    d.boxes = detector_.Detect(frame_, &rng_detect_, &peds);
+    d.boxes = detector_.Detect(frame_, &rng_detect_, &peds, [&]() -> const DepthIdFrame& {
+      renderer_->RenderDepthId(T_WC, K_, &full_frame_);
+      return full_frame_;
+    });
     pending_det_.push_back(std::move(d));
   }
 }

@@ -34,6 +34,13 @@ struct SensorOutbox {
   void Clear();
 };
 
+/// The depth (m) beyond which a depth capture need not draw an object
+/// (Renderer::RenderDepthId's cull_depth_m; +inf with camera.range_cull
+/// false): the depth model and the ideal mode report nothing beyond
+/// stereo.max_depth_m, and a capture the detector sees (`detect`) needs
+/// DetectorModel::CullDepth for pedestrians of bounding radius ped_bound_r (m).
+double CaptureCullDepth(const SensorParams& p, bool detect, double ped_bound_r);
+
 /// The camera pose in W: T_WH * translation(p_HC) (C and H share axes).
 Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleParams& vehicle);
 
@@ -89,6 +96,7 @@ class Sensors {
   std::deque<std::pair<double, QuadState>> past_;  // (time, state) of the last pose.delay_s
   Ticker cam_, det_, pose_, autopilot_, encoder_;
   DepthIdFrame frame_;
+  DepthIdFrame full_frame_;  // the frame with nothing culled, when the detector needs it
   double last_capture_s_ = -1.0;
   std::vector<uint8_t> left_, right_;
   std::deque<core::DepthImage> pending_depth_;

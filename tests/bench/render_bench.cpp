@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -12,6 +13,7 @@
 #include "sim/sensors/depth_model.hpp"
 #include "sim/sensors/detector_model.hpp"
 #include "sim/render/renderer.hpp"
+#include "sim/sensors/sensors.hpp"
 #include "sim/sensors/stereo_matcher.hpp"
 #include "core/units.hpp"
 
@@ -123,22 +125,27 @@ void BM_DepthIdPass(benchmark::State& state) {
 }
 BENCHMARK(BM_DepthIdPass)->Args({320, 240})->Args({640, 480})->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
-// the depth-only pass the sensors use at captures the detector skips
+// the depth-only pass the sensors use at captures the detector skips; cull:1
+// skips the objects beyond the depth model's range as the sensors do
+// (camera.range_cull, the same images)
 void BM_DepthPass(benchmark::State& state) {
   const WorldConfig world = Street();
   Renderer r(world, 320, 240, 1);
   const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const bool cull = state.range(0) != 0;
   DepthIdFrame f;
   int k = 0;
   for (auto _ : state) {
     r.SetPedestrians(Crowd(30, 0.033 * k));
-    r.RenderDepth(Camera(k), K, &f);
+    r.RenderDepth(Camera(k), K, &f,
+                  cull ? CaptureCullDepth(SensorParams{}, false, r.PedestrianBoundRadius())
+                       : std::numeric_limits<double>::infinity());
     benchmark::DoNotOptimize(f.depth_m.data());
     ++k;
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_DepthPass)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_DepthPass)->ArgName("cull")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 void BM_StereoSgbm(benchmark::State& state) {
   const int w = 320, h = 240;

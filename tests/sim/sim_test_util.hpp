@@ -182,6 +182,30 @@ inline WorldConfig TestWorld() {
   return w;
 }
 
+// TestWorld plus a row of boxes 12-30 m out and a crowd walking 3-28 m out
+// along x: geometry on both sides of the sensors' cull depth
+inline WorldConfig DeepWorld() {
+  WorldConfig w = TestWorld();
+  for (int i = 0; i < 7; ++i) {
+    ObjectConfig b;
+    b.type = "box";
+    b.position = {12.0 + 3.0 * i, (i % 2 ? 1.0 : -1.0) * (1.0 + 0.3 * i), 1.0};
+    b.size = {0.8, 1.5, 2.0};
+    w.objects.push_back(b);
+  }
+  return w;
+}
+inline std::vector<PedestrianState> DeepCrowd(double t) {
+  std::vector<PedestrianState> peds(12);
+  for (size_t j = 0; j < peds.size(); ++j) {
+    peds[j].id = static_cast<int>(j);
+    peds[j].v_W = {0.0, j % 2 ? 0.8 : -0.8};
+    peds[j].p_W = {3.0 + 2.1 * static_cast<double>(j), std::sin(0.7 * static_cast<double>(j)) + t * peds[j].v_W.y()};
+    peds[j].gait_phase = 5.0 * t + static_cast<double>(j);
+  }
+  return peds;
+}
+
 // a quad at p_WB with body yaw and head angle; q_WH = q_WB * Rz(head)
 inline QuadState QuadAt(const Eigen::Vector3d& p_WB, double yaw, double head,
                         const core::VehicleParams& vp) {

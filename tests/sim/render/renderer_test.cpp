@@ -236,5 +236,62 @@ TEST(Renderer, TenThousandFramesWithoutMemoryGrowth) {
   EXPECT_LT(rss_end - rss_warm, 2048) << "VmRSS grew from " << rss_warm << " kB to " << rss_end << " kB";
 }
 
+TEST(Renderer, DepthCullingChangesNoPixelWithinTheCullDepth) {
+  // culled and full frames agree (depth and id) at every pixel within the
+  // cull depth in either, but for llvmpipe's rare edge pixel (none here on
+  // the machine this was written on; at most 1 in 10^4 allowed); elsewhere
+  // both are sky or beyond it
+  const WorldConfig world = testing::DeepWorld();
+  const core::VehicleParams vp;
+  const auto K = core::CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+  Renderer r(world, K.width, K.height, 1);
+  DepthIdFrame full, culled;
+  int exact = 0, changed = 0, edge = 0;
+  for (int k = 0; k < 12; ++k) {
+    const double t = 0.25 * k;
+    r.SetPedestrians(testing::DeepCrowd(t));
+    const QuadState q = testing::QuadAt({0.5 * k, 0.0, 1.2}, 0.0, 0.4 * std::sin(1.3 * k), vp);
+    const Eigen::Isometry3d T_WC = CameraPoseFromQuad(q, vp);
+    for (const double cull : {6.0, 10.0, 12.4}) {
+      r.RenderDepthId(T_WC, K, &full);
+      r.RenderDepthId(T_WC, K, &culled, cull);
+      EXPECT_EQ(culled.cull_depth_m, cull);
+      EXPECT_FALSE(std::isfinite(full.cull_depth_m));
+      for (size_t i = 0; i < full.depth_m.size(); ++i) {
+        const float a = full.depth_m[i], b = culled.depth_m[i];
+        const bool within = (a > 0.0f && a <= cull) || (b > 0.0f && b <= cull);
+        if (within) {
+          ++exact;
+          edge += a != b || full.instance[i] != culled.instance[i];
+        } else {
+          ASSERT_TRUE(a == 0.0f || a > cull) << a;
+          ASSERT_TRUE(b == 0.0f || b > cull) << b;
+          changed += a != b || full.instance[i] != culled.instance[i];
+        }
+      }
+    }
+    // the depth-only pass culls alike
+    r.RenderDepth(T_WC, K, &culled, 10.0);
+    for (size_t i = 0; i < full.depth_m.size(); ++i) {
+      if (culled.depth_m[i] > 0.0f && culled.depth_m[i] <= 10.0f) {
+        ++exact;
+        edge += culled.depth_m[i] != full.depth_m[i];
+      }
+    }
+  }
+  EXPECT_GT(exact, 100000);
+  EXPECT_LE(edge, exact / 10000);
+  EXPECT_GT(changed, 1000);  // objects beyond the cull depth were dropped
+  for (const double bad : {0.0, -1.0, std::nan("")}) {
+    try {
+      r.RenderDepthId(Eigen::Isometry3d::Identity(), K, &culled, bad);
+      FAIL() << "no exception for " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("renderer: cull_depth_m must be > 0 (infinity: none), got ", 0), 0u)
+          << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace asaa::sim

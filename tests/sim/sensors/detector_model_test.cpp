@@ -146,6 +146,73 @@ TEST(DetectorModel, FewPixelsNoBoxAndRareFalsePositives) {
   EXPECT_NEAR(fp / 4000.0, 0.05, 0.015);
 }
 
+TEST(DetectorModel, CulledFramesGiveTheFullScenesBoxes) {
+  // boxes from frames culled at CullDepth equal those from full frames bit
+  // for bit, false positives (frequent here) included, and leave the random
+  // stream where the full frames leave it (all 60 frames on the machine this
+  // was written on; 3 allowed for llvmpipe's rare edge pixel, see DepthIdFrame)
+  DetectorParams p;
+  p.false_positive_rate = 0.3;
+  DetectorModel det(p, kK);
+  const WorldConfig world = testing::DeepWorld();
+  Renderer r(world, kK.width, kK.height, 1);
+  std::mt19937_64 rng_full(7), rng_culled(7);
+  DepthIdFrame full, culled, lazy;
+  int boxes = 0, full_renders = 0, frames = 0, differ = 0;
+  for (int k = 0; k < 60; ++k) {
+    const double t = 0.1 * k;
+    const std::vector<PedestrianState> peds = testing::DeepCrowd(t);
+    r.SetPedestrians(peds);
+    Eigen::Isometry3d T_WC = Camera();
+    T_WC.linear() = Eigen::AngleAxisd(0.5 * std::sin(0.3 * k), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    r.RenderDepthId(T_WC, kK, &full);
+    r.RenderDepthId(T_WC, kK, &culled, DetectorModel::CullDepth(p, r.PedestrianBoundRadius()));
+    const auto a = det.Detect(full, &rng_full, &peds);
+    const auto b = det.Detect(culled, &rng_culled, &peds, [&]() -> const DepthIdFrame& {
+      ++full_renders;
+      r.RenderDepthId(T_WC, kK, &lazy);
+      return lazy;
+    });
+    ++frames;
+    bool same = a.size() == b.size();
+    for (size_t j = 0; same && j < a.size(); ++j)
+      same = a[j].u_min == b[j].u_min && a[j].v_min == b[j].v_min && a[j].u_max == b[j].u_max &&
+             a[j].v_max == b[j].v_max && a[j].score == b[j].score;
+    boxes += static_cast<int>(a.size());
+    if (!same || rng_full() != rng_culled()) {
+      ++differ;
+      rng_culled = rng_full;  // go on from the same stream
+    }
+  }
+  EXPECT_LE(differ, 3);
+  EXPECT_GT(boxes, 100);
+  EXPECT_GT(full_renders, 5);           // the false positives were placed on the full frame
+  EXPECT_LT(full_renders, frames / 2);  // and only then
+}
+
+TEST(DetectorModel, ACulledFrameNeedsItsFullFrameAndACullBeyondRange) {
+  DetectorParams p;
+  p.false_positive_rate = 1.0;
+  DetectorModel det(p, kK);
+  Renderer r(testing::TestWorld(), kK.width, kK.height, 1);
+  DepthIdFrame f;
+  std::mt19937_64 rng(1);
+  r.RenderDepthId(Camera(), kK, &f, 12.0);
+  try {
+    (void)det.Detect(f, &rng);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "detector: a culled frame needs its full frame for false positives");
+  }
+  r.RenderDepthId(Camera(), kK, &f, 9.5);
+  try {
+    (void)det.Detect(f, &rng);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "detector: the frame is culled at 9.500000 m, within detector.max_range_m (10.000000)");
+  }
+}
+
 TEST(DetectorModel, ADepthOnlyFrameIsRejected) {
   DetectorModel det(DetectorParams{}, kK);
   DepthIdFrame f;

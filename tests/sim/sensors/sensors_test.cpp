@@ -159,6 +159,58 @@ TEST(Sensors, RecyclingTheOutboxChangesNoMessage) {
   EXPECT_GT(images, 10);
 }
 
+TEST(Sensors, RangeCullingChangesNoImageNorBox) {
+  // camera.range_cull on and off: the same depth images and detections bit
+  // for bit (false positives frequent), while the truth frames differ beyond
+  // the cull depth (every image on the machine this was written on; 1 in 20
+  // allowed for llvmpipe's rare edge pixel, see DepthIdFrame)
+  SensorParams on = SmallParams();
+  on.camera.width = 160;
+  on.camera.height = 120;
+  on.detector.false_positive_rate = 0.3;
+  SensorParams off = on;
+  off.camera.range_cull = false;
+  const WorldConfig world = testing::DeepWorld();
+  const core::VehicleParams vp;
+  Sensors a(on, world, vp, kSchedule, 5), b(off, world, vp, kSchedule, 5);
+  SensorOutbox out_a, out_b;
+  int images = 0, boxes = 0, truth_differs = 0, images_differ = 0, detections = 0, detections_differ = 0;
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 1e-3;
+    QuadState q = testing::QuadAt({0.5 * t, 0, 1.2}, 0.0, 0.6 * std::sin(2.0 * t), vp);
+    q.w_WH = {0, 0, 1.2 * std::cos(2.0 * t)};
+    const auto peds = testing::DeepCrowd(t);
+    const double before = a.LastCaptureTime();
+    out_a.Clear();
+    out_b.Clear();
+    a.Step(k, t, q, peds, &out_a);
+    b.Step(k, t, q, peds, &out_b);
+    if (a.LastCaptureTime() != before) {
+      EXPECT_TRUE(std::isfinite(a.LastFrame().cull_depth_m));
+      truth_differs += a.LastFrame().depth_m != b.LastFrame().depth_m;
+    }
+    ASSERT_EQ(out_a.depth_images.size(), out_b.depth_images.size());
+    for (size_t i = 0; i < out_a.depth_images.size(); ++i, ++images)
+      images_differ += out_a.depth_images[i].depth_m != out_b.depth_images[i].depth_m;
+    ASSERT_EQ(out_a.detections.size(), out_b.detections.size());
+    for (size_t i = 0; i < out_a.detections.size(); ++i, ++detections) {
+      const auto& da = out_a.detections[i].boxes;
+      const auto& db = out_b.detections[i].boxes;
+      bool same = da.size() == db.size();
+      for (size_t j = 0; same && j < da.size(); ++j)
+        same = da[j].u_min == db[j].u_min && da[j].v_min == db[j].v_min && da[j].u_max == db[j].u_max &&
+               da[j].v_max == db[j].v_max && da[j].score == db[j].score;
+      detections_differ += !same;
+      boxes += static_cast<int>(da.size());
+    }
+  }
+  EXPECT_GT(images, 50);
+  EXPECT_LE(images_differ, images / 20);
+  EXPECT_LE(detections_differ, detections / 20);
+  EXPECT_GT(boxes, 50);
+  EXPECT_GT(truth_differs, 10);
+}
+
 TEST(Sensors, IdealModeReturnsTruthWithinRange) {
   SensorParams sp = SmallParams();
   sp.stereo.mode = "ideal";
