@@ -130,6 +130,7 @@ std::vector<core::BoundingBox> DetectorModel::Detect(
     if (!full_frame) throw std::invalid_argument("detector: a culled frame needs its full frame for false positives");
     fp = &full_frame();
     check_ids(*fp);
+    if (std::isfinite(fp->cull_depth_m)) throw std::invalid_argument("detector: the full frame is culled too");
     static_px = 0;
     for (const int32_t id : fp->instance) static_px += id >= 0 && !IsPedestrianInstance(id);
   };
