@@ -30,13 +30,16 @@ pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
-# the git revision, for `asaa --version` and metrics.json
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ASAA_GIT_REVISION
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ASAA_GIT_REVISION)
-  set(ASAA_GIT_REVISION "unknown")
-endif()
+# the git revision, for `asaa --version` and metrics.json: asaa::GitRevision()
+# (scenarios/revision.hpp) in a source written at every build, rewritten only
+# when the revision changed (not at configure time, which left it stale)
+set(ASAA_REVISION_SOURCE ${CMAKE_BINARY_DIR}/generated/asaa_revision.cpp)
+add_custom_target(asaa_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${ASAA_REVISION_SOURCE}
+          -P ${CMAKE_SOURCE_DIR}/cmake/AsaaRevision.cmake
+  BYPRODUCTS ${ASAA_REVISION_SOURCE}
+  COMMENT "git revision"
+  VERBATIM)
 
 add_subdirectory(core)
 add_subdirectory(sim)

@@ -18,10 +18,8 @@
 #include "sim/meters/encounter_meter.hpp"
 #include "sim/meters/episode_meter.hpp"
 #include "sim/config/yaml_config.hpp"
+#include "scenarios/revision.hpp"
 
-#ifndef ASAA_GIT_REVISION
-#define ASAA_GIT_REVISION "unknown"
-#endif
 
 namespace asaa::scenarios {
 namespace {
@@ -211,7 +209,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   m.scenario = task.type;
   m.paradigm = setup.robot.paradigm;
   m.seed = options.seed;
-  m.version = ASAA_GIT_REVISION;
+  m.version = GitRevision();
   m.config_hash = HashText(scenario.resolved_yaml);
 
   sim::ClosedLoop loop(setup);

@@ -14,7 +14,6 @@ add_executable(asaa
 target_include_directories(asaa PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa PRIVATE asaa_scenarios asaa_config CLI11::CLI11)
 target_link_libraries(asaa PRIVATE asaa_tools)  # sweep, merge, report, regress (tools/sweep.cmake)
-target_compile_definitions(asaa PRIVATE ASAA_GIT_REVISION="${ASAA_GIT_REVISION}"
-  ASAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # cmd_bench finds tools/bench_figure.py
+target_compile_definitions(asaa PRIVATE ASAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # cmd_bench finds tools/bench_figure.py
 set_target_properties(asaa PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 asaa_target_defaults(asaa)

@@ -7,16 +7,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "scenarios/revision.hpp"
 #include "sim/config/yaml_config.hpp"
 #include "tools/commands.hpp"
 
-#ifndef ASAA_GIT_REVISION
-#define ASAA_GIT_REVISION "unknown"
-#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"ASAA-Sim: active sensing for agile avoidance, in simulation"};
-  app.set_version_flag("--version", std::string("asaa ") + ASAA_GIT_REVISION);
+  app.set_version_flag("--version", std::string("asaa ") + asaa::GitRevision());
   app.require_subcommand(1);
   asaa::tools::AddConfigCommand(app);
   asaa::tools::AddRunCommand(app);

@@ -17,6 +17,5 @@ add_library(asaa_tools STATIC
   ${CMAKE_CURRENT_LIST_DIR}/slurm.cpp)
 target_include_directories(asaa_tools PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa_tools PUBLIC asaa_scenarios asaa_config asaa_sim_io)
-target_compile_definitions(asaa_tools PRIVATE ASAA_GIT_REVISION="${ASAA_GIT_REVISION}"
-  ASAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(asaa_tools PRIVATE ASAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 asaa_target_defaults(asaa_tools)

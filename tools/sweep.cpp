@@ -20,12 +20,10 @@
 #include "sim/io/process.hpp"
 #include "sim/meters/metrics.hpp"
 #include "sim/config/yaml_config.hpp"
+#include "scenarios/revision.hpp"
 #include "tools/process_pool.hpp"
 #include "tools/summary.hpp"
 
-#ifndef ASAA_GIT_REVISION
-#define ASAA_GIT_REVISION "unknown"
-#endif
 
 namespace asaa::tools {
 
@@ -276,7 +274,7 @@ void SweepRuns::WriteFailedMetrics(std::size_t i, const std::string& exit_text, 
   m.scenario = r.scenario_type;
   m.paradigm = r.paradigm;
   m.seed = static_cast<std::uint64_t>(r.seed);
-  m.version = ASAA_GIT_REVISION;
+  m.version = GitRevision();
   m.config_hash = r.config_hash;
   m.status = "failed";
   m.failure_reason = why;

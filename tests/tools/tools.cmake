@@ -47,6 +47,10 @@ add_test(NAME cli_run_out_under_a_file
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_out_under_a_file PROPERTIES PASS_REGULAR_EXPRESSION
   "error: --out: cannot create the folder [^\n]*CMakeCache\\.txt/sub \\(Not a directory\\)")
+# the version is the checkout's revision at build time (cmake/AsaaRevision.cmake)
+add_test(NAME cli_version_is_the_built_revision
+  COMMAND ${CMAKE_COMMAND} -DASAA=$<TARGET_FILE:asaa> -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_LIST_DIR}/revision_check.cmake)
 add_test(NAME cli_run_duration_nan
   COMMAND $<TARGET_FILE:asaa> run scenarios/street.yaml --duration nan --quiet
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
