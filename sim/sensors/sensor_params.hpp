@@ -28,7 +28,7 @@ struct CameraParams {
                                   // the calling thread, which on one core saves the hand-off (-)
   // the depth captures skip the objects wholly beyond what the depth model
   // and the detector can report (CaptureCullDepth): the same surfaces in the
-  // images and boxes, at ~40% less render CPU on the street, but for
+  // images and boxes, at ~27% less render CPU in the street loop, but for
   // llvmpipe's rare edge pixel (DepthIdFrame::cull_depth_m), which moves that
   // frame's noise stream; false: every object in the frustum is drawn (-)
   bool range_cull = true;
