@@ -206,6 +206,16 @@ inline std::vector<PedestrianState> DeepCrowd(double t) {
   return peds;
 }
 
+// the same boxes in the same order, every field bit for bit
+inline bool SameBoxes(const std::vector<core::BoundingBox>& a, const std::vector<core::BoundingBox>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t j = 0; j < a.size(); ++j)
+    if (!(a[j].u_min == b[j].u_min && a[j].v_min == b[j].v_min && a[j].u_max == b[j].u_max &&
+          a[j].v_max == b[j].v_max && a[j].label == b[j].label && a[j].score == b[j].score))
+      return false;
+  return true;
+}
+
 // a quad at p_WB with body yaw and head angle; q_WH = q_WB * Rz(head)
 inline QuadState QuadAt(const Eigen::Vector3d& p_WB, double yaw, double head,
                         const core::VehicleParams& vp) {

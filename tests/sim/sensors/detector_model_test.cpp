@@ -174,12 +174,8 @@ TEST(DetectorModel, CulledFramesGiveTheFullScenesBoxes) {
       return lazy;
     });
     ++frames;
-    bool same = a.size() == b.size();
-    for (size_t j = 0; same && j < a.size(); ++j)
-      same = a[j].u_min == b[j].u_min && a[j].v_min == b[j].v_min && a[j].u_max == b[j].u_max &&
-             a[j].v_max == b[j].v_max && a[j].score == b[j].score;
     boxes += static_cast<int>(a.size());
-    if (!same || rng_full() != rng_culled()) {
+    if (!testing::SameBoxes(a, b) || rng_full() != rng_culled()) {
       ++differ;
       rng_culled = rng_full;  // go on from the same stream
     }

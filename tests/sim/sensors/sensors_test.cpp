@@ -194,14 +194,8 @@ TEST(Sensors, RangeCullingChangesNoImageNorBox) {
       images_differ += out_a.depth_images[i].depth_m != out_b.depth_images[i].depth_m;
     ASSERT_EQ(out_a.detections.size(), out_b.detections.size());
     for (size_t i = 0; i < out_a.detections.size(); ++i, ++detections) {
-      const auto& da = out_a.detections[i].boxes;
-      const auto& db = out_b.detections[i].boxes;
-      bool same = da.size() == db.size();
-      for (size_t j = 0; same && j < da.size(); ++j)
-        same = da[j].u_min == db[j].u_min && da[j].v_min == db[j].v_min && da[j].u_max == db[j].u_max &&
-               da[j].v_max == db[j].v_max && da[j].score == db[j].score;
-      detections_differ += !same;
-      boxes += static_cast<int>(da.size());
+      detections_differ += !testing::SameBoxes(out_a.detections[i].boxes, out_b.detections[i].boxes);
+      boxes += static_cast<int>(out_a.detections[i].boxes.size());
     }
   }
   EXPECT_GT(images, 50);
