@@ -30,6 +30,18 @@ Eigen::Quaterniond Canonical(const Eigen::Quaterniond& q) {
   return q.w() < 0.0 ? Eigen::Quaterniond(-q.w(), -q.x(), -q.y(), -q.z()) : q;
 }
 
+// The shortest rotation taking direction a to b, for a and b not opposite:
+// Eigen's Quaternion::FromTwoVectors term for term (so the same bits) without
+// its opposite-vector branch, whose JacobiSVD took 2/3 of this file's compile time.
+Eigen::Quaterniond ShortestRotation(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d v0 = a.normalized();
+  const Eigen::Vector3d v1 = b.normalized();
+  const double c = v1.dot(v0);
+  const double s = std::sqrt((1.0 + c) * 2.0);
+  const Eigen::Vector3d v = v0.cross(v1) * (1.0 / s);
+  return Eigen::Quaterniond(s * 0.5, v.x(), v.y(), v.z());
+}
+
 }  // namespace
 
 FlightController::FlightController(const FlightControllerParams& params,
@@ -65,7 +77,7 @@ Eigen::Vector3d FlightController::AttitudeRates(const Eigen::Quaterniond& q_WB,
   const Eigen::Vector3d e_z_d = qd * Eigen::Vector3d::UnitZ();
   Eigen::Quaterniond qd_red = qd;
   if (e_z.dot(e_z_d) > -1.0 + 1e-5) {
-    qd_red = Eigen::Quaterniond::FromTwoVectors(e_z, e_z_d) * q;
+    qd_red = ShortestRotation(e_z, e_z_d) * q;
   }
   // mix in the yaw part with the yaw weight
   const double yaw_w = P.att_p.x() > 0.0 ? std::clamp(P.att_p.z() / P.att_p.x(), 0.0, 1.0) : 0.0;

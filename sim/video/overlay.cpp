@@ -7,7 +7,6 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "core/units.hpp"
@@ -82,17 +81,21 @@ std::vector<Eigen::Vector3d> Circle(const Eigen::Vector3d& c_W, double r, int n 
   return pts;
 }
 
-// the 2-sigma ellipse of a horizontal covariance, in the plane z = z_W
+// the 2-sigma ellipse of a horizontal covariance, in the plane z = z_W; the
+// symmetric 2x2 eigen-decomposition in closed form (Eigen's solver tripled
+// this file's compile time)
 std::vector<Eigen::Vector3d> Ellipse2Sigma(const Eigen::Vector2d& c, const Eigen::Matrix2d& cov,
                                            double z_W, int n = 64) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(0.5 * (cov + cov.transpose()));
-  const Eigen::Vector2d sd = es.eigenvalues().cwiseMax(1e-8).cwiseSqrt();
-  const Eigen::Matrix2d V = es.eigenvectors();
+  const double a = cov(0, 0), d = cov(1, 1), b = 0.5 * (cov(0, 1) + cov(1, 0));
+  const double mean = 0.5 * (a + d), half_gap = std::hypot(0.5 * (a - d), b);
+  const double sd_major = std::sqrt(std::max(mean + half_gap, 1e-8));
+  const double sd_minor = std::sqrt(std::max(mean - half_gap, 1e-8));
+  const double theta = 0.5 * std::atan2(2.0 * b, a - d);  // major axis from x
+  const Eigen::Vector2d u(std::cos(theta), std::sin(theta)), v(-u.y(), u.x());
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * kPi * i / n;
-    const Eigen::Vector2d q =
-        c + V * Eigen::Vector2d(2.0 * sd(0) * std::cos(a), 2.0 * sd(1) * std::sin(a));
+    const double t = 2.0 * kPi * i / n;
+    const Eigen::Vector2d q = c + 2.0 * (sd_major * std::cos(t) * u + sd_minor * std::sin(t) * v);
     pts.emplace_back(q.x(), q.y(), z_W);
   }
   return pts;

@@ -18,7 +18,6 @@
 #include <thread>
 #include <utility>
 
-#include <Eigen/Eigenvalues>
 #include <opencv2/imgproc.hpp>
 
 #include "core/pipeline.hpp"
