@@ -12,6 +12,7 @@
 #include "core/map/distance_field.hpp"
 #include "core/map/local_map.hpp"
 #include "tests/core/map/box_scene.hpp"
+#include "tests/testing/sanitizer.hpp"
 
 namespace asaa::core {
 namespace {
@@ -179,14 +180,15 @@ TEST(DistanceFieldTest, EqualsBruteForceOnRandomGrids) {
   std::uniform_real_distribution<double> pos(-50.0, 50.0);
   const double densities[] = {0.001, 0.005, 0.02, 0.08, 0.3};
   int checked_below = 0;
-  for (int trial = 0; trial < 200; ++trial) {
+  const int trials = asaa::testing::Trials(200);
+  for (int trial = 0; trial < trials; ++trial) {
     LocalMap map(SmallParams(&rng));
     map.Recenter({pos(rng), pos(rng), pos(rng)});
     FillRandom(&map, densities[trial % 5], &rng);
     map.UpdateDistanceField();
     ExpectMatchesBruteForce(map, &checked_below);
   }
-  EXPECT_GT(checked_below, 100000);
+  EXPECT_GT(checked_below, 500 * trials);
 }
 
 TEST(DistanceFieldTest, EqualsBruteForceAfterRecentringAcrossTheWrap) {

@@ -16,6 +16,7 @@
 
 #include "core/map/local_map.hpp"
 #include "tests/core/map/box_scene.hpp"
+#include "tests/testing/sanitizer.hpp"
 
 namespace asaa::core {
 namespace {
@@ -500,7 +501,7 @@ TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
   MapParams p;
   LocalMap a(p), b(p);
   const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
-  for (int k = 0; k < 30; ++k) {
+  for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
     const Eigen::Isometry3d T_WC = FlightPose(4 * k);
     const DepthImage img = RenderScene(T_WC);
     for (LocalMap* m : {&a, &b}) {

@@ -11,6 +11,7 @@
 #include "sim/meters/map_quality.hpp"
 #include "sim/config/world_config.hpp"
 #include "core/units.hpp"
+#include "tests/testing/sanitizer.hpp"
 
 namespace asaa::sim {
 namespace {
@@ -178,7 +179,7 @@ TEST(MapQuality, RecallCountsOnlySeenSurfaceVoxels) {
 TEST(MapQuality, AgreesWithABruteForceCountOnRandomScenes) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int trial = 0; trial < 5; ++trial) {
+  for (int trial = 0; trial < asaa::testing::Trials(5, 2); ++trial) {
     WorldConfig w;
     for (int k = 0; k < 30; ++k) {
       const Eigen::Vector3d c(4.0 * u(rng), 4.0 * u(rng), 1.0 + 0.8 * u(rng));

@@ -9,6 +9,7 @@
 
 #include "sim/config/yaml_config.hpp"
 #include "core/units.hpp"
+#include "tests/testing/sanitizer.hpp"
 
 namespace asaa::sim {
 namespace {
@@ -45,8 +46,11 @@ TEST(Pedestrians, DenseStreetFor120s) {
   long speed_n = 0;
   double vx_east = 0.0, vx_west = 0.0;
   std::set<int> ids;
+  // every step checked; every 4th under the sanitizers (whose job is memory errors)
+  const int check_every = asaa::testing::kSanitized ? 4 : 1;
   for (int k = 0; k < 12000; ++k) {
     peds.Step(kDt);
+    if (k % check_every != 0) continue;
     const auto& s = peds.States();
     for (size_t i = 0; i < n; ++i) {
       if (std::abs(s[i].p_W.x()) > 1e5) continue;  // waiting to respawn

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/sim/sim_test_util.hpp"
+#include "tests/testing/sanitizer.hpp"
 
 namespace asaa::sim {
 namespace {
@@ -43,7 +44,10 @@ TEST(DetectorModel, BoxesContainTheProjectedPedestrian) {
   const WorldConfig world = Empty();
   Renderer r(world, kK.width, kK.height, 1);
   std::mt19937_64 rng(3);
-  for (double x : {2.5, 4.0, 6.0, 9.0}) {
+  // the nearest and the farthest alone under the sanitizers (analytic rays are slow there)
+  const std::vector<double> xs =
+      asaa::testing::kSanitized ? std::vector<double>{2.5, 9.0} : std::vector<double>{2.5, 4.0, 6.0, 9.0};
+  for (double x : xs) {
     const std::vector<PedestrianState> peds = {PedAt(4, x, 0.4, 0.7), PedAt(9, x + 1.0, -1.5, 2.0)};
     r.SetPedestrians(peds);
     DepthIdFrame f;
