@@ -71,7 +71,7 @@ Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
       vehicle_(vehicle),
       paradigm_(ParseParadigm(params.paradigm)),
       sync_(params_.time_sync),
-      sud_(params_.sud),
+      sud_(params_.sud, params_.gaze.cost_form),
       gaze_(MakeGazePlanner(UsesMultiObjective(paradigm_) ? "multi_objective" : "velocity",
                             GazeParamsFor(params, paradigm_))),
       tracker_(params.tracker),
@@ -190,6 +190,8 @@ void Pipeline::OnDepth(const DepthImage& image) {
     images_.push_back({image, T_WC, t_capture});
   }
 
+  if (!pending_detections_.empty()) LiftPendingDetections();
+
   // SUD and gaze at the camera rate
   UpdateGaze(image.stamp_s, pose, head_angle, image.K.HorizontalFov());
 }
@@ -203,7 +205,7 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
     sud_last_p_W_ = synced_pose.p_WB;
     sud_initialised_ = true;
   }
-  sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, hfov_rad);
+  sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, hfov_rad, pose_.v_WB.head<2>());
   sud_last_p_W_ = synced_pose.p_WB;
   timings_.sud_us += MicrosSince(t_sud);
   ++timings_.sud_n;
@@ -221,6 +223,9 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   in.goal_dir_W = std::atan2(to_goal.y(), to_goal.x());
   in.v_W = pose_.v_WB.head<2>();
   if (has_plan_) in.v_planned_W = CurrentSetpoint(t_s).v_W.head<2>();
+  in.has_path = debug_.has_path;
+  in.chosen_dir_W = chosen_dir_W_;
+  in.v_max_mps = params_.planner.speed_mps;
   for (const ObstaclePrediction& o : tracker_.Predictions(t_s)) {
     GazeObstacle g;
     g.p_rel_W = (o.CentreAt(t_s) - pose_.p_WB).head<2>();
@@ -249,16 +254,31 @@ void Pipeline::OnDetections(const Detections& detections) {
   for (const StoredImage& s : images_) {
     if (std::abs(s.image.stamp_s - detections.image_stamp_s) < 1e-9) match = &s;
   }
-  if (match == nullptr) {
+  if (match != nullptr) {
+    LiftAndTrack(detections, *match);
+    return;
+  }
+  // a detector that answers before its image arrives: held until the image is
+  // here (OnDepth), unless the image is already past
+  const bool image_to_come = images_.empty() || detections.image_stamp_s > images_.back().image.stamp_s;
+  if (!image_to_come) {
     ++debug_.sync_failures;
     return;
   }
+  if (pending_detections_.size() >= kMaxStoredImages) {
+    pending_detections_.pop_front();
+    ++debug_.sync_failures;
+  }
+  pending_detections_.push_back(detections);
+}
+
+void Pipeline::LiftAndTrack(const Detections& detections, const StoredImage& match) {
   const auto t0 = Clock::now();
   std::vector<LiftedObstacle> lifted;
   for (const BoundingBox& box : detections.boxes) {
-    std::optional<LiftedObstacle> o = LiftDetection(box, match->image, match->T_WC, params_.lifting);
+    std::optional<LiftedObstacle> o = LiftDetection(box, match.image, match.T_WC, params_.lifting);
     if (!o) continue;
-    o->stamp_s = match->t_capture_s;
+    o->stamp_s = match.t_capture_s;
     const LiftingParams& lp = params_.lifting;
     if (lp.person_on_floor && box.label == 0) {
       const double top = o->p_W.z() + 0.5 * o->height_m;
@@ -268,9 +288,24 @@ void Pipeline::OnDetections(const Detections& detections) {
     }
     lifted.push_back(*o);
   }
-  tracker_.Update(match->t_capture_s, lifted);
+  tracker_.Update(match.t_capture_s, lifted);
   timings_.tracker_us += MicrosSince(t0);
   ++timings_.tracker_n;
+}
+
+void Pipeline::LiftPendingDetections() {
+  // every held detection frame of the newest image; older ones will not match
+  const StoredImage& newest = images_.back();
+  while (!pending_detections_.empty() &&
+         pending_detections_.front().image_stamp_s <= newest.image.stamp_s + 1e-9) {
+    const Detections d = std::move(pending_detections_.front());
+    pending_detections_.pop_front();
+    if (std::abs(d.image_stamp_s - newest.image.stamp_s) < 1e-9) {
+      LiftAndTrack(d, newest);
+    } else {
+      ++debug_.sync_failures;
+    }
+  }
 }
 
 void Pipeline::StepPlanner(double t_s) {
@@ -284,6 +319,8 @@ void Pipeline::StepPlanner(double t_s) {
   debug_.obstacles = tracker_.Predictions(t_s);
   PlanResult r = planner_.Plan(t_s, s, goal_W_, map_, debug_.obstacles);
   if (r.has_path) {
+    const Eigen::Vector3d to_end = r.candidates[static_cast<std::size_t>(r.chosen)].end_W - s.p_W;
+    chosen_dir_W_ = std::atan2(to_end.y(), to_end.x());
     plan_ = r.primitive;
     plan_t0_s_ = t_s;
     has_plan_ = true;

@@ -182,6 +182,12 @@ class Pipeline {
     double t_capture_s;
   };
   std::deque<StoredImage> images_;
+  // detection frames that arrived before their image (detector latency below
+  // the image delay), lifted when it arrives; in image stamp order
+  std::deque<Detections> pending_detections_;
+  // lift a detection frame with its image and update the tracker
+  void LiftAndTrack(const Detections& detections, const StoredImage& match);
+  void LiftPendingDetections();
 
   // goal and plan
   bool has_goal_ = false;
@@ -189,6 +195,7 @@ class Pipeline {
   bool has_plan_ = false;
   MotionPrimitive plan_;
   double plan_t0_s_ = 0.0;
+  double chosen_dir_W_ = 0.0;  // world yaw of the chosen primitive, start to end point (rad)
   Eigen::Vector3d hover_p_W_ = Eigen::Vector3d::Zero();
   bool hover_set_ = false;
 

@@ -121,6 +121,17 @@ std::string WorldKeyPrefix(const std::string& path) {
 }
 }  // namespace
 
+namespace {
+// the gaze cost form's choices written into its null per-term keys
+void ResolveForms(const std::string& path, ScenarioConfig* c) {
+  try {
+    core::ResolveCostForm(&c->robot.gaze, &c->robot.sud);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError(path + ": " + e.what());
+  }
+}
+}  // namespace
+
 LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets) {
   std::vector<std::string> scenario_sets, world_sets;
   for (const std::string& s : sets) {
@@ -143,12 +154,14 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
         text.substr(sep + kWorldSeparator.size());
     out.config = config::LoadYamlString<ScenarioConfig>(head, path, scenario_sets);
     out.config.Resolve();
+    ResolveForms(path, &out.config);
     out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets, "world.");
     out.resolved_yaml = ResolvedYaml(out.config, out.world);
     return out;
   }
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
   out.config.Resolve();
+  ResolveForms(path, &out.config);
   if (!std::filesystem::exists(out.config.world))
     throw config::ConfigError(WorldKeyPrefix(path) + "world: cannot open file \"" + out.config.world +
                               "\" (a relative path is taken from the working directory, " +

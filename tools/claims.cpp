@@ -67,7 +67,7 @@ const std::vector<PaperClaim>& PaperClaims() {
   return claims;
 }
 
-std::string ChangeVerdict(const Interval& change, double paper_change, int direction, std::string* why) {
+std::string ChangeVerdict(const Interval& change, double p, double paper_change, int direction, std::string* why) {
   if (!change.defined || change.n < kClaimMinRuns) {
     *why = !change.defined && change.n > 0 ? "the reference has no events"
                                            : std::to_string(change.n) + " paired seeds, fewer than " +
@@ -79,13 +79,15 @@ std::string ChangeVerdict(const Interval& change, double paper_change, int direc
   const double lo = std::min(d * change.lo, d * change.hi), hi = std::max(d * change.lo, d * change.hi);
   const double c = std::isnan(paper_change) ? std::nan("") : std::abs(paper_change);
   const std::string side = direction < 0 ? "lower" : "higher";
-  if (hi < 0.0) {
-    *why = "the whole interval is on the other side of 0";
+  const bool significant = p < kClaimAlpha;
+  const std::string p_text = "sign-flip p = " + Fixed(p, 3);
+  if (hi < 0.0 && significant) {
+    *why = "the whole interval is on the other side of 0, " + p_text;
     return "opposite";
   }
-  if (lo > 0.0 && (std::isnan(c) || hi >= c)) {
-    *why = std::isnan(c) ? "the interval excludes 0: " + side
-                         : "the interval excludes 0 and reaches the paper's " + Percent(d * c);
+  if (lo > 0.0 && significant && (std::isnan(c) || hi >= c)) {
+    *why = std::isnan(c) ? "the interval excludes 0: " + side + ", " + p_text
+                         : "the interval excludes 0 and reaches the paper's " + Percent(d * c) + ", " + p_text;
     return "reproduced";
   }
   if (!std::isnan(c) && hi < c) {
@@ -93,12 +95,22 @@ std::string ChangeVerdict(const Interval& change, double paper_change, int direc
                     : "the interval excludes the paper's " + Percent(d * c);
     return "not reproduced";
   }
-  *why = "the interval spans 0";
+  *why = hi < 0.0 || lo > 0.0 ? "the interval excludes 0 but the sign-flip test does not reject (" + p_text + ")"
+                              : "the interval spans 0";
   return "not enough runs to tell";
 }
 
-std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, const BootstrapOptions& options) {
-  const std::string variant = ClaimVariant(rows);
+std::vector<std::string> ClaimVariants(const std::vector<SummaryRow>& rows) {
+  std::vector<std::string> out;
+  for (const SummaryRow& r : rows) {
+    if (std::find(out.begin(), out.end(), r.variant) == out.end()) out.push_back(r.variant);
+  }
+  return out;
+}
+
+std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, const BootstrapOptions& options,
+                                        const std::string& which) {
+  const std::string variant = which.empty() ? ClaimVariant(rows) : which;
   std::map<RunKey, const SummaryRow*> runs;
   for (const SummaryRow& r : rows) {
     if (r.variant != variant || r.Failed()) continue;
@@ -125,11 +137,13 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
         }
       }
       res.change = PairedRelativeChange(a, b, CellOptions(options, c.id));
+      res.test = SignFlipTest(a, b, CellOptions(options, c.id).seed);
       const int n_seeds = static_cast<int>(seeds.size());
       res.ours = FormatChange(res.change) + ", " +
                  (c.pairs.size() == 1 ? std::to_string(res.change.n) + " paired seeds"
-                                      : std::to_string(res.change.n) + " pairs on " + std::to_string(n_seeds) + " seeds");
-      res.verdict = ChangeVerdict(res.change, c.paper_change, c.direction, &res.why);
+                                      : std::to_string(res.change.n) + " pairs on " + std::to_string(n_seeds) + " seeds") +
+                 ", sign-flip p = " + Fixed(res.test.p, 3) + (res.test.exact ? "" : " (Monte Carlo)");
+      res.verdict = ChangeVerdict(res.change, res.test.p, c.paper_change, c.direction, &res.why);
       if (n_seeds < kClaimMinRuns && res.verdict != "not enough runs to tell") {
         // pooled pairs of one seed are not independent: the threshold counts seeds
         res.verdict = "not enough runs to tell";

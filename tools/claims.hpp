@@ -37,7 +37,10 @@ const std::vector<PaperClaim>& PaperClaims();
 
 /// Fewer paired seeds (kChange; distinct seeds when pairs are pooled) or
 /// runs in a scenario (kNone, kSeveral) than this: "not enough runs to tell".
-inline constexpr int kClaimMinRuns = 3;
+inline constexpr int kClaimMinRuns = 10;
+/// A change is "reproduced" or "opposite" only when the paired sign-flip
+/// test rejects "no difference" at this level (two-sided).
+inline constexpr double kClaimAlpha = 0.05;
 
 /// A claim beside our result.
 struct ClaimResult {
@@ -46,14 +49,20 @@ struct ClaimResult {
   std::string verdict;  // "reproduced", "not reproduced", "opposite", "not enough runs to tell"
   std::string why;      // the verdict's reason in words
   Interval change;      // kChange: our paired change
+  SignFlip test;        // kChange: the paired sign-flip test of the same pairs
 };
 
-/// The verdict of a paired change [lo, hi] over n pairs against the paper's
-/// figure c (NaN: direction only) in `direction`; the rule of results/README.md.
-std::string ChangeVerdict(const Interval& change, double paper_change, int direction, std::string* why);
+/// The verdict of a paired change [lo, hi] over n pairs with sign-flip p
+/// against the paper's figure c (NaN: direction only) in `direction`; the
+/// rule of results/README.md.
+std::string ChangeVerdict(const Interval& change, double p, double paper_change, int direction, std::string* why);
+
+/// The variants of these rows in first-appearance order.
+std::vector<std::string> ClaimVariants(const std::vector<SummaryRow>& rows);
 
 /// Every claim against the rows of a sweep: the runs that did not fail, of
-/// the variant "base" (else the first variant), by task type.
-std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, const BootstrapOptions& options);
+/// `variant` (empty: "base" when present, else the first variant), by task type.
+std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, const BootstrapOptions& options,
+                                        const std::string& variant = "");
 
 }  // namespace asaa::tools

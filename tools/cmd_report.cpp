@@ -33,7 +33,10 @@ void AddReportCommand(CLI::App& app) {
     ro.bootstrap.seed = opt->seed;
     ro.figures = !opt->no_figures;
     const std::string path = WriteReport(opt->dir, ro, std::cerr);
-    std::cout << path << "\n";
+    // the claims' verdicts per variant, then the page's path (the last line)
+    std::cout << "The paper's claims beside ours (" << opt->dir << "/summary.md):\n\n"
+              << ClaimsMarkdown(ReadReportRows(opt->dir), ro) << "\n"
+              << path << "\n";
   });
 }
 

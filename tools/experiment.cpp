@@ -78,7 +78,7 @@ struct VariantWithOrigin {
 std::vector<VariantWithOrigin> ExpandVariantsWithOrigin(const ExperimentConfig& e) {
   std::vector<VariantWithOrigin> base;
   if (e.variants.empty()) {
-    base.push_back({ExperimentVariant{e.grid.empty() ? "base" : "", {}}, {}});
+    base.push_back({ExperimentVariant{e.grid.empty() ? "base" : "", {}, {}, ""}, {}});
   } else {
     for (std::size_t i = 0; i < e.variants.size(); ++i) {
       VariantWithOrigin v{e.variants[i], {}};
@@ -244,6 +244,30 @@ void CheckVariants(const config::YamlTree& tree, const ExperimentConfig& e) {
       FailAt(tree, at + ".name", "variant name \"" + e.variants[i].name + "\" used twice");
     }
     CheckSets(tree, at + ".sets", e.variants[i].sets);
+    const ExperimentVariant& v = e.variants[i];
+    std::set<std::string> runs;
+    for (std::size_t j = 0; j < v.paradigms.size(); ++j) {
+      const std::string pj = at + ".paradigms[" + std::to_string(j) + "]";
+      if (std::find(e.paradigms.begin(), e.paradigms.end(), v.paradigms[j]) == e.paradigms.end())
+        FailAt(tree, pj, "\"" + v.paradigms[j] + "\" is not among the experiment's paradigms");
+      if (!runs.insert(v.paradigms[j]).second) FailAt(tree, pj, "\"" + v.paradigms[j] + "\" listed twice");
+    }
+    if (v.share_from.empty()) continue;
+    if (!e.grid.empty()) FailAt(tree, at + ".share_from", "expected no grid beside a variant that shares runs");
+    if (v.paradigms.empty())
+      FailAt(tree, at + ".share_from", "expected the variant's own paradigms (paradigms: [...]) beside share_from");
+    std::size_t k = 0;
+    while (k < i && e.variants[k].name != v.share_from) ++k;
+    if (k == i) FailAt(tree, at + ".share_from", "expected the name of an earlier variant, got \"" + v.share_from + "\"");
+    const ExperimentVariant& from = e.variants[k];
+    if (!from.share_from.empty())
+      FailAt(tree, at + ".share_from", "variant \"" + from.name + "\" shares runs itself; name the one it shares from");
+    for (const std::string& p : e.paradigms) {
+      const bool from_runs = from.paradigms.empty() ||
+                             std::find(from.paradigms.begin(), from.paradigms.end(), p) != from.paradigms.end();
+      if (runs.count(p) == 0 && !from_runs)
+        FailAt(tree, at + ".share_from", "variant \"" + from.name + "\" does not run \"" + p + "\" either");
+    }
   }
   std::set<std::string> expanded;
   for (const VariantWithOrigin& v : ExpandVariantsWithOrigin(e)) {
@@ -360,6 +384,8 @@ scenarios::LoadedScenario LoadPlannedScenario(const std::string& experiment_path
 void AppendRuns(const ExperimentConfig& e, const ExperimentScenario& s, const VariantWithOrigin& v,
                 const Overrides& o, const scenarios::LoadedScenario& loaded, std::vector<PlannedRun>* runs) {
   for (const std::string& p : e.paradigms) {
+    const std::vector<std::string>& own = v.variant.paradigms;
+    if (!own.empty() && std::find(own.begin(), own.end(), p) == own.end()) continue;
     for (int seed : s.seeds.values) {
       PlannedRun r;
       r.scenario = ScenarioName(s);

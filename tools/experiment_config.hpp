@@ -14,6 +14,8 @@
 //   sets: []                             # applied to every run
 //   grid: [{key: camera.fov_deg, values: [60, 80]}]   # variants "camera.fov_deg=60", ...
 //   variants: [{name: no_sync, sets: ["use_time_sync=false"]}]
+//   variants: [{name: paper}, {name: authors, sets: ["gaze.cost_form=authors"],
+//               paradigms: [asaa, yaw_planned], share_from: paper}]
 //   jobs: 2
 //   video: [{scenario: street, paradigm: asaa, seed: 1}]
 //   clips: {max_per_run: 5, size: 960x540}   # collision clips of every run
@@ -69,14 +71,23 @@ struct GridAxis {
   }
 };
 
-/// A named set of overrides (an ablation).
+/// A named set of overrides (an ablation). A variant whose overrides change
+/// only some paradigms (gaze.cost_form changes only the multi-objective
+/// ones) runs just those and names, in `share_from`, an earlier variant
+/// whose runs of the other paradigms stand for its own in the report: the
+/// same seeds, the same configuration but for keys they do not read.
 struct ExperimentVariant {
   std::string name;
   std::vector<std::string> sets;
+  std::vector<std::string> paradigms;  // the paradigms it runs; empty: the experiment's
+  std::string share_from;              // the variant whose runs stand for the paradigms it omits
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("name", &name, Check().Required());
     a->Visit("sets", &sets);
+    a->Visit("paradigms", &paradigms,
+             Check().OneOf({"asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"}));
+    a->Visit("share_from", &share_from);
   }
 };
 

@@ -14,6 +14,7 @@
 #include "sim/io/json.hpp"
 #include "sim/io/process.hpp"
 #include "sim/meters/metrics.hpp"
+#include "tools/claims.hpp"
 #include "tools/csv.hpp"
 #include "tools/report_html.hpp"
 
@@ -249,6 +250,8 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
     }
   }
 
+  md << "\n## The paper's claims beside ours\n\n" << ClaimsMarkdown(rows, options);
+
   // failed runs
   bool any_failed = false;
   for (const SummaryRow& r : rows) {
@@ -336,8 +339,81 @@ std::string FigureCausesCsv(const std::vector<SummaryRow>& rows) {
   return csv;
 }
 
-std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log) {
+std::vector<SummaryRow> WithSharedRuns(const std::vector<SummaryRow>& rows,
+                                       const std::vector<ExperimentVariant>& variants) {
+  std::vector<SummaryRow> out = rows;
+  for (const ExperimentVariant& v : variants) {
+    if (v.share_from.empty()) continue;
+    for (const SummaryRow& r : rows) {
+      if (r.variant != v.share_from ||
+          std::find(v.paradigms.begin(), v.paradigms.end(), r.paradigm) != v.paradigms.end())
+        continue;
+      SummaryRow copy = r;
+      copy.variant = v.name;
+      out.push_back(std::move(copy));
+    }
+  }
+  return out;
+}
+
+std::vector<SummaryRow> ReadReportRows(const std::string& dir) {
   const std::vector<SummaryRow> rows = ReadSummary(dir + "/summary.csv");
+  const std::string experiment = dir + "/experiment.yaml";
+  if (!fs::exists(experiment)) return rows;
+  const ExperimentConfig e = config::LoadYamlFile<ExperimentConfig>(experiment);
+  return WithSharedRuns(rows, e.variants);
+}
+
+namespace {
+// per variant, the claims' results
+std::vector<std::pair<std::string, std::vector<ClaimResult>>> ClaimsPerVariant(const std::vector<SummaryRow>& rows,
+                                                                               const ReportOptions& options) {
+  std::vector<std::pair<std::string, std::vector<ClaimResult>>> out;
+  for (const std::string& v : ClaimVariants(rows)) out.push_back({v, EvaluateClaims(rows, options.bootstrap, v)});
+  return out;
+}
+}  // namespace
+
+std::string ClaimsSentence(const std::vector<SummaryRow>& rows, const ReportOptions& options) {
+  std::string s;
+  for (const auto& [variant, results] : ClaimsPerVariant(rows, options)) {
+    std::map<std::string, std::vector<std::string>> by;
+    for (const ClaimResult& c : results) by[c.verdict].push_back(c.claim->id);
+    std::string part = "`" + variant + "` reproduces " + std::to_string(by["reproduced"].size()) + " of " +
+                       std::to_string(results.size());
+    for (const char* k : {"reproduced", "opposite", "not reproduced"}) {
+      if (by[k].empty()) continue;
+      std::string ids;
+      for (const std::string& id : by[k]) ids += (ids.empty() ? "" : ", ") + id;
+      part += std::string("; ") + k + ": " + ids;
+    }
+    part += "; " + std::to_string(by["not enough runs to tell"].size()) + " not enough runs to tell";
+    s += (s.empty() ? "" : ". ") + part;
+  }
+  return s.empty() ? "No runs." : "Which variant reproduces what: " + s + ".";
+}
+
+std::string ClaimsMarkdown(const std::vector<SummaryRow>& rows, const ReportOptions& options) {
+  const auto per = ClaimsPerVariant(rows, options);
+  std::ostringstream md;
+  md << ClaimsSentence(rows, options) << "\n\n| claim | paper |";
+  for (const auto& [variant, results] : per) md << " `" << variant << "` ours | verdict |";
+  md << "\n|---|---|";
+  for (std::size_t i = 0; i < per.size(); ++i) md << "---|---|";
+  md << "\n";
+  for (std::size_t k = 0; k < PaperClaims().size(); ++k) {
+    md << "| " << PaperClaims()[k].text << " | " << PaperClaims()[k].paper << " |";
+    for (const auto& [variant, results] : per) md << " " << results[k].ours << " | **" << results[k].verdict << "** |";
+    md << "\n";
+  }
+  md << "\nA verdict other than *not enough runs to tell* needs " << kClaimMinRuns
+     << " paired seeds or more; *reproduced* and *opposite* also need the exact paired sign-flip test to reject "
+     << "\"no difference\" at p < " << Fixed(kClaimAlpha, 2) << " (results/README.md).\n";
+  return md.str();
+}
+
+std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log) {
+  const std::vector<SummaryRow> rows = ReadReportRows(dir);
   std::vector<std::string> figures;
   std::string figures_note = options.figures ? "" : "asaa report --no-figures";
   if (options.figures) {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "tools/experiment_config.hpp"
 #include "tools/stats.hpp"
 #include "tools/summary.hpp"
 
@@ -80,6 +81,21 @@ std::string FigureStatsCsv(const std::vector<SummaryRow>& rows, const BootstrapO
 /// DIR/figures/causes.csv: scenario,variant,paradigm,cause,total,runs (the
 /// collisions per cause summed over the runs that did not fail).
 std::string FigureCausesCsv(const std::vector<SummaryRow>& rows);
+
+/// The rows with, for every variant that shares runs (ExperimentVariant's
+/// share_from), a copy of each row of the variant it shares from for the
+/// paradigms it does not run, relabelled with its name (run id unchanged),
+/// so that its tables and claims pair against those runs.
+std::vector<SummaryRow> WithSharedRuns(const std::vector<SummaryRow>& rows,
+                                       const std::vector<ExperimentVariant>& variants);
+/// DIR/summary.csv with the shared runs of DIR/experiment.yaml (when present).
+std::vector<SummaryRow> ReadReportRows(const std::string& dir);
+
+/// The paper's claims, one row per claim and a verdict column per variant,
+/// with the sentence that says which variant reproduces what (Markdown).
+std::string ClaimsMarkdown(const std::vector<SummaryRow>& rows, const ReportOptions& options);
+/// That sentence alone.
+std::string ClaimsSentence(const std::vector<SummaryRow>& rows, const ReportOptions& options);
 
 /// Writes DIR/summary.md and DIR/report.html (and the figures when
 /// possible); returns the path of report.html. Notes (e.g. "matplotlib

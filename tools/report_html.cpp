@@ -236,23 +236,35 @@ void HeadlineSection(const HtmlReportInputs& in, const ReportOptions& options, s
 }
 
 void ClaimsSection(const HtmlReportInputs& in, const ReportOptions& options, std::ostream& h) {
+  const std::vector<std::string> variants = ClaimVariants(in.rows);
+  std::vector<std::vector<ClaimResult>> results;
+  for (const std::string& v : variants) results.push_back(EvaluateClaims(in.rows, options.bootstrap, v));
   h << "<section id=\"claims\">\n<h2>The paper's claims beside ours</h2>\n<p class=\"note\">Sec. V-A of the paper, "
-       "one row per claim, judged on the runs that did not fail (variant base, else the first). A change is the "
-       "paired relative change on the same seeds with its 95% bootstrap interval.</p>\n"
-       "<table id=\"claims-table\">\n<thead><tr><th>claim</th><th>paper</th><th>ours</th><th>verdict</th>"
-       "<th>why</th></tr></thead>\n<tbody>\n";
-  for (const ClaimResult& c : EvaluateClaims(in.rows, options.bootstrap)) {
-    h << "<tr data-claim=\"" << HtmlEscape(c.claim->id) << "\">" << Td(c.claim->text) << Td(c.claim->paper)
-      << Td(c.ours) << "<td><span class=\"verdict v-" << Slug(c.verdict) << "\">" << HtmlEscape(c.verdict)
-      << "</span></td>" << Td(c.why) << "</tr>\n";
+       "one row per claim, judged on the runs that did not fail, for each variant side by side. A change is the "
+       "paired relative change on the same seeds with its 95% bootstrap interval and the exact paired sign-flip "
+       "test.</p>\n<p id=\"claims-sentence\">" << HtmlEscape(ClaimsSentence(in.rows, options)) << "</p>\n"
+       "<table id=\"claims-table\">\n<thead><tr><th>claim</th><th>paper</th>";
+  for (const std::string& v : variants) h << "<th>" << HtmlEscape(v) << ": ours</th><th>verdict</th>";
+  h << "</tr></thead>\n<tbody>\n";
+  for (std::size_t k = 0; k < PaperClaims().size(); ++k) {
+    const PaperClaim& claim = PaperClaims()[k];
+    h << "<tr data-claim=\"" << HtmlEscape(claim.id) << "\">" << Td(claim.text) << Td(claim.paper);
+    for (const auto& r : results) {
+      h << Td(r[k].ours) << "<td><span class=\"verdict v-" << Slug(r[k].verdict) << "\" title=\""
+        << HtmlEscape(r[k].why) << "\">" << HtmlEscape(r[k].verdict) << "</span></td>";
+    }
+    h << "</tr>\n";
   }
   h << "</tbody></table>\n<p class=\"note\">The verdict rule (results/README.md): with fewer than " << kClaimMinRuns
     << " paired seeds (or runs), or a reference without events: <em>not enough runs to tell</em>. Else, taking the "
-       "paper's direction as positive: the whole 95% interval below 0 is <em>opposite</em>; the interval above 0 "
-       "and reaching the paper's figure (or above 0 for a claim of direction only) is <em>reproduced</em>; the "
-       "interval's far end short of the paper's figure is <em>not reproduced</em>; an interval that spans 0 and "
-       "holds the paper's figure is <em>not enough runs to tell</em>. \"No crash\" is reproduced with no crash in "
-       "the runs, \"several crashes\" with at least 2 in each scenario.</p>\n</section>\n";
+       "paper's direction as positive: the whole 95% interval below 0 with the sign-flip test's p below "
+    << Fixed(kClaimAlpha, 2)
+    << " is <em>opposite</em>; the interval above 0 and reaching the paper's figure (or above 0 for a claim of "
+       "direction only) with p below " << Fixed(kClaimAlpha, 2)
+    << " is <em>reproduced</em>; the interval's far end short of the paper's figure is <em>not reproduced</em>; "
+       "anything else is <em>not enough runs to tell</em>. \"No crash\" is reproduced with no crash in "
+       "the runs, \"several crashes\" with at least 2 in each scenario. Hover over a verdict for its reason.</p>\n"
+       "</section>\n";
 }
 
 void FiguresSection(const HtmlReportInputs& in, std::ostream& h) {
@@ -463,7 +475,7 @@ std::string ReportHtml(const HtmlReportInputs& in, const ReportOptions& options)
 std::string WriteReportHtml(const std::string& dir, const ReportOptions& options,
                             const std::vector<std::string>& figures, const std::string& figures_note) {
   HtmlReportInputs in;
-  in.rows = ReadSummary(dir + "/summary.csv");
+  in.rows = ReadReportRows(dir);
   if (fs::exists(dir + "/sweep.json")) in.sweep = sim::ParseFlatJson(sim::ReadTextFile(dir + "/sweep.json"));
   if (fs::exists(dir + "/experiment.yaml")) in.experiment_yaml = sim::ReadTextFile(dir + "/experiment.yaml");
   if (fs::exists(dir + "/wall_clock.csv")) in.wall_clock_csv = sim::ReadTextFile(dir + "/wall_clock.csv");

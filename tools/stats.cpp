@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <random>
 
@@ -102,6 +104,79 @@ Interval PairedRelativeChange(const std::vector<double>& treatment, const std::v
     if (rb != 0.0) changes.push_back(rt / rb - 1.0);
   }
   Bounds(&changes, options.level, &out);
+  return out;
+}
+
+SignFlip SignFlipTest(const std::vector<double>& treatment, const std::vector<double>& baseline,
+                      std::uint64_t seed, int draws) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < std::min(treatment.size(), baseline.size()); ++i) {
+    if (std::isfinite(treatment[i]) && std::isfinite(baseline[i])) d.push_back(treatment[i] - baseline[i]);
+  }
+  SignFlip out;
+  out.n = static_cast<int>(d.size());
+  if (d.empty()) return out;
+  double observed = 0.0, scale = 0.0;
+  bool integers = true;
+  for (const double x : d) {
+    observed += x;
+    scale += std::abs(x);
+    integers = integers && x == std::round(x);
+  }
+  observed = std::abs(observed);
+  if (scale == 0.0) return out;  // every difference zero: p = 1
+  if (integers && scale <= 1e6) {
+    // the distribution of sum(+-|d_i|) by counting, as probabilities over sums -S..S
+    const auto total = static_cast<long>(scale);
+    std::vector<double> prob(static_cast<std::size_t>(2 * total + 1), 0.0), next(prob.size());
+    prob[static_cast<std::size_t>(total)] = 1.0;
+    long reach = 0;
+    for (const double x : d) {
+      const long a = static_cast<long>(std::abs(x));
+      if (a == 0) continue;
+      std::fill(next.begin(), next.end(), 0.0);
+      for (long s = -reach; s <= reach; ++s) {
+        const double q = prob[static_cast<std::size_t>(s + total)];
+        if (q == 0.0) continue;
+        next[static_cast<std::size_t>(s + a + total)] += 0.5 * q;
+        next[static_cast<std::size_t>(s - a + total)] += 0.5 * q;
+      }
+      prob.swap(next);
+      reach += a;
+    }
+    const auto obs = static_cast<long>(std::llround(observed));
+    double p = 0.0;
+    for (long s = -reach; s <= reach; ++s) {
+      if (std::labs(s) >= obs) p += prob[static_cast<std::size_t>(s + total)];
+    }
+    out.p = std::min(1.0, p);
+    return out;
+  }
+  const double tol = 1e-12 * scale;  // sums equal to the observed one up to rounding count
+  if (d.size() <= 20) {
+    const std::uint32_t n = static_cast<std::uint32_t>(d.size());
+    std::uint64_t hits = 0;
+    for (std::uint32_t mask = 0; mask < (1u << n); ++mask) {
+      double sum = 0.0;
+      for (std::uint32_t i = 0; i < n; ++i) sum += (mask >> i & 1u) ? -d[i] : d[i];
+      if (std::abs(sum) >= observed - tol) ++hits;
+    }
+    out.p = static_cast<double>(hits) / static_cast<double>(1u << n);
+    return out;
+  }
+  std::mt19937_64 rng(seed);
+  long hits = 0;
+  for (int k = 0; k < draws; ++k) {
+    double sum = 0.0;
+    std::uint64_t bits = 0;
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      if (i % 64 == 0) bits = rng();
+      sum += (bits >> (i % 64) & 1u) ? -d[i] : d[i];
+    }
+    if (std::abs(sum) >= observed - tol) ++hits;
+  }
+  out.exact = false;
+  out.p = (static_cast<double>(hits) + 1.0) / (static_cast<double>(draws) + 1.0);
   return out;
 }
 

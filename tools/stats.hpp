@@ -40,4 +40,22 @@ Interval BootstrapMean(const std::vector<double>& x, const BootstrapOptions& opt
 Interval PairedRelativeChange(const std::vector<double>& treatment, const std::vector<double>& baseline,
                               const BootstrapOptions& options = {});
 
+/// The paired sign-flip (permutation) test of "no difference" between
+/// treatment and baseline on the same seeds: under it each pair's difference
+/// d_i = t_i - b_i is as likely to have either sign, and p is the share of
+/// the 2^n sign assignments whose |sum d| reaches the observed one
+/// (two-sided). The statistic orders the resamples as sum(t) / sum(b) - 1
+/// does, since sum(t) + sum(b) is the same in all of them. Exact: by
+/// counting the sums when every d_i is an integer (event counts; sum |d_i|
+/// up to 10^6), by enumeration when n <= 20; otherwise a Monte Carlo
+/// estimate from `draws` seeded assignments, (k + 1) / (draws + 1).
+/// Pairs with a non-finite member are left out; n = 0 gives p = 1.
+struct SignFlip {
+  double p = 1.0;
+  int n = 0;           // pairs used
+  bool exact = true;   // false: the Monte Carlo estimate
+};
+SignFlip SignFlipTest(const std::vector<double>& treatment, const std::vector<double>& baseline,
+                      std::uint64_t seed = 1, int draws = 200000);
+
 }  // namespace asaa::tools

@@ -1,5 +1,6 @@
 #include "core/gaze/gaze_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -13,6 +14,34 @@ double GazePenalty(double theta_rad, double hfov_rad) {
   const double half = 0.5 * hfov_rad;
   if (std::abs(theta_rad) <= half) return 0.0;
   return theta_rad * theta_rad - half * half;
+}
+
+GazeForms EffectiveGazeForms(const GazeParams& p) {
+  if (p.cost_form != "paper" && p.cost_form != "authors")
+    throw std::invalid_argument("gaze.cost_form must be one of \"paper\", \"authors\", got \"" + p.cost_form + "\"");
+  const bool authors = p.cost_form == "authors";
+  auto pick = [](const std::optional<std::string>& v, const std::string& paper, const std::string& other,
+                 bool dflt, const std::string& key) {
+    if (!v) return dflt;
+    if (*v == paper) return false;
+    if (*v == other) return true;
+    throw std::invalid_argument("gaze." + key + " must be one of \"" + paper + "\", \"" + other + "\", got \"" + *v + "\"");
+  };
+  GazeForms f;
+  f.f1_chosen_primitive = pick(p.f1_target, "goal", "chosen_primitive", authors, "f1_target");
+  f.f2_authors = pick(p.f2_form, "paper", "authors", authors, "f2_form");
+  f.f3_authors = pick(p.f3_form, "paper", "authors", authors, "f3_form");
+  return f;
+}
+
+void ResolveCostForm(GazeParams* gaze, SudParams* sud) {
+  const GazeForms f = EffectiveGazeForms(*gaze);
+  gaze->f1_target = f.f1_chosen_primitive ? "chosen_primitive" : "goal";
+  gaze->f2_form = f.f2_authors ? "authors" : "paper";
+  gaze->f3_form = f.f3_authors ? "authors" : "paper";
+  static const char* const kHit[] = {"nearest", "half_fov", "authors"};
+  sud->hit_rule = kHit[static_cast<int>(EffectiveHitRule(*sud, gaze->cost_form))];
+  sud->miss_form = EffectiveMissForm(*sud, gaze->cost_form) == SudMissForm::kAuthors ? "authors" : "paper";
 }
 
 namespace {
@@ -41,14 +70,21 @@ double LastForF5(const GazeParams& p, const GazeInput& in) {
 
 // the parts of eq:Fx that do not depend on the candidate
 struct Prepared {
-  double w1 = 0.0;  // lambda1 (1 - U(d_g)), or 0 without goal
-  double d_g = 0.0;
-  double w2 = 0.0;  // lambda2 v_h^2 (1 - U(d_v))
+  GazeForms forms;
+  double w1 = 0.0;  // lambda1 (1 - U(target)), or 0 without goal (or path)
+  double d_g = 0.0; // f1's target: d_g, or the chosen primitive's direction
+  double w2 = 0.0;  // lambda2 v_h^2 (1 - U(d_v)), or the authors' speed scale for v_h^2
   double d_v = 0.0;
-  std::vector<double> w3;  // lambda3 beta |v_o| / |p_o| per obstacle
+  std::vector<double> w3;  // lambda3 beta |v_o| / |p_o| per obstacle (paper f3)
   std::vector<double> d_o;
+  double k3 = 0.0;  // lambda3 (authors' f3)
   double last = 0.0;
 };
+
+// the authors' f3 reach: obstacles within this many steps of the axis
+constexpr double kAuthorsF3Steps = 3.0;
+// the authors' f2 is off at or below this horizontal speed component (m/s)
+constexpr double kAuthorsF2MinSpeed = 0.05;
 
 // fills q, reusing its vectors' capacity
 void Prepare(const GazeParams& p, const GazeInput& in, Prepared* out) {
@@ -57,34 +93,68 @@ void Prepare(const GazeParams& p, const GazeInput& in, Prepared* out) {
   q.w1 = q.d_g = q.w2 = q.d_v = 0.0;
   q.w3.clear();
   q.d_o.clear();
-  if (in.has_goal) {
+  if (q.forms.f1_chosen_primitive) {
+    if (in.has_goal && in.has_path) {
+      q.d_g = in.chosen_dir_W;
+      q.w1 = p.lambda1 * (1.0 - in.sud->U(q.d_g));  // the authors' planned-direction term
+    }
+  } else if (in.has_goal) {
     q.d_g = in.goal_dir_W;
     q.w1 = p.lambda1 * (1.0 - in.sud->U(q.d_g));  // eq:f1
   }
-  const double vh2 = in.v_W.squaredNorm();
-  if (vh2 > 0.0) {
-    q.d_v = std::atan2(in.v_W.y(), in.v_W.x());
-    q.w2 = p.lambda2 * vh2 * (1.0 - in.sud->U(q.d_v));  // eq:f2
+  if (q.forms.f2_authors) {
+    const double s = in.v_W.cwiseAbs().maxCoeff();
+    if (s > kAuthorsF2MinSpeed && in.v_max_mps > 0.0) {
+      q.d_v = std::atan2(in.v_W.y(), in.v_W.x());
+      q.w2 = p.lambda2 * std::min(1.0, s / in.v_max_mps) * (1.0 - in.sud->U(q.d_v));  // the authors' velocity term
+    }
+  } else {
+    const double vh2 = in.v_W.squaredNorm();
+    if (vh2 > 0.0) {
+      q.d_v = std::atan2(in.v_W.y(), in.v_W.x());
+      q.w2 = p.lambda2 * vh2 * (1.0 - in.sud->U(q.d_v));  // eq:f2
+    }
   }
   q.w3.reserve(in.obstacles.size());
   q.d_o.reserve(in.obstacles.size());
+  q.k3 = p.lambda3;
   for (const auto& o : in.obstacles) {
-    const double dist = std::max(o.p_rel_W.norm(), 1e-3);  // guard: obstacle at the robot
-    q.w3.push_back(p.lambda3 * p.beta * o.v_rel_W.norm() / dist);  // eq:f3
+    if (!q.forms.f3_authors) {
+      const double dist = std::max(o.p_rel_W.norm(), 1e-3);  // guard: obstacle at the robot
+      q.w3.push_back(p.lambda3 * p.beta * o.v_rel_W.norm() / dist);  // eq:f3
+    }
     q.d_o.push_back(std::atan2(o.p_rel_W.y(), o.p_rel_W.x()));
   }
   q.last = LastForF5(p, in);
 }
+
+// the authors' f3 at world yaw `yaw`: a triangular bonus per obstacle near
+// its bearing, the sum floored at -2 k (k = lambda3, or 1 unweighted)
+double AuthorsF3(const Prepared& q, double k, double yaw, double delta) {
+  double c = 0.0;
+  for (const double d_o : q.d_o) {
+    const double off = std::abs(AngleDiff(d_o, yaw));
+    if (off <= kAuthorsF3Steps * delta) c -= k / kAuthorsF3Steps * (kAuthorsF3Steps - off / delta);
+  }
+  return std::max(c, -2.0 * k);
+}
+
+// f1's and f2's angle penalty: G (paper) or the squared wrapped angle (authors)
+double Penalty(bool authors, double a, double hfov_rad) { return authors ? a * a : GazePenalty(a, hfov_rad); }
 
 double Cost(const GazeParams& p, bool limited, const GazeInput& in, const Prepared& q, double xi) {
   const double yaw = limited ? in.reference_yaw_rad + xi : xi;  // ToWorld
   const double h = in.hfov_rad;
   double c = 0.0;
   // G's argument is wrapped to [-pi, pi]
-  if (q.w1 != 0.0) c += q.w1 * GazePenalty(AngleDiff(yaw, q.d_g), h);
-  if (q.w2 != 0.0) c += q.w2 * GazePenalty(AngleDiff(yaw, q.d_v), h);
-  for (std::size_t j = 0; j < q.w3.size(); ++j)
-    c += q.w3[j] * GazePenalty(AngleDiff(yaw, q.d_o[j]), h);
+  if (q.w1 != 0.0) c += q.w1 * Penalty(q.forms.f1_chosen_primitive, AngleDiff(yaw, q.d_g), h);
+  if (q.w2 != 0.0) c += q.w2 * Penalty(q.forms.f2_authors, AngleDiff(yaw, q.d_v), h);
+  if (q.forms.f3_authors) {
+    if (q.k3 != 0.0 && !q.d_o.empty()) c += AuthorsF3(q, q.k3, yaw, p.resolution_rad);
+  } else {
+    for (std::size_t j = 0; j < q.w3.size(); ++j)
+      c += q.w3[j] * GazePenalty(AngleDiff(yaw, q.d_o[j]), h);
+  }
   c += p.lambda4 * in.sud->U(yaw);  // eq:f4
   const double dxi = xi - q.last;    // eq:f5, on the unwrapped coordinate
   c += p.lambda5 * dxi * dxi;
@@ -93,7 +163,10 @@ double Cost(const GazeParams& p, bool limited, const GazeInput& in, const Prepar
 
 class MultiObjectivePlanner final : public GazePlanner {
  public:
-  explicit MultiObjectivePlanner(const GazeParams& p) : p_(p), limited_(IsLimited(p)) { CheckDomain(p_); }
+  explicit MultiObjectivePlanner(const GazeParams& p) : p_(p), limited_(IsLimited(p)) {
+    CheckDomain(p_);
+    q_.forms = EffectiveGazeForms(p_);
+  }
   GazeResult Plan(const GazeInput& in) override {
     Prepare(p_, in, &q_);
     const Prepared& q = q_;
@@ -188,13 +261,18 @@ GazeCostTerms GazeCosts(const GazeParams& p, const GazeInput& in, double xi) {
   GazeParams unit = p;
   unit.lambda1 = unit.lambda2 = unit.lambda3 = unit.lambda4 = unit.lambda5 = 1.0;
   Prepared q;
+  q.forms = EffectiveGazeForms(p);
   Prepare(unit, in, &q);
   const double yaw = ToWorld(p, in, xi);
   GazeCostTerms t;
-  t.f1 = q.w1 * GazePenalty(AngleDiff(yaw, q.d_g), in.hfov_rad);
-  t.f2 = q.w2 * GazePenalty(AngleDiff(yaw, q.d_v), in.hfov_rad);
-  for (std::size_t j = 0; j < q.w3.size(); ++j)
-    t.f3 += q.w3[j] * GazePenalty(AngleDiff(yaw, q.d_o[j]), in.hfov_rad);
+  t.f1 = q.w1 * Penalty(q.forms.f1_chosen_primitive, AngleDiff(yaw, q.d_g), in.hfov_rad);
+  t.f2 = q.w2 * Penalty(q.forms.f2_authors, AngleDiff(yaw, q.d_v), in.hfov_rad);
+  if (q.forms.f3_authors) {
+    t.f3 = q.d_o.empty() ? 0.0 : AuthorsF3(q, 1.0, yaw, p.resolution_rad);
+  } else {
+    for (std::size_t j = 0; j < q.w3.size(); ++j)
+      t.f3 += q.w3[j] * GazePenalty(AngleDiff(yaw, q.d_o[j]), in.hfov_rad);
+  }
   t.f4 = in.sud->U(yaw);
   t.f5 = (xi - q.last) * (xi - q.last);
   return t;

@@ -4,6 +4,7 @@
 // whatever realises it (servo or body yaw), not to the planner.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,22 @@ struct GazeParams {
   // below this planned speed the velocity planner looks along the goal
   // direction (the paper's hover: f1 on the goal), without a goal it holds (m/s)
   double hover_speed_mps = 0.2;
+  // the set of forms below and sud.hit_rule / sud.miss_form: "paper" as
+  // printed (eq:f1..eq:f3, eq:hit, eq:L), "authors" as the authors' code
+  // (local_planning_dynamic.cpp); a per-term key that is set overrides it
+  std::string cost_form = "paper";
+  // f1's target: "goal" d_g with G (eq:f1); "chosen_primitive" the chosen
+  // primitive's direction, (1 - U) x the squared angle, zero without a path
+  // (the authors' theta_h_chosen). null: cost_form's
+  std::optional<std::string> f1_target;
+  // f2: "paper" lambda2 v_h^2 (1 - U(d_v)) G (eq:f2); "authors" lambda2 x
+  // min(1, max(|v_x|, |v_y|) / v_max) x (1 - U(d_v)) x the squared angle, zero
+  // at or below 0.05 m/s (v_max: planner.speed_mps). null: cost_form's
+  std::optional<std::string> f2_form;
+  // f3: "paper" lambda3 beta |v_o| / |p_o| G per obstacle (eq:f3); "authors"
+  // -lambda3 / 3 x (3 - |angle| / delta) per obstacle within 3 delta of its
+  // bearing, the sum floored at -2 lambda3. null: cost_form's
+  std::optional<std::string> f3_form;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -41,6 +58,10 @@ struct GazeParams {
     a->Visit("resolution_rad", &resolution_rad, Check().Above(0.0).AtMost(kPi));
     a->Visit("domain", &domain, Check().OneOf({"limited", "free"}));
     a->Visit("hover_speed_mps", &hover_speed_mps, Check().NonNegative());
+    a->Visit("cost_form", &cost_form, Check().OneOf({"paper", "authors"}));
+    a->Visit("f1_target", &f1_target, Check().OneOf({"goal", "chosen_primitive"}));
+    a->Visit("f2_form", &f2_form, Check().OneOf({"paper", "authors"}));
+    a->Visit("f3_form", &f3_form, Check().OneOf({"paper", "authors"}));
   }
 };
 
@@ -61,6 +82,11 @@ struct GazeInput {
   // hovering): the "currently planned velocity direction" the velocity
   // paradigms follow (Sec. II) (m/s)
   Eigen::Vector2d v_planned_W = Eigen::Vector2d::Zero();
+  // the direction of the chosen primitive (start to end point, world yaw) and
+  // whether the last planning call found one: the authors' f1 target
+  bool has_path = false;
+  double chosen_dir_W = 0.0;  // (rad)
+  double v_max_mps = 1.5;     // the planner's cruise speed: the authors' f2 scale (m/s)
   std::vector<GazeObstacle> obstacles;
   const Sud* sud = nullptr;        // required by "multi_objective"
   double hfov_rad = 80.0 * kPi / 180.0;  // theta_h (rad)
@@ -87,6 +113,20 @@ class GazePlanner {
 struct GazeCostTerms {
   double f1 = 0.0, f2 = 0.0, f3 = 0.0, f4 = 0.0, f5 = 0.0;
 };
+
+/// The forms of f1..f3 in effect (GazeParams: each key, or cost_form's when null).
+struct GazeForms {
+  bool f1_chosen_primitive = false;  // f1 toward the chosen primitive (authors)
+  bool f2_authors = false;
+  bool f3_authors = false;
+};
+/// Throws std::invalid_argument for an unknown name.
+[[nodiscard]] GazeForms EffectiveGazeForms(const GazeParams& p);
+
+/// Writes cost_form's choice into every null form key of gaze (f1_target,
+/// f2_form, f3_form) and sud (hit_rule, miss_form), so that a dump names the
+/// forms in effect; keys already set are kept. Throws std::invalid_argument.
+void ResolveCostForm(GazeParams* gaze, SudParams* sud);
 
 /// The candidate set S of the multi-objective planner in the planner's coordinate.
 [[nodiscard]] std::vector<double> GazeCandidates(const GazeParams& p, double current_rad);

@@ -7,7 +7,25 @@
 
 namespace asaa::core {
 
-Sud::Sud(const SudParams& params) : params_(params) {
+SudHitRule EffectiveHitRule(const SudParams& p, const std::string& cost_form) {
+  const std::string name = p.hit_rule.value_or(cost_form == "authors" ? "authors" : "nearest");
+  if (cost_form != "paper" && cost_form != "authors")
+    throw std::invalid_argument("gaze.cost_form must be one of \"paper\", \"authors\", got \"" + cost_form + "\"");
+  if (name == "nearest") return SudHitRule::kNearest;
+  if (name == "half_fov") return SudHitRule::kHalfFov;
+  if (name == "authors") return SudHitRule::kAuthors;
+  throw std::invalid_argument("sud.hit_rule must be one of \"nearest\", \"half_fov\", \"authors\", got \"" +
+                              name + "\"");
+}
+
+SudMissForm EffectiveMissForm(const SudParams& p, const std::string& cost_form) {
+  const std::string name = p.miss_form.value_or(cost_form);
+  if (name == "paper") return SudMissForm::kPaper;
+  if (name == "authors") return SudMissForm::kAuthors;
+  throw std::invalid_argument("sud.miss_form must be one of \"paper\", \"authors\", got \"" + name + "\"");
+}
+
+Sud::Sud(const SudParams& params, const std::string& cost_form) : params_(params) {
   if (!(params_.resolution_rad > 0.0) || params_.resolution_rad > kPi)
     throw std::invalid_argument("sud.resolution_rad must be in (0, pi], got " +
                                 std::to_string(params_.resolution_rad));
@@ -15,10 +33,8 @@ Sud::Sud(const SudParams& params) : params_(params) {
     throw std::invalid_argument("sud.l_min must not exceed sud.l_max");
   if (!(params_.depth_range_m > 0.0))
     throw std::invalid_argument("sud.depth_range_m must be > 0");
-  if (params_.hit_rule != "half_fov" && params_.hit_rule != "nearest")
-    throw std::invalid_argument("sud.hit_rule must be one of \"half_fov\", \"nearest\", got \"" +
-                                params_.hit_rule + "\"");
-  nearest_ = params_.hit_rule == "nearest";
+  hit_rule_ = EffectiveHitRule(params_, cost_form);
+  miss_form_ = EffectiveMissForm(params_, cost_form);
   const int n = std::max(1, static_cast<int>(std::lround(2.0 * kPi / params_.resolution_rad)));
   step_ = 2.0 * kPi / n;
   values_.assign(static_cast<std::size_t>(n), 0.0);
@@ -39,32 +55,79 @@ int Sud::Index(double yaw_W) const {
   return i;
 }
 
-double Sud::Increment(int i, const Eigen::Vector3d& dp_W, double camera_yaw_W,
-                      double hfov_rad) const {
+namespace {
+
+// the authors' neighbours on each side of the nearest direction: m pieces in
+// the FOV, floor(theta_h / delta), made odd; (m - 1) / 2 a side
+int AuthorsNeighbours(double hfov_rad, double step_rad) {
+  int m = static_cast<int>(hfov_rad / step_rad);
+  if (m % 2 == 0) m -= 1;
+  return m < 1 ? 0 : (m - 1) / 2;
+}
+
+// |i - j| around a ring of n
+int RingDistance(int i, int j, int n) {
+  const int d = std::abs(i - j) % n;
+  return std::min(d, n - d);
+}
+
+}  // namespace
+
+bool Sud::IsHit(int i, double camera_yaw_W, double hfov_rad) const {
+  switch (hit_rule_) {
+    case SudHitRule::kNearest:
+      return i == Index(camera_yaw_W);
+    case SudHitRule::kHalfFov:
+      return std::abs(AngleDiff(Direction(i), camera_yaw_W)) <= 0.5 * hfov_rad;
+    case SudHitRule::kAuthors:
+      return RingDistance(i, Index(camera_yaw_W), Size()) <= AuthorsNeighbours(hfov_rad, step_);
+  }
+  return false;
+}
+
+double Sud::Increment(int i, const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad,
+                      const Eigen::Vector2d& v_W) const {
   const auto k = static_cast<std::size_t>(i);
-  // eq:hit: direction within half the FOV of the camera axis
-  const bool hit = nearest_ ? i == Index(camera_yaw_W)
-                           : std::abs(AngleDiff(Direction(i), camera_yaw_W)) <= 0.5 * hfov_rad;
+  const bool hit = IsHit(i, camera_yaw_W, hfov_rad);  // eq:hit
+  if (miss_form_ == SudMissForm::kAuthors)
+    return hit ? params_.l_hit
+               : -std::max(params_.authors_miss_min, params_.authors_miss_per_mps * v_W.cwiseAbs().maxCoeff());
   const double l = hit ? params_.l_hit : params_.l_miss;
   // eq:L: horizontal motion towards d_i lowers it, vertical motion lowers all
   const double along = dp_W.x() * cos_[k] + dp_W.y() * sin_[k];
   return -params_.eps1 * along / params_.depth_range_m - params_.eps2 * std::abs(dp_W.z()) + l;
 }
 
-void Sud::Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad) {
+void Sud::Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad, const Eigen::Vector2d& v_W) {
   const int n = Size();
+  const int nearest = Index(camera_yaw_W);
+  const int neighbours = hit_rule_ == SudHitRule::kAuthors ? AuthorsNeighbours(hfov_rad, step_) : 0;
+  const double yaw = WrapPi(camera_yaw_W);
+  // eq:hit, the arithmetic of IsHit() with the camera's index hoisted
+  auto hit = [&](int i) {
+    if (hit_rule_ == SudHitRule::kHalfFov) {
+      double diff = Direction(i) - yaw;  // in [-pi, 3 pi)
+      if (diff > kPi) diff -= 2.0 * kPi;
+      return std::abs(diff) <= 0.5 * hfov_rad;
+    }
+    return RingDistance(i, nearest, n) <= neighbours;
+  };
+  if (miss_form_ == SudMissForm::kAuthors) {
+    // one miss for every direction out of view, scaled by speed; no displacement terms
+    const double miss = std::max(params_.authors_miss_min, params_.authors_miss_per_mps * v_W.cwiseAbs().maxCoeff());
+    for (int i = 0; i < n; ++i) {
+      double& v = values_[static_cast<std::size_t>(i)];
+      v = std::max(std::min(v + (hit(i) ? params_.l_hit : -miss), params_.l_max), params_.l_min);  // eq:update
+    }
+    return;
+  }
   // the same arithmetic as Increment(), hoisted out of the loop
   const double vertical = params_.eps2 * std::abs(dp_W.z());
   const double kx = params_.eps1 * dp_W.x() / params_.depth_range_m;
   const double ky = params_.eps1 * dp_W.y() / params_.depth_range_m;
-  const double yaw = WrapPi(camera_yaw_W);
-  const int nearest = Index(camera_yaw_W);
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    double diff = Direction(i) - yaw;  // in [-pi, 3 pi)
-    if (diff > kPi) diff -= 2.0 * kPi;
-    const bool hit = nearest_ ? i == nearest : std::abs(diff) <= 0.5 * hfov_rad;  // eq:hit
-    const double inc = -(kx * cos_[k] + ky * sin_[k]) - vertical + (hit ? params_.l_hit : params_.l_miss);  // eq:L
+    const double inc = -(kx * cos_[k] + ky * sin_[k]) - vertical + (hit(i) ? params_.l_hit : params_.l_miss);  // eq:L
     double& v = values_[k];
     v = std::max(std::min(v + inc, params_.l_max), params_.l_min);  // eq:update
   }

@@ -2,6 +2,7 @@
 // Sense update degree (SUD, paper Sec. III-C): per world-frame yaw direction,
 // the log-odds that everything along it was observed lately.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,13 +25,24 @@ struct SudParams {
                                       // pipeline sets it from its calibration, not a key of its own
   // which directions get l_hit (eq:hit): "nearest" only the direction nearest
   // the camera axis; "half_fov" every d_i with |d_i - xi_0| <= theta_h / 2, as
-  // printed. With theta_h >= 2 delta (80 deg against 22.5 deg) "half_fov"
+  // printed; "authors" the nearest and n neighbours on each side, n = (m - 1) / 2
+  // with m = floor(theta_h / delta) made odd (the authors' updateHeadBuffer:
+  // the nearest only at their 62 deg, one neighbour a side at 80 deg). null:
+  // gaze.cost_form's ("paper": nearest, "authors": authors).
+  // With theta_h >= 2 delta (80 deg against 22.5 deg) "half_fov"
   // saturates the axis' neighbours too; one step then costs lambda5 delta^2 =
   // 0.062 while f4 saves at most lambda4 = 0.1, only if the neighbour's U is
   // below 0.38: the camera stares instead of scanning, and at speed settles
   // with d_v just outside the FOV (tests/core/gaze/gaze_planner_test.cpp). "nearest"
-  // gives the behaviour the paper describes in Sec. III-B, hence the default.
-  std::string hit_rule = "nearest";
+  // gives the behaviour the paper describes in Sec. III-B, hence the paper form's.
+  std::optional<std::string> hit_rule;
+  // the update of the directions out of view: "paper" eq:L (displacement
+  // terms plus l_miss); "authors" no displacement terms, each one lowered by
+  // max(authors_miss_min, authors_miss_per_mps x max(|v_x|, |v_y|)) (the
+  // authors' addMissOnePiece). null: gaze.cost_form's.
+  std::optional<std::string> miss_form;
+  double authors_miss_per_mps = 0.05;  // "authors" miss per m/s of the larger horizontal velocity component (s/m)
+  double authors_miss_min = 0.03;      // "authors" miss at least (-)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -41,19 +53,35 @@ struct SudParams {
     a->Visit("l_miss", &l_miss, Check().AtMost(0.0));
     a->Visit("l_min", &l_min, Check());
     a->Visit("l_max", &l_max, Check());
-    a->Visit("hit_rule", &hit_rule, Check().OneOf({"half_fov", "nearest"}));
+    a->Visit("hit_rule", &hit_rule, Check().OneOf({"nearest", "half_fov", "authors"}));
+    a->Visit("miss_form", &miss_form, Check().OneOf({"paper", "authors"}));
+    a->Visit("authors_miss_per_mps", &authors_miss_per_mps, Check().In(0.0, 10.0));
+    a->Visit("authors_miss_min", &authors_miss_min, Check().In(0.0, 10.0));
   }
 };
+
+/// Which directions get l_hit, and how the others are lowered (SudParams).
+enum class SudHitRule { kNearest, kHalfFov, kAuthors };
+enum class SudMissForm { kPaper, kAuthors };
+
+/// The hit rule and miss form in effect: each key's value, or when null the
+/// one of the named cost form ("paper" or "authors", gaze.cost_form).
+/// Throws std::invalid_argument for an unknown name.
+[[nodiscard]] SudHitRule EffectiveHitRule(const SudParams& p, const std::string& cost_form);
+[[nodiscard]] SudMissForm EffectiveMissForm(const SudParams& p, const std::string& cost_form);
 
 /// The SUD buffer: one value per direction d_i = i * delta (world yaw), i in [0, N),
 /// N = round(2 pi / delta). Values start at zero.
 class Sud {
  public:
-  explicit Sud(const SudParams& params);
+  /// cost_form ("paper" or "authors") stands in for the null forms of params.
+  explicit Sud(const SudParams& params, const std::string& cost_form = "paper");
 
   /// One calculation period: displacement dp_W (m) since the last update, camera
-  /// optical axis yaw in W (rad), horizontal FOV (rad). eq:L, eq:hit, eq:update.
-  void Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad);
+  /// optical axis yaw in W (rad), horizontal FOV (rad), the robot's horizontal
+  /// velocity v_W (m/s; the "authors" miss form only). eq:L, eq:hit, eq:update.
+  void Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad,
+              const Eigen::Vector2d& v_W = Eigen::Vector2d::Zero());
 
   /// U(yaw): value of the direction nearest to yaw_W (no interpolation), eq:f1.
   /// Ties between two directions go to the higher index (std::lround).
@@ -67,7 +95,11 @@ class Sud {
   [[nodiscard]] const SudParams& params() const { return params_; }
   /// The increment L(d_i | y_t) of eq:L, before clamping (exposed for tests).
   [[nodiscard]] double Increment(int i, const Eigen::Vector3d& dp_W, double camera_yaw_W,
-                                 double hfov_rad) const;
+                                 double hfov_rad, const Eigen::Vector2d& v_W = Eigen::Vector2d::Zero()) const;
+  /// True when direction i gets l_hit with the camera axis at camera_yaw_W (eq:hit).
+  [[nodiscard]] bool IsHit(int i, double camera_yaw_W, double hfov_rad) const;
+  [[nodiscard]] SudHitRule hit_rule() const { return hit_rule_; }
+  [[nodiscard]] SudMissForm miss_form() const { return miss_form_; }
   /// Reset all values to zero.
   void Reset();
 
@@ -76,7 +108,8 @@ class Sud {
   double step_ = 0.0;  // 2 pi / N (rad), equals delta when it divides 2 pi
   std::vector<double> values_;  // (N)
   std::vector<double> cos_, sin_;  // (N) unit direction vectors
-  bool nearest_ = false;           // hit_rule == "nearest"
+  SudHitRule hit_rule_ = SudHitRule::kNearest;
+  SudMissForm miss_form_ = SudMissForm::kPaper;
 };
 
 }  // namespace asaa::core

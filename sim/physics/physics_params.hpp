@@ -3,6 +3,8 @@
 // Parameters of the world's physics: integration step, contact response,
 // crash thresholds and the pedestrians' social force model.
 
+#include <string>
+
 #include "core/serialize.hpp"
 
 namespace asaa::sim {
@@ -29,6 +31,10 @@ struct PhysicsParams {
   double contact_damping_Nspm = 30.0;   // normal force per m/s of approach speed (N s/m)
   double contact_friction = 0.3;        // Coulomb coefficient (-)
   double contact_hysteresis_s = 0.05;   // contact absent this long ends an episode (s)
+  // a pedestrian's contact: "push" applies the penalty response to the robot;
+  // "count_only" detects and counts it (collisions, crashes) without a force,
+  // as a kinematic Gazebo actor without a collision plugin would
+  std::string pedestrian_contact = "push";
   double encounter_gap_s = 1.0;         // out of contact with a thing this long ends the
                                         // encounter: one collision (s)
   double event_window_s = 0.1;          // an event is released this long after its
@@ -56,6 +62,7 @@ struct PhysicsParams {
     a->Visit("contact_damping_Nspm", &contact_damping_Nspm, Check().NonNegative());
     a->Visit("contact_friction", &contact_friction, Check().In(0.0, 5.0));
     a->Visit("contact_hysteresis_s", &contact_hysteresis_s, Check().In(0.0, 5.0));
+    a->Visit("pedestrian_contact", &pedestrian_contact, Check().OneOf({"push", "count_only"}));
     a->Visit("encounter_gap_s", &encounter_gap_s, Check().In(0.0, 60.0));
     a->Visit("event_window_s", &event_window_s, Check().In(0.0, 5.0));
     a->Visit("rotor_radius_m", &rotor_radius_m, Check().In(0.01, 0.5));

@@ -24,6 +24,7 @@ World::World(const WorldConfig& world, const PhysicsParams& physics,
              const core::VehicleParams& vehicle, std::uint64_t seed)
     : config_(world),
       physics_(physics),
+      push_by_pedestrians_(physics.pedestrian_contact != "count_only"),
       vehicle_(vehicle),
       quad_(vehicle, physics),
       collision_(world, vehicle, physics),
@@ -79,7 +80,7 @@ void World::ProcessContacts() {
     const Eigen::Vector3d v_t = v_rel - vn * c.n_W;
     const double vt = v_t.norm();
     if (vt > 1e-9) F -= physics_.contact_friction * fn * v_t / std::max(vt, 0.05);
-    quad_.AddForceAtPoint(F, c.p_W);
+    if (c.kind != ContactKind::kPedestrian || push_by_pedestrians_) quad_.AddForceAtPoint(F, c.p_W);
     const std::pair<int, int> key{static_cast<int>(c.kind), c.other_id};
     auto it = deepest.find(key);
     if (it == deepest.end() || it->second->penetration_m < c.penetration_m) deepest[key] = &c;

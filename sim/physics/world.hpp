@@ -100,6 +100,7 @@ class World {
 
   WorldConfig config_;
   PhysicsParams physics_;
+  bool push_by_pedestrians_ = true;  // physics_.pedestrian_contact == "push"
   core::VehicleParams vehicle_;
   Quadrotor quad_;
   CollisionWorld collision_;

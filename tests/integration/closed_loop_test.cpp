@@ -54,6 +54,24 @@ TEST(ClosedLoop, AsaaReachesTheGoalOfAnEmptyStreetWithoutCollision) {
   EXPECT_GT(m.mean_speed_mps, 0.5);
 }
 
+// a detector that answers before its depth image arrives (latency below the
+// image delay, 0.03 s) is held until the image is there and lifted with it;
+// before, every such detection was dropped and no track was ever confirmed
+TEST(ClosedLoop, DetectionsFasterThanTheirImageStillMakeTracks) {
+  for (const std::string latency : {"0", "0.01", "0.03", "0.18"}) {
+    const auto sc = LoadScenario("scenarios/street.yaml",
+                                 {"rates.detector_latency_s=" + latency, "task.timeout_s=20"});
+    EpisodeOptions o;
+    o.paradigm = "asaa";
+    o.seed = 1;
+    o.duration_s = 12.0;
+    const sim::RunMetrics m = RunEpisode(sc, o);
+    EXPECT_EQ(m.status, "ok") << latency << ": " << m.failure_reason;
+    EXPECT_GT(m.detection_frames, 150) << latency;
+    EXPECT_GE(m.tracks_confirmed, 10) << latency;
+  }
+}
+
 TEST(ClosedLoop, NoParadigmCollidesAmongStaticObstacles) {
   // the arena's pillars and boxes, no dynamic obstacles, five seeds
   const auto sc = LoadScenario("scenarios/arena.yaml",

@@ -27,9 +27,9 @@ Interval Change(double lo, double hi, int n = 10) {
   return iv;
 }
 
-std::string Verdict(const Interval& iv, double paper, int direction) {
+std::string Verdict(const Interval& iv, double paper, int direction, double p = 0.001) {
   std::string why;
-  const std::string v = ChangeVerdict(iv, paper, direction, &why);
+  const std::string v = ChangeVerdict(iv, p, paper, direction, &why);
   EXPECT_FALSE(why.empty());
   return v;
 }
@@ -42,6 +42,13 @@ TEST(Claims, VerdictRule) {
   EXPECT_EQ(Verdict(Change(-0.90, 0.20), -0.83, -1), "not enough runs to tell");  // holds both
   EXPECT_EQ(Verdict(Change(0.10, 0.50), -0.83, -1), "opposite");
   EXPECT_EQ(Verdict(Change(-0.95, -0.90, 2), -0.83, -1), "not enough runs to tell");  // 2 pairs
+  EXPECT_EQ(Verdict(Change(-0.95, -0.90, 9), -0.83, -1), "not enough runs to tell");  // 9 pairs
+  EXPECT_EQ(Verdict(Change(-0.95, -0.90, 10), -0.83, -1), "reproduced");              // 10 pairs
+  // an interval that excludes 0 while the sign-flip test does not reject
+  EXPECT_EQ(Verdict(Change(-0.95, -0.40), -0.83, -1, 0.06), "not enough runs to tell");
+  EXPECT_EQ(Verdict(Change(0.10, 0.50), -0.83, -1, 0.06), "not reproduced");  // excludes -83% whatever p
+  // short of the paper's figure needs no test: the interval excludes it
+  EXPECT_EQ(Verdict(Change(-0.60, -0.20), -0.83, -1, 0.5), "not reproduced");
   Interval zero_ref;
   zero_ref.n = 5;
   EXPECT_EQ(Verdict(zero_ref, -0.83, -1), "not enough runs to tell");
@@ -73,7 +80,7 @@ SummaryRow Row(const std::string& type, const std::string& paradigm, int seed, d
 
 TEST(Claims, FromRows) {
   std::vector<SummaryRow> rows;
-  for (int s = 1; s <= 4; ++s) {
+  for (int s = 1; s <= 12; ++s) {
     rows.push_back(Row("street", "asaa", s, 1, 0, 0.9));
     rows.push_back(Row("street", "rotating_velocity", s, 2, 0, 0.9));
     rows.push_back(Row("street", "yaw_planned", s, 3, 1, 1.0));
@@ -90,7 +97,9 @@ TEST(Claims, FromRows) {
   };
   // street asaa -90% on every seed: at or beyond -83%
   EXPECT_EQ(find("street_asaa_moving").verdict, "reproduced");
-  EXPECT_THAT(find("street_asaa_moving").ours, HasSubstr("-90% [-90%, -90%], 4 paired seeds"));
+  EXPECT_THAT(find("street_asaa_moving").ours,
+              HasSubstr("-90% [-90%, -90%], 12 paired seeds, sign-flip p = 0.000"));
+  EXPECT_NEAR(find("street_asaa_moving").test.p, 2.0 / 4096.0, 1e-15);  // all 12 signs alike: 2 of 2^12
   // no arena runs
   EXPECT_EQ(find("arena_asaa_moving").verdict, "not enough runs to tell");
   // crashes: none with a rotatable camera; the arena has no runs for "several"
@@ -98,6 +107,41 @@ TEST(Claims, FromRows) {
   EXPECT_EQ(find("fixed_several_crashes").verdict, "not enough runs to tell");
   // street speed -10% with every pair: slightly lower
   EXPECT_EQ(find("street_rotatable_speed").verdict, "reproduced");
+}
+
+// the quick sweep's case: 3 paired seeds, however alike, give no verdict
+TEST(Claims, ThreePairedSeedsAreNotEnough) {
+  std::vector<SummaryRow> rows;
+  for (int s = 1; s <= 3; ++s) {
+    rows.push_back(Row("street", "asaa", s, 9, 0, 0.9));
+    rows.push_back(Row("street", "yaw_velocity", s, 1, 0, 1.0));
+  }
+  for (const ClaimResult& r : EvaluateClaims(rows, BootstrapOptions{})) {
+    EXPECT_EQ(r.verdict, "not enough runs to tell") << r.claim->id;
+  }
+}
+
+// claims judged per variant: a variant's own rows only
+TEST(Claims, PerVariant) {
+  std::vector<SummaryRow> rows;
+  for (int s = 1; s <= 12; ++s) {
+    rows.push_back(Row("street", "asaa", s, 1, 0, 0.9));
+    rows.push_back(Row("street", "yaw_velocity", s, 10, 0, 1.0));
+    SummaryRow a = Row("street", "asaa", s, 20, 0, 0.9);
+    a.variant = "authors";
+    SummaryRow v = Row("street", "yaw_velocity", s, 10, 0, 1.0);
+    v.variant = "authors";
+    rows.push_back(a);
+    rows.push_back(v);
+  }
+  EXPECT_EQ(ClaimVariants(rows), (std::vector<std::string>{"base", "authors"}));
+  auto verdict = [&](const std::string& variant) {
+    for (const ClaimResult& r : EvaluateClaims(rows, BootstrapOptions{}, variant))
+      if (r.claim->id == "street_asaa_moving") return r.verdict;
+    return std::string();
+  };
+  EXPECT_EQ(verdict("base"), "reproduced");
+  EXPECT_EQ(verdict("authors"), "opposite");
 }
 
 TEST(ReportHtml, Base64AndEscape) {

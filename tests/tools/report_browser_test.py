@@ -106,12 +106,12 @@ def main(argv):
             w = driver.execute_script("return arguments[0].complete && arguments[0].naturalWidth", img)
             check(bool(w) and w > 0, f"figure {i} ({img.get_attribute('alt')}) did not decode")
         if not basic:
-            # claims: one row per claim, each with a verdict
+            # claims: one row per claim, each with a verdict per variant
             claim_rows = driver.find_elements(By.CSS_SELECTOR, "#claims-table tbody tr")
             check(len(claim_rows) == CLAIMS, f"claims table has {len(claim_rows)} rows, expected {CLAIMS}")
             for r in claim_rows:
                 v = r.find_elements(By.CSS_SELECTOR, ".verdict")
-                check(len(v) == 1 and v[0].text.strip() in VERDICTS,
+                check(len(v) >= 1 and all(x.text.strip() in VERDICTS for x in v),
                       f"claim {r.get_attribute('data-claim')}: no verdict")
             # the collision table sorts by time when its header is clicked
             table = driver.find_element(By.ID, "collision-table")

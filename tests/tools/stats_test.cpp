@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -121,6 +122,70 @@ TEST(PairedRelativeChange, MatchesExactPairedEnumeration) {
   EXPECT_DOUBLE_EQ(iv.estimate, 4.0 / 21.0 - 1.0);
   EXPECT_NEAR(iv.lo, SortedQuantile(exact, 0.025), 0.02);
   EXPECT_NEAR(iv.hi, SortedQuantile(exact, 0.975), 0.02);
+}
+
+// the sign-flip test against hand counts and a brute-force enumeration
+TEST(SignFlipTest, HandCountedSmallCases) {
+  // d = (1, 2, 3): sums of +-1 +-2 +-3 are -6 -4 -2 0 0 2 4 6; |sum| >= 6 in 2 of 8
+  SignFlip r = SignFlipTest({2, 3, 4}, {1, 1, 1});
+  EXPECT_TRUE(r.exact);
+  EXPECT_EQ(r.n, 3);
+  EXPECT_DOUBLE_EQ(r.p, 0.25);
+  // observed |sum| = 2 (d = 1, -2, 3 -> 2): |sum| >= 2 in 6 of 8
+  EXPECT_DOUBLE_EQ(SignFlipTest({2, 0, 4}, {1, 2, 1}).p, 0.75);
+  // zero differences change nothing; all zero gives 1
+  EXPECT_DOUBLE_EQ(SignFlipTest({2, 3, 4, 5}, {1, 1, 1, 5}).p, 0.25);
+  EXPECT_DOUBLE_EQ(SignFlipTest({1, 1}, {1, 1}).p, 1.0);
+  EXPECT_DOUBLE_EQ(SignFlipTest({}, {}).p, 1.0);
+  // non-finite pairs are left out
+  EXPECT_EQ(SignFlipTest({2, NAN, 4}, {1, 1, INFINITY}).n, 1);
+}
+
+TEST(SignFlipTest, CountingAndEnumerationAgreeWithBruteForce) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<int> count(0, 6);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 1 + trial % 14;
+    std::vector<double> t, b;
+    for (int i = 0; i < n; ++i) {
+      t.push_back(count(rng));
+      b.push_back(count(rng));
+    }
+    // brute force over the 2^n assignments
+    double obs = 0.0;
+    for (int i = 0; i < n; ++i) obs += t[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)];
+    long hits = 0;
+    for (long m = 0; m < (1L << n); ++m) {
+      double s = 0.0;
+      for (int i = 0; i < n; ++i) s += ((m >> i) & 1 ? -1.0 : 1.0) * (t[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]);
+      if (std::abs(s) >= std::abs(obs) - 1e-9) ++hits;
+    }
+    const double want = static_cast<double>(hits) / static_cast<double>(1L << n);
+    EXPECT_NEAR(SignFlipTest(t, b).p, want, 1e-12) << "trial " << trial;  // integers: counting
+    std::vector<double> ts = t, bs = b;  // the same differences, not integers: enumeration
+    for (auto& x : ts) x *= 0.1;
+    for (auto& x : bs) x *= 0.1;
+    EXPECT_NEAR(SignFlipTest(ts, bs).p, want, 1e-12) << "trial " << trial;
+  }
+}
+
+TEST(SignFlipTest, MonteCarloIsSeededAndNearTheExactValue) {
+  // 30 pairs of speeds (not integers, more than 20): Monte Carlo
+  std::vector<double> t, b;
+  std::vector<double> ti, bi;  // the same differences x 10 as integers: exact
+  for (int i = 0; i < 30; ++i) {
+    const int d = (i % 3) - (i % 7 == 0 ? 2 : 0);
+    t.push_back(1.0 + 0.1 * d);
+    b.push_back(1.0);
+    ti.push_back(d);
+    bi.push_back(0.0);
+  }
+  const SignFlip mc = SignFlipTest(t, b, 3);
+  EXPECT_FALSE(mc.exact);
+  EXPECT_EQ(mc.p, SignFlipTest(t, b, 3).p);
+  const SignFlip exact = SignFlipTest(ti, bi);
+  EXPECT_TRUE(exact.exact);
+  EXPECT_NEAR(mc.p, exact.p, 0.005);  // 200000 draws: standard error below 0.0012
 }
 
 }  // namespace

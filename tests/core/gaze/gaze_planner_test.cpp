@@ -106,6 +106,149 @@ TEST(GazeCosts, TermsMatchTheEquations) {
   EXPECT_NEAR(r.yaw_W, WrapPi(0.5 + r.angle_rad), 1e-12);
 }
 
+// ---- the authors' forms (local_planning_dynamic.cpp), each against hand-computed values
+
+// an input in the free domain (candidate = world yaw) with an empty SUD (U = 0)
+GazeInput FreeInput(const Sud& sud) {
+  GazeInput in;
+  in.sud = &sud;
+  in.hfov_rad = kFov;
+  in.current_rad = 0.0;
+  in.last_planned_rad = 0.0;
+  return in;
+}
+
+TEST(GazeForms, CostFormSetsTheThreeTermsAndEachKeyOverridesIt) {
+  GazeParams p;
+  GazeForms f = EffectiveGazeForms(p);
+  EXPECT_FALSE(f.f1_chosen_primitive || f.f2_authors || f.f3_authors);
+  p.cost_form = "authors";
+  f = EffectiveGazeForms(p);
+  EXPECT_TRUE(f.f1_chosen_primitive && f.f2_authors && f.f3_authors);
+  p.f2_form = "paper";
+  f = EffectiveGazeForms(p);
+  EXPECT_TRUE(f.f1_chosen_primitive && !f.f2_authors && f.f3_authors);
+  p = GazeParams{};
+  p.f3_form = "authors";
+  f = EffectiveGazeForms(p);
+  EXPECT_TRUE(!f.f1_chosen_primitive && !f.f2_authors && f.f3_authors);
+  p.f1_target = "primitive";
+  try {
+    (void)EffectiveGazeForms(p);
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "gaze.f1_target must be one of \"goal\", \"chosen_primitive\", got \"primitive\"");
+  }
+}
+
+TEST(GazeForms, AuthorsF1TargetsTheChosenPrimitiveWithAPlainSquaredAngle) {
+  GazeParams p;
+  p.domain = "free";
+  p.f1_target = "chosen_primitive";
+  Sud sud(SudParams{});
+  GazeInput in = FreeInput(sud);
+  in.has_goal = true;
+  in.goal_dir_W = 2.0;  // ignored by this form
+  in.has_path = true;
+  in.chosen_dir_W = 1.0;
+  // inside the FOV: no dead zone, (1 - U) (0.3 - 1.0)^2
+  EXPECT_NEAR(GazeCosts(p, in, 0.3).f1, 0.49, 1e-12);
+  EXPECT_NEAR(GazeCosts(p, in, 1.0 - 2.5).f1, 6.25, 1e-12);
+  // the angle is wrapped: 1.0 + 2 pi - 0.2 is 0.2 away
+  EXPECT_NEAR(GazeCosts(p, in, 1.0 - 0.2 + 2.0 * kPi).f1, 0.04, 1e-12);
+  // without a path the term is zero
+  in.has_path = false;
+  EXPECT_EQ(GazeCosts(p, in, 0.3).f1, 0.0);
+  // the paper's f1 on the same input: G toward the goal, zero inside the FOV
+  p.f1_target = "goal";
+  EXPECT_EQ(GazeCosts(p, in, 2.3).f1, 0.0);
+  EXPECT_NEAR(GazeCosts(p, in, 0.0).f1, 4.0 - 0.25 * kFov * kFov, 1e-12);
+}
+
+TEST(GazeForms, AuthorsF2IsLinearInTheLargerSpeedComponentWithoutDeadZone) {
+  GazeParams p;
+  p.domain = "free";
+  p.f2_form = "authors";
+  Sud sud(SudParams{});
+  GazeInput in = FreeInput(sud);
+  in.v_max_mps = 1.5;
+  in.v_W = Eigen::Vector2d(0.9, 0.3);
+  const double d_v = std::atan2(0.3, 0.9);
+  // min(1, 0.9 / 1.5) = 0.6, (1 - U) = 1, the angle 0.5 inside the FOV
+  EXPECT_NEAR(GazeCosts(p, in, d_v + 0.5).f2, 0.6 * 0.25, 1e-12);
+  // saturates at v_max
+  in.v_W = Eigen::Vector2d(0.0, -3.0);
+  EXPECT_NEAR(GazeCosts(p, in, 0.0).f2, 1.0 * 0.25 * kPi * kPi, 1e-12);
+  // off at or below 0.05 m/s per component
+  in.v_W = Eigen::Vector2d(0.05, -0.04);
+  EXPECT_EQ(GazeCosts(p, in, 2.0).f2, 0.0);
+  // the paper's f2 at the example: 45 deg off at 1.5 m/s is G(pi/4) v^2
+  p.f2_form = "paper";
+  in.v_W = Eigen::Vector2d(1.5, 0.0);
+  EXPECT_NEAR(GazeCosts(p, in, kPi / 4).f2, 2.25 * (kPi * kPi / 16 - 0.25 * kFov * kFov), 1e-12);
+  EXPECT_NEAR(kPi * kPi / 16 - 0.25 * kFov * kFov, 0.1295, 1e-4);  // G(45 deg) = 0.130 rad^2
+}
+
+TEST(GazeForms, AuthorsF3IsATriangularBonusFlooredAtTwice) {
+  GazeParams p;
+  p.domain = "free";
+  p.f3_form = "authors";
+  Sud sud(SudParams{});
+  GazeInput in = FreeInput(sud);
+  const double d = kPi / 8;
+  // one obstacle at bearing 0 (2 m ahead), fast: no speed or distance weighting
+  in.obstacles.push_back({Eigen::Vector2d(2.0, 0.0), Eigen::Vector2d(5.0, 0.0)});
+  EXPECT_NEAR(GazeCosts(p, in, 0.0).f3, -1.0, 1e-12);
+  EXPECT_NEAR(GazeCosts(p, in, d).f3, -2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(GazeCosts(p, in, -2.0 * d).f3, -1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(GazeCosts(p, in, 0.5 * d).f3, -5.0 / 6.0, 1e-12);
+  EXPECT_NEAR(GazeCosts(p, in, 3.0 * d).f3, 0.0, 1e-12);
+  EXPECT_EQ(GazeCosts(p, in, 3.5 * d).f3, 0.0);
+  // wrapped: bearing pi and candidate -pi + d are one step apart
+  in.obstacles[0].p_rel_W = Eigen::Vector2d(-1.0, 0.0);
+  EXPECT_NEAR(GazeCosts(p, in, -kPi + d).f3, -2.0 / 3.0, 1e-12);
+  // three obstacles on one bearing: -3, floored at -2
+  in.obstacles.assign(3, {Eigen::Vector2d(0.0, 4.0), Eigen::Vector2d::Zero()});
+  EXPECT_NEAR(GazeCosts(p, in, kPi / 2).f3, -2.0, 1e-12);
+  // the planner weighs it with lambda3: a single bonus of -lambda3 at the bearing
+  p.lambda1 = p.lambda2 = p.lambda4 = p.lambda5 = 0.0;
+  p.lambda3 = 0.7;
+  in.obstacles.resize(1);
+  const GazeResult r = MakeGazePlanner("multi_objective", p)->Plan(in);
+  EXPECT_NEAR(r.yaw_W, kPi / 2, 1e-12);
+  EXPECT_NEAR(r.cost, -0.7, 1e-12);
+}
+
+// the example: flying at 1.5 m/s along x with a person abeam at 1.5 m
+// closing at 2.3 m/s; the printed forms look 45 deg away from the flight
+// direction, the authors' keep looking along it (hand-computed totals:
+// 0 at 0 deg, 0.231 at 22.5, 0.592 at 45)
+TEST(GazeForms, PersonAbeamPullsThePrintedFormAwayAndNotTheAuthors) {
+  Sud sud(SudParams{});
+  GazeInput in = FreeInput(sud);
+  in.has_goal = true;
+  in.goal_dir_W = 0.0;
+  in.has_path = true;
+  in.chosen_dir_W = 0.0;
+  in.v_max_mps = 1.5;
+  in.v_W = Eigen::Vector2d(1.5, 0.0);
+  in.obstacles.push_back({Eigen::Vector2d(0.0, 1.5), Eigen::Vector2d(0.0, -2.3)});
+  GazeParams p;
+  p.domain = "free";
+  const GazeResult paper = MakeGazePlanner("multi_objective", p)->Plan(in);
+  EXPECT_NEAR(paper.yaw_W, kPi / 4, 1e-12);
+  p.cost_form = "authors";
+  const GazeResult authors = MakeGazePlanner("multi_objective", p)->Plan(in);
+  EXPECT_NEAR(authors.yaw_W, 0.0, 1e-12);
+  auto total = [&](double xi) {
+    const GazeCostTerms f = GazeCosts(p, in, xi);
+    return p.lambda1 * f.f1 + p.lambda2 * f.f2 + p.lambda3 * f.f3 + p.lambda4 * f.f4 + p.lambda5 * f.f5;
+  };
+  const double d = kPi / 8;
+  EXPECT_NEAR(total(d), 0.9 * d * d + 0.4 * d * d + 0.2 * d * d, 1e-12);  // f3: 3 steps away, 0
+  EXPECT_NEAR(total(2 * d), (0.9 + 0.4 + 0.2) * 4 * d * d - 1.0 / 3.0, 1e-12);
+}
+
 TEST(GazePlannerFactory, UnknownNameListsTheValidOnes) {
   try {
     MakeGazePlanner("spiral", GazeParams{});

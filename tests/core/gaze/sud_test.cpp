@@ -1,8 +1,10 @@
 #include "core/gaze/sud.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -121,6 +123,54 @@ TEST(Sud, BoundsHoldOverRandomUpdates) {
   }
 }
 
+// the authors' updateHeadBuffer: the nearest piece and (m - 1) / 2 a side,
+// m = floor(theta_h / delta) made odd
+TEST(Sud, AuthorsHitRuleCountsNeighboursFromTheFov) {
+  SudParams p;
+  p.hit_rule = "authors";
+  const double d = kPi / 8;
+  auto hits = [&](double fov_deg) {
+    Sud s(p);
+    std::vector<int> out;
+    for (int i = 0; i < s.Size(); ++i)
+      if (s.IsHit(i, 2.0 * d + 0.01, fov_deg * kPi / 180.0)) out.push_back(i);
+    return out;
+  };
+  EXPECT_EQ(hits(62.0), (std::vector<int>{2}));            // m = 2 -> 1: the nearest only
+  EXPECT_EQ(hits(80.0), (std::vector<int>{1, 2, 3}));      // m = 3: one a side
+  EXPECT_EQ(hits(120.0), (std::vector<int>{0, 1, 2, 3, 4}));  // m = 5: two a side
+  EXPECT_EQ(hits(10.0), (std::vector<int>{2}));            // narrower than a piece: the nearest
+  // around the ring: the axis at direction 0 credits 15 and 1
+  Sud s(p);
+  EXPECT_TRUE(s.IsHit(15, 0.0, 80.0 * kPi / 180.0));
+  EXPECT_TRUE(s.IsHit(1, 0.0, 80.0 * kPi / 180.0));
+  EXPECT_FALSE(s.IsHit(2, 0.0, 80.0 * kPi / 180.0));
+}
+
+TEST(Sud, AuthorsMissIsScaledBySpeedWithoutDisplacementTerms) {
+  SudParams p;
+  p.miss_form = "authors";
+  p.l_min = -10.0;  // no clamping below
+  Sud s(p);
+  for (int i = 0; i < s.Size(); ++i) s.Update(Eigen::Vector3d::Zero(), i * kPi / 8, 0.1);  // all hit once
+  const std::vector<double> before = s.Values();
+  // 2 m/s on y: miss 0.05 x 2 = 0.1, the displacement (1 m, 0.5 m up) ignored
+  s.Update(Eigen::Vector3d(1.0, 0.0, 0.5), 0.0, 0.1, Eigen::Vector2d(1.0, -2.0));
+  EXPECT_NEAR(s.Values()[0], std::min(before[0] + 0.4, 1.0), 1e-12);
+  for (int i = 1; i < s.Size(); ++i) EXPECT_NEAR(s.Values()[static_cast<std::size_t>(i)], before[static_cast<std::size_t>(i)] - 0.1, 1e-12) << i;
+  // slow: at least 0.03
+  EXPECT_NEAR(s.Increment(5, Eigen::Vector3d(3.0, 0.0, 1.0), 0.0, 0.1, Eigen::Vector2d(0.2, 0.1)), -0.03, 1e-12);
+  // the cost form stands in for both null keys; a key overrides it
+  SudParams q;
+  EXPECT_EQ(EffectiveHitRule(q, "paper"), SudHitRule::kNearest);
+  EXPECT_EQ(EffectiveHitRule(q, "authors"), SudHitRule::kAuthors);
+  EXPECT_EQ(EffectiveMissForm(q, "authors"), SudMissForm::kAuthors);
+  q.hit_rule = "half_fov";
+  q.miss_form = "paper";
+  EXPECT_EQ(EffectiveHitRule(q, "authors"), SudHitRule::kHalfFov);
+  EXPECT_EQ(EffectiveMissForm(q, "authors"), SudMissForm::kPaper);
+}
+
 TEST(Sud, RejectsBadParameters) {
   SudParams p;
   p.resolution_rad = 0.0;
@@ -134,7 +184,7 @@ TEST(Sud, RejectsBadParameters) {
     Sud s{p};
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"half_fov\", \"nearest\""), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"nearest\", \"half_fov\", \"authors\""), std::string::npos) << e.what();
   }
 }
 
