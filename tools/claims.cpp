@@ -142,7 +142,8 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
       res.ours = FormatChange(res.change) + ", " +
                  (c.pairs.size() == 1 ? std::to_string(res.change.n) + " paired seeds"
                                       : std::to_string(res.change.n) + " pairs on " + std::to_string(n_seeds) + " seeds") +
-                 ", sign-flip p = " + Fixed(res.test.p, 3) + (res.test.exact ? "" : " (Monte Carlo)");
+                 (res.change.n > 0 ? ", sign-flip p = " + Fixed(res.test.p, 3) + (res.test.exact ? "" : " (Monte Carlo)")
+                                   : std::string());
       res.verdict = ChangeVerdict(res.change, res.test.p, c.paper_change, c.direction, &res.why);
       if (n_seeds < kClaimMinRuns && res.verdict != "not enough runs to tell") {
         // pooled pairs of one seed are not independent: the threshold counts seeds

@@ -78,7 +78,7 @@ struct VariantWithOrigin {
 std::vector<VariantWithOrigin> ExpandVariantsWithOrigin(const ExperimentConfig& e) {
   std::vector<VariantWithOrigin> base;
   if (e.variants.empty()) {
-    base.push_back({ExperimentVariant{e.grid.empty() ? "base" : "", {}, {}, ""}, {}});
+    base.push_back({ExperimentVariant{e.grid.empty() ? "base" : "", {}, {}, "", {}}, {}});
   } else {
     for (std::size_t i = 0; i < e.variants.size(); ++i) {
       VariantWithOrigin v{e.variants[i], {}};
@@ -310,6 +310,13 @@ ExperimentConfig LoadExperiment(const std::string& path, const std::vector<std::
   CheckParadigms(tree, e);
   CheckSets(tree, "sets", e.sets);
   CheckVariants(tree, e);
+  for (std::size_t i = 0; i < e.variants.size(); ++i) {
+    for (std::size_t j = 0; j < e.variants[i].scenarios.size(); ++j) {
+      if (scenario_names.count(e.variants[i].scenarios[j]) == 0)
+        FailAt(tree, "variants[" + std::to_string(i) + "].scenarios[" + std::to_string(j) + "]",
+               "no scenario named \"" + e.variants[i].scenarios[j] + "\"");
+    }
+  }
   CheckMedia(tree, e, scenario_names);
   return e;
 }
@@ -416,6 +423,8 @@ SweepPlan PlanSweep(const ExperimentConfig& e, const std::string& experiment_pat
   const std::vector<VariantWithOrigin> variants = ExpandVariantsWithOrigin(e);
   for (std::size_t si = 0; si < e.scenarios.size(); ++si) {
     for (const VariantWithOrigin& v : variants) {
+      const std::vector<std::string>& only = v.variant.scenarios;
+      if (!only.empty() && std::find(only.begin(), only.end(), ScenarioName(e.scenarios[si])) == only.end()) continue;
       const Overrides o = CollectOverrides(e, si, v, run_sets);
       const scenarios::LoadedScenario loaded = LoadPlannedScenario(experiment_path, si, e.scenarios[si], v, o);
       AppendRuns(e, e.scenarios[si], v, o, loaded, &plan.runs);

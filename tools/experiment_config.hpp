@@ -81,6 +81,7 @@ struct ExperimentVariant {
   std::vector<std::string> sets;
   std::vector<std::string> paradigms;  // the paradigms it runs; empty: the experiment's
   std::string share_from;              // the variant whose runs stand for the paradigms it omits
+  std::vector<std::string> scenarios;  // the scenarios (names) it runs in; empty: every one
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("name", &name, Check().Required());
@@ -88,6 +89,7 @@ struct ExperimentVariant {
     a->Visit("paradigms", &paradigms,
              Check().OneOf({"asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"}));
     a->Visit("share_from", &share_from);
+    a->Visit("scenarios", &scenarios);
   }
 };
 

@@ -250,7 +250,22 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
     }
   }
 
+  md << "\n## Why the robot hovers, and what fills its map\n\n" << HoverMarkdown(rows);
+
   md << "\n## The paper's claims beside ours\n\n" << ClaimsMarkdown(rows, options);
+
+  // every variant's asaa against the reference, one row each (the forest plot's numbers)
+  const std::vector<ForestRow> forest = SensitivityForest(rows, options);
+  if (show_variant && !forest.empty()) {
+    md << "\n## Collisions while moving, `asaa` against `" << options.reference_paradigm << "`, per variant\n\n"
+       << "Paired relative change on the same seeds with its 95% bootstrap interval and the exact paired "
+       << "sign-flip test (figures/forest.png draws it).\n\n| scenario | variant | pairs | change | sign-flip p | paper |\n"
+       << "|---|---|---:|---:|---:|---:|\n";
+    for (const ForestRow& f : forest) {
+      md << "| " << f.scenario << " | " << f.variant << " | " << f.change.n << " | " << FormatChange(f.change) << " | "
+         << Fixed(f.test.p, 3) << (f.test.exact ? "" : " (MC)") << " | " << Percent(f.paper_change) << " |\n";
+    }
+  }
 
   // failed runs
   bool any_failed = false;
@@ -412,6 +427,106 @@ std::string ClaimsMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
   return md.str();
 }
 
+namespace {
+// the columns of the hover and map-content table: (summary.csv column, label)
+const std::vector<std::pair<std::string, std::string>>& HoverColumns() {
+  static const std::vector<std::pair<std::string, std::string>> cols = {
+      {"hover_fraction", "no path"},
+      {"no_path_static_fraction", "static"},
+      {"no_path_dynamic_fraction", "dynamic"},
+      {"no_path_unseen_fraction", "unseen"},
+      {"no_path_at_start_fraction", "at start"},
+      {"no_path_near_static_fraction", "within D_min"},
+      {"no_path_near_walker_fraction", "walker < 1.5 m"},
+      {"no_path_elsewhere_fraction", "elsewhere"},
+      {"map_precision", "precision"},
+      {"map_false_pedestrian", "walker residue"},
+      {"map_false_near_static", "near static"},
+      {"map_false_floating", "floating"},
+  };
+  return cols;
+}
+}  // namespace
+
+std::string HoverMarkdown(const std::vector<SummaryRow>& rows) {
+  std::ostringstream md;
+  md << "Shares of the sim time without a path, by the reason that rejected the most candidates (static, "
+        "dynamic, unseen; outside, infeasible and altitude are in metrics.json) and by where the robot was; and "
+        "the map's occupied voxels: true (precision) or false, by what they are (results/README.md). Means over "
+        "the runs that did not fail.\n\n| scenario | variant | paradigm |";
+  for (const auto& c : HoverColumns()) md << " " << c.second << " |";
+  md << "\n|---|---|---|";
+  for (std::size_t i = 0; i < HoverColumns().size(); ++i) md << "---:|";
+  md << "\n";
+  for (const ReportGroup& g : GroupReportRows(rows)) {
+    md << "| " << g.scenario << " | " << g.variant << " | " << g.paradigm << " |";
+    const auto ok = g.Ok();
+    for (const auto& c : HoverColumns()) {
+      const std::vector<double> v = Column(ok, c.first);
+      md << " " << (v.empty() ? "n/a" : Fixed(Total(v) / static_cast<double>(v.size()), 2)) << " |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+std::string HoverCsv(const std::vector<SummaryRow>& rows) {
+  std::string csv = "scenario,variant,paradigm,column,mean,runs\n";
+  for (const ReportGroup& g : GroupReportRows(rows)) {
+    const auto ok = g.Ok();
+    for (const auto& c : HoverColumns()) {
+      const std::vector<double> v = Column(ok, c.first);
+      csv += CsvField(g.scenario) + "," + CsvField(g.variant) + "," + g.paradigm + "," + c.first + "," +
+             (v.empty() ? std::string() : sim::FormatDouble(Total(v) / static_cast<double>(v.size()))) + "," +
+             std::to_string(v.size()) + "\n";
+    }
+  }
+  return csv;
+}
+
+std::vector<ForestRow> SensitivityForest(const std::vector<SummaryRow>& rows, const ReportOptions& options) {
+  const std::vector<ReportGroup> groups = GroupReportRows(rows);
+  std::vector<ForestRow> out;
+  for (const ReportGroup& g : groups) {
+    if (g.paradigm != "asaa") continue;
+    const auto ref = std::find_if(groups.begin(), groups.end(), [&](const ReportGroup& r) {
+      return r.scenario == g.scenario && r.variant == g.variant && r.paradigm == options.reference_paradigm;
+    });
+    if (ref == groups.end()) continue;
+    ForestRow f;
+    f.scenario = g.scenario;
+    f.variant = g.variant;
+    std::vector<double> a, b;
+    Pair(g, *ref, "collisions_moving", &a, &b);
+    const BootstrapOptions cell = CellOptions(options.bootstrap, CellKey(g, "collisions_moving") + "/paired");
+    f.change = PairedRelativeChange(a, b, cell);
+    f.test = SignFlipTest(a, b, cell.seed);
+    // the paper's figure for this scenario's task type
+    f.paper_change = std::nan("");
+    std::string type = g.scenario;
+    if (!g.rows.empty() && g.rows.front()->values.count("scenario")) type = g.rows.front()->values.at("scenario");
+    for (const PaperClaim& c : PaperClaims()) {
+      if (c.metric == "collisions_moving" && c.pairs.size() == 1 && c.pairs[0].first == "asaa" &&
+          std::find(c.scenarios.begin(), c.scenarios.end(), type) != c.scenarios.end())
+        f.paper_change = c.paper_change;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+std::string ForestCsv(const std::vector<ForestRow>& forest) {
+  std::string csv = "scenario,variant,change,lo,hi,n,p,paper\n";
+  auto num = [](double v) { return std::isfinite(v) ? sim::FormatDouble(v) : std::string(); };
+  for (const ForestRow& f : forest) {
+    const bool d = f.change.defined;
+    csv += CsvField(f.scenario) + "," + CsvField(f.variant) + "," + (d ? num(f.change.estimate) : "") + "," +
+           (d ? num(f.change.lo) : "") + "," + (d ? num(f.change.hi) : "") + "," + std::to_string(f.change.n) + "," +
+           num(f.test.p) + "," + num(f.paper_change) + "\n";
+  }
+  return csv;
+}
+
 std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log) {
   const std::vector<SummaryRow> rows = ReadReportRows(dir);
   std::vector<std::string> figures;
@@ -420,6 +535,8 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
     fs::create_directories(dir + "/figures");
     sim::WriteFileAtomic(dir + "/figures/stats.csv", FigureStatsCsv(rows, options.bootstrap));
     sim::WriteFileAtomic(dir + "/figures/causes.csv", FigureCausesCsv(rows));
+    sim::WriteFileAtomic(dir + "/figures/forest.csv", ForestCsv(SensitivityForest(rows, options)));
+    sim::WriteFileAtomic(dir + "/figures/hover.csv", HoverCsv(rows));
     const std::string script = options.figures_script.empty() ? FindFiguresScript() : options.figures_script;
     if (script.empty()) {
       figures_note = "tools/report_figures.py not found";

@@ -97,6 +97,25 @@ std::string ClaimsMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
 /// That sentence alone.
 std::string ClaimsSentence(const std::vector<SummaryRow>& rows, const ReportOptions& options);
 
+/// The table of the time without a path (by reason and place) and of the
+/// map's true and false occupied voxels, per scenario x variant x paradigm.
+std::string HoverMarkdown(const std::vector<SummaryRow>& rows);
+/// DIR/figures/hover.csv: scenario,variant,paradigm,column,mean,runs.
+std::string HoverCsv(const std::vector<SummaryRow>& rows);
+
+/// One row of the sensitivity forest: the paired change of collisions while
+/// moving of `asaa` against the reference paradigm in one scenario x variant.
+struct ForestRow {
+  std::string scenario, variant;
+  Interval change;
+  SignFlip test;
+  double paper_change = 0.0;  // the paper's figure for this scenario (NaN: none)
+};
+/// Every scenario x variant with both paradigms, in first-appearance order.
+std::vector<ForestRow> SensitivityForest(const std::vector<SummaryRow>& rows, const ReportOptions& options);
+/// DIR/figures/forest.csv: scenario,variant,change,lo,hi,n,p,paper.
+std::string ForestCsv(const std::vector<ForestRow>& forest);
+
 /// Writes DIR/summary.md and DIR/report.html (and the figures when
 /// possible); returns the path of report.html. Notes (e.g. "matplotlib
 /// missing") go to `log`.

@@ -10,7 +10,14 @@ variant), DIR/figures/<scenario>[__<variant>].png: collisions, collisions
 while moving, crashes and mean speed per paradigm; and from
 DIR/figures/causes.csv (scenario, variant, paradigm, cause, total, runs)
 DIR/figures/<scenario>[__<variant>]_causes.png: the collisions per run by
-cause per paradigm, stacked. The statistics are computed once, in C++
+cause per paradigm, stacked; and from DIR/figures/forest.csv (scenario,
+variant, change, lo, hi, n, p, paper) DIR/figures/forest.png when the sweep
+has two variants or more: per scenario, each variant's paired change of
+collisions while moving of asaa against yaw_velocity with its 95% interval,
+one row per variant, a line at 0 and one at the paper's figure; and from
+DIR/figures/hover.csv DIR/figures/hover.png: per scenario x variant the time
+without a path by place and the map's false occupied voxels by kind, per
+paradigm, stacked. The statistics are computed once, in C++
 (tools/stats.cpp, tools/report.cpp); this script only draws. The PNGs carry
 no metadata, so the same input gives the same bytes.
 
@@ -152,7 +159,102 @@ def main(argv):
             name = "".join(c if c.isalnum() or c in "_-.=," else "_" for c in name)
             save(fig, out_dir, name)
             plt.close(fig)
+    forest(plt, out_dir)
+    hover(plt, out_dir)
     return 0
+
+
+HOVER_PLACES = [("no_path_at_start_fraction", "at start", "#a6cee3"),
+                ("no_path_near_static_fraction", "within D_min", "#b15928"),
+                ("no_path_near_walker_fraction", "walker < 1.5 m", "#e31a1c"),
+                ("no_path_elsewhere_fraction", "elsewhere", "#cccccc")]
+MAP_FALSE = [("map_false_pedestrian", "walker residue", "#e31a1c"),
+             ("map_false_near_static", "near static", "#fdbf6f"),
+             ("map_false_floating", "floating", "#6a3d9a")]
+
+
+def hover(plt, out_dir):
+    """hover.png from hover.csv: per scenario (and variant), the time without a
+    path by place, and the map's false occupied share by kind, per paradigm."""
+    path = os.path.join(out_dir, "hover.csv")
+    if not os.path.exists(path):
+        return
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    panels, order = {}, []
+    for r in rows:
+        key = (r["scenario"], r["variant"])
+        if key not in panels:
+            panels[key] = {}
+            order.append(key)
+        panels[key].setdefault(r["paradigm"], {})[r["column"]] = number(r["mean"])
+    if not order:
+        return
+    fig, axes = plt.subplots(len(order), 2, figsize=(10.0, 2.8 * len(order)), squeeze=False)
+    for row, (scenario, variant) in enumerate(order):
+        data = panels[(scenario, variant)]
+        paradigms = sorted(data, key=lambda p: (PARADIGM_ORDER.index(p) if p in PARADIGM_ORDER else 99, p))
+        x = list(range(len(paradigms)))
+        for col, (parts, title) in enumerate([(HOVER_PLACES, "time without a path, by place"),
+                                              (MAP_FALSE, "false occupied voxels, by kind")]):
+            ax = axes[row][col]
+            bottom = [0.0] * len(paradigms)
+            for key, label, colour in parts:
+                vals = [data[p].get(key, math.nan) for p in paradigms]
+                vals = [0.0 if math.isnan(v) else v for v in vals]
+                ax.bar(x, vals, bottom=bottom, color=colour, edgecolor="black", linewidth=0.5, label=label)
+                bottom = [b + v for b, v in zip(bottom, vals)]
+            ax.set_xticks(x)
+            ax.set_xticklabels([p.replace("_", "\n") for p in paradigms], fontsize=7)
+            ax.set_ylabel("share", fontsize=8)
+            ax.set_ylim(bottom=0.0)
+            ax.grid(axis="y", alpha=0.3)
+            ax.legend(fontsize=6, loc="upper right")
+            ax.set_title(f"{scenario}, {variant}: {title}", fontsize=8)
+    fig.tight_layout()
+    save(fig, out_dir, "hover")
+    plt.close(fig)
+
+
+def forest(plt, out_dir):
+    """The sensitivity forest plot, from forest.csv (two variants or more)."""
+    path = os.path.join(out_dir, "forest.csv")
+    if not os.path.exists(path):
+        return
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    scenarios = []
+    for r in rows:
+        if r["scenario"] not in scenarios:
+            scenarios.append(r["scenario"])
+    if len({r["variant"] for r in rows}) < 2:
+        return
+    most = max(sum(1 for r in rows if r["scenario"] == s) for s in scenarios)
+    fig, axes = plt.subplots(1, len(scenarios), figsize=(5.2 * len(scenarios), 0.9 + 0.32 * most), squeeze=False)
+    for ax, scenario in zip(axes[0], scenarios):
+        here = [r for r in rows if r["scenario"] == scenario]
+        y = list(range(len(here)))[::-1]
+        for yi, r in zip(y, here):
+            c, lo, hi = (100.0 * number(r[k]) for k in ("change", "lo", "hi"))
+            if math.isnan(c):
+                ax.text(0.0, yi, "no events in the reference", fontsize=7, va="center")
+                continue
+            ax.errorbar([c], [yi], xerr=[[max(0.0, c - lo)], [max(0.0, hi - c)]], fmt="o", color="#1b9e77",
+                        ecolor="black", capsize=3, markersize=4)
+        ax.axvline(0.0, color="black", linewidth=0.8)
+        paper = number(here[0]["paper"]) if here else math.nan
+        if not math.isnan(paper):
+            ax.axvline(100.0 * paper, color="#e31a1c", linestyle="--", linewidth=1.0,
+                       label=f"paper {100.0 * paper:+.0f}%")
+            ax.legend(fontsize=7, loc="lower right")
+        ax.set_yticks(y)
+        ax.set_yticklabels([f"{r['variant']} (n={r['n']}, p={number(r['p']):.2f})" for r in here], fontsize=7)
+        ax.set_xlabel("collisions while moving, asaa vs yaw_velocity (%)", fontsize=8)
+        ax.set_title(f"{scenario}: paired change, 95% interval", fontsize=9)
+        ax.grid(axis="x", alpha=0.3)
+    fig.tight_layout()
+    save(fig, out_dir, "forest")
+    plt.close(fig)
 
 
 def save(fig, out_dir, name):

@@ -98,12 +98,25 @@ void EncounterMeter::OnStep(const ClosedLoop& loop, const std::vector<CollisionE
     }
     occupancy_.back().t_s = t;
     loop.robot().map().CopyOccupancy(&occupancy_.back().bits);
+    // the walkers' bodies, kept kWalkerPathS
+    while (!walkers_.empty() && walkers_.front().first < t - kWalkerPathS - 1e-9) walkers_.pop_front();
+    std::vector<Eigen::Vector4d> bodies;
+    for (const PedestrianState& p : loop.world().Pedestrians())
+      bodies.emplace_back(p.p_W.x(), p.p_W.y(), p.radius_m, p.height_m);
+    walkers_.emplace_back(t, std::move(bodies));
   }
   // the map against the truth, at 1 Hz
   if (quality_tick_.At(k)) {
+    const double margin = loop.robot().map().Resolution();  // a voxel beyond the body
     const MapQualitySample q =
-        MeasureMapQuality(loop.robot().map(), world_, loop.world().Quad().p_WB, kRecallRadiusM);
+        MeasureMapQuality(loop.robot().map(), world_, loop.world().Quad().p_WB, kRecallRadiusM, {},
+                          [&](const Eigen::Vector3d& c_W) { return InWalkerPath(c_W, margin); });
     precision_sum_ += q.Precision();
+    if (q.occupied > 0) {
+      false_pedestrian_sum_ += static_cast<double>(q.false_pedestrian) / q.occupied;
+      false_near_static_sum_ += static_cast<double>(q.false_near_static) / q.occupied;
+      false_floating_sum_ += static_cast<double>(q.false_floating) / q.occupied;
+    }
     ++precision_n_;
     if (q.surface_seen > 0) {
       recall_sum_ += q.Recall();
@@ -261,6 +274,20 @@ void EncounterMeter::Finish(RunMetrics* m) const {
   m->collision_records = records_;
   m->map_precision = precision_n_ > 0 ? precision_sum_ / precision_n_ : 0.0;
   m->map_recall = recall_n_ > 0 ? recall_sum_ / recall_n_ : 0.0;
+  m->map_false_pedestrian = precision_n_ > 0 ? false_pedestrian_sum_ / precision_n_ : 0.0;
+  m->map_false_near_static = precision_n_ > 0 ? false_near_static_sum_ / precision_n_ : 0.0;
+  m->map_false_floating = precision_n_ > 0 ? false_floating_sum_ / precision_n_ : 0.0;
+}
+
+bool EncounterMeter::InWalkerPath(const Eigen::Vector3d& c_W, double margin_m) const {
+  for (const auto& [t, bodies] : walkers_) {
+    for (const Eigen::Vector4d& b : bodies) {
+      if (c_W.z() > b[3] + margin_m || c_W.z() < -margin_m) continue;
+      const double r = b[2] + margin_m;
+      if ((c_W.head<2>() - b.head<2>()).squaredNorm() <= r * r) return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace asaa::sim

@@ -73,6 +73,12 @@ class EncounterMeter {
   Ticker snapshot_tick_, occupancy_tick_, quality_tick_;
   std::deque<Snapshot> history_;          // the last 1.5 s
   std::deque<OccupancyAt> occupancy_;     // the last 0.8 s at 10 Hz
+  // every walker's body (x, y, radius, height) at 10 Hz over the last 2 s: the
+  // map's false occupied voxels in a body or its recent path
+  std::deque<std::pair<double, std::vector<Eigen::Vector4d>>> walkers_;
+  static constexpr double kWalkerPathS = 2.0;
+  [[nodiscard]] bool InWalkerPath(const Eigen::Vector3d& c_W, double margin_m) const;
+  double false_pedestrian_sum_ = 0.0, false_near_static_sum_ = 0.0, false_floating_sum_ = 0.0;
   std::vector<std::pair<double, bool>> path_changes_;  // (time, has_path) at each change
   std::map<int, size_t> open_;            // encounter id -> index into records_
   std::vector<CollisionRecord> records_;

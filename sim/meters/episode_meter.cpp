@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/units.hpp"
+#include "sim/meters/map_quality.hpp"
 
 namespace asaa::sim {
 
@@ -17,7 +18,8 @@ EpisodeMeter::EpisodeMeter(const LoopRates& rates, double hfov_rad, double fov_r
       coverage_(kCoverageHz, rates.physics_hz, "episode meter coverage"),
       p_prev_W_(p_start_W),
       min_static_m_(RunMetrics{}.min_clearance_static_m),
-      min_pedestrian_m_(RunMetrics{}.min_clearance_pedestrian_m) {}
+      min_pedestrian_m_(RunMetrics{}.min_clearance_pedestrian_m),
+      p_start_W_(p_start_W) {}
 
 void EpisodeMeter::Progress(const ClosedLoop& loop, const QuadState& q) {
   distance_m_ += (q.p_WB - p_prev_W_).norm();
@@ -33,6 +35,7 @@ void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer*
     min_static_m_ = std::min(min_static_m_, loop.world().ClearanceStatic());
     min_pedestrian_m_ = std::min(min_pedestrian_m_, loop.world().ClearancePedestrian());
     timer->Mark(LoopModule::kCollisions);
+    SampleNoPath(loop, q, clearance_.StepsToNext(k) * dt_s_);
   }
 
   // time each nearby pedestrian spends inside the camera's horizontal FOV
@@ -54,12 +57,42 @@ void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer*
   }
 }
 
+void EpisodeMeter::SampleNoPath(const ClosedLoop& loop, const QuadState& q, double period_s) {
+  if ((q.p_WB - p_start_W_).norm() > kLeftStartM) left_start_ = true;
+  const core::PipelineDebug& dbg = loop.robot().debug();
+  if (!dbg.hovering_no_path) return;
+  // why: the reason that rejected the most candidates (the first of a tie); none rejected: no column
+  const std::array<int, core::kNumPlanReasons> n = dbg.last_plan.RejectedByReason();
+  int best = 0;
+  for (int r = 1; r < core::kNumPlanReasons; ++r) {
+    if (n[static_cast<std::size_t>(r)] > (best == 0 ? 0 : n[static_cast<std::size_t>(best)])) best = r;
+  }
+  if (best > 0) no_path_reason_s_[static_cast<std::size_t>(best - 1)] += period_s;
+  // where: the first that holds
+  int place = 3;
+  const double d_min = loop.robot().params().planner.d_min_static_m;
+  if (!left_start_) {
+    place = 0;
+  } else if (StaticSignedDistance(loop.world().Config(), q.p_WB, false) < d_min) {
+    place = 1;
+  } else {
+    for (const PedestrianState& p : loop.world().Pedestrians()) {
+      if ((p.p_W - q.p_WB.head<2>()).norm() <= kNearWalkerM) place = 2;
+    }
+  }
+  no_path_place_s_[static_cast<std::size_t>(place)] += period_s;
+}
+
 void EpisodeMeter::Finish(const ClosedLoop& loop, RunMetrics* m) const {
   m->distance_m = distance_m_;
   m->min_clearance_static_m = min_static_m_;
   m->min_clearance_pedestrian_m = min_pedestrian_m_;
   m->mean_speed_mps = m->sim_time_s > 0.0 ? m->distance_m / m->sim_time_s : 0.0;
   m->hover_fraction = m->sim_time_s > 0.0 ? hover_s_ / m->sim_time_s : 0.0;
+  for (std::size_t i = 0; i < no_path_reason_s_.size(); ++i)
+    m->no_path_by_reason[i] = m->sim_time_s > 0.0 ? no_path_reason_s_[i] / m->sim_time_s : 0.0;
+  for (std::size_t i = 0; i < no_path_place_s_.size(); ++i)
+    m->no_path_by_place[i] = m->sim_time_s > 0.0 ? no_path_place_s_[i] / m->sim_time_s : 0.0;
   double fov_sum = 0.0;
   int fov_n = 0;
   for (const auto& [id, times] : fov_time_) {

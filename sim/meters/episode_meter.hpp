@@ -5,6 +5,7 @@
 // robot's counters. A measurement: it reads the world's truth and the
 // robot's published state, and changes neither.
 
+#include <array>
 #include <map>
 #include <set>
 #include <utility>
@@ -21,6 +22,8 @@ class EpisodeMeter {
   // the sampling of the measurements, on the loop's schedule (sim/schedule.hpp)
   static constexpr double kClearanceHz = 100.0;  // minimum clearances
   static constexpr double kCoverageHz = 30.0;    // camera coverage of people and of the flight direction
+  static constexpr double kLeftStartM = 1.0;     // no path within this of the start, before leaving it: "at the start" (m)
+  static constexpr double kNearWalkerM = 1.5;    // a walker within this (horizontal): "near a walker" (m)
 
   /// hfov_rad, fov_range_m: the camera's horizontal field of view and the
   /// range within which a person in it counts as seen.
@@ -53,6 +56,12 @@ class EpisodeMeter {
   std::map<int, std::pair<double, double>> fov_time_;  // id -> (in range, in FOV) seconds
   std::set<int> confirmed_ids_;                        // tracks the robot ever confirmed
   double flying_s_ = 0.0, flying_in_fov_s_ = 0.0;      // above 0.3 m/s, and with the velocity in the FOV
+  // time without a path by reason and by place (RunMetrics::no_path_by_*)
+  Eigen::Vector3d p_start_W_;
+  bool left_start_ = false;  // the robot has been 1 m from the start
+  std::array<double, 6> no_path_reason_s_{};
+  std::array<double, 4> no_path_place_s_{};
+  void SampleNoPath(const ClosedLoop& loop, const QuadState& q, double period_s);
 };
 
 }  // namespace asaa::sim

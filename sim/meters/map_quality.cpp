@@ -126,7 +126,7 @@ double MapQualitySample::Recall() const {
 
 MapQualitySample MeasureMapQuality(const core::LocalMap& map, const WorldConfig& world,
                                    const Eigen::Vector3d& p_WB, double recall_radius_m,
-                                   const VoxelFilter& in_view) {
+                                   const VoxelFilter& in_view, const VoxelFilter& is_walker) {
   MapQualitySample out;
   const double res = map.Resolution();
   std::vector<Solid> solids;
@@ -151,6 +151,13 @@ MapQualitySample MeasureMapQuality(const core::LocalMap& map, const WorldConfig&
       ++out.occupied_near_truth;
     } else {
       d = std::min(NearestDistance(solids, within_cap.At(c_W), c_W, kMaxSdfCapM, d), kMaxSdfCapM);
+      if (is_walker && is_walker(c_W)) {
+        ++out.false_pedestrian;
+      } else if (d <= kNearStaticM) {
+        ++out.false_near_static;
+      } else {
+        ++out.false_floating;
+      }
     }
     if (out.occupied == 1 || d > out.max_occupied_sdf_m) out.max_occupied_sdf_m = d;
   });

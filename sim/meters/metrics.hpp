@@ -3,6 +3,7 @@
 // results/README.md), their JSON form (metrics.json) and their CSV columns
 // (summary.csv).
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -73,6 +74,14 @@ struct RunMetrics {
   int goals_reached = 0;
   int goal_changes = 0;
   double hover_fraction = 0.0;     // time hovering for lack of a path / sim time
+  // the time without a path (at 100 Hz) / sim time, split by the most frequent
+  // rejection reason of the last planning call (static, dynamic, outside,
+  // infeasible, altitude, unseen: PlanReason 1..6), and by where the robot
+  // was (the first that holds): at the start (not yet 1 m from it), within
+  // D_min of a static object (centre distance), within 1.5 m of a walker
+  // (horizontal centre distance), elsewhere
+  std::array<double, 6> no_path_by_reason{};
+  std::array<double, 4> no_path_by_place{};
   // perception
   double pedestrian_fov_fraction = 0.0;  // mean over pedestrians within range of the time in the FOV
   double flight_dir_fov_fraction = 0.0;  // share of the time flying (> 0.3 m/s) with the velocity in the FOV
@@ -81,6 +90,13 @@ struct RunMetrics {
   int tracks_confirmed = 0;        // tracks ever confirmed
   double map_precision = 0.0;      // mean at 1 Hz: occupied voxels within one voxel of static geometry
   double map_recall = 0.0;         // mean at 1 Hz: seen object-surface voxels within 2 m that are occupied
+  // mean at 1 Hz of the shares of the occupied voxels that are false (beyond
+  // one voxel of static geometry), by what they are: within a walker's body
+  // or the path it walked in the last 2 s; near static geometry (within
+  // 0.36 m, three voxels); floating in free space. With map_precision they sum to 1.
+  double map_false_pedestrian = 0.0;
+  double map_false_near_static = 0.0;
+  double map_false_floating = 0.0;
   std::vector<CollisionRecord> collision_records;  // collisions.csv
   // health
   int warnings = 0;

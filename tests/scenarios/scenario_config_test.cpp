@@ -157,5 +157,55 @@ TEST(ScenarioConfig, ADumpNamesEachParameterOnce) {
   }
 }
 
+// the lines of b that differ from a's at the same position (equal line counts)
+std::vector<std::string> ChangedLines(const std::string& a, const std::string& b) {
+  auto lines = [](const std::string& t) {
+    std::vector<std::string> out;
+    std::string line;
+    for (char c : t) {
+      if (c == '\n') {
+        out.push_back(line);
+        line.clear();
+      } else {
+        line += c;
+      }
+    }
+    return out;
+  };
+  const std::vector<std::string> la = lines(a), lb = lines(b);
+  EXPECT_EQ(la.size(), lb.size());
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < std::min(la.size(), lb.size()); ++i) {
+    if (la[i] != lb[i]) out.push_back(lb[i]);
+  }
+  return out;
+}
+
+// gaze.cost_form sets exactly its five forms (and nothing else); a per-term
+// key set beside it wins; the dump names the forms in effect
+TEST(ScenarioConfig, TheCostFormSetsExactlyItsFiveKeys) {
+  const std::string paper = LoadScenario("scenarios/street.yaml").resolved_yaml;
+  const std::string authors = LoadScenario("scenarios/street.yaml", {"gaze.cost_form=authors"}).resolved_yaml;
+  EXPECT_EQ(ChangedLines(paper, authors),
+            (std::vector<std::string>{"  hit_rule: \"authors\"", "  miss_form: \"authors\"", "  cost_form: \"authors\"",
+                                      "  f1_target: \"chosen_primitive\"", "  f2_form: \"authors\"", "  f3_form: \"authors\""}));
+  const std::string mixed =
+      LoadScenario("scenarios/street.yaml", {"gaze.cost_form=authors", "gaze.f2_form=paper", "sud.hit_rule=half_fov"})
+          .resolved_yaml;
+  EXPECT_EQ(ChangedLines(paper, mixed),
+            (std::vector<std::string>{"  hit_rule: \"half_fov\"", "  miss_form: \"authors\"", "  cost_form: \"authors\"",
+                                      "  f1_target: \"chosen_primitive\"", "  f3_form: \"authors\""}));
+  // the paper form names its forms as printed (with our nearest hit rule, FIDELITY row 14)
+  for (const char* line : {"  hit_rule: \"nearest\"", "  miss_form: \"paper\"", "  cost_form: \"paper\"", "  f1_target: \"goal\"",
+                           "  f2_form: \"paper\"", "  f3_form: \"paper\""}) {
+    EXPECT_THAT(paper, HasSubstr(std::string("\n") + line + "\n")) << line;
+  }
+  // a dump read back flies the same forms
+  const LoadedScenario back = LoadScenario("scenarios/street.yaml", {"gaze.cost_form=authors"});
+  EXPECT_EQ(core::EffectiveGazeForms(back.config.robot.gaze).f3_authors, true);
+  EXPECT_EQ(core::EffectiveHitRule(back.config.robot.sud, back.config.robot.gaze.cost_form),
+            core::SudHitRule::kAuthors);
+}
+
 }  // namespace
 }  // namespace asaa::scenarios

@@ -3,6 +3,7 @@
 #include "sim/physics/world.hpp"
 
 #include <cmath>
+#include <string>
 #include <thread>
 
 #include <Eigen/Dense>
@@ -214,6 +215,47 @@ TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
   EXPECT_GT(events[0].normal_speed_mps, 0.5);
   EXPECT_EQ(min_clearance, 0.0);
   EXPECT_GT(world.ClearanceStatic(), 100.0);  // nothing static but the ground
+}
+
+// physics.pedestrian_contact: "push" moves the robot a walker runs into;
+// "count_only" counts the same contact and leaves the robot where it hovers
+TEST(World, ACountOnlyPedestrianContactIsCountedAndDoesNotPush) {
+  WorldConfig w;
+  w.name = "crossing";
+  w.bounds.min = {-10, -10};
+  w.bounds.max = {10, 10};
+  PedestrianGroupConfig g;
+  g.count = 1;
+  g.speed_min_mps = 1.0;
+  g.speed_max_mps = 1.0;
+  g.spawn.min = {-4.0, -0.01};
+  g.spawn.max = {-3.9, 0.01};
+  g.goal.min = {6.0, -0.01};
+  g.goal.max = {6.1, 0.01};
+  g.waypoint_jitter_m = 0.0;
+  w.pedestrian_groups.push_back(g);
+  core::VehicleParams vehicle;
+  for (const std::string mode : {"push", "count_only"}) {
+    PhysicsParams physics;
+    physics.pedestrian_contact = mode;
+    World world(w, physics, vehicle, 3);
+    const double y0 = world.Pedestrians()[0].p_W.y();
+    world.ResetQuad(Eigen::Vector3d(1.0, y0, 1.2), 0.0);
+    LevelHold ctrl(vehicle, 1.2);
+    int events = 0;
+    double moved = 0.0;
+    for (int k = 0; k < 8000; ++k) {
+      LoopStep(&world, k, ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{});
+      events += static_cast<int>(world.TakeNewEvents().size());
+      moved = std::max(moved, (world.Quad().p_WB.head<2>() - Eigen::Vector2d(1.0, y0)).norm());
+    }
+    EXPECT_GE(events, 1) << mode;
+    if (mode == "push") {
+      EXPECT_GT(moved, 0.2) << mode;
+    } else {
+      EXPECT_LT(moved, 0.01) << mode;
+    }
+  }
 }
 
 std::vector<double> Trace(std::uint64_t seed) {
