@@ -168,7 +168,8 @@ grid: [{key: camera.fov_deg, values: [60, 500]}]
 
 TEST(Experiment, CommittedFilesLoad) {
   for (const char* f : {"experiments/paper.yaml", "experiments/quick.yaml", "experiments/ci.yaml",
-                        "experiments/ablations.yaml"}) {
+                        "experiments/ablations.yaml", "experiments/paper_large.yaml", "experiments/sensitivity.yaml",
+                        "experiments/street36.yaml"}) {
     SCOPED_TRACE(f);
     const std::string path = std::string(ASAA_SOURCE_DIR) + "/" + f;
     const SweepPlan plan = PlanSweep(LoadExperiment(path), path);
@@ -176,13 +177,39 @@ TEST(Experiment, CommittedFilesLoad) {
   }
   const std::string paper = std::string(ASAA_SOURCE_DIR) + "/experiments/paper.yaml";
   const SweepPlan plan = PlanSweep(LoadExperiment(paper), paper);
-  int street_asaa = 0, arena_asaa = 0;
+  int street_asaa = 0, arena_asaa = 0, authors_velocity = 0, authors_asaa = 0;
   for (const PlannedRun& r : plan.runs) {
-    street_asaa += r.scenario == "street" && r.paradigm == "asaa";
-    arena_asaa += r.scenario == "arena" && r.paradigm == "asaa";
+    street_asaa += r.scenario == "street" && r.paradigm == "asaa" && r.variant == "paper";
+    arena_asaa += r.scenario == "arena" && r.paradigm == "asaa" && r.variant == "paper";
+    authors_velocity += r.variant == "authors" && (r.paradigm == "yaw_velocity" || r.paradigm == "rotating_velocity");
+    authors_asaa += r.variant == "authors" && r.paradigm == "asaa";
   }
   EXPECT_GE(street_asaa, 12);  // the paper's 12 runs per paradigm
   EXPECT_EQ(arena_asaa, 10);   // x 10 goal changes (task.goal_changes=10) = 100
+  EXPECT_EQ(authors_velocity, 0);  // shared from "paper"
+  EXPECT_EQ(authors_asaa, 22);
+}
+
+// a variant that runs some paradigms and shares the others' runs
+TEST(Experiment, SharedRunsAreCheckedAndPlanned) {
+  const std::string head = "name: x\nscenarios: [{file: scenarios/street.yaml, seeds: [1, 2]}]\n"
+                           "paradigms: [asaa, yaw_velocity]\n";
+  auto load = [&](const std::string& name, const std::string& text) { return TempFile(name, head + text); };
+  const std::string ok = load("ok.yaml", "variants:\n  - name: paper\n  - name: authors\n"
+                                         "    sets: [\"gaze.cost_form=authors\"]\n    paradigms: [asaa]\n"
+                                         "    share_from: paper\n");
+  const SweepPlan plan = PlanSweep(LoadExperiment(ok), ok);
+  ASSERT_EQ(plan.runs.size(), 6u);  // paper: 2 x 2, authors: asaa x 2
+  EXPECT_EQ(plan.runs[4].id, "street__asaa__authors__s1");
+  auto error = [&](const std::string& name, const std::string& text) { return LoadError(name, head + text); };
+  EXPECT_THAT(error("later.yaml", "variants:\n  - name: a\n    paradigms: [asaa]\n    share_from: b\n  - name: b\n"),
+              HasSubstr("later.yaml:7:17: variants[0].share_from: expected the name of an earlier variant, got \"b\""));
+  EXPECT_THAT(error("own.yaml", "variants:\n  - name: a\n  - name: b\n    share_from: a\n"),
+              HasSubstr("variants[1].share_from: expected the variant's own paradigms"));
+  EXPECT_THAT(error("par.yaml", "variants:\n  - name: a\n    paradigms: [yaw_planned]\n"),
+              HasSubstr("variants[0].paradigms[0]: \"yaw_planned\" is not among the experiment's paradigms"));
+  EXPECT_THAT(error("scn.yaml", "variants:\n  - name: a\n    scenarios: [arena]\n"),
+              HasSubstr("variants[0].scenarios[0]: no scenario named \"arena\""));
 }
 
 }  // namespace
