@@ -106,6 +106,7 @@ void Pipeline::SetGoal(const Eigen::Vector3d& goal_W) {
 void Pipeline::SetGazeOverride(std::optional<double> yaw_W) { gaze_override_yaw_W_ = yaw_W; }
 
 void Pipeline::OnPose(const PoseStamped& pose) {
+  ++debug_.pose_msgs;
   pose_ = pose;
   have_pose_ = true;
   sync_.AddPose(pose);
@@ -116,6 +117,7 @@ void Pipeline::OnPose(const PoseStamped& pose) {
     gaze_target_ = gaze_last_planned_;
     yaw_hold_set_ = true;
   }
+  if (!held_images_.empty()) ReleaseHeldImages();
 }
 
 void Pipeline::OnAutopilotState(const PoseStamped& state) {
@@ -124,9 +126,11 @@ void Pipeline::OnAutopilotState(const PoseStamped& state) {
 }
 
 void Pipeline::OnHeadAngle(const HeadAngleStamped& angle) {
+  ++debug_.head_angle_msgs;
   angle_ = angle;
   have_angle_ = true;
   sync_.AddHeadAngle(angle);
+  if (!held_images_.empty()) ReleaseHeldImages();
 }
 
 Eigen::Isometry3d Pipeline::CameraPose(const PoseStamped& pose, double head_angle_rad) const {
@@ -141,30 +145,58 @@ Eigen::Isometry3d Pipeline::CameraPose(const PoseStamped& pose, double head_angl
   return T_WB * T_BH * T_HC;
 }
 
-bool Pipeline::SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad,
-                       double* t_capture) {
+SyncStatus Pipeline::SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad, double* t_capture) {
   *t_capture = image_stamp_s - params_.calibration.image_delay_s;
   if (!params_.use_time_sync) {
-    if (!have_pose_ || !have_angle_) return false;
+    if (!have_pose_ || !have_angle_) return SyncStatus::kEmpty;
     *pose = pose_;
     *head_angle_rad = angle_.angle_rad;
-    return true;
+    return SyncStatus::kOk;
   }
   const SyncedState s = sync_.Query(image_stamp_s);
-  if (s.status != SyncStatus::kOk) return false;
+  if (s.status != SyncStatus::kOk) return s.status;
   *pose = s.pose;
   *head_angle_rad = s.head_angle_rad;
   *t_capture = s.t_corrected_s;
-  return true;
+  return SyncStatus::kOk;
 }
 
 void Pipeline::OnDepth(const DepthImage& image) {
-  PoseStamped pose;
-  double head_angle = 0.0, t_capture = 0.0;
-  if (!SyncFor(image.stamp_s, &pose, &head_angle, &t_capture)) {
-    ++debug_.sync_failures;
+  ++debug_.depth_msgs;
+  if (!held_images_.empty()) {
+    // images are used in order: this one waits behind the held ones
+    held_images_.push_back(image);
+    ReleaseHeldImages();
     return;
   }
+  const SyncStatus status = UseDepth(image);
+  if (status == SyncStatus::kNotYetArrived || status == SyncStatus::kEmpty) {
+    // the pose or angle of its capture time is still to come (a pose stream
+    // slower than the image's): held until it is here, as message_filters would
+    held_images_.push_back(image);
+  } else if (status != SyncStatus::kOk) {
+    ++debug_.sync_failures;
+  }
+}
+
+void Pipeline::ReleaseHeldImages() {
+  while (!held_images_.empty()) {
+    const DepthImage& front = held_images_.front();
+    // an image held longer than the sync window will not be used
+    const bool stale = held_images_.back().stamp_s - front.stamp_s > params_.time_sync.window_s ||
+                       held_images_.size() > kMaxStoredImages;
+    const SyncStatus status = stale ? SyncStatus::kTooOld : UseDepth(front);
+    if (status == SyncStatus::kNotYetArrived || status == SyncStatus::kEmpty) return;
+    if (status != SyncStatus::kOk) ++debug_.sync_failures;
+    held_images_.pop_front();
+  }
+}
+
+SyncStatus Pipeline::UseDepth(const DepthImage& image) {
+  PoseStamped pose;
+  double head_angle = 0.0, t_capture = 0.0;
+  const SyncStatus status = SyncFor(image.stamp_s, &pose, &head_angle, &t_capture);
+  if (status != SyncStatus::kOk) return status;
   ++debug_.depth_frames;
   const Eigen::Isometry3d T_WC = CameraPose(pose, head_angle);
 
@@ -174,6 +206,7 @@ void Pipeline::OnDepth(const DepthImage& image) {
       ExclusionBoxes(tracker_.Predictions(t_capture), t_capture, params_.map);
   map_.Recenter(pose.p_WB);
   map_.InsertDepth(image, T_WC, exclusion_W);
+  if (map_.LastInsertedEnds() > 0) ++debug_.map_insert_frames;
   map_.UpdateDistanceField();
   timings_.map_us += MicrosSince(t_map);
   ++timings_.map_n;
@@ -194,6 +227,7 @@ void Pipeline::OnDepth(const DepthImage& image) {
 
   // SUD and gaze at the camera rate
   UpdateGaze(image.stamp_s, pose, head_angle, image.K.HorizontalFov());
+  return SyncStatus::kOk;
 }
 
 void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double synced_angle,
@@ -333,6 +367,7 @@ void Pipeline::StepPlanner(double t_s) {
     }
     has_plan_ = false;
   }
+  for (const PlanCandidate& c : r.candidates) debug_.candidates_checked += c.checked ? 1 : 0;
   debug_.has_path = r.has_path;
   debug_.hovering_no_path = !r.has_path;
   debug_.last_plan = std::move(r);

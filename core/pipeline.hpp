@@ -84,6 +84,10 @@ struct PipelineDebug {
   FlightSetpoint setpoint;         // the last setpoint sent to the flight controller
   int depth_frames = 0;
   int detections_frames = 0;
+  int map_insert_frames = 0;       // depth frames that inserted at least one end voxel
+  long candidates_checked = 0;     // candidates the planner has checked, all calls
+  // messages as they arrived, synced or not (the input streams' health)
+  int depth_msgs = 0, pose_msgs = 0, head_angle_msgs = 0;
   int sync_failures = 0;           // images or detections dropped for lack of synced pose
 };
 
@@ -150,7 +154,11 @@ class Pipeline {
   // the camera pose from a body pose and a hinge angle
   Eigen::Isometry3d CameraPose(const PoseStamped& pose, double head_angle_rad) const;
   // the synced pose and head angle for an image stamp; false when unavailable
-  bool SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad, double* t_capture);
+  SyncStatus SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad, double* t_capture);
+  // map, SUD and gaze for one image; its sync status (kOk: used)
+  SyncStatus UseDepth(const DepthImage& image);
+  // the held images whose pose has arrived, in order
+  void ReleaseHeldImages();
   // SUD and gaze for a synced frame; theta_h from the image's intrinsics
   void UpdateGaze(double t_s, const PoseStamped& pose, double head_angle_rad, double hfov_rad);
   FlightSetpoint CurrentSetpoint(double t_s) const;
@@ -185,6 +193,9 @@ class Pipeline {
   // detection frames that arrived before their image (detector latency below
   // the image delay), lifted when it arrives; in image stamp order
   std::deque<Detections> pending_detections_;
+  // depth images that arrived before the pose and head angle of their capture
+  // time (a pose stream delayed more than the image), used when those arrive
+  std::deque<DepthImage> held_images_;
   // lift a detection frame with its image and update the tracker
   void LiftAndTrack(const Detections& detections, const StoredImage& match);
   void LiftPendingDetections();

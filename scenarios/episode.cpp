@@ -17,6 +17,7 @@
 #include "core/units.hpp"
 #include "sim/meters/encounter_meter.hpp"
 #include "sim/meters/episode_meter.hpp"
+#include "sim/meters/invariant_meter.hpp"
 #include "sim/config/yaml_config.hpp"
 #include "scenarios/revision.hpp"
 
@@ -243,6 +244,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
 
   sim::EncounterMeter encounters(scenario.world, hfov, fov_range_m);
   sim::EpisodeMeter meter(cfg.rates, hfov, fov_range_m, task.start_W);
+  sim::InvariantMeter invariants(cfg.rates, hfov, cfg.sensors.detector.max_range_m);
   std::deque<SafeState> safe;
   safe.push_back({0.0, task.start_W, start_yaw});
   bool reached = false;
@@ -250,6 +252,12 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   sim::LoopTimer& timer = loop.timer();
   if (options.loop_cpu != nullptr) timer.Start();
   while (loop.Time() < end_s - 0.5 * dt) {
+    // a stream cut from fault_at_s on: the messages of the step that begins there are lost too
+    if (loop.Time() >= cfg.debug.fault_at_s - 0.5 * dt) {
+      if (cfg.debug.fault == "cut_depth") loop.CutStream(sim::ClosedLoop::Stream::kDepth);
+      if (cfg.debug.fault == "cut_pose") loop.CutStream(sim::ClosedLoop::Stream::kPose);
+      if (cfg.debug.fault == "cut_encoder") loop.CutStream(sim::ClosedLoop::Stream::kEncoder);
+    }
     loop.Step();
     const double t = loop.Time();
     if (cfg.debug.fault != "none" && t >= cfg.debug.fault_at_s) {
@@ -283,6 +291,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
       meter.OnReset(s.p_W);
     }
     meter.Sample(loop, q, &timer);
+    invariants.Sample(loop, q);
 
     // safe states to reset to (Bullet distance queries, timed as collisions)
     if (safe_tick.At(loop.StepIndex())) {
@@ -320,6 +329,7 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   m.sim_time_s = loop.Time();
   m.goal_changes = ts.goal_changes;
   meter.Finish(loop, &m);
+  invariants.Finish(loop, &m);
   if (m.status == "ok" && task.type == "street" && !reached && options.duration_s <= 0.0) {
     m.status = "timeout";
   }

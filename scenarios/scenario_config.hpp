@@ -93,12 +93,13 @@ struct CalibrationConfig {
 
 /// Fault injection, for testing how sweeps record failed runs.
 struct DebugConfig {
-  std::string fault = "none";  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite)
+  std::string fault = "none";  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite),
+                               // "cut_depth", "cut_pose", "cut_encoder" (that stream stops reaching the robot)
   double fault_at_s = 0.1;     // sim time of the fault (s)
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("fault", &fault, Check().OneOf({"none", "abort", "throw", "nan"}));
+    a->Visit("fault", &fault, Check().OneOf({"none", "abort", "throw", "nan", "cut_depth", "cut_pose", "cut_encoder"}));
     a->Visit("fault_at_s", &fault_at_s, Check().NonNegative());
   }
 };

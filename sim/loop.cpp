@@ -35,6 +35,9 @@ void ClosedLoop::Step() {
   // world -> robot: the messages that arrive now (the last step's are consumed)
   sensors_->Recycle(&outbox_);
   sensors_->Step(step_, t, world_->Quad(), world_->Pedestrians(), &outbox_);
+  if (cut_[0]) outbox_.depth_images.clear();
+  if (cut_[1]) outbox_.poses.clear();
+  if (cut_[2]) outbox_.head_angles.clear();
   for (const auto& m : outbox_.poses) robot_->OnPose(m);
   for (const auto& m : outbox_.autopilot) robot_->OnAutopilotState(m);
   for (const auto& m : outbox_.head_angles) robot_->OnHeadAngle(m);

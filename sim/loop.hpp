@@ -62,6 +62,10 @@ class ClosedLoop {
 
   /// Puts the robot back at a safe hovering state (after a crash).
   void ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad);
+  /// Fault injection (debug.fault=cut_depth, cut_pose, cut_encoder): no
+  /// message of that stream reaches the robot from now on.
+  enum class Stream { kDepth, kPose, kEncoder };
+  void CutStream(Stream s) { cut_[static_cast<int>(s)] = true; }
 
  private:
   LoopSetup setup_;
@@ -70,6 +74,7 @@ class ClosedLoop {
   std::unique_ptr<Sensors> sensors_;
   std::unique_ptr<core::Pipeline> robot_;
   std::int64_t step_ = 0;
+  bool cut_[3] = {false, false, false};  // per Stream
   core::RotorCommand rotors_;
   core::HeadCommand head_;
   SensorOutbox outbox_;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -79,6 +80,7 @@ void AddRunCommand(CLI::App& app) {
     std::string video_view = "chase";
     std::vector<double> still_at;
     int clips = 0;
+    bool strict = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run one episode of a scenario and write DIR/metrics.json");
@@ -103,6 +105,8 @@ void AddRunCommand(CLI::App& app) {
           "NONNEGATIVE"));
   cmd->add_option("--trace", opt->trace, "Write a CSV of the flight (10 Hz: time, position, velocity, yaw, head, goal, path flag, rejections, map and true clearances) to this file");
   cmd->add_flag("--quiet", opt->quiet, "Print nothing but errors");
+  cmd->add_flag("--strict", opt->strict,
+                "Fail the run (status failed, exit 1) when it has a warning: a module switched off, a stream stopped");
   cmd->add_flag("--video", opt->video, "Write DIR/video.mp4 (H.264, 30 frames per second of sim time)");
   cmd->add_option("--video-size", opt->video_size, "Video frame size WxH")->default_val("1280x720");
   cmd->add_option("--video-view", opt->video_view, "Video view: chase or birdseye")
@@ -185,6 +189,11 @@ void AddRunCommand(CLI::App& app) {
       r->Finish();
       for (const std::string& w : r->Warnings()) m.Warn(w);
     }
+    if (opt->strict && m.warnings > 0 && m.status != "failed") {
+      m.status = "failed";
+      m.failure_reason = "--strict: " + std::to_string(m.warnings) + " warning" + (m.warnings > 1 ? "s" : "") +
+                         ", the first: " + m.warning_messages.front();
+    }
     // a failure to write one output keeps the others
     std::string errors;
     try {
@@ -199,6 +208,12 @@ void AddRunCommand(CLI::App& app) {
     }
     if (!opt->quiet) PrintRunSummary(m, std::cout);
     if (!errors.empty()) throw std::runtime_error(errors);
+    if (opt->strict && m.status == "failed") {
+      std::cerr << "run: " << m.failure_reason << "\n";
+      std::cout.flush();
+      std::cerr.flush();
+      std::exit(1);  // 1: the run failed (main maps errors to 2)
+    }
   });
 }
 

@@ -25,6 +25,7 @@ void AddSweepCommand(CLI::App& app) {
     bool retry_failed = false;
     std::string shard;
     std::vector<std::string> sets;
+    bool strict = false;
   };
   auto opt = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand(
@@ -39,9 +40,11 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--shard", opt->shard,
                   "Run only slice K of N (runs i with i % N == K-1); join shard folders with `asaa merge`");
   cmd->add_option("--set", opt->sets, "Override a parameter of every run: key.path=value (repeatable)");
+  cmd->add_flag("--strict", opt->strict, "A run with a warning (a module switched off, a stream stopped) fails");
   cmd->callback([opt] {
     const ExperimentConfig e = LoadExperiment(opt->experiment);
-    const SweepPlan plan = PlanSweep(e, opt->experiment, opt->sets);
+    SweepPlan plan = PlanSweep(e, opt->experiment, opt->sets);
+    plan.strict = opt->strict;
     SweepOptions so;
     so.out_dir = opt->out.empty() ? "results/" + e.name : opt->out;
     so.jobs = opt->jobs;

@@ -29,6 +29,7 @@ struct SweepPlan {
   ExperimentConfig experiment;
   std::string experiment_path;
   std::vector<PlannedRun> runs;  // the deterministic run order
+  bool strict = false;           // every run with --strict: a run with warnings fails
 };
 
 /// Loads an experiment file strictly (after `sets`, which override the

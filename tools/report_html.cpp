@@ -346,13 +346,14 @@ void RunsSection(const HtmlReportInputs& in, std::ostream& h) {
   h << "<section id=\"runs\">\n<h2>Every run</h2>\n<table id=\"run-table\" class=\"sortable\">\n<thead><tr>"
        "<th>run</th><th>scenario</th><th>variant</th><th>paradigm</th><th>seed</th><th>status</th>"
        "<th>collisions</th><th>moving</th><th>crashes</th><th>mean speed (m/s)</th><th>goals</th><th>sim time (s)</th>"
-       "<th>wall (s)</th><th>clips</th><th>config_hash</th><th>failure</th></tr></thead>\n<tbody>\n";
+       "<th>wall (s)</th><th>clips</th><th>warnings</th><th>config_hash</th><th>failure</th></tr></thead>\n<tbody>\n";
   for (const SummaryRow& r : in.rows) {
     const auto clips = in.clips.find(r.run_id);
     const int nclips = clips == in.clips.end() ? 0 : static_cast<int>(clips->second.size());
     const auto w = wall.find(r.run_id);
     const double wall_s = w == wall.end() ? NAN : std::atof(w->second.c_str());
-    h << "<tr" << (r.Failed() ? " class=\"failed\"" : "") << "><td><a href=\"runs/" << HtmlEscape(r.run_id)
+    const bool warned = r.Number("warnings") > 0;
+    h << "<tr" << (r.Failed() ? " class=\"failed\"" : warned ? " class=\"warned\"" : "") << "><td><a href=\"runs/" << HtmlEscape(r.run_id)
       << "/metrics.json\">" << HtmlEscape(r.run_id) << "</a></td>" << Td(r.scenario) << Td(r.variant)
       << Td(r.paradigm) << TdNum(std::to_string(r.seed), r.seed) << Td(Value(r, "status"));
     for (const char* k : {"collisions", "collisions_moving", "crashes"}) {
@@ -361,7 +362,8 @@ void RunsSection(const HtmlReportInputs& in, std::ostream& h) {
     h << TdNum(r.Failed() ? "" : Fixed(r.Number("mean_speed_mps"), 2), r.Failed() ? NAN : r.Number("mean_speed_mps"))
       << TdNum(r.Failed() ? "" : Value(r, "goals_reached"), r.Failed() ? NAN : r.Number("goals_reached"))
       << TdNum(Fixed(r.Number("sim_time_s"), 1), r.Number("sim_time_s")) << TdNum(Fixed(wall_s, 1), wall_s)
-      << TdNum(std::to_string(nclips), nclips) << Td(Value(r, "config_hash")) << Td(Value(r, "failure_reason"))
+      << TdNum(std::to_string(nclips), nclips) << TdNum(Value(r, "warnings"), r.Number("warnings"))
+      << Td(Value(r, "config_hash")) << Td(Value(r, "failure_reason"))
       << "</tr>\n";
   }
   h << "</tbody></table>\n</section>\n";

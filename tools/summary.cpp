@@ -279,6 +279,19 @@ void PrintSweepTable(const std::vector<SummaryRow>& rows, std::ostream& os) {
   PrintCausesTable(groups, vc, os);
   os << "(means per run over runs that did not fail; causes: hover, unseen_static, mapped_static,\n"
         " untracked_pedestrian, tracked_pedestrian; map P/R: map_precision, map_recall)\n";
+  // runs with warnings (a module switched off, a stream stopped): metrics.json says which
+  std::vector<std::string> warned;
+  for (const SummaryRow& r : rows) {
+    const double w = r.Number("warnings");
+    if (w > 0) warned.push_back(r.run_id + " (" + std::to_string(static_cast<long long>(w)) + ")");
+  }
+  if (!warned.empty()) {
+    os << warned.size() << " run" << (warned.size() > 1 ? "s" : "") << " with warnings (runs/<run>/metrics.json, "
+       << "warning_messages):";
+    for (std::size_t i = 0; i < warned.size() && i < 10; ++i) os << " " << warned[i];
+    if (warned.size() > 10) os << " and " << warned.size() - 10 << " more";
+    os << "\n";
+  }
 }
 
 }  // namespace asaa::tools

@@ -255,6 +255,7 @@ PoolTask SweepRuns::Task(std::size_t i) {
     argv.push_back("--set");
     argv.push_back(s);
   }
+  if (plan_.strict) argv.push_back("--strict");
   if (r.video && VideoSupported()) argv.push_back("--video");
   if (plan_.experiment.clips.max_per_run > 0) {
     for (const std::string& a : {std::string("--clips"), std::to_string(plan_.experiment.clips.max_per_run),
@@ -338,23 +339,43 @@ std::string UtcNow() {
 
 double EstimateRemainingWall(const std::vector<PlannedRun>& runs, const std::vector<RunProgress>& progress,
                              int jobs) {
+  // what the finished runs cost: per scenario/variant the mean wall time; per
+  // scenario the mean sim time; overall the wall per sim second and the share
+  // of its timeout a run flies
   std::map<std::string, std::pair<double, int>> group_wall;  // scenario/variant -> (sum, n)
-  double wall_sum = 0.0, sim_sum = 0.0;
+  std::map<std::string, std::pair<double, int>> scenario_sim;  // scenario -> (sum, n)
+  double wall_sum = 0.0, sim_sum = 0.0, timeout_share_sum = 0.0;
+  int finished = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (!progress[i].finished || progress[i].wall_s <= 0.0) continue;
     auto& g = group_wall[runs[i].scenario + "/" + runs[i].variant];
     g.first += progress[i].wall_s;
     ++g.second;
+    auto& sc = scenario_sim[runs[i].scenario];
+    sc.first += progress[i].sim_s;
+    ++sc.second;
     wall_sum += progress[i].wall_s;
     sim_sum += progress[i].sim_s;
+    if (runs[i].timeout_s > 0.0) timeout_share_sum += std::min(1.0, progress[i].sim_s / runs[i].timeout_s);
+    ++finished;
   }
   const double wall_per_sim = sim_sum > 0.0 ? wall_sum / sim_sum : 0.0;
+  const double timeout_share = finished > 0 ? timeout_share_sum / finished : 1.0;
   double left = 0.0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (progress[i].finished) continue;
     const auto g = group_wall.find(runs[i].scenario + "/" + runs[i].variant);
-    const double expected = g != group_wall.end() ? g->second.first / g->second.second
-                                                  : runs[i].timeout_s * wall_per_sim;
+    double expected = 0.0;
+    if (g != group_wall.end()) {
+      expected = g->second.first / g->second.second;
+    } else {
+      // a kind not seen yet: its sim time as its scenario's runs flew (else the
+      // share of the timeout the finished runs flew), at this binary's rate
+      const auto sc = scenario_sim.find(runs[i].scenario);
+      const double sim = sc != scenario_sim.end() ? sc->second.first / sc->second.second
+                                                  : runs[i].timeout_s * timeout_share;
+      expected = sim * wall_per_sim;
+    }
     left += std::max(0.0, expected - progress[i].wall_s);
   }
   return left / std::max(jobs, 1);

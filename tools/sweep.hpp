@@ -54,9 +54,12 @@ struct RunProgress {
 
 /// Wall seconds until the runs end, `jobs` at a time. A run is expected to
 /// take the mean wall time of the finished runs of its scenario and variant;
-/// before one of those has finished, its timeout at the wall seconds per
-/// simulated second of all finished runs (so long arena runs are not
-/// counted as short street runs). A running run counts what it has left.
+/// before one of those has finished, the mean sim time of its scenario's
+/// finished runs (else its timeout times the share of their timeouts the
+/// finished runs flew) at the wall seconds per simulated second of all
+/// finished runs (so long arena runs are not counted as short street runs,
+/// nor runs that end at their goal as runs that time out). A running run
+/// counts what it has left.
 /// Runs skipped by --resume count as finished with no time (left out).
 double EstimateRemainingWall(const std::vector<PlannedRun>& runs, const std::vector<RunProgress>& progress,
                              int jobs);

@@ -120,6 +120,8 @@ class LocalMap : public StaticDistance {
   /// (Sec. III-E). Deterministic: the same calls give a bit-identical map.
   void InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
                    const std::vector<Eigen::AlignedBox3d>& exclusion_W);
+  /// End voxels (hits and free-only) the last InsertDepth cast rays to.
+  [[nodiscard]] std::size_t LastInsertedEnds() const { return last_inserted_ends_; }
 
   /// Bring the distance field up to date with the occupancy changes since the
   /// last call (see the file comment).
@@ -181,6 +183,7 @@ class LocalMap : public StaticDistance {
                   const std::vector<Eigen::AlignedBox3d>& exclusion_W);
   [[nodiscard]] size_t CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC);
   void CastRays(const Eigen::Vector3d& p_WC, size_t n_ends);
+  std::size_t last_inserted_ends_ = 0;
   void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit, double merge_tau);
   void WalkBresenham(const Eigen::Vector3i& far, const Eigen::Vector3i& near, double merge_tau);
   void ApplyFlags();

@@ -548,7 +548,22 @@ std::string FormatDouble(double v) {
 using detail::Origin;
 
 std::string ReadConfigFile(const std::string& path) {
-  return detail::ReadText(path, path + ": cannot open file");
+  std::string text = detail::ReadText(path, path + ": cannot open file");
+  // a byte-order mark: UTF-8's is skipped; the others are refused (yaml-cpp
+  // would read the file as UTF-16 or UTF-32 and report nonsense)
+  auto starts = [&](const char* bom, std::size_t n) { return text.size() >= n && text.compare(0, n, bom, n) == 0; };
+  static const struct {
+    const char* bytes;
+    std::size_t n;
+    const char* name;
+  } kBoms[] = {{"\x00\x00\xFE\xFF", 4, "UTF-32 BE"}, {"\xFF\xFE\x00\x00", 4, "UTF-32 LE"},
+               {"\xFE\xFF", 2, "UTF-16 BE"}, {"\xFF\xFE", 2, "UTF-16 LE"}};
+  for (const auto& b : kBoms) {
+    if (starts(b.bytes, b.n))
+      throw ConfigError(path + ": starts with a " + b.name + " byte-order mark; expected UTF-8 text (save it as UTF-8)");
+  }
+  if (starts("\xEF\xBB\xBF", 3)) text.erase(0, 3);
+  return text;
 }
 
 YamlTree YamlTree::FromFile(const std::string& path) { return FromString(ReadConfigFile(path), path); }

@@ -7,3 +7,5 @@ asaa_test(collision_causes_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/collision_caus
   LIBS asaa_scenarios TIMEOUT 600 LABELS integration)
 asaa_test(registration_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/registration_test.cpp
   LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)
+asaa_test(invariants_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/invariants_test.cpp
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)

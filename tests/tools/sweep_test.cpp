@@ -322,13 +322,21 @@ TEST(SweepEta, EachRunCountsItsOwnKindOfTime) {
   p[0] = {true, 10.0, 40.0};
   p[1] = {true, 10.0, 40.0};
   p[2] = {false, 30.0, 0.0};  // running for 30 s
-  // no arena run finished: its timeout at 20 s of wall per 80 s of sim = 150 s each
-  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), ((150.0 - 30.0) + 150.0) / 2.0);
+  // no arena run finished: the share of its timeout the finished runs flew
+  // (40 of 120 s) of 600 s, at 20 s of wall per 80 s of sim = 50 s each (not
+  // the timeout's 150 s: a sweep of runs that end early got a 5x too long ETA)
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), ((50.0 - 30.0) + 50.0) / 2.0);
   // once one has finished, the others of its kind take as long
   p[2] = {true, 200.0, 500.0};
   EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 200.0 / 2.0);
   p[3] = {true, 190.0, 480.0};
   EXPECT_DOUBLE_EQ(EstimateRemainingWall(runs, p, 2), 0.0);
+  // a new variant of a scenario that has finished runs: that scenario's sim time
+  std::vector<PlannedRun> more = runs;
+  more.push_back(run("street", 120));
+  more.back().variant = "authors";
+  p.push_back({false, 0.0, 0.0});
+  EXPECT_DOUBLE_EQ(EstimateRemainingWall(more, p, 1), 40.0 * (410.0 / 1060.0));
 }
 
 }  // namespace

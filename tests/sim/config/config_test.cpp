@@ -441,6 +441,25 @@ void ExpectRoundTrip(const T& value) {
   EXPECT_EQ(DumpYaml(back), once);
 }
 
+// a byte-order mark: UTF-8's is skipped, UTF-16's and UTF-32's are refused by name
+TEST(ConfigFile, ByteOrderMarks) {
+  const test::ScratchDir dir("config_bom");
+  const std::string body = "name: demo\n";
+  const std::string utf8 = WriteFile(dir.path(), "utf8.yaml", "\xEF\xBB\xBF" + body);
+  EXPECT_EQ(LoadYamlFile<Top>(utf8).name, "demo");
+  const struct {
+    std::string bom, name;
+  } refused[] = {{std::string("\xFF\xFE", 2), "UTF-16 LE"},
+                 {std::string("\xFE\xFF", 2), "UTF-16 BE"},
+                 {std::string("\xFF\xFE\x00\x00", 4), "UTF-32 LE"},
+                 {std::string("\x00\x00\xFE\xFF", 4), "UTF-32 BE"}};
+  for (const auto& r : refused) {
+    const std::string path = WriteFile(dir.path(), "bom.yaml", r.bom + body);
+    EXPECT_EQ(ErrorOf([&] { (void)LoadYamlFile<Top>(path); }),
+              path + ": starts with a " + r.name + " byte-order mark; expected UTF-8 text (save it as UTF-8)");
+  }
+}
+
 TEST(ConfigDump, RoundTripTestStruct) {
   Top t;
   t.name = "with \"quotes\" and: colon";
