@@ -16,6 +16,7 @@
 
 #include "core/units.hpp"
 #include "sim/meters/encounter_meter.hpp"
+#include "sim/meters/map_quality.hpp"
 #include "sim/meters/episode_meter.hpp"
 #include "sim/meters/invariant_meter.hpp"
 #include "sim/config/yaml_config.hpp"
@@ -123,6 +124,47 @@ std::string WorldKeyPrefix(const std::string& path) {
 }  // namespace
 
 namespace {
+// a start or first goal the robot cannot hover at: inside (or touching, within
+// planner.robot_radius_m) a static object, outside the world's bounds, or at
+// or below the ground; refused at its key
+void CheckTaskPlaces(const ScenarioConfig& c, const sim::WorldConfig& world, const config::YamlTree& tree) {
+  const double reach = c.robot.planner.robot_radius_m;
+  for (const auto& [key, p_W] : {std::pair<std::string, Eigen::Vector3d>{"task.start_W", c.task.start_W},
+                                 std::pair<std::string, Eigen::Vector3d>{"task.goal_W", c.task.goal_W}}) {
+    auto fail = [&](const std::string& why) {
+      char at[96];
+      std::snprintf(at, sizeof(at), "[%g, %g, %g]", p_W.x(), p_W.y(), p_W.z());
+      throw config::ConfigError(config::KeyLocation(tree, key) + key + ": " + at + " " + why);
+    };
+    if (p_W.x() < world.bounds.min.x() || p_W.x() > world.bounds.max.x() || p_W.y() < world.bounds.min.y() ||
+        p_W.y() > world.bounds.max.y()) {
+      char b[128];
+      std::snprintf(b, sizeof(b), "is outside the world's bounds [%g, %g] x [%g, %g] (world \"%s\")",
+                    world.bounds.min.x(), world.bounds.max.x(), world.bounds.min.y(), world.bounds.max.y(),
+                    world.name.c_str());
+      fail(b);
+    }
+    if (p_W.z() <= reach) fail("is within planner.robot_radius_m of the ground; expected a height above it");
+    const double d = sim::StaticSignedDistance(world, p_W, false);
+    if (d < reach) {
+      // name the object it is in or touches
+      std::string name = "an object";
+      for (const sim::ObjectConfig& o : world.objects) {
+        sim::WorldConfig one;
+        one.objects = {o};
+        if (sim::StaticSignedDistance(one, p_W, false) < reach) {
+          name = "\"" + o.name + "\"";
+          break;
+        }
+      }
+      char why[160];
+      std::snprintf(why, sizeof(why), "is %s %s (%.2f m from its surface; the robot's radius, planner.robot_radius_m, is %.2f m)",
+                    d < 0.0 ? "inside" : "touching", name.c_str(), std::abs(d), reach);
+      fail(why);
+    }
+  }
+}
+
 // the gaze cost form's choices written into its null per-term keys
 void ResolveForms(const std::string& path, ScenarioConfig* c) {
   try {
@@ -157,6 +199,11 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
     out.config.Resolve();
     ResolveForms(path, &out.config);
     out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets, "world.");
+    {
+      config::YamlTree tree = config::YamlTree::FromString(head, path);
+      tree.ApplySets(scenario_sets);
+      CheckTaskPlaces(out.config, out.world, tree);
+    }
     out.resolved_yaml = ResolvedYaml(out.config, out.world);
     return out;
   }
@@ -168,6 +215,11 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
                               "\" (a relative path is taken from the working directory, " +
                               std::filesystem::current_path().string() + ")");
   out.world = config::LoadYamlFile<sim::WorldConfig>(out.config.world, world_sets, "world.");
+  {
+    config::YamlTree tree = config::YamlTree::FromFile(path);
+    tree.ApplySets(scenario_sets);
+    CheckTaskPlaces(out.config, out.world, tree);
+  }
   out.resolved_yaml = ResolvedYaml(out.config, out.world);
   return out;
 }

@@ -19,27 +19,9 @@ using config::ConfigError;
 
 namespace {
 
-/// "FILE:LINE:COL: " of the node at key_path (found through the loader's
-/// own error text), or "FILE: " when it cannot be located.
-std::string Where(const config::YamlTree& tree, const std::string& key_path) {
-  try {
-    const config::detail::Cursor c = config::detail::Cursor::At(tree, key_path);
-    c.ExpectList(std::size_t{1} << 40, "x");  // always fails, with the location
-  } catch (const ConfigError& e) {
-    const std::string w = e.what();
-    const std::size_t k = w.find(key_path + ": ");
-    if (k != std::string::npos && w.compare(0, 6, "--set ") != 0) return w.substr(0, k);
-    if (w.compare(0, 6, "--set ") == 0) {
-      const std::size_t c = w.find(": ");
-      if (c != std::string::npos) return w.substr(0, c + 2);
-    }
-  }
-  return tree.source_name() + ": ";
-}
-
 [[noreturn]] void FailAt(const config::YamlTree& tree, const std::string& key_path,
                          const std::string& msg) {
-  throw ConfigError(Where(tree, key_path) + key_path + ": " + msg);
+  throw ConfigError(config::KeyLocation(tree, key_path) + key_path + ": " + msg);
 }
 
 bool IsNameChar(char c, bool variant) {
@@ -358,7 +340,7 @@ Overrides CollectOverrides(const ExperimentConfig& e, std::size_t si, const Vari
 // "FILE:LINE:COL: key_path: " in the experiment file (parsed again: only errors need it)
 std::string WhereInFile(const std::string& experiment_path, const std::string& key_path) {
   try {
-    return Where(config::YamlTree::FromFile(experiment_path), key_path) + key_path + ": ";
+    return config::KeyLocation(config::YamlTree::FromFile(experiment_path), key_path) + key_path + ": ";
   } catch (const std::exception&) {
     return experiment_path + ": " + key_path + ": ";
   }

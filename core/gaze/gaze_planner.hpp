@@ -3,6 +3,7 @@
 // The planner returns a target angle; the rate limit (1.2 rad/s) belongs to
 // whatever realises it (servo or body yaw), not to the planner.
 
+#include <cmath>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,6 +57,8 @@ struct GazeParams {
     a->Visit("lambda5", &lambda5, Check().NonNegative());
     a->Visit("beta", &beta, Check().NonNegative());
     a->Visit("resolution_rad", &resolution_rad, Check().Above(0.0).AtMost(kPi));
+    a->Limit("resolution_rad", std::round(2.0 * kPi / resolution_rad), 720.0,
+             "gaze directions (2 pi / resolution_rad; 0.5 deg at the finest)");
     a->Visit("domain", &domain, Check().OneOf({"limited", "free"}));
     a->Visit("hover_speed_mps", &hover_speed_mps, Check().NonNegative());
     a->Visit("cost_form", &cost_form, Check().OneOf({"paper", "authors"}));

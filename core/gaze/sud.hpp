@@ -2,6 +2,7 @@
 // Sense update degree (SUD, paper Sec. III-C): per world-frame yaw direction,
 // the log-odds that everything along it was observed lately.
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,8 @@ struct SudParams {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("resolution_rad", &resolution_rad, Check().Above(0.0).AtMost(kPi));
+    a->Limit("resolution_rad", std::round(2.0 * kPi / resolution_rad), 720.0,
+             "SUD directions (2 pi / resolution_rad; 0.5 deg at the finest)");
     a->Visit("eps1", &eps1, Check().NonNegative());
     a->Visit("eps2", &eps2, Check().NonNegative());
     a->Visit("l_hit", &l_hit, Check().NonNegative());

@@ -251,7 +251,7 @@ PlanResult PathPlanner::Plan(double t_s, const PlannerState& s, const Eigen::Vec
 
   // dynamic terms on the time grid, for the longest primitive possible
   const double v_avg_min = 0.5 * P.speed_mps;
-  const double t_max = std::max(P.l_vis_m / v_avg_min, P.min_duration_s);
+  const double t_max = P.LongestPrimitiveS();
   DynamicCache cache;
   BuildCache(P, t_s, P.check_dt_s, NumSteps(t_max, P.check_dt_s) + 1, obstacles, &cache);
 

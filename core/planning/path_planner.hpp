@@ -5,6 +5,7 @@
 // (eq:collision free_discrete) wins.
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -66,6 +67,11 @@ struct PlannerParams {
   double w_max_rad_s = 6.0;         // roll/pitch body rate limit (rad/s)
   double feasibility_min_dt_s = 0.02;  // smallest section of the recursive test (s)
 
+  /// The longest primitive the planner samples (s): l_vis at half the cruise speed, at least min_duration_s.
+  [[nodiscard]] double LongestPrimitiveS() const { return std::max(l_vis_m / (0.5 * speed_mps), min_duration_s); }
+  /// Samples of the longest primitive, and sections of its feasibility test, at most (bounded work per plan).
+  static constexpr double kMaxSamplesPerPrimitive = 2000.0;
+
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("theta_val_rad", &theta_val_rad, Check().In(0.0, kPi));
@@ -95,6 +101,12 @@ struct PlannerParams {
     a->Order("f_min_mps2", f_min_mps2, "f_max_mps2", f_max_mps2);
     a->Visit("w_max_rad_s", &w_max_rad_s, Check().Positive());
     a->Visit("feasibility_min_dt_s", &feasibility_min_dt_s, Check().Positive());
+    // the work of one planning call is bounded: samples per candidate, sections of the feasibility test
+    a->Limit("check_dt_s", std::ceil(LongestPrimitiveS() / check_dt_s), kMaxSamplesPerPrimitive,
+             "samples per candidate (the longest primitive, max(l_vis_m / (speed_mps / 2), min_duration_s), "
+             "over check_dt_s)");
+    a->Limit("feasibility_min_dt_s", std::ceil(LongestPrimitiveS() / feasibility_min_dt_s), kMaxSamplesPerPrimitive,
+             "sections of the feasibility test (the longest primitive over feasibility_min_dt_s)");
   }
 };
 

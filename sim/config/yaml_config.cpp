@@ -566,6 +566,23 @@ std::string ReadConfigFile(const std::string& path) {
   return text;
 }
 
+std::string KeyLocation(const YamlTree& tree, const std::string& key_path) {
+  // found through the loader's own error text
+  try {
+    const detail::Cursor c = detail::Cursor::At(tree, key_path);
+    c.ExpectList(std::size_t{1} << 40, "x");  // always fails, with the location
+  } catch (const ConfigError& e) {
+    const std::string w = e.what();
+    const std::size_t k = w.find(key_path + ": ");
+    if (k != std::string::npos && w.compare(0, 6, "--set ") != 0) return w.substr(0, k);
+    if (w.compare(0, 6, "--set ") == 0) {
+      const std::size_t c = w.find(": ");
+      if (c != std::string::npos) return w.substr(0, c + 2);
+    }
+  }
+  return tree.source_name() + ": ";
+}
+
 YamlTree YamlTree::FromFile(const std::string& path) { return FromString(ReadConfigFile(path), path); }
 
 YamlTree YamlTree::FromString(const std::string& text, const std::string& source_name) {

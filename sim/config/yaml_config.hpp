@@ -429,6 +429,10 @@ class DumpArchive {
   detail::Emitter* e_;
 };
 
+/// "FILE:LINE:COL: " of the node at key_path (for an error about it), "--set
+/// K=V: " when a --set wrote it, or "FILE: " when it cannot be located.
+std::string KeyLocation(const YamlTree& tree, const std::string& key_path);
+
 /// Loads the sub-tree at `key_path` ("" = the whole document, "world" = the
 /// map under `world:`) into *out, strictly. Keys absent keep *out's values.
 template <class T>

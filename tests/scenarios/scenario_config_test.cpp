@@ -207,5 +207,42 @@ TEST(ScenarioConfig, TheCostFormSetsExactlyItsFiveKeys) {
             core::SudHitRule::kAuthors);
 }
 
+// what cannot work is refused at its key with the reason (issue: a bad_alloc,
+// a start in a wall, a billion gaze directions had all passed config check)
+TEST(ScenarioConfig, CombinationsThatCannotWorkAreRefusedAtTheirKey) {
+  auto error = [](const std::string& file, const std::vector<std::string>& sets) {
+    try {
+      (void)LoadScenario(file, sets);
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error("scenarios/street.yaml", {"planner.check_dt_s=1e-9"}),
+            "--set planner.check_dt_s=1e-9: planner.check_dt_s: expected at most 2000 samples per candidate (the "
+            "longest primitive, max(l_vis_m / (speed_mps / 2), min_duration_s), over check_dt_s), got 2000000000");
+  EXPECT_EQ(error("scenarios/street.yaml", {"gaze.resolution_rad=1e-9"}),
+            "--set gaze.resolution_rad=1e-9: gaze.resolution_rad: expected at most 720 gaze directions (2 pi / "
+            "resolution_rad; 0.5 deg at the finest), got 6283185307");
+  EXPECT_THAT(error("scenarios/street.yaml", {"sud.resolution_rad=0.001"}),
+              HasSubstr("sud.resolution_rad: expected at most 720 SUD directions"));
+  EXPECT_THAT(error("scenarios/street.yaml", {"planner.feasibility_min_dt_s=1e-6"}),
+              HasSubstr("planner.feasibility_min_dt_s: expected at most 2000 sections of the feasibility test"));
+  EXPECT_EQ(error("scenarios/street.yaml", {"task.start_W=[0, 3.9, 1.5]"}),
+            "--set task.start_W=[0, 3.9, 1.5]: task.start_W: [0, 3.9, 1.5] is touching \"shop_north_0\" (0.10 m "
+            "from its surface; the robot's radius, planner.robot_radius_m, is 0.30 m)");
+  EXPECT_EQ(error("scenarios/street.yaml", {"task.goal_W=[16, 0.4, 0.5]"}),
+            "--set task.goal_W=[16, 0.4, 0.5]: task.goal_W: [16, 0.4, 0.5] is inside \"planter\" (0.30 m from its "
+            "surface; the robot's radius, planner.robot_radius_m, is 0.30 m)");
+  EXPECT_EQ(error("scenarios/street.yaml", {"task.start_W=[-9, 0, 1.5]"}),
+            "--set task.start_W=[-9, 0, 1.5]: task.start_W: [-9, 0, 1.5] is outside the world's bounds [-5, 55] x "
+            "[-7, 7] (world \"street\")");
+  EXPECT_THAT(error("scenarios/arena.yaml", {"task.start_W=[-2, -2, 0.1]"}),
+              HasSubstr("task.start_W: [-2, -2, 0.1] is within planner.robot_radius_m of the ground"));
+  // the shipped starts and goals pass
+  EXPECT_EQ(error("scenarios/street.yaml", {}), "no error");
+  EXPECT_EQ(error("scenarios/arena.yaml", {}), "no error");
+}
+
 }  // namespace
 }  // namespace asaa::scenarios
