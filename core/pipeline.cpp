@@ -175,6 +175,15 @@ void Pipeline::OnDepth(const DepthImage& image) {
     // slower than the image's): held until it is here, as message_filters would
     held_images_.push_back(image);
   } else if (status != SyncStatus::kOk) {
+    CountDropped(image.stamp_s);
+  }
+}
+
+void Pipeline::CountDropped(double stamp_s) {
+  // before the first image in use: the start-up (the pose queue does not reach back that far yet)
+  if (!used_image_ || stamp_s < first_used_stamp_s_) {
+    ++debug_.startup_drops;
+  } else {
     ++debug_.sync_failures;
   }
 }
@@ -187,7 +196,7 @@ void Pipeline::ReleaseHeldImages() {
                        held_images_.size() > kMaxStoredImages;
     const SyncStatus status = stale ? SyncStatus::kTooOld : UseDepth(front);
     if (status == SyncStatus::kNotYetArrived || status == SyncStatus::kEmpty) return;
-    if (status != SyncStatus::kOk) ++debug_.sync_failures;
+    if (status != SyncStatus::kOk) CountDropped(front.stamp_s);
     held_images_.pop_front();
   }
 }
@@ -197,6 +206,10 @@ SyncStatus Pipeline::UseDepth(const DepthImage& image) {
   double head_angle = 0.0, t_capture = 0.0;
   const SyncStatus status = SyncFor(image.stamp_s, &pose, &head_angle, &t_capture);
   if (status != SyncStatus::kOk) return status;
+  if (!used_image_) {
+    used_image_ = true;
+    first_used_stamp_s_ = image.stamp_s;
+  }
   ++debug_.depth_frames;
   const Eigen::Isometry3d T_WC = CameraPose(pose, head_angle);
 
@@ -296,12 +309,12 @@ void Pipeline::OnDetections(const Detections& detections) {
   // here (OnDepth), unless the image is already past
   const bool image_to_come = images_.empty() || detections.image_stamp_s > images_.back().image.stamp_s;
   if (!image_to_come) {
-    ++debug_.sync_failures;
+    CountDropped(detections.image_stamp_s);
     return;
   }
   if (pending_detections_.size() >= kMaxStoredImages) {
+    CountDropped(pending_detections_.front().image_stamp_s);
     pending_detections_.pop_front();
-    ++debug_.sync_failures;
   }
   pending_detections_.push_back(detections);
 }
@@ -337,7 +350,7 @@ void Pipeline::LiftPendingDetections() {
     if (std::abs(d.image_stamp_s - newest.image.stamp_s) < 1e-9) {
       LiftAndTrack(d, newest);
     } else {
-      ++debug_.sync_failures;
+      CountDropped(d.image_stamp_s);
     }
   }
 }

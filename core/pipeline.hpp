@@ -89,6 +89,7 @@ struct PipelineDebug {
   // messages as they arrived, synced or not (the input streams' health)
   int depth_msgs = 0, pose_msgs = 0, head_angle_msgs = 0;
   int sync_failures = 0;           // images or detections dropped for lack of synced pose
+  int startup_drops = 0;           // of those, before the first image in use (not counted above)
 };
 
 /// What the robot stack publishes for the meters, the trace writer and the
@@ -159,6 +160,10 @@ class Pipeline {
   SyncStatus UseDepth(const DepthImage& image);
   // the held images whose pose has arrived, in order
   void ReleaseHeldImages();
+  // a dropped image or detection frame: a sync failure, or a start-up drop
+  void CountDropped(double stamp_s);
+  bool used_image_ = false;
+  double first_used_stamp_s_ = 0.0;
   // SUD and gaze for a synced frame; theta_h from the image's intrinsics
   void UpdateGaze(double t_s, const PoseStamped& pose, double head_angle_rad, double hfov_rad);
   FlightSetpoint CurrentSetpoint(double t_s) const;

@@ -165,6 +165,19 @@ void CheckTaskPlaces(const ScenarioConfig& c, const sim::WorldConfig& world, con
   }
 }
 
+// rules that span sections of the scenario
+void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
+  const double range = c.robot.calibration.depth_range_m;
+  if (c.robot.lifting.min_depth_m >= range) {
+    char b[200];
+    std::snprintf(b, sizeof(b),
+                  "expected below the robot's depth range (%g m: calibration.depth_range_m, null: "
+                  "stereo.max_depth_m), got %g: no detection could be lifted",
+                  range, c.robot.lifting.min_depth_m);
+    throw config::ConfigError(config::KeyLocation(tree, "lifting.min_depth_m") + "lifting.min_depth_m: " + b);
+  }
+}
+
 // the gaze cost form's choices written into its null per-term keys
 void ResolveForms(const std::string& path, ScenarioConfig* c) {
   try {
@@ -203,6 +216,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
       config::YamlTree tree = config::YamlTree::FromString(head, path);
       tree.ApplySets(scenario_sets);
       CheckTaskPlaces(out.config, out.world, tree);
+      CheckCrossFields(out.config, tree);
     }
     out.resolved_yaml = ResolvedYaml(out.config, out.world);
     return out;
@@ -219,6 +233,7 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
     config::YamlTree tree = config::YamlTree::FromFile(path);
     tree.ApplySets(scenario_sets);
     CheckTaskPlaces(out.config, out.world, tree);
+    CheckCrossFields(out.config, tree);
   }
   out.resolved_yaml = ResolvedYaml(out.config, out.world);
   return out;

@@ -56,6 +56,7 @@ struct SudParams {
     a->Visit("l_miss", &l_miss, Check().AtMost(0.0));
     a->Visit("l_min", &l_min, Check());
     a->Visit("l_max", &l_max, Check());
+    a->Order("l_min", l_min, "l_max", l_max, true);
     a->Visit("hit_rule", &hit_rule, Check().OneOf({"nearest", "half_fov", "authors"}));
     a->Visit("miss_form", &miss_form, Check().OneOf({"paper", "authors"}));
     a->Visit("authors_miss_per_mps", &authors_miss_per_mps, Check().In(0.0, 10.0));
