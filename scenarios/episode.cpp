@@ -165,17 +165,68 @@ void CheckTaskPlaces(const ScenarioConfig& c, const sim::WorldConfig& world, con
   }
 }
 
-// rules that span sections of the scenario
+// rules that span sections of the scenario: each a combination that switches
+// a module off (found by the property sweep, tests/integration/property_sweep_test.cpp)
 void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
-  const double range = c.robot.calibration.depth_range_m;
-  if (c.robot.lifting.min_depth_m >= range) {
-    char b[200];
-    std::snprintf(b, sizeof(b),
-                  "expected below the robot's depth range (%g m: calibration.depth_range_m, null: "
-                  "stereo.max_depth_m), got %g: no detection could be lifted",
-                  range, c.robot.lifting.min_depth_m);
-    throw config::ConfigError(config::KeyLocation(tree, "lifting.min_depth_m") + "lifting.min_depth_m: " + b);
-  }
+  auto fail = [&](const std::string& key, const std::string& why) {
+    throw config::ConfigError(config::KeyLocation(tree, key) + key + ": " + why);
+  };
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%g", v);
+    return std::string(b);
+  };
+  const core::PipelineParams& r = c.robot;
+  const double range = r.calibration.depth_range_m;
+  if (r.lifting.min_depth_m >= range)
+    fail("lifting.min_depth_m", "expected below the robot's depth range (" + num(range) +
+                                    " m: calibration.depth_range_m, null: stereo.max_depth_m), got " +
+                                    num(r.lifting.min_depth_m) + ": no detection could be lifted");
+  if (c.sensors.stereo.max_depth_m < r.planner.l_vis_m)
+    fail("stereo.max_depth_m", "expected at least planner.l_vis_m (" + num(r.planner.l_vis_m) + " m), got " +
+                                   num(c.sensors.stereo.max_depth_m) +
+                                   ": the robot could not see the end points of its own candidates");
+  if (r.map.resolution_m > r.planner.d_min_static_m)
+    fail("map.resolution_m", "expected at most planner.d_min_static_m (" + num(r.planner.d_min_static_m) +
+                                 " m), got " + num(r.map.resolution_m) + ": the static check could not resolve D_min");
+  // the tracker: a tentative track must live to its next detection, and
+  // confirm before the tracker would drop a track it stopped seeing
+  const double period = 1.0 / c.rates.detector_hz;
+  if (r.tracker.confirm_hits >= 2 && period > r.tracker.tentative_timeout_s)
+    fail("rates.detector_hz", "expected a detector period (1 / " + num(c.rates.detector_hz) + " = " + num(period) +
+                                  " s) at most tracker.tentative_timeout_s (" + num(r.tracker.tentative_timeout_s) +
+                                  " s): no tentative track would live to its second detection");
+  if ((r.tracker.confirm_hits - 1) * period > r.tracker.predict_timeout_s)
+    fail("tracker.confirm_hits", "expected at most " +
+                                     std::to_string(1 + static_cast<int>(r.tracker.predict_timeout_s / period)) +
+                                     " (confirming at the detector's rate, " + num(c.rates.detector_hz) +
+                                     " Hz, within tracker.predict_timeout_s, " + num(r.tracker.predict_timeout_s) +
+                                     " s), got " + std::to_string(r.tracker.confirm_hits));
+  // the robot keeps its last 32 depth images for late detections
+  const double kept_s = 32.0 / c.rates.camera_hz;
+  if (c.rates.detector_latency_s > kept_s)
+    fail("rates.detector_latency_s", "expected at most " + num(kept_s) +
+                                         " s (the robot keeps the last 32 depth images for late detections, 32 / "
+                                         "rates.camera_hz), got " + num(c.rates.detector_latency_s));
+  if (c.sensors.detector.min_visible_px > c.sensors.camera.width * c.sensors.camera.height)
+    fail("detector.min_visible_px", "expected at most the image's " +
+                                        std::to_string(c.sensors.camera.width * c.sensors.camera.height) +
+                                        " pixels (camera.width x camera.height), got " +
+                                        std::to_string(c.sensors.detector.min_visible_px));
+  // the time sync must reach back to the capture time of an image
+  const double reach = r.calibration.image_delay_s + 2.0 / c.rates.pose_hz + c.sensors.pose.delay_s;
+  if (r.use_time_sync && r.time_sync.window_s < reach)
+    fail("time_sync.window_s", "expected at least " + num(reach) +
+                                   " s (calibration.image_delay_s + pose.delay_s + two pose periods), got " +
+                                   num(r.time_sync.window_s) + ": no image could be synced");
+  // the robot must be able to hover: thrust_max_fraction of the four rotors' thrust above its weight
+  const double thrust_max_N = 4.0 * c.vehicle.k_thrust * c.vehicle.omega_max_rad_s * c.vehicle.omega_max_rad_s;
+  const double weight_N = c.vehicle.mass_kg * c.physics.gravity_mps2;
+  if (r.control.thrust_max_fraction * thrust_max_N <= 1.1 * weight_N)
+    fail("control.thrust_max_fraction",
+         "expected above " + num(1.1 * weight_N / thrust_max_N) + " (1.1 x the weight, " + num(weight_N) +
+             " N, over the rotors' " + num(thrust_max_N) + " N at vehicle.omega_max_rad_s), got " +
+             num(r.control.thrust_max_fraction) + ": the robot could not hover");
 }
 
 // the gaze cost form's choices written into its null per-term keys

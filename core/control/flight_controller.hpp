@@ -64,6 +64,7 @@ struct FlightControllerParams {
     a->Visit("tilt_max_deg", &tilt_max_deg, Check().In(1.0, 89.0));
     a->Visit("thrust_min_fraction", &thrust_min_fraction, Check().In(0.0, 1.0));
     a->Visit("thrust_max_fraction", &thrust_max_fraction, Check().In(0.0, 1.0));
+    a->Order("thrust_min_fraction", thrust_min_fraction, "thrust_max_fraction", thrust_max_fraction);
     a->Visit("att_p", &att_p, Check().NonNegative());
     a->Visit("rate_max_rad_s", &rate_max_rad_s, Check().Positive());
     a->Visit("rate_p", &rate_p, Check().NonNegative());

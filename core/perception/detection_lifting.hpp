@@ -33,6 +33,7 @@ struct LiftingParams {
     a->Visit("person_on_floor", &person_on_floor);
     a->Visit("min_person_height_m", &min_person_height_m, Check().In(0.1, 5.0));
     a->Visit("max_person_height_m", &max_person_height_m, Check().In(0.1, 10.0));
+    a->Order("min_person_height_m", min_person_height_m, "max_person_height_m", max_person_height_m);
   }
 };
 

@@ -42,7 +42,7 @@ TEST(Invariants, NormalRunsGetNoWarning) {
 }
 
 TEST(Invariants, NoTrackWhileAPersonIsInView) {
-  const std::vector<std::string> w = Warnings("scenarios/street.yaml", {"tracker.confirm_hits=1000"}, 6.0);
+  const std::vector<std::string> w = Warnings("scenarios/street.yaml", {"detector.min_visible_px=70000"}, 6.0);
   ASSERT_EQ(w.size(), 1u) << Joined(w);
   EXPECT_THAT(w[0], HasSubstr("tracker: no track was ever confirmed, though a pedestrian had been in view for 1.00 s"));
   EXPECT_THAT(w[0], HasSubstr("keys: tracker.confirm_hits"));

@@ -239,6 +239,32 @@ TEST(ScenarioConfig, CombinationsThatCannotWorkAreRefusedAtTheirKey) {
             "[-7, 7] (world \"street\")");
   EXPECT_THAT(error("scenarios/arena.yaml", {"task.start_W=[-2, -2, 0.1]"}),
               HasSubstr("task.start_W: [-2, -2, 0.1] is within planner.robot_radius_m of the ground"));
+  // combinations that switch a module off (found by the property sweep)
+  const std::vector<std::pair<std::string, std::string>> off = {
+      {"rates.detector_hz=1", "rates.detector_hz: expected a detector period (1 / 1 = 1 s) at most "
+                              "tracker.tentative_timeout_s (0.5 s): no tentative track would live to its second detection"},
+      {"tracker.confirm_hits=40", "tracker.confirm_hits: expected at most 31 (confirming at the detector's rate, 15 "
+                                  "Hz, within tracker.predict_timeout_s, 2 s), got 40"},
+      {"rates.detector_latency_s=2", "rates.detector_latency_s: expected at most 1.06667 s (the robot keeps the last "
+                                     "32 depth images for late detections, 32 / rates.camera_hz), got 2"},
+      {"detector.min_visible_px=100000", "detector.min_visible_px: expected at most the image's 76800 pixels "
+                                         "(camera.width x camera.height), got 100000"},
+      {"time_sync.window_s=0.01", "time_sync.window_s: expected at least 0.05 s (calibration.image_delay_s + "
+                                  "pose.delay_s + two pose periods), got 0.01: no image could be synced"},
+      {"control.thrust_max_fraction=0.2", "control.thrust_max_fraction: expected above 0.674079 (1.1 x the weight, "
+                                          "14.715 N, over the rotors' 24.0128 N at vehicle.omega_max_rad_s), got 0.2: "
+                                          "the robot could not hover"},
+      {"stereo.max_depth_m=1", "stereo.max_depth_m: expected at least planner.l_vis_m (1.5 m), got 1: the robot "
+                               "could not see the end points of its own candidates"},
+      {"map.resolution_m=0.6", "map.resolution_m: expected at most planner.d_min_static_m (0.5 m), got 0.6: the "
+                               "static check could not resolve D_min"},
+      {"lifting.min_depth_m=11", "lifting.min_depth_m: expected below the robot's depth range (10 m: "
+                                 "calibration.depth_range_m, null: stereo.max_depth_m), got 11: no detection could be lifted"},
+      {"lifting.min_person_height_m=3", "lifting.min_person_height_m: expected below max_person_height_m (2.5), got 3.0"},
+      {"control.thrust_min_fraction=0.95", "control.thrust_min_fraction: expected below thrust_max_fraction (0.9), got 0.95"},
+      {"sud.l_min=2", "sud.l_min: expected at most l_max (1.0), got 2.0"},
+  };
+  for (const auto& [set, message] : off) EXPECT_EQ(error("scenarios/street.yaml", {set}), "--set " + set + ": " + message);
   // the shipped starts and goals pass
   EXPECT_EQ(error("scenarios/street.yaml", {}), "no error");
   EXPECT_EQ(error("scenarios/arena.yaml", {}), "no error");

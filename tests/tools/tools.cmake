@@ -59,7 +59,7 @@ set_tests_properties(cli_run_duration_nan PROPERTIES PASS_REGULAR_EXPRESSION
 # --strict: a run with a warning (here no track: confirm_hits out of reach) fails with exit 1 and says why;
 # without --strict the same run exits 0 and keeps the warning in metrics.json
 add_test(NAME cli_run_strict_fails_a_warned_run
-  COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:asaa>' run scenarios/street.yaml --duration 4 --quiet --set tracker.confirm_hits=1000 --strict --out '${PROJECT_BINARY_DIR}/cli_strict'; test $? -eq 1 && grep -q '\"status\": \"failed\"' '${PROJECT_BINARY_DIR}/cli_strict/metrics.json' && '$<TARGET_FILE:asaa>' run scenarios/street.yaml --duration 4 --quiet --set tracker.confirm_hits=1000 --out '${PROJECT_BINARY_DIR}/cli_strict' 2>&1 && grep -q 'no track was ever confirmed' '${PROJECT_BINARY_DIR}/cli_strict/metrics.json' && echo strict-checks-held"
+  COMMAND ${CMAKE_COMMAND} -E env sh -c "'$<TARGET_FILE:asaa>' run scenarios/street.yaml --duration 4 --quiet --set detector.min_visible_px=70000 --strict --out '${PROJECT_BINARY_DIR}/cli_strict'; test $? -eq 1 && grep -q '\"status\": \"failed\"' '${PROJECT_BINARY_DIR}/cli_strict/metrics.json' && '$<TARGET_FILE:asaa>' run scenarios/street.yaml --duration 4 --quiet --set detector.min_visible_px=70000 --out '${PROJECT_BINARY_DIR}/cli_strict' 2>&1 && grep -q 'no track was ever confirmed' '${PROJECT_BINARY_DIR}/cli_strict/metrics.json' && echo strict-checks-held"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_strict_fails_a_warned_run PROPERTIES PASS_REGULAR_EXPRESSION
   "run: --strict: 1 warning, the first: tracker: no track was ever confirmed.*strict-checks-held")
