@@ -227,6 +227,10 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
          "expected above " + num(1.1 * weight_N / thrust_max_N) + " (1.1 x the weight, " + num(weight_N) +
              " N, over the rotors' " + num(thrust_max_N) + " N at vehicle.omega_max_rad_s), got " +
              num(r.control.thrust_max_fraction) + ": the robot could not hover");
+  // ... nor be a vehicle the motor model and the controller cannot fly (k_thrust 30 flew 22,000 km in 3 s)
+  if (thrust_max_N > 10.0 * weight_N)
+    fail("vehicle.k_thrust", "expected a thrust to weight at vehicle.omega_max_rad_s of at most 10 (the iris: 1.6), got " +
+                                 num(thrust_max_N / weight_N));
 }
 
 // the gaze cost form's choices written into its null per-term keys

@@ -481,7 +481,7 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   PrepareColumns(K, T_WC.linear());
   PruneBoxes(K, T_WC, exclusion_W);
   const size_t n_ends = CollectEndVoxels(depth, T_WC);
-  last_inserted_ends_ = n_ends;
+  last_inserted_ends_ = n_ends + endpoints_.size();  // the cube's and the hash's
   CastRays(T_WC.translation(), n_ends);
   ApplyFlags();
   ClearBoxes(exclusion_W);

@@ -120,7 +120,7 @@ class LocalMap : public StaticDistance {
   /// (Sec. III-E). Deterministic: the same calls give a bit-identical map.
   void InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
                    const std::vector<Eigen::AlignedBox3d>& exclusion_W);
-  /// End voxels (hits and free-only) the last InsertDepth cast rays to.
+  /// End voxels (hits and free-only, in the cube and in the hash) the last InsertDepth cast rays to.
   [[nodiscard]] std::size_t LastInsertedEnds() const { return last_inserted_ends_; }
 
   /// Bring the distance field up to date with the occupancy changes since the

@@ -263,6 +263,8 @@ TEST(ScenarioConfig, CombinationsThatCannotWorkAreRefusedAtTheirKey) {
       {"lifting.min_person_height_m=3", "lifting.min_person_height_m: expected below max_person_height_m (2.5), got 3.0"},
       {"control.thrust_min_fraction=0.95", "control.thrust_min_fraction: expected below thrust_max_fraction (0.9), got 0.95"},
       {"sud.l_min=2", "sud.l_min: expected at most l_max (1.0), got 2.0"},
+      {"vehicle.k_thrust=30", "vehicle.k_thrust: expected a thrust to weight at vehicle.omega_max_rad_s of at most 10 "
+                              "(the iris: 1.6), got 5.72676e+06"},
   };
   for (const auto& [set, message] : off) EXPECT_EQ(error("scenarios/street.yaml", {set}), "--set " + set + ": " + message);
   // the shipped starts and goals pass
