@@ -186,6 +186,9 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
     fail("stereo.max_depth_m", "expected at least planner.l_vis_m (" + num(r.planner.l_vis_m) + " m), got " +
                                    num(c.sensors.stereo.max_depth_m) +
                                    ": the robot could not see the end points of its own candidates");
+  if (range < r.planner.l_vis_m)
+    fail("calibration.depth_range_m", "expected at least planner.l_vis_m (" + num(r.planner.l_vis_m) + " m), got " +
+                                          num(range) + ": the robot would lift no detection beyond it");
   if (r.map.resolution_m > r.planner.d_min_static_m)
     fail("map.resolution_m", "expected at most planner.d_min_static_m (" + num(r.planner.d_min_static_m) +
                                  " m), got " + num(r.map.resolution_m) + ": the static check could not resolve D_min");
@@ -219,6 +222,12 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
     fail("time_sync.window_s", "expected at least " + num(reach) +
                                    " s (calibration.image_delay_s + pose.delay_s + two pose periods), got " +
                                    num(r.time_sync.window_s) + ": no image could be synced");
+  const int samples = static_cast<int>(std::ceil(reach * std::max(c.rates.pose_hz, c.rates.encoder_hz))) + 2;
+  if (r.use_time_sync && r.time_sync.max_samples < static_cast<std::size_t>(samples))
+    fail("time_sync.max_samples", "expected at least " + std::to_string(samples) +
+                                      " (the samples of the sync reach, " + num(reach) + " s, at the pose or "
+                                      "encoder rate), got " + std::to_string(r.time_sync.max_samples) +
+                                      ": no image could be synced");
   // the robot must be able to hover: thrust_max_fraction of the four rotors' thrust above its weight
   const double thrust_max_N = 4.0 * c.vehicle.k_thrust * c.vehicle.omega_max_rad_s * c.vehicle.omega_max_rad_s;
   const double weight_N = c.vehicle.mass_kg * c.physics.gravity_mps2;

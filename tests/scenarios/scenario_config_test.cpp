@@ -263,6 +263,10 @@ TEST(ScenarioConfig, CombinationsThatCannotWorkAreRefusedAtTheirKey) {
       {"lifting.min_person_height_m=3", "lifting.min_person_height_m: expected below max_person_height_m (2.5), got 3.0"},
       {"control.thrust_min_fraction=0.95", "control.thrust_min_fraction: expected below thrust_max_fraction (0.9), got 0.95"},
       {"sud.l_min=2", "sud.l_min: expected at most l_max (1.0), got 2.0"},
+      {"time_sync.max_samples=2", "time_sync.max_samples: expected at least 7 (the samples of the sync reach, 0.05 "
+                                  "s, at the pose or encoder rate), got 2: no image could be synced"},
+      {"calibration.depth_range_m=0.9", "calibration.depth_range_m: expected at least planner.l_vis_m (1.5 m), got "
+                                        "0.9: the robot would lift no detection beyond it"},
       {"vehicle.k_thrust=30", "vehicle.k_thrust: expected a thrust to weight at vehicle.omega_max_rad_s of at most 10 "
                               "(the iris: 1.6), got 5.72676e+06"},
   };
