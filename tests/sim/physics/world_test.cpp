@@ -179,7 +179,8 @@ TEST(World, EpisodeCountDoesNotDependOnThePhysicsRate) {
   }
 }
 
-TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
+// one walker at 1 m/s along y = 0 from x = -4 to x = 6, through the robot at x = 1
+WorldConfig CrossingWorld() {
   WorldConfig w;
   w.name = "crossing";
   w.bounds.min = {-10, -10};
@@ -194,6 +195,11 @@ TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
   g.goal.max = {6.1, 0.01};
   g.waypoint_jitter_m = 0.0;
   w.pedestrian_groups.push_back(g);
+  return w;
+}
+
+TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
+  const WorldConfig w = CrossingWorld();
   PhysicsParams physics;
   core::VehicleParams vehicle;
   World world(w, physics, vehicle, 3);
@@ -220,20 +226,7 @@ TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
 // physics.pedestrian_contact: "push" moves the robot a walker runs into;
 // "count_only" counts the same contact and leaves the robot where it hovers
 TEST(World, ACountOnlyPedestrianContactIsCountedAndDoesNotPush) {
-  WorldConfig w;
-  w.name = "crossing";
-  w.bounds.min = {-10, -10};
-  w.bounds.max = {10, 10};
-  PedestrianGroupConfig g;
-  g.count = 1;
-  g.speed_min_mps = 1.0;
-  g.speed_max_mps = 1.0;
-  g.spawn.min = {-4.0, -0.01};
-  g.spawn.max = {-3.9, 0.01};
-  g.goal.min = {6.0, -0.01};
-  g.goal.max = {6.1, 0.01};
-  g.waypoint_jitter_m = 0.0;
-  w.pedestrian_groups.push_back(g);
+  const WorldConfig w = CrossingWorld();
   core::VehicleParams vehicle;
   for (const std::string mode : {"push", "count_only"}) {
     PhysicsParams physics;
