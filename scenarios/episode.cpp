@@ -129,8 +129,11 @@ namespace {
 // or below the ground; refused at its key
 void CheckTaskPlaces(const ScenarioConfig& c, const sim::WorldConfig& world, const config::YamlTree& tree) {
   const double reach = c.robot.planner.robot_radius_m;
-  for (const auto& [key, p_W] : {std::pair<std::string, Eigen::Vector3d>{"task.start_W", c.task.start_W},
-                                 std::pair<std::string, Eigen::Vector3d>{"task.goal_W", c.task.goal_W}}) {
+  const std::pair<std::string, Eigen::Vector3d> places[] = {{"task.start_W", c.task.start_W},
+                                                            {"task.goal_W", c.task.goal_W}};
+  for (const auto& place : places) {
+    const std::string& key = place.first;
+    const Eigen::Vector3d& p_W = place.second;
     auto fail = [&](const std::string& why) {
       char at[96];
       std::snprintf(at, sizeof(at), "[%g, %g, %g]", p_W.x(), p_W.y(), p_W.z());
