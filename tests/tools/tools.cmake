@@ -56,6 +56,18 @@ add_test(NAME cli_run_duration_nan
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_run_duration_nan PROPERTIES PASS_REGULAR_EXPRESSION
   "--duration: expected a finite number >= 0, got \"nan\"")
+# config check refuses what cannot work at the key, with the reason (the rest of
+# the rules: tests/scenarios/scenario_config_test.cpp, through the same loader)
+add_test(NAME cli_config_check_start_in_a_wall
+  COMMAND $<TARGET_FILE:asaa> config check scenarios/street.yaml --set "task.start_W=[0, 3.9, 1.5]"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_config_check_start_in_a_wall PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: --set task.start_W=\\[0, 3.9, 1.5\\]: task.start_W: \\[0, 3.9, 1.5\\] is touching \"shop_north_0\"")
+add_test(NAME cli_config_check_bounded_planner_work
+  COMMAND $<TARGET_FILE:asaa> config check scenarios/street.yaml --set planner.check_dt_s=1e-9
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_config_check_bounded_planner_work PROPERTIES PASS_REGULAR_EXPRESSION
+  "error: --set planner.check_dt_s=1e-9: planner.check_dt_s: expected at most 2000 samples per candidate")
 # --strict: a run with a warning (here no track: confirm_hits out of reach) fails with exit 1 and says why;
 # without --strict the same run exits 0 and keeps the warning in metrics.json
 add_test(NAME cli_run_strict_fails_a_warned_run
