@@ -177,10 +177,7 @@ std::vector<ClaimResult> EvaluateClaims(const std::vector<SummaryRow>& rows, con
       res.ours = Join(parts, ", ") + "; per run " + FormatInterval(mean, 2);
       double all = 0.0;
       for (const auto& [type, t] : totals) all += t;
-      if (c.kind == PaperClaim::Kind::kNone && all > 0.0) {
-        res.verdict = "not reproduced";
-        res.why = Fixed(all, 0) + " crashes in these runs";
-      } else if (fewest < kClaimMinRuns) {
+      if (fewest < kClaimMinRuns) {
         res.verdict = "not enough runs to tell";
         res.why = "a scenario with " + std::to_string(fewest) + " runs, fewer than " + std::to_string(kClaimMinRuns);
       } else if (c.kind == PaperClaim::Kind::kNone) {

@@ -109,11 +109,12 @@ TEST(Claims, FromRows) {
   EXPECT_EQ(find("street_rotatable_speed").verdict, "reproduced");
 }
 
-// the quick sweep's case: 3 paired seeds, however alike, give no verdict
+// the quick sweep's case: 3 paired seeds, however alike, give no verdict, not
+// even "no crash" with a crash among them
 TEST(Claims, ThreePairedSeedsAreNotEnough) {
   std::vector<SummaryRow> rows;
   for (int s = 1; s <= 3; ++s) {
-    rows.push_back(Row("street", "asaa", s, 9, 0, 0.9));
+    rows.push_back(Row("street", "asaa", s, 9, 1, 0.9));
     rows.push_back(Row("street", "yaw_velocity", s, 1, 0, 1.0));
   }
   for (const ClaimResult& r : EvaluateClaims(rows, BootstrapOptions{})) {
