@@ -253,13 +253,15 @@ TEST(Sweep, AbortingRunIsRecordedAndTheRestComplete) {
 }
 
 TEST(Regress, PassesOnItsBaselineFailsOnABetterOne) {
-  // collisions are made to happen (start beside a pole), and no tolerance
+  // collisions are made to happen (start beside a pole, the rotors touching it:
+  // config check refuses a start within planner.robot_radius_m of an object, so
+  // the radius is shrunk below the 0.09 m), and no tolerance
   const std::string exp = Root() + "/reg.yaml";
   Write(exp, R"(name: reg
 scenarios:
   - file: scenarios/street.yaml
     seeds: [1]
-    sets: ["task.timeout_s=1.5", "task.start_W=[6.0, 3.25, 1.5]"]
+    sets: ["task.timeout_s=1.5", "planner.robot_radius_m=0.05", "task.start_W=[6.0, 3.25, 1.5]"]
 paradigms: [asaa, yaw_velocity]
 regress: {abs_tolerance: 0, rel_tolerance: 0}
 )");
