@@ -185,11 +185,13 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
     fail("lifting.min_depth_m", "expected below the robot's depth range (" + num(range) +
                                     " m: calibration.depth_range_m, null: stereo.max_depth_m), got " +
                                     num(r.lifting.min_depth_m) + ": no detection could be lifted");
-  if (c.sensors.stereo.max_depth_m < r.planner.l_vis_m)
+  // (a robot that plans unseen space as free may fly blind: an ablation, tests/integration/honesty_test.cpp)
+  if (r.planner.unknown_space == "reject" && c.sensors.stereo.max_depth_m < r.planner.l_vis_m)
     fail("stereo.max_depth_m", "expected at least planner.l_vis_m (" + num(r.planner.l_vis_m) + " m), got " +
                                    num(c.sensors.stereo.max_depth_m) +
-                                   ": the robot could not see the end points of its own candidates");
-  if (range < r.planner.l_vis_m)
+                                   ": the robot could not see the end points of its own candidates (it plans "
+                                   "never-seen space as occupied: planner.unknown_space)");
+  if (c.calibration.depth_range_m && range < r.planner.l_vis_m)
     fail("calibration.depth_range_m", "expected at least planner.l_vis_m (" + num(r.planner.l_vis_m) + " m), got " +
                                           num(range) + ": the robot would lift no detection beyond it");
   if (r.map.resolution_m > r.planner.d_min_static_m)

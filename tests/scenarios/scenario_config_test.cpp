@@ -255,7 +255,8 @@ TEST(ScenarioConfig, CombinationsThatCannotWorkAreRefusedAtTheirKey) {
                                           "14.715 N, over the rotors' 24.0128 N at vehicle.omega_max_rad_s), got 0.2: "
                                           "the robot could not hover"},
       {"stereo.max_depth_m=1", "stereo.max_depth_m: expected at least planner.l_vis_m (1.5 m), got 1: the robot "
-                               "could not see the end points of its own candidates"},
+                               "could not see the end points of its own candidates (it plans never-seen space as "
+                               "occupied: planner.unknown_space)"},
       {"map.resolution_m=0.6", "map.resolution_m: expected at most planner.d_min_static_m (0.5 m), got 0.6: the "
                                "static check could not resolve D_min"},
       {"lifting.min_depth_m=11", "lifting.min_depth_m: expected below the robot's depth range (10 m: "
@@ -271,6 +272,8 @@ TEST(ScenarioConfig, CombinationsThatCannotWorkAreRefusedAtTheirKey) {
                               "(the iris: 1.6), got 5.72676e+06"},
   };
   for (const auto& [set, message] : off) EXPECT_EQ(error("scenarios/street.yaml", {set}), "--set " + set + ": " + message);
+  // a blind robot that plans unseen space as free is an ablation, not refused
+  EXPECT_EQ(error("scenarios/arena.yaml", {"stereo.max_depth_m=0.4", "planner.unknown_space=free"}), "no error");
   // the shipped starts and goals pass
   EXPECT_EQ(error("scenarios/street.yaml", {}), "no error");
   EXPECT_EQ(error("scenarios/arena.yaml", {}), "no error");
