@@ -3,7 +3,8 @@
 # changes per paradigm (the paper: 100), both gaze cost forms. The
 # "authors" variant runs the multi-objective paradigms only and pairs them
 # against the "paper" variant's velocity paradigms, which the form does not
-# change (share_from). 396 runs, about 40 minutes with --jobs 2 here.
+# change (share_from). 396 runs, 59 minutes with --jobs 2 here (the machine
+# also building).
 #   tools/asaa sweep experiments/paper_large.yaml --jobs 2 --out results/paper_large
 #   tools/asaa report results/paper_large
 name: paper_large

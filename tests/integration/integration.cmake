@@ -11,4 +11,8 @@ asaa_test(invariants_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/invariants_test.cpp
   LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)
 asaa_test(property_sweep_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/property_sweep_test.cpp
   LIBS asaa_scenarios TIMEOUT 900 LABELS integration UNSANITIZED)
-target_compile_definitions(property_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
+# it drives the built binary: normal pass only (the sanitizer build has no ASan asaa)
+if(TARGET property_sweep_test)
+  target_compile_definitions(property_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
+  add_dependencies(property_sweep_test asaa)
+endif()
