@@ -237,7 +237,8 @@ def forest(plt, out_dir):
         for yi, r in zip(y, here):
             c, lo, hi = (100.0 * number(r[k]) for k in ("change", "lo", "hi"))
             if math.isnan(c):
-                ax.text(0.0, yi, "no events in the reference", fontsize=7, va="center")
+                why = "no pairs (not run)" if number(r["n"]) == 0 else "no events in the reference"
+                ax.text(0.0, yi, why, fontsize=7, va="center")
                 continue
             ax.errorbar([c], [yi], xerr=[[max(0.0, c - lo)], [max(0.0, hi - c)]], fmt="o", color="#1b9e77",
                         ecolor="black", capsize=3, markersize=4)
