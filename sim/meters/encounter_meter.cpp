@@ -26,7 +26,7 @@ EncounterMeter::EncounterMeter(const WorldConfig& world, double hfov_rad, double
 bool EncounterMeter::InFov(const Snapshot& s, const Eigen::Vector2d& p_W) const {
   const Eigen::Vector2d d = p_W - s.p_W.head<2>();
   if (d.norm() > fov_range_m_) return false;
-  return std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), s.camera_yaw_W)) <= 0.5 * hfov_rad_;
+  return InHorizontalFov(d, s.camera_yaw_W, hfov_rad_);
 }
 
 void EncounterMeter::TakeSnapshot(const ClosedLoop& loop) {

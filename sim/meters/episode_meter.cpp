@@ -48,12 +48,12 @@ void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer*
     if (d.norm() > fov_range_m_) continue;
     auto& [in_range, in_fov] = fov_time_[p.id];
     in_range += period;
-    if (std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), cam_yaw)) <= 0.5 * hfov_rad_) in_fov += period;
+    if (InHorizontalFov(d, cam_yaw, hfov_rad_)) in_fov += period;
   }
   const Eigen::Vector2d v = q.v_WB.head<2>();
   if (v.norm() > 0.3) {
     flying_s_ += period;
-    if (std::abs(core::AngleDiff(std::atan2(v.y(), v.x()), cam_yaw)) <= 0.5 * hfov_rad_) flying_in_fov_s_ += period;
+    if (InHorizontalFov(v, cam_yaw, hfov_rad_)) flying_in_fov_s_ += period;
   }
 }
 

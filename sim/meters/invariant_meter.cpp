@@ -48,7 +48,7 @@ void InvariantMeter::Sample(const ClosedLoop& loop, const QuadState& q) {
   for (const PedestrianState& p : loop.world().Pedestrians()) {
     const Eigen::Vector2d d = p.p_W - q.p_WB.head<2>();
     if (d.norm() > view_range_m_) continue;
-    if (std::abs(core::AngleDiff(std::atan2(d.y(), d.x()), cam_yaw)) > 0.5 * hfov_rad_) continue;
+    if (!InHorizontalFov(d, cam_yaw, hfov_rad_)) continue;
     double& s = in_view_s_[p.id];
     s += period;
     if (s >= kInViewS && person_in_view_at_s_ < 0.0) person_in_view_at_s_ = t;

@@ -4,11 +4,16 @@
 // (summary.csv).
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <map>
 #include <string>
 #include <vector>
+
+#include <Eigen/Core>
+
+#include "core/units.hpp"
 
 namespace asaa::sim {
 
@@ -111,6 +116,12 @@ struct RunMetrics {
   /// collisions_by_cause[cause], 0 when absent.
   [[nodiscard]] int CollisionsByCause(const std::string& cause) const;
 };
+
+/// True when direction d_W (horizontal, from the camera) lies within half the
+/// horizontal FOV of the camera's world yaw: the meters' one test of "in view".
+inline bool InHorizontalFov(const Eigen::Vector2d& d_W, double camera_yaw_W, double hfov_rad) {
+  return std::abs(core::AngleDiff(std::atan2(d_W.y(), d_W.x()), camera_yaw_W)) <= 0.5 * hfov_rad;
+}
 
 /// Columns of summary.csv (metric names, identical to the JSON keys).
 const std::vector<std::string>& MetricColumns();
