@@ -49,7 +49,7 @@ function(asaa_core_include_ok inc)
 endfunction()
 
 # sim/ is the simulated world and its meters: nothing from scenarios/ (the
-# tasks that use it) or tools/ (the command line), the arrows of DESIGN.md;
+# tasks that use it) or tools/ (the command line), the arrows of docs/ARCHITECTURE.md "Layers";
 # from core/ only the top-level headers (messages, units, parameters, the
 # pipeline's public interface), never a module inside a core/ folder
 function(asaa_sim_include_ok inc)

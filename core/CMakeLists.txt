@@ -1,5 +1,5 @@
 # asaa_core: the robot's software. Links Eigen and the standard library only.
-# It is the union of small libraries, one per folder (DESIGN's modules).
+# It is the union of small libraries, one per folder (docs/ARCHITECTURE.md "Folders").
 
 set(ASAA_CORE_ALLOWED_LINKS Eigen3::Eigen)
 

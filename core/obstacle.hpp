@@ -8,7 +8,7 @@ namespace asaa::core {
 /// A tracked obstacle as a cylinder whose centre moves at constant velocity.
 /// At a future time t (s, from `stamp_s`) the centre is p_W + v_W t and its
 /// covariance is P_W + 0.25 t^4 diag(accel_var) (eq:Sigma, plus the current
-/// estimate's covariance; see DESIGN "Where the paper is vague").
+/// estimate's covariance; see FIDELITY.md row 9).
 struct ObstaclePrediction {
   int id = -1;
   double stamp_s = 0.0;                              // time of p_W, v_W (s)

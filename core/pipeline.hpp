@@ -1,5 +1,5 @@
 #pragma once
-// The robot stack wired together (DESIGN "One loop, two sides", right side):
+// The robot stack wired together (docs/ARCHITECTURE.md "Messages in, commands out"):
 // time sync, detection lifting, tracker, local map + EDF, SUD, gaze planner,
 // path planner, flight and servo controllers. It consumes only timestamped
 // sensor messages and emits rotor and head commands; it never sees truth.
@@ -30,7 +30,7 @@
 
 namespace asaa::core {
 
-/// The four paradigms of DESIGN's table.
+/// The four paradigms (docs/ARCHITECTURE.md "Paradigms").
 enum class Paradigm { kAsaa, kRotatingVelocity, kYawPlanned, kYawVelocity };
 
 /// All paradigm names, in the order of the enum.

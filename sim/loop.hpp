@@ -1,5 +1,5 @@
 #pragma once
-// The fixed-step multi-rate closed loop (DESIGN "One loop, two sides"): the
+// The fixed-step multi-rate closed loop (docs/ARCHITECTURE.md "Messages in, commands out"): the
 // world and its sensors on one side, the robot stack on the other, passing
 // only timestamped messages. Every periodic activity ticks on whole physics
 // steps of the one schedule (sim/schedule.hpp), so the run is deterministic.

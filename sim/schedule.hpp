@@ -1,5 +1,5 @@
 #pragma once
-// The loop's one schedule (DESIGN "One loop, two sides"): every periodic
+// The loop's one schedule (docs/ARCHITECTURE.md "The schedule"): every periodic
 // activity, on the world's side and the robot's, ticks on whole physics
 // steps. Tick n of a channel at rate f falls on the first step s with
 // s * f >= n * f_physics, so a rate that divides the physics rate ticks every

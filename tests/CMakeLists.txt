@@ -8,7 +8,7 @@ add_test(NAME core_isolation
           -DCORE_LINKS_FILE=${PROJECT_BINARY_DIR}/core_links.txt
           -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 
-# sim/ includes nothing from scenarios/ or tools/ (the arrows of DESIGN.md)
+# sim/ includes nothing from scenarios/ or tools/ (docs/ARCHITECTURE.md "Layers")
 add_test(NAME sim_arrows
   COMMAND ${CMAKE_COMMAND} -DSIM_DIR=${PROJECT_SOURCE_DIR}/sim -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 

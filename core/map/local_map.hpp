@@ -22,7 +22,7 @@
 
 namespace asaa::core {
 
-/// Parameters of the local map (defaults: DESIGN "Numbers to start from").
+/// Parameters of the local map (defaults: the authors' values, FIDELITY.md rows 34-36).
 struct MapParams {
   int size_log2 = 6;              // voxels per axis = 2^size_log2 (-)
   double resolution_m = 0.12;     // voxel edge (m)

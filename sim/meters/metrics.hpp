@@ -108,7 +108,7 @@ struct RunMetrics {
   std::vector<std::string> warning_messages;  // the first few
   std::map<std::string, double> timings_us;   // mean compute time per call, per module
 
-  /// The JSON text of metrics.json (keys as DESIGN lists them, plus more).
+  /// The JSON text of metrics.json (keys: results/README.md "Metrics").
   [[nodiscard]] std::string ToJson() const;
   /// The same without wall-clock fields, for reproducibility checks.
   [[nodiscard]] std::string ToJsonWithoutWallClock() const;

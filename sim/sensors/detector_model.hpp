@@ -1,5 +1,5 @@
 #pragma once
-// Detector standing in for YOLO (DESIGN "Where the paper is vague"): boxes
+// Detector standing in for YOLO (docs/ARCHITECTURE.md "One depth frame"): boxes
 // from the rendered instance-id image, with jitter, misses that grow with
 // distance and occlusion, and rare false positives on static geometry.
 // Latency and rate are applied by sim::Sensors.

@@ -92,7 +92,7 @@ struct StereoParams {
   }
 };
 
-/// Detector standing in for YOLO (DESIGN "Where the paper is vague").
+/// Detector standing in for YOLO (docs/ARCHITECTURE.md "One depth frame").
 struct DetectorParams {
   bool enabled = true;
   double latency_s = 0.18;          // capture to delivery (s), Sec. V-B

@@ -1,5 +1,5 @@
 #pragma once
-// Off-screen episode videos (DESIGN "Who uses it"): a chase or bird's-eye
+// Off-screen episode videos (results/README.md "What a run writes"): a chase or bird's-eye
 // view of the world rendered with its own OSMesa Renderer, overlays in the
 // style of the paper's figures (FOV wedge, trail, primitives, goal, tracks
 // with 2-sigma ellipses, SUD ring), a depth inset with the detector's boxes
