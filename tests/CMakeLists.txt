@@ -22,6 +22,21 @@ add_test(NAME core_isolation_catch
 set_tests_properties(core_isolation_catch PROPERTIES PASS_REGULAR_EXPRESSION
   "bad\\.hpp: #include <sim/physics/world\\.hpp>.*bad\\.hpp: #include <yaml-cpp/yaml\\.h>")
 
+# every document a comment or a page cites exists, with the cited section
+# (the rules, and what lives outside on purpose: tests/doc_refs_test.py)
+add_test(NAME doc_refs COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_refs_test.py ${PROJECT_SOURCE_DIR})
+# the check fails on the probes (tests/data/doc_refs/), and reports each broken
+# reference of bad.hpp and bad.md and none of good.md
+set(asaa_doc_probes tests/data/doc_refs/bad.hpp tests/data/doc_refs/bad.md tests/data/doc_refs/good.md)
+add_test(NAME doc_refs_catch
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_refs_test.py ${PROJECT_SOURCE_DIR} ${asaa_doc_probes})
+set_tests_properties(doc_refs_catch PROPERTIES WILL_FAIL TRUE)
+add_test(NAME doc_refs_catch_each
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/doc_refs_test.py ${PROJECT_SOURCE_DIR} ${asaa_doc_probes})
+set_tests_properties(doc_refs_catch_each PROPERTIES
+  PASS_REGULAR_EXPRESSION "bad\\.hpp:2: cites [A-Z]+\\.md, which is not in the repository.*bad\\.hpp:3: cites docs/NO_SUCH_PAGE\\.md.*bad\\.hpp:4: docs/ARCHITECTURE\\.md has no section.*bad\\.hpp:5: results/README\\.md has no section \"The paper's claims nowhere\".*bad\\.hpp:7: FIDELITY\\.md has no row 999.*bad\\.md:3: link to missing_page\\.md.*bad\\.md:4: link to [^\n]*no_such_picture\\.png.*7 broken document reference"
+  FAIL_REGULAR_EXPRESSION "good\\.md:")
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/perception/perception.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/gaze/gaze.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/map/map.cmake)

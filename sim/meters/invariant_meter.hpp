@@ -4,7 +4,7 @@
 // detector that answers before its image, a map that never inserts); each
 // check here turns such a run into a warning in metrics.json that names the
 // module, the first time it held and the keys most likely responsible
-// (results/README.md, "Warnings"). A measurement: it reads the world's truth
+// (results/README.md, "Metrics": `warnings`). A measurement: it reads the world's truth
 // and the robot's published counters, and changes neither.
 
 #include <map>

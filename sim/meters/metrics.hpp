@@ -17,7 +17,7 @@
 
 namespace asaa::sim {
 
-/// The causes a collision encounter is given (results/README.md, "Causes").
+/// The causes a collision encounter is given (results/README.md, "Collisions and their causes").
 const std::vector<std::string>& CollisionCauses();
 
 /// One collision encounter and its circumstances: a row of collisions.csv.
