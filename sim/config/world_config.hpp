@@ -12,7 +12,7 @@
 
 namespace asaa::sim {
 
-/// Bounds of scale (documented in README, "Configuration"): no primitive
+/// Bounds of scale (docs/ARCHITECTURE.md, "The configuration's life"): no primitive
 /// larger than 1 km, at most 1000 pedestrians alive at once in a world
 /// (the social-force step is quadratic in them: 1000 run at about 0.2x real time).
 inline constexpr double kMaxObjectSize_m = 1000.0;
