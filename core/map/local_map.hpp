@@ -33,7 +33,9 @@ struct MapParams {
   double log_odds_miss = -0.4;    // added along a ray (-)
   double log_odds_min = -2.0;     // clamp (-)
   double log_odds_max = 3.5;      // clamp (-)
-  double occupied_threshold = 0.0;  // log-odds above this: occupied (-)
+  // log-odds above this: occupied. At log_odds_hit (default) a voxel never
+  // seen needs two hits, as the authors' isOccupied (d > hit); 0: one hit (-)
+  double occupied_threshold = 0.85;
   // log-odds below this: observed free (the planner's unknown_space rule). At
   // log_odds_miss (default) a voxel needs a net two misses, as the authors'
   // isFree (d < miss); 0 is unknown (-)

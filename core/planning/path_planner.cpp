@@ -122,13 +122,13 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
     return kPlanInfeasible;
 
   // static obstacles, eq:collision free_discrete; outside the map is unsafe;
-  // the end point itself must be clear of D_min, an intermediate sample may be
-  // inside it while not getting closer
+  // with the authors' end-point rule the end must be clear of D_min as well
+  const bool end_clear = P.end_point_rule == "authors";
   double d_prev = 0.0;
   for (int k = 0; k <= K; ++k) {
     double d = 0.0;
     if (!map.Distance(s[k], &d)) return kPlanOutsideMap;
-    if (k == K && !(d > P.d_min_static_m)) return kPlanStatic;
+    if (end_clear && k == K && !(d > P.d_min_static_m)) return kPlanStatic;
     if (k > 0 && !(d > P.d_min_static_m || d >= d_prev)) return kPlanStatic;
     d_prev = d;
   }
@@ -157,7 +157,6 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
         dm = SquaredMahalanobisToCylinder(o, s[k], cache.t0_s + t_rel,
                                           CovTime(P, cache.t0_s, cache.t0_s + t_rel));
       }
-      if (k == K && !(dm > P.d_min_dynamic)) return kPlanDynamic;
       if (k > 0 && !(dm > P.d_min_dynamic || dm >= dm_prev)) return kPlanDynamic;
       dm_prev = dm;
     }

@@ -38,6 +38,12 @@ struct PlannerParams {
   // theta_val = 2/3 pi, a goal-directed end velocity bends sideways candidates into walls)
   bool end_velocity_toward_goal = false;
   double d_min_static_m = 0.5;      // static D_min, eq:collision free_discrete (m)
+  // "paper": eq:collision free_discrete alone, at every sample to the end, so a
+  // robot inside D_min may leave it by any primitive that does not get closer;
+  // "authors": the end point must also be beyond the static D_min
+  // (collision_checking_with_fence), which a robot inside D_min near a wall may
+  // not reach with one primitive. The dynamic check has no end-point test in either
+  std::string end_point_rule = "paper";
   // "reject": every checked sample and the end point must lie in a voxel
   // observed free (the authors' collision_checking_with_fence); "free":
   // never-seen space counts as free (the distance field alone; ablation)
@@ -83,6 +89,7 @@ struct PlannerParams {
     a->Visit("min_duration_s", &min_duration_s, Check().Positive());
     a->Visit("end_velocity_toward_goal", &end_velocity_toward_goal, Check());
     a->Visit("d_min_static_m", &d_min_static_m, Check().NonNegative());
+    a->Visit("end_point_rule", &end_point_rule, Check().OneOf({"paper", "authors"}));
     a->Visit("unknown_space", &unknown_space, Check().OneOf({"reject", "free"}));
     a->Visit("self_box_m", &self_box_m, Check().In(0.0, 10.0));
     a->Visit("robot_radius_m", &robot_radius_m, Check().In(0.0, 2.0));
@@ -186,9 +193,9 @@ class PathPlanner {
 
   /// The checks one candidate goes through, in this order: altitude band,
   /// input feasibility, static (eq:collision free_discrete with D_min and
-  /// "outside the map is unsafe"; the end point itself above D_min), observed
-  /// free (unknown_space), then every dynamic obstacle (the end point above
-  /// d_min_dynamic). Returns a PlanReason.
+  /// "outside the map is unsafe"; the end point itself above D_min only with
+  /// end_point_rule "authors"), observed free (unknown_space), then every
+  /// dynamic obstacle (eq:collision free_discrete with d_min_dynamic). Returns a PlanReason.
   [[nodiscard]] int CheckPrimitive(double t0_s, const MotionPrimitive& m,
                                    const StaticDistance& map,
                                    const std::vector<ObstaclePrediction>& obstacles) const;

@@ -88,6 +88,40 @@ TEST(ClosedLoop, NoParadigmCollidesAmongStaticObstacles) {
   }
 }
 
+// Sec. III-E: "the flying robot might also intrude to the area close to the
+// obstacles due to control error"; the second condition of
+// eq:collision free_discrete lets it leave. Started 0.35 m from a pillar's
+// surface (D_min is 0.5 m), every paradigm flies out and on to its goal.
+TEST(ClosedLoop, ARobotStartedInsideDminLeavesIt) {
+  const Eigen::Vector2d pillar(1.0, -1.0);
+  const double pillar_r = 0.25;
+  const auto sc = LoadScenario("scenarios/arena.yaml",
+                               {"world.pedestrian_groups=[]", "task.start_W=[1.0, -1.6, 1.2]",
+                                "task.start_yaw_deg=0", "task.goal_W=[2.3, -2.0, 1.2]",
+                                "task.goal_changes=1", "task.timeout_s=60"});
+  ASSERT_EQ(sc.config.robot.planner.end_point_rule, "paper");
+  const double d_min = sc.config.robot.planner.d_min_static_m;
+  for (const std::string& p : Paradigms()) {
+    double first = -1.0, latest_inside_s = 0.0;
+    EpisodeOptions o;
+    o.paradigm = p;
+    o.seed = 1;
+    o.duration_s = 10.0;
+    o.observer = [&](const sim::ClosedLoop& loop, const scenarios::TaskState&) {
+      const Eigen::Vector2d p_xy = loop.world().Quad().p_WB.head<2>();
+      const double d = (p_xy - pillar).norm() - pillar_r;  // centre to the pillar's surface
+      if (first < 0.0) first = d;
+      if (d <= d_min) latest_inside_s = loop.world().Time();
+    };
+    const sim::RunMetrics m = RunEpisode(sc, o);
+    EXPECT_EQ(m.status, "ok") << p << ": " << m.failure_reason;
+    EXPECT_NEAR(first, 0.35, 0.01) << p;
+    EXPECT_LT(latest_inside_s, 5.0) << p << ": still inside D_min at " << latest_inside_s << " s";
+    EXPECT_EQ(m.collisions + m.crashes, 0) << p;
+    EXPECT_EQ(m.goal_changes, 1) << p;  // it reached the goal's capture radius
+  }
+}
+
 TEST(ClosedLoop, PedestriansAreIdenticalAcrossParadigms) {
   const auto sc = LoadScenario("scenarios/street.yaml");
   std::vector<Crowd> crowds;

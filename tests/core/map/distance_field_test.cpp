@@ -20,7 +20,7 @@ namespace {
 std::vector<Eigen::Vector3i> OccupiedIndices(const LocalMap& map) {
   std::vector<Eigen::Vector3i> occ;
   testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
-    if (map.LogOdds(i) > map.Params().occupied_threshold) occ.push_back(i);
+    if (map.LogOdds(i) > static_cast<float>(map.Params().occupied_threshold)) occ.push_back(i);
   });
   return occ;
 }

@@ -73,7 +73,7 @@ std::map<std::tuple<int, int, int>, int> States(const LocalMap& map) {
   std::map<std::tuple<int, int, int>, int> out;
   testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
     const float l = map.LogOdds(i);
-    if (l != 0.f) out[{i.x(), i.y(), i.z()}] = l > map.Params().occupied_threshold ? 1 : -1;
+    if (l != 0.f) out[{i.x(), i.y(), i.z()}] = l > static_cast<float>(map.Params().occupied_threshold) ? 1 : -1;
   });
   return out;
 }
@@ -101,9 +101,32 @@ StateDiff Compare(const LocalMap& a, const LocalMap& b) {
   return d;
 }
 
+// These tests check what one frame does to the voxels, so one hit marks a
+// voxel occupied; the default's two hits are TheDefaultNeedsTwoHits.
+MapParams OneHit() {
+  MapParams p;
+  p.occupied_threshold = 0.0;
+  return p;
+}
+
+TEST(LocalMapTest, TheDefaultNeedsTwoHitsAsTheAuthorsIsOccupied) {
+  MapParams p;
+  EXPECT_EQ(p.occupied_threshold, p.log_odds_hit);
+  LocalMap two(p), one(OneHit());
+  for (LocalMap* m : {&two, &one}) m->Recenter({2.0, 0.0, 0.0});
+  const DepthImage img = MakeDepth(320, 240, 1.5, [&](int, int) { return 3.05; });
+  two.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  one.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  const auto after_one = Occupied(one);
+  ASSERT_GT(after_one.size(), 300u);
+  EXPECT_TRUE(Occupied(two).empty());  // one hit: d = hit, not above it
+  two.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+  EXPECT_EQ(Occupied(two), after_one);  // the second hit: the same voxels
+}
+
 TEST(LocalMapTest, RecentringKeepsVoxelsThatStayAndClearsThoseThatEnter) {
   std::mt19937_64 rng(21);
-  MapParams p;
+  MapParams p = OneHit();
   p.size_log2 = 4;
   p.resolution_m = 0.25;
   std::uniform_int_distribution<int> shift(-20, 20);
@@ -143,7 +166,7 @@ TEST(LocalMapTest, RecentringKeepsVoxelsThatStayAndClearsThoseThatEnter) {
 }
 
 TEST(LocalMapTest, RecenterPutsThePointInTheCentreBlock) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   const Eigen::Vector3d q(-4.01, 7.3, 0.5);
   map.Recenter(q);
@@ -155,7 +178,7 @@ TEST(LocalMapTest, RecenterPutsThePointInTheCentreBlock) {
 }
 
 TEST(LocalMapTest, RayFreesTheVoxelsBeforeTheHitAndMarksTheHit) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({1.0, 0.0, 0.0});
   const DepthImage img = MakeDepth(64, 48, 1.2, [](int, int) { return 2.0; });
@@ -220,7 +243,7 @@ TEST(LocalMapTest, BresenhamRayFreesTheIntegerLineToTheCameraVoxel) {
   // one pixel on the optical axis: its point is p_WC + depth R_WC.col(0)
   // a 32^3 map (its every voxel is checked per ray, 200 rays): the end voxel
   // stays inside it at depths up to 1.7 m (1.8 m or more from its centre block)
-  MapParams p;
+  MapParams p = OneHit();
   p.size_log2 = 5;
   p.ray_merge_range_m = 0.0;
   p.ray_walk = "bresenham";
@@ -257,7 +280,7 @@ TEST(LocalMapTest, BresenhamRayFreesTheIntegerLineToTheCameraVoxel) {
 }
 
 TEST(LocalMapTest, BresenhamAndDdaWalksGiveTheSameHitsAndNearlyTheSameFreeSpace) {
-  MapParams p;
+  MapParams p = OneHit();
   p.pixel_stride = 1;
   p.ray_merge_range_m = 0.0;
   p.ray_walk = "dda";
@@ -283,7 +306,7 @@ TEST(LocalMapTest, BresenhamAndDdaWalksGiveTheSameHitsAndNearlyTheSameFreeSpace)
 }
 
 TEST(LocalMapTest, WallInFrontOfTheCameraGivesOccupiedVoxelsAtItsDepth) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({2.0, 0.0, 0.0});
   const double wall_x = 3.05;
@@ -304,7 +327,7 @@ TEST(LocalMapTest, WallInFrontOfTheCameraGivesOccupiedVoxelsAtItsDepth) {
 }
 
 TEST(LocalMapTest, RayBeyondMaxRangeMarksFreeOnly) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({3.0, 0.0, 0.0});  // covers x in [-0.84, 6.84)
   const DepthImage img = MakeDepth(64, 48, 1.2, [](int, int) { return 7.0; });
@@ -316,7 +339,7 @@ TEST(LocalMapTest, RayBeyondMaxRangeMarksFreeOnly) {
 }
 
 TEST(LocalMapTest, NoDepthAndTooCloseAreIgnored) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({0.0, 0.0, 0.0});
   const DepthImage img = MakeDepth(32, 24, 1.2, [](int u, int) {
@@ -330,7 +353,7 @@ TEST(LocalMapTest, NoDepthAndTooCloseAreIgnored) {
 }
 
 TEST(LocalMapTest, PedestrianPointsAreNotInsertedAndItsBoxIsFree) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({2.0, 0.0, 0.0});
   // a pedestrian at 2 m covering the image centre, a wall at 3.5 m elsewhere
@@ -359,7 +382,7 @@ TEST(LocalMapTest, PedestrianPointsAreNotInsertedAndItsBoxIsFree) {
 }
 
 TEST(LocalMapTest, RotatedAndTranslatedCameraHitsWhereTheGeometrySays) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({0.0, 0.0, 0.0});
   // camera at (0.5, -0.5, 1.0) looking along +y of W (yaw +90 deg)
@@ -381,7 +404,7 @@ TEST(LocalMapTest, OneFrameMarksExactlyTheEndpointVoxelsOccupied) {
   std::vector<double> depths(320 * 240);
   for (auto& d : depths) d = dep(rng);
   const DepthImage img = MakeDepth(320, 240, 1.5, [&](int u, int v) { return depths[v * 320 + u]; });
-  MapParams p;
+  MapParams p = OneHit();
   p.pixel_stride = 1;  // every pixel is a point: noise has no planar runs to skip
   LocalMap map(p);
   map.Recenter({1.5, 0.3, -0.2});
@@ -412,7 +435,7 @@ TEST(LocalMapTest, PixelStrideKeepsTheVoxelsOfAWall) {
   const DepthImage img = MakeDepth(320, 240, 80.0 * M_PI / 180.0, [](int, int) { return 3.05; });
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
   T_WC.translation() = Eigen::Vector3d(0.01, 0.02, 0.03);
-  MapParams p;
+  MapParams p = OneHit();
   p.ray_merge_range_m = 0.0;
   p.pixel_stride = 1;
   LocalMap exact(p);
@@ -431,7 +454,7 @@ TEST(LocalMapTest, PixelStrideKeepsTheVoxelsOfAWall) {
 
 TEST(LocalMapTest, PixelStrideChangesFewVoxelsOfAStreet) {
   // a flight through boxes, facades and a pole: stride 2 against every pixel
-  MapParams p;
+  MapParams p = OneHit();
   p.ray_merge_range_m = 0.0;
   p.pixel_stride = 1;
   LocalMap exact(p);
@@ -453,7 +476,7 @@ TEST(LocalMapTest, PixelStrideChangesFewVoxelsOfAStreet) {
 }
 
 TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
-  MapParams p;
+  MapParams p = OneHit();
   p.pixel_stride = 1;
   p.ray_merge_range_m = 0.0;
   LocalMap exact(p);
@@ -498,7 +521,7 @@ TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
 }
 
 TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap a(p), b(p);
   const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
   for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
@@ -524,7 +547,7 @@ TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
 }
 
 TEST(LocalMapTest, CameraOutsideTheMapStillMapsWhatItSees) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({0.0, 0.0, 0.0});  // covers [-3.84, 3.84)
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
@@ -546,7 +569,7 @@ TEST(LocalMapTest, PrunedExclusionBoxesDropExactlyThePointsInAnyBox) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
-  MapParams p;
+  MapParams p = OneHit();
   p.pixel_stride = 1;        // every pixel is a point
   p.ray_merge_range_m = 0.0;  // every ray to the camera
   int dropped = 0, kept = 0;
@@ -629,7 +652,7 @@ TEST(LocalMapTest, PrunedExclusionBoxesDropExactlyThePointsInAnyBox) {
 }
 
 TEST(LocalMapTest, ExclusionBoxesAreCentredOnThePredictedObstacles) {
-  MapParams p;
+  MapParams p = OneHit();
   ObstaclePrediction o;
   o.stamp_s = 1.0;
   o.p_W = Eigen::Vector3d(1.0, 2.0, 0.9);
@@ -642,7 +665,7 @@ TEST(LocalMapTest, ExclusionBoxesAreCentredOnThePredictedObstacles) {
 }
 
 TEST(LocalMapTest, ExclusionBoxesOnlyAroundTheNewestDetections) {
-  MapParams p;
+  MapParams p = OneHit();
   ObstaclePrediction o;
   o.stamp_s = 1.0;
   o.last_seen_s = 1.0;
@@ -653,7 +676,7 @@ TEST(LocalMapTest, ExclusionBoxesOnlyAroundTheNewestDetections) {
 TEST(LocalMapTest, APoleNextToAPersonDetectedOneSecondEarlierStaysInTheMap) {
   // a pole at 2 m, a person was detected beside it 1 s before this frame and
   // is not in it; a person detected in the newest detection frame would box it out
-  MapParams p;
+  MapParams p = OneHit();
   const Eigen::AlignedBox3d pole(Eigen::Vector3d(1.95, -0.05, 0.0), Eigen::Vector3d(2.05, 0.05, 2.5));
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
   T_WC.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
@@ -673,7 +696,7 @@ TEST(LocalMapTest, APoleNextToAPersonDetectedOneSecondEarlierStaysInTheMap) {
 }
 
 TEST(LocalMapTest, ObservedFreeNeedsTwoMissesAndNeverHoldsForUnseenSpace) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({1.0, 0.0, 0.0});
   const DepthImage img = MakeDepth(64, 48, 1.2, [](int, int) { return 2.0; });
@@ -700,7 +723,7 @@ TEST(LocalMapTest, ObservedFreeNeedsTwoMissesAndNeverHoldsForUnseenSpace) {
 }
 
 TEST(LocalMapTest, OccupancyBitsRememberWhatWasOccupied) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({0.0, 0.0, 0.0});
   map.SetOccupied({1.0, 0.5, 0.2}, true);
@@ -717,7 +740,7 @@ TEST(LocalMapTest, CopiedOccupancyBitsAgreeWithEveryVoxel) {
   // the word-at-a-time copy against the map's own per-voxel answer, on maps
   // of one word (4^3) and of 4096 words (64^3), a third of the voxels set
   for (const int log2 : {2, 6}) {
-    MapParams p;
+    MapParams p = OneHit();
     p.size_log2 = log2;
     LocalMap map(p);
     map.Recenter({0.3, -0.2, 1.0});
@@ -749,7 +772,7 @@ TEST(LocalMapTest, CopiedOccupancyBitsAgreeWithEveryVoxel) {
 }
 
 TEST(LocalMapTest, OutsideTheMapDistanceReturnsFalse) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.Recenter({0.0, 0.0, 0.0});
   map.UpdateDistanceField();
@@ -766,7 +789,7 @@ TEST(LocalMapTest, OutsideTheMapDistanceReturnsFalse) {
 }
 
 TEST(LocalMapTest, ClearForgetsEverything) {
-  MapParams p;
+  MapParams p = OneHit();
   LocalMap map(p);
   map.SetOccupied({0.3, 0.3, 0.3}, true);
   map.UpdateDistanceField();
@@ -780,7 +803,7 @@ TEST(LocalMapTest, ClearForgetsEverything) {
 }
 
 TEST(LocalMapTest, BadParametersThrow) {
-  MapParams p;
+  MapParams p = OneHit();
   p.size_log2 = 12;
   try {
     LocalMap map(p);

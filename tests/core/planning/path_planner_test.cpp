@@ -410,8 +410,8 @@ TEST(PathPlanner, TheRobotsOwnVolumeCountsAsSeen) {
   EXPECT_EQ(PathPlanner(PlannerParams{}).CheckPrimitive(0.0, m, ahead, {}), kPlanUnseen);
 }
 
-TEST(PathPlanner, AnEndPointInsideDminIsRejectedEvenWhenTheDistanceGrows) {
-  // a wall 0.2 m to the right; the primitive moves away from it, not far enough
+TEST(PathPlanner, AnEndPointInsideDminPassesByThePapersRuleAndFailsByTheAuthors) {
+  // a wall 0.2 m to the right; the primitive moves away from it, not out of D_min
   BoxWorld world;
   world.Add(Eigen::Vector3d(-5.0, -2.0, 0.0), Eigen::Vector3d(5.0, -0.2, 4.0));
   const Eigen::Vector3d p(0, 0, 1.5);
@@ -420,24 +420,63 @@ TEST(PathPlanner, AnEndPointInsideDminIsRejectedEvenWhenTheDistanceGrows) {
   for (int k = 0; k <= 40; ++k) {
     double d = 0.0;
     ASSERT_TRUE(world.Distance(m.Position(0.05 * k), &d));
-    ASSERT_GE(d, prev - 1e-12) << k;  // never closer: the old rule accepted it
+    ASSERT_GE(d, prev - 1e-12) << k;  // never closer
     prev = d;
   }
   PlannerParams P;
   ASSERT_LT(prev, P.d_min_static_m);
+  EXPECT_EQ(P.end_point_rule, "paper");
+  // eq:collision free_discrete: every sample, the end included, is above D_min or not closer
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanOk);
+  // the authors' collision_checking_with_fence tests the end point first
+  P.end_point_rule = "authors";
   EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanStatic);
-  // ending clear of D_min, the same start passes by the non-decreasing rule
+  // ending clear of D_min, the same start passes by either rule
   const MotionPrimitive out = Straight(p, p + Eigen::Vector3d(1.2, 0.5, 0), 2.0);
   EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, out, world, {}), kPlanOk);
 }
 
-TEST(PathPlanner, ADynamicEndPointInsideTheThresholdIsRejectedEvenWhenItGrows) {
+TEST(PathPlanner, ARobotInACorridorNarrowerThanTwiceDminLeavesItOnlyByThePapersRule) {
+  // walls 0.4 m either side of the robot, 3 m long, open ahead: every point of
+  // the corridor is inside D_min (0.5 m), as where control error carries the
+  // robot between two obstacles (Sec. III-E's reason for the second condition)
+  BoxWorld world;
+  world.Add(Eigen::Vector3d(-3.0, 0.4, 0.0), Eigen::Vector3d(0.8, 2.0, 4.0));
+  world.Add(Eigen::Vector3d(-3.0, -2.0, 0.0), Eigen::Vector3d(0.8, -0.4, 4.0));
+  const Eigen::Vector3d p(0, 0, 1.5), goal(6, 0, 1.5);
+  double d0 = 0.0;
+  ASSERT_TRUE(world.Distance(p, &d0));
+  PlannerParams P;
+  ASSERT_LT(d0, P.d_min_static_m);
+  PathPlanner paper(P);
+  const PlanResult r = paper.Plan(0.0, Hover(p), goal, world, {});
+  ASSERT_TRUE(r.has_path) << Reasons(r);
+  // it leaves along the corridor: never closer to a wall while inside D_min
+  double prev = d0;
+  for (const auto& [t, q] : Samples(r, P.check_dt_s)) {
+    double d = 0.0;
+    ASSERT_TRUE(world.Distance(q, &d));
+    if (d <= P.d_min_static_m) {
+      EXPECT_GE(d, prev - 1e-12) << "t " << t;
+    }
+    prev = d;
+  }
+  EXPECT_GT(r.candidates[r.chosen].end_W.x(), 0.5);
+  // the authors' end-point rule rejects every candidate whose end is still in the corridor
+  P.end_point_rule = "authors";
+  P.fallback_lengths_m = {0.3};  // only short hops, all ending inside
+  P.l_vis_m = 0.6;
+  PathPlanner authors(P);
+  EXPECT_FALSE(authors.Plan(0.0, Hover(p), goal, world, {}).has_path);
+}
+
+TEST(PathPlanner, ADynamicEndPointInsideTheThresholdPassesWhenItGrows) {
   PlannerParams P;
   P.robot_radius_m = 0.0;
   P.covariance_growth_cap_s = 1e-9;  // the current covariance only, so distance alone decides
   BoxWorld world;
   const Eigen::Vector3d p(0, 0, 1.5);
-  // a standing person 0.15 m to the right; the primitive drifts away, not far enough
+  // a standing person 0.15 m to the right; the primitive drifts away, not out of the threshold
   ObstaclePrediction o = Pedestrian(Eigen::Vector3d(0, -0.45, 0), Eigen::Vector3d::Zero(), 0.0);
   o.P_W = 0.1 * Eigen::Matrix3d::Identity();
   const MotionPrimitive m = Straight(p, p + Eigen::Vector3d(0, 0.05, 0), 2.0);
@@ -445,13 +484,18 @@ TEST(PathPlanner, ADynamicEndPointInsideTheThresholdIsRejectedEvenWhenItGrows) {
   for (int k = 0; k <= 40; ++k) {
     const double t = 0.05 * k;
     const double dm = SquaredMahalanobisToCylinder(o, m.Position(t), t, 1e-9);
-    ASSERT_GE(dm, prev - 1e-12) << k;  // never closer: the old rule accepted it
+    ASSERT_GE(dm, prev - 1e-12) << k;  // never closer
     prev = dm;
   }
   ASSERT_LT(prev, P.d_min_dynamic);
-  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {o}), kPlanDynamic);
-  const MotionPrimitive out = Straight(p, p + Eigen::Vector3d(0, 0.3, 0), 2.0);
-  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, out, world, {o}), kPlanOk);
+  // neither the paper nor the authors' dynamic check has an end-point test
+  for (const char* rule : {"paper", "authors"}) {
+    P.end_point_rule = rule;
+    EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {o}), kPlanOk) << rule;
+  }
+  // getting closer inside the threshold fails
+  const MotionPrimitive in = Straight(p, p + Eigen::Vector3d(0, -0.05, 0), 2.0);
+  EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, in, world, {o}), kPlanDynamic);
 }
 
 }  // namespace

@@ -210,7 +210,7 @@ TEST(MapQuality, AgreesWithABruteForceCountOnRandomScenes) {
           const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
           const float l = map.LogOdds(i);
           const Eigen::Vector3d c = map.CentreOf(i);
-          const bool occ = l > map.Params().occupied_threshold;
+          const bool occ = l > static_cast<float>(map.Params().occupied_threshold);
           if (occ) {
             ++ref.occupied;
             if (StaticSignedDistance(w, c, true) <= kRes) ++ref.occupied_near_truth;
