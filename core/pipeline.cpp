@@ -39,9 +39,15 @@ Paradigm ParseParadigm(const std::string& name) {
 
 const char* ToString(Paradigm p) { return ParadigmNames()[static_cast<std::size_t>(p)].c_str(); }
 
-bool UsesServo(Paradigm p) { return p == Paradigm::kAsaa || p == Paradigm::kRotatingVelocity; }
-
-bool UsesMultiObjective(Paradigm p) { return p == Paradigm::kAsaa || p == Paradigm::kYawPlanned; }
+ParadigmParts PartsOf(Paradigm p) {
+  switch (p) {
+    case Paradigm::kAsaa: return {"multi_objective", ActuatorKind::kServo};
+    case Paradigm::kRotatingVelocity: return {"velocity", ActuatorKind::kServo};
+    case Paradigm::kYawPlanned: return {"multi_objective", ActuatorKind::kBodyYaw};
+    case Paradigm::kYawVelocity: return {"velocity", ActuatorKind::kBodyYaw};
+  }
+  throw std::invalid_argument("unknown paradigm");
+}
 
 namespace {
 
@@ -49,19 +55,10 @@ namespace {
 // calibration (each is a key of its own nowhere else)
 PipelineParams WithCalibration(PipelineParams p) {
   p.time_sync.image_delay_s = p.calibration.image_delay_s;
-  p.servo.rate_max_rad_s = p.gaze_rate_max_rad_s;
-  p.servo.encoder_resolution_deg = p.calibration.encoder_step_deg;
   p.control.gravity_mps2 = p.calibration.gravity_mps2;
   p.sud.depth_range_m = p.calibration.depth_range_m;
   p.lifting.max_depth_m = p.calibration.depth_range_m;
   return p;
-}
-
-GazeParams GazeParamsFor(const PipelineParams& p, Paradigm paradigm) {
-  GazeParams g = p.gaze;
-  // the servo realises hinge angles inside the cable limits; the body yaws freely
-  if (!UsesServo(paradigm)) g.domain = "free";
-  return g;
 }
 
 }  // namespace
@@ -72,14 +69,13 @@ Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
       paradigm_(ParseParadigm(params.paradigm)),
       sync_(params_.time_sync),
       sud_(params_.sud, params_.gaze.cost_form),
-      gaze_(MakeGazePlanner(UsesMultiObjective(paradigm_) ? "multi_objective" : "velocity",
-                            GazeParamsFor(params, paradigm_))),
+      gaze_(MakeGazePlanner(PartsOf(paradigm_).gaze_planner, params_.gaze)),
+      actuator_(MakeGazeActuator(PartsOf(paradigm_).actuator, params_.servo, params_.gaze_rate_max_rad_s,
+                                 params_.calibration.encoder_step_deg)),
       tracker_(params.tracker),
       map_(params.map),
       planner_(params.planner),
-      controller_(params_.control, vehicle),
-      servo_(params_.servo),
-      yaw_limiter_(params.gaze_rate_max_rad_s) {}
+      controller_(params_.control, vehicle) {}
 
 RobotSnapshot Pipeline::Snapshot(double t_s) const {
   RobotSnapshot s;
@@ -110,12 +106,9 @@ void Pipeline::OnPose(const PoseStamped& pose) {
   pose_ = pose;
   have_pose_ = true;
   sync_.AddPose(pose);
-  if (!yaw_hold_set_) {
-    yaw_hold_rad_ = YawOf(pose.q_WB);
-    yaw_limiter_.Reset(yaw_hold_rad_);
-    gaze_last_planned_ = UsesServo(paradigm_) ? 0.0 : yaw_hold_rad_;
-    gaze_target_ = gaze_last_planned_;
-    yaw_hold_set_ = true;
+  if (!actuator_started_) {
+    gaze_last_planned_ = actuator_->Start(YawOf(pose.q_WB));
+    actuator_started_ = true;
   }
   if (!held_images_.empty()) ReleaseHeldImages();
 }
@@ -262,8 +255,9 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   const auto t_gaze = Clock::now();
   const double body_yaw = YawOf(pose_.q_WB);
   GazeInput in;
+  in.coordinate = actuator_->Coordinate();
   in.reference_yaw_rad = body_yaw;
-  in.current_rad = UsesServo(paradigm_) ? angle_.angle_rad : body_yaw;
+  in.current_rad = actuator_->Current(body_yaw, angle_.angle_rad);
   in.last_planned_rad = gaze_last_planned_;
   in.has_goal = has_goal_;
   const Eigen::Vector3d to_goal = goal_W_ - pose_.p_WB;
@@ -281,16 +275,12 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   }
   in.sud = &sud_;
   in.hfov_rad = hfov_rad;
-  GazeResult r = gaze_->Plan(in);
-  if (gaze_override_yaw_W_) {
-    // a commanded gaze replaces the plan, as a hinge angle or a world yaw
-    r.yaw_W = WrapPi(*gaze_override_yaw_W_);
-    r.angle_rad = UsesServo(paradigm_) ? servo_.NearestReachable(WrapPi(r.yaw_W - body_yaw), angle_.angle_rad)
-                                       : r.yaw_W;
-  }
-  gaze_target_ = r.angle_rad;
-  gaze_last_planned_ = r.angle_rad;
-  debug_.gaze_target_yaw_W = r.yaw_W;
+  const GazeResult r = gaze_->Plan(in);
+  // the plan in the actuator's coordinate, or a commanded gaze (a world yaw) instead
+  GazeTarget target{r.yaw_W, r.angle_rad};
+  if (gaze_override_yaw_W_) target = GazeTarget{WrapPi(*gaze_override_yaw_W_), std::nullopt};
+  gaze_last_planned_ = actuator_->SetTarget(target, body_yaw, angle_.angle_rad);
+  debug_.gaze_target_yaw_W = target.yaw_W;
   timings_.gaze_us += MicrosSince(t_gaze);
   ++timings_.gaze_n;
 }
@@ -426,13 +416,7 @@ RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
     hover_set_ = true;
     sp.p_W = hover_p_W_;
   }
-  if (UsesServo(paradigm_)) {
-    sp.yaw_rad = yaw_hold_rad_;
-  } else {
-    // yaw paradigms: the gaze angle becomes the yaw setpoint, under the same rate limit
-    sp.yaw_rad = yaw_limiter_.StepAngle(gaze_target_, dt_s);
-    sp.yaw_rate_rad_s = yaw_limiter_.Rate();
-  }
+  actuator_->StepYaw(dt_s, &sp);  // the held yaw, or the gaze target under the rate limit
   debug_.setpoint = sp;
   const RotorCommand cmd = controller_.Update(dt_s, state_, sp);
   timings_.control_us += MicrosSince(t0);
@@ -442,17 +426,15 @@ RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
 
 HeadCommand Pipeline::StepServo(double /*t_s*/, double dt_s) {
   if (!have_angle_) return {};
-  const double target = UsesServo(paradigm_) ? gaze_target_ : 0.0;
-  return servo_.Update(dt_s, angle_.angle_rad, target);
+  return actuator_->StepHead(dt_s, angle_.angle_rad);
 }
 
 void Pipeline::ResetMotion(double /*t_s*/) {
   has_plan_ = false;
   hover_set_ = false;
   controller_.Reset();
-  servo_.Reset();
   debug_.has_path = false;
-  if (have_pose_) yaw_limiter_.Reset(UsesServo(paradigm_) ? yaw_hold_rad_ : YawOf(pose_.q_WB));
+  actuator_->Reset(have_pose_ ? std::optional<double>(YawOf(pose_.q_WB)) : std::nullopt);
 }
 
 }  // namespace asaa::core

@@ -16,6 +16,7 @@
 
 #include "core/perception/detection_lifting.hpp"
 #include "core/control/flight_controller.hpp"
+#include "core/gaze/gaze_actuator.hpp"
 #include "core/gaze/gaze_planner.hpp"
 #include "core/map/local_map.hpp"
 #include "core/messages.hpp"
@@ -38,10 +39,14 @@ const std::vector<std::string>& ParadigmNames();
 /// Parses a paradigm name; throws std::invalid_argument listing the valid ones.
 Paradigm ParseParadigm(const std::string& name);
 const char* ToString(Paradigm p);
-/// True when the camera rotates on the servo (body yaw held).
-bool UsesServo(Paradigm p);
-/// True when the gaze target comes from the multi-objective planner.
-bool UsesMultiObjective(Paradigm p);
+/// A paradigm is a gaze planner times an actuator (Sec. V-A): asaa is the
+/// multi-objective planner on the servo, rotating_velocity the velocity
+/// planner on the servo, yaw_planned and yaw_velocity the same on the body yaw.
+struct ParadigmParts {
+  const char* gaze_planner;  // MakeGazePlanner's name
+  ActuatorKind actuator;
+};
+ParadigmParts PartsOf(Paradigm p);
 
 /// What the robot was told about its own hardware (a calibration file): the
 /// scenario's `calibration:` section, each value equal to the truth unless
@@ -142,6 +147,8 @@ class Pipeline {
   void ResetMotion(double t_s);
 
   [[nodiscard]] Paradigm paradigm() const { return paradigm_; }
+  /// What realises the gaze target (the servo or the body yaw).
+  [[nodiscard]] const GazeActuator& actuator() const { return *actuator_; }
   [[nodiscard]] const PipelineParams& params() const { return params_; }
   [[nodiscard]] const PipelineDebug& debug() const { return debug_; }
   /// The published state at t_s (predictions for t_s).
@@ -175,12 +182,11 @@ class Pipeline {
   TimeSync sync_;
   Sud sud_;
   std::unique_ptr<GazePlanner> gaze_;
+  std::unique_ptr<GazeActuator> actuator_;
   Tracker tracker_;
   LocalMap map_;
   PathPlanner planner_;
   FlightController controller_;
-  ServoController servo_;
-  RateLimiter yaw_limiter_;
 
   // newest inputs
   bool have_pose_ = false, have_state_ = false, have_angle_ = false;
@@ -218,11 +224,9 @@ class Pipeline {
   // gaze
   bool sud_initialised_ = false;
   Eigen::Vector3d sud_last_p_W_ = Eigen::Vector3d::Zero();
-  double gaze_last_planned_ = 0.0;   // xi_{t-1} in the planner's coordinate
-  double gaze_target_ = 0.0;         // hinge angle (servo) or world yaw (yaw paradigms)
+  double gaze_last_planned_ = 0.0;   // xi_{t-1} in the actuator's coordinate
   std::optional<double> gaze_override_yaw_W_;  // commanded gaze, world yaw (rad), see SetGazeOverride
-  double yaw_hold_rad_ = 0.0;        // body yaw held by the servo paradigms
-  bool yaw_hold_set_ = false;
+  bool actuator_started_ = false;    // the first pose has set the held yaw
 
   PipelineDebug debug_;
   ModuleTimings timings_;

@@ -15,7 +15,7 @@ ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup), schedule_(setup.
                                        setup_.seed * 0x9E3779B97F4A7C15ULL + 17);
   const core::PipelineParams& robot = setup_.robot;
   robot_ = std::make_unique<core::Pipeline>(robot, setup_.vehicle);
-  world_->SetHeadLocked(!core::UsesServo(robot_->paradigm()));
+  world_->SetHeadLocked(robot_->actuator().HeadLocked());
   world_->SetTimer(&timer_);
   sensors_->SetTimer(&timer_);
   rotors_.omega_rad_s.fill(setup_.vehicle.HoverOmega(setup_.physics.gravity_mps2));

@@ -14,9 +14,11 @@ constexpr double kTwoPi = 2.0 * kPi;
 
 }  // namespace
 
-ServoController::ServoController(const ServoParams& params) : params_(params) {
+ServoController::ServoController(const ServoParams& params, double rate_max_rad_s, double encoder_step_deg)
+    : params_(params), rate_max_rad_s_(rate_max_rad_s), encoder_step_rad_(encoder_step_deg * kPi / 180.0) {
   if (params_.angle_min_rad >= params_.angle_max_rad)
     throw std::invalid_argument("servo: angle_min_rad must be below angle_max_rad");
+  if (!(rate_max_rad_s > 0.0)) throw std::invalid_argument("servo: the rate limit must be positive");
 }
 
 void ServoController::Reset() {
@@ -32,8 +34,7 @@ HeadCommand ServoController::Update(double dt_s, double measured_angle_rad,
   const double target = std::clamp(target_angle_rad, P.angle_min_rad, P.angle_max_rad);
   double err = target - measured_angle_rad;
   // the encoder cannot see below one step: a dead band of half a step
-  const double res = P.encoder_resolution_deg * ServoParams::kPi / 180.0;
-  if (std::abs(err) < 0.5 * res) err = 0.0;
+  if (std::abs(err) < 0.5 * encoder_step_rad_) err = 0.0;
   if (!has_prev_) {
     prev_meas_ = measured_angle_rad;
     has_prev_ = true;
@@ -41,7 +42,7 @@ HeadCommand ServoController::Update(double dt_s, double measured_angle_rad,
   const double meas_rate = (measured_angle_rad - prev_meas_) / dt;
   prev_meas_ = measured_angle_rad;
   const double unsat = P.kp * err + integral_ - P.kd * meas_rate;
-  const double rate = std::clamp(unsat, -P.rate_max_rad_s, P.rate_max_rad_s);
+  const double rate = std::clamp(unsat, -rate_max_rad_s_, rate_max_rad_s_);
   // integrate only while not saturated (anti-windup)
   if (rate == unsat) {
     integral_ = std::clamp(integral_ + P.ki * err * dt, -P.integrator_limit_rad_s,

@@ -14,12 +14,9 @@ struct ServoParams {
   double kp = 6.0;                 // angle error -> rate (1/s)
   double ki = 0.0;                 // (1/s^2)
   double kd = 0.1;                 // on the measured rate (-)
-  // set by the pipeline from `gaze_rate_max_rad_s` and the calibration, not keys of their own
-  double rate_max_rad_s = 1.2;     // gaze rate limit, Sec. IV-A (rad/s)
   double angle_min_rad = -(kPi + 2.0 * kPi / 8.0);  // cable limit (rad)
   double angle_max_rad = kPi + 2.0 * kPi / 8.0;     // cable limit (rad)
   double integrator_limit_rad_s = 0.3;    // bound of the I term (rad/s)
-  double encoder_resolution_deg = 0.088;  // encoder step (deg); errors below it are not acted on
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -37,7 +34,9 @@ struct ServoParams {
 /// servo's inner velocity loop. Hinge angles are not wrapped (cable limits).
 class ServoController {
  public:
-  explicit ServoController(const ServoParams& params);
+  /// rate_max_rad_s: the gaze rate limit (Sec. IV-A); encoder_step_deg: the
+  /// calibrated encoder step, errors below half of it are not acted on.
+  ServoController(const ServoParams& params, double rate_max_rad_s, double encoder_step_deg);
   void Reset();
   /// target clamped into [angle_min, angle_max]; rate saturated at rate_max.
   HeadCommand Update(double dt_s, double measured_angle_rad, double target_angle_rad);
@@ -45,9 +44,12 @@ class ServoController {
   /// and is closest to current_rad; the clamped target if none is inside.
   [[nodiscard]] double NearestReachable(double target_rad, double current_rad) const;
   [[nodiscard]] const ServoParams& params() const { return params_; }
+  [[nodiscard]] double rate_max_rad_s() const { return rate_max_rad_s_; }
 
  private:
   ServoParams params_;
+  double rate_max_rad_s_;
+  double encoder_step_rad_;
   double integral_ = 0.0;    // (rad/s)
   double prev_meas_ = 0.0;   // (rad)
   bool has_prev_ = false;

@@ -1,5 +1,6 @@
-# core/gaze: the sense update degree and the gaze planners.
+# core/gaze: the sense update degree, the gaze planners and the actuators that realise their targets.
 asaa_core_library(asaa_core_gaze
   ${CMAKE_CURRENT_LIST_DIR}/sud.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/gaze_planner.cpp)
-target_link_libraries(asaa_core_gaze PUBLIC asaa_core_base)
+  ${CMAKE_CURRENT_LIST_DIR}/gaze_planner.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/gaze_actuator.cpp)
+target_link_libraries(asaa_core_gaze PUBLIC asaa_core_control asaa_core_base)

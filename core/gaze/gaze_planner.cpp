@@ -46,25 +46,22 @@ void ResolveCostForm(GazeParams* gaze, SudParams* sud) {
 
 namespace {
 
-bool IsLimited(const GazeParams& p) { return p.domain == "limited"; }
+bool IsLimited(const GazeInput& in) { return in.coordinate == GazeCoordinate::kHinge; }
 
-void CheckDomain(const GazeParams& p) {
-  if (p.domain != "limited" && p.domain != "free")
-    throw std::invalid_argument("gaze.domain must be one of \"limited\", \"free\", got \"" +
-                                p.domain + "\"");
+void CheckResolution(const GazeParams& p) {
   if (!(p.resolution_rad > 0.0) || p.resolution_rad > kPi)
     throw std::invalid_argument("gaze.resolution_rad must be in (0, pi]");
 }
 
 // world yaw of a candidate given in the planner's coordinate
-double ToWorld(const GazeParams& p, const GazeInput& in, double xi) {
-  return IsLimited(p) ? in.reference_yaw_rad + xi : xi;
+double ToWorld(const GazeInput& in, double xi) {
+  return IsLimited(in) ? in.reference_yaw_rad + xi : xi;
 }
 
 // xi_{t-1} in the coordinate f5 is computed in: the hinge angle as is (limited),
 // the world yaw unwrapped next to xi_0 (free, where 2 pi apart is the same pose)
-double LastForF5(const GazeParams& p, const GazeInput& in) {
-  if (IsLimited(p)) return in.last_planned_rad;
+double LastForF5(const GazeInput& in) {
+  if (IsLimited(in)) return in.last_planned_rad;
   return in.current_rad + AngleDiff(in.last_planned_rad, in.current_rad);
 }
 
@@ -125,7 +122,7 @@ void Prepare(const GazeParams& p, const GazeInput& in, Prepared* out) {
     }
     q.d_o.push_back(std::atan2(o.p_rel_W.y(), o.p_rel_W.x()));
   }
-  q.last = LastForF5(p, in);
+  q.last = LastForF5(in);
 }
 
 // the authors' f3 at world yaw `yaw`: a triangular bonus per obstacle near
@@ -163,8 +160,8 @@ double Cost(const GazeParams& p, bool limited, const GazeInput& in, const Prepar
 
 class MultiObjectivePlanner final : public GazePlanner {
  public:
-  explicit MultiObjectivePlanner(const GazeParams& p) : p_(p), limited_(IsLimited(p)) {
-    CheckDomain(p_);
+  explicit MultiObjectivePlanner(const GazeParams& p) : p_(p) {
+    CheckResolution(p_);
     q_.forms = EffectiveGazeForms(p_);
   }
   GazeResult Plan(const GazeInput& in) override {
@@ -173,22 +170,23 @@ class MultiObjectivePlanner final : public GazePlanner {
     GazeResult best;
     best.cost = std::numeric_limits<double>::infinity();
     // enumeration over S in ascending order; the first minimum wins
-    ForEachCandidate(in.current_rad, [&](double xi) {
-      const double c = Cost(p_, limited_, in, q, xi);
+    const bool limited = IsLimited(in);
+    ForEachCandidate(limited, in.current_rad, [&](double xi) {
+      const double c = Cost(p_, limited, in, q, xi);
       if (c < best.cost) {
         best.cost = c;
         best.angle_rad = xi;
       }
     });
-    best.yaw_W = WrapPi(ToWorld(p_, in, best.angle_rad));
+    best.yaw_W = WrapPi(ToWorld(in, best.angle_rad));
     return best;
   }
   std::string Name() const override { return "multi_objective"; }
 
   template <typename F>
-  void ForEachCandidate(double current_rad, F&& f) const {
+  void ForEachCandidate(bool limited, double current_rad, F&& f) const {
     const double d = p_.resolution_rad;
-    if (limited_) {
+    if (limited) {
       // S = {-pi-delta, -pi, ..., pi+delta}
       const int n = static_cast<int>(std::floor((2.0 * kPi + 2.0 * d) / d + 1e-9)) + 1;
       for (int k = 0; k < n; ++k) f(-kPi - d + k * d);
@@ -202,24 +200,23 @@ class MultiObjectivePlanner final : public GazePlanner {
 
  private:
   GazeParams p_;
-  bool limited_;
   Prepared q_;  // scratch, reused between calls
 };
 
 class VelocityPlanner final : public GazePlanner {
  public:
-  explicit VelocityPlanner(const GazeParams& p) : p_(p) { CheckDomain(p_); }
+  explicit VelocityPlanner(const GazeParams& p) : p_(p) { CheckResolution(p_); }
   GazeResult Plan(const GazeInput& in) override {
     GazeResult r;
     const double d = p_.resolution_rad;
     const bool hovering = in.v_planned_W.norm() < p_.hover_speed_mps;
     if (hovering && !in.has_goal) {
       // hovering without a goal: hold the last target
-      r.angle_rad = IsLimited(p_) ? in.last_planned_rad : LastForF5(p_, in);
+      r.angle_rad = LastForF5(in);
     } else {
       // the planned flight direction; hovering: the direction it is to fly, the goal's
       const double d_v = hovering ? in.goal_dir_W : std::atan2(in.v_planned_W.y(), in.v_planned_W.x());
-      if (IsLimited(p_)) {
+      if (IsLimited(in)) {
         // the admissible hinge angle (within [-pi-delta, pi+delta]) nearest the current one
         const double h = WrapPi(d_v - in.reference_yaw_rad);
         double best = h;
@@ -238,7 +235,7 @@ class VelocityPlanner final : public GazePlanner {
         r.angle_rad = in.current_rad + AngleDiff(d_v, in.current_rad);
       }
     }
-    r.yaw_W = WrapPi(ToWorld(p_, in, r.angle_rad));
+    r.yaw_W = WrapPi(ToWorld(in, r.angle_rad));
     r.cost = 0.0;
     return r;
   }
@@ -250,10 +247,11 @@ class VelocityPlanner final : public GazePlanner {
 
 }  // namespace
 
-std::vector<double> GazeCandidates(const GazeParams& p, double current_rad) {
+std::vector<double> GazeCandidates(const GazeParams& p, GazeCoordinate coordinate, double current_rad) {
   MultiObjectivePlanner planner(p);
   std::vector<double> out;
-  planner.ForEachCandidate(current_rad, [&](double xi) { out.push_back(xi); });
+  planner.ForEachCandidate(coordinate == GazeCoordinate::kHinge, current_rad,
+                           [&](double xi) { out.push_back(xi); });
   return out;
 }
 
@@ -263,7 +261,7 @@ GazeCostTerms GazeCosts(const GazeParams& p, const GazeInput& in, double xi) {
   Prepared q;
   q.forms = EffectiveGazeForms(p);
   Prepare(unit, in, &q);
-  const double yaw = ToWorld(p, in, xi);
+  const double yaw = ToWorld(in, xi);
   GazeCostTerms t;
   t.f1 = q.w1 * Penalty(q.forms.f1_chosen_primitive, AngleDiff(yaw, q.d_g), in.hfov_rad);
   t.f2 = q.w2 * Penalty(q.forms.f2_authors, AngleDiff(yaw, q.d_v), in.hfov_rad);

@@ -25,9 +25,6 @@ struct GazeParams {
   double lambda5 = 0.4;  // weight of f5, change from the last plan (1/rad^2)
   double beta = 1.0;     // weight of |v_o| against |p_o| in f3 (s)
   double resolution_rad = kPi / 8.0;  // delta, enumeration step (rad)
-  // "limited": S = {-pi-delta, ..., pi+delta}, hinge angles relative to the body
-  // (the paper's cable case); "free": S = {xi0-pi, ..., xi0+pi-delta}, world yaw
-  std::string domain = "limited";
   // below this planned speed the velocity planner looks along the goal
   // direction (the paper's hover: f1 on the goal), without a goal it holds (m/s)
   double hover_speed_mps = 0.2;
@@ -59,7 +56,6 @@ struct GazeParams {
     a->Visit("resolution_rad", &resolution_rad, Check().Above(0.0).AtMost(kPi));
     a->Limit("resolution_rad", std::round(2.0 * kPi / resolution_rad), 720.0,
              "gaze directions (2 pi / resolution_rad; 0.5 deg at the finest)");
-    a->Visit("domain", &domain, Check().OneOf({"limited", "free"}));
     a->Visit("hover_speed_mps", &hover_speed_mps, Check().NonNegative());
     a->Visit("cost_form", &cost_form, Check().OneOf({"paper", "authors"}));
     a->Visit("f1_target", &f1_target, Check().OneOf({"goal", "chosen_primitive"}));
@@ -74,8 +70,15 @@ struct GazeObstacle {
   Eigen::Vector2d v_rel_W = Eigen::Vector2d::Zero();  // obstacle minus robot velocity (m/s)
 };
 
+/// The coordinate a gaze planner plans in, the actuator's (GazeActuator::Coordinate):
+/// kHinge, S = {-pi-delta, ..., pi+delta}, hinge angles relative to the body
+/// (the paper's cable case, the servo); kWorldYaw, S = {xi0-pi, ..., xi0+pi-delta}
+/// (the body yaw).
+enum class GazeCoordinate { kHinge, kWorldYaw };
+
 struct GazeInput {
-  double reference_yaw_rad = 0.0;  // body yaw in W: "limited" angles are hinge angles relative to it (rad)
+  GazeCoordinate coordinate = GazeCoordinate::kHinge;
+  double reference_yaw_rad = 0.0;  // body yaw in W: kHinge angles are hinge angles relative to it (rad)
   double current_rad = 0.0;        // xi_0, real current angle in the planner's coordinate (rad)
   double last_planned_rad = 0.0;   // xi_{t-1}, same coordinate (rad)
   bool has_goal = false;
@@ -96,7 +99,7 @@ struct GazeInput {
 };
 
 struct GazeResult {
-  double angle_rad = 0.0;  // in the planner's coordinate (hinge for limited, world yaw for free), unwrapped within the domain
+  double angle_rad = 0.0;  // in the input's coordinate (hinge or world yaw), unwrapped within the candidate set
   double yaw_W = 0.0;      // the same direction as a world yaw in (-pi, pi] (rad)
   double cost = 0.0;       // F at the chosen angle (0 for the velocity planner)
 };
@@ -132,7 +135,7 @@ struct GazeForms {
 void ResolveCostForm(GazeParams* gaze, SudParams* sud);
 
 /// The candidate set S of the multi-objective planner in the planner's coordinate.
-[[nodiscard]] std::vector<double> GazeCandidates(const GazeParams& p, double current_rad);
+[[nodiscard]] std::vector<double> GazeCandidates(const GazeParams& p, GazeCoordinate coordinate, double current_rad);
 
 /// f1..f5 at candidate angle xi (planner's coordinate).
 [[nodiscard]] GazeCostTerms GazeCosts(const GazeParams& p, const GazeInput& in, double xi);

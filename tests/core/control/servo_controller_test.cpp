@@ -11,6 +11,9 @@ namespace {
 
 using ::asaa::core::kPi;
 
+constexpr double kRateMax = 1.2;     // the gaze rate limit, Sec. IV-A (rad/s)
+constexpr double kEncoderDeg = 0.088;  // the encoder step (deg)
+
 // the hinge: the servo's inner velocity loop as a first-order lag (20 ms),
 // encoder quantised to the resolution and read at 50 Hz
 struct Hinge {
@@ -29,10 +32,10 @@ struct Trace {
 };
 
 Trace Simulate(const ServoParams& P, double start, double target, double duration_s) {
-  ServoController servo(P);
+  ServoController servo(P, kRateMax, kEncoderDeg);
   Hinge h;
   h.angle = start;
-  const double res = P.encoder_resolution_deg * kPi / 180.0;
+  const double res = kEncoderDeg * kPi / 180.0;
   const double dt = 0.001;
   Trace tr;
   double cmd = 0.0;
@@ -51,30 +54,30 @@ Trace Simulate(const ServoParams& P, double start, double target, double duratio
 
 TEST(ServoController, ReachesTargetAtTheRateLimitAndSettlesWithinResolution) {
   ServoParams P;
-  const double res = P.encoder_resolution_deg * kPi / 180.0;
+  const double res = kEncoderDeg * kPi / 180.0;
   const Trace tr = Simulate(P, 0.0, 2.0, 5.0);
-  EXPECT_LE(tr.max_rate_cmd, P.rate_max_rad_s + 1e-12);
-  EXPECT_DOUBLE_EQ(tr.max_rate_cmd, P.rate_max_rad_s);  // it does run at the limit
+  EXPECT_LE(tr.max_rate_cmd, kRateMax + 1e-12);
+  EXPECT_DOUBLE_EQ(tr.max_rate_cmd, kRateMax);  // it does run at the limit
   // cruising at the limit: 2 rad at 1.2 rad/s takes 1.67 s, plus the tail
   ASSERT_GT(tr.t_reach, 0.0);
-  EXPECT_GT(tr.t_reach, 2.0 / P.rate_max_rad_s);
-  EXPECT_LT(tr.t_reach, 2.0 / P.rate_max_rad_s + 1.5);
+  EXPECT_GT(tr.t_reach, 2.0 / kRateMax);
+  EXPECT_LT(tr.t_reach, 2.0 / kRateMax + 1.5);
   EXPECT_LE(std::abs(tr.final_angle - 2.0), res);
 }
 
 TEST(ServoController, NegativeTargetsAndSmallSteps) {
   ServoParams P;
-  const double res = P.encoder_resolution_deg * kPi / 180.0;
+  const double res = kEncoderDeg * kPi / 180.0;
   for (double target : {-3.5, -0.3, 0.01, 1.0}) {
     const Trace tr = Simulate(P, 0.2, target, 6.0);
     EXPECT_LE(std::abs(tr.final_angle - target), res) << target;
-    EXPECT_LE(tr.max_rate_cmd, P.rate_max_rad_s + 1e-12);
+    EXPECT_LE(tr.max_rate_cmd, kRateMax + 1e-12);
   }
 }
 
 TEST(ServoController, TargetClampedToCableLimits) {
   ServoParams P;
-  const double res = P.encoder_resolution_deg * kPi / 180.0;
+  const double res = kEncoderDeg * kPi / 180.0;
   const Trace tr = Simulate(P, 3.0, 10.0, 5.0);
   EXPECT_LE(tr.final_angle, P.angle_max_rad + res);
   EXPECT_GE(tr.final_angle, P.angle_max_rad - res);
@@ -82,7 +85,7 @@ TEST(ServoController, TargetClampedToCableLimits) {
 
 TEST(ServoController, NearestReachableRespectsLimits) {
   ServoParams P;  // limits +-(pi + pi/4)
-  ServoController s(P);
+  ServoController s(P, kRateMax, kEncoderDeg);
   // pi - 0.1 seen from -pi: equivalent -pi - 0.1 is inside and closer
   EXPECT_NEAR(s.NearestReachable(kPi - 0.1, -kPi), -kPi - 0.1, 1e-12);
   // from 0: the plain angle

@@ -59,12 +59,11 @@ TEST(GazePenalty, ZeroInsideQuadraticOutside) {
 
 TEST(GazeCandidates, DomainsOfThePaper) {
   GazeParams p;
-  const std::vector<double> lim = GazeCandidates(p, 0.7);
+  const std::vector<double> lim = GazeCandidates(p, GazeCoordinate::kHinge, 0.7);
   ASSERT_EQ(lim.size(), 19u);  // -pi-delta .. pi+delta
   EXPECT_NEAR(lim.front(), -kPi - kPi / 8, 1e-12);
   EXPECT_NEAR(lim.back(), kPi + kPi / 8, 1e-12);
-  p.domain = "free";
-  const std::vector<double> fr = GazeCandidates(p, 0.7);
+  const std::vector<double> fr = GazeCandidates(p, GazeCoordinate::kWorldYaw, 0.7);
   ASSERT_EQ(fr.size(), 16u);  // xi0-pi .. xi0+pi-delta
   EXPECT_NEAR(fr.front(), 0.7 - kPi, 1e-12);
   EXPECT_NEAR(fr.back(), 0.7 + kPi - kPi / 8, 1e-12);
@@ -98,7 +97,7 @@ TEST(GazeCosts, TermsMatchTheEquations) {
   const GazeCostTerms fr = GazeCosts(p, in, r.angle_rad);
   EXPECT_NEAR(r.cost, p.lambda1 * fr.f1 + p.lambda2 * fr.f2 + p.lambda3 * fr.f3 + p.lambda4 * fr.f4 +
                           p.lambda5 * fr.f5, 1e-12);
-  for (double c : GazeCandidates(p, in.current_rad)) {
+  for (double c : GazeCandidates(p, in.coordinate, in.current_rad)) {
     const GazeCostTerms fc = GazeCosts(p, in, c);
     EXPECT_LE(r.cost, p.lambda1 * fc.f1 + p.lambda2 * fc.f2 + p.lambda3 * fc.f3 +
                           p.lambda4 * fc.f4 + p.lambda5 * fc.f5 + 1e-12);
@@ -111,6 +110,7 @@ TEST(GazeCosts, TermsMatchTheEquations) {
 // an input in the free domain (candidate = world yaw) with an empty SUD (U = 0)
 GazeInput FreeInput(const Sud& sud) {
   GazeInput in;
+  in.coordinate = GazeCoordinate::kWorldYaw;
   in.sud = &sud;
   in.hfov_rad = kFov;
   in.current_rad = 0.0;
@@ -143,7 +143,6 @@ TEST(GazeForms, CostFormSetsTheThreeTermsAndEachKeyOverridesIt) {
 
 TEST(GazeForms, AuthorsF1TargetsTheChosenPrimitiveWithAPlainSquaredAngle) {
   GazeParams p;
-  p.domain = "free";
   p.f1_target = "chosen_primitive";
   Sud sud(SudParams{});
   GazeInput in = FreeInput(sud);
@@ -167,7 +166,6 @@ TEST(GazeForms, AuthorsF1TargetsTheChosenPrimitiveWithAPlainSquaredAngle) {
 
 TEST(GazeForms, AuthorsF2IsLinearInTheLargerSpeedComponentWithoutDeadZone) {
   GazeParams p;
-  p.domain = "free";
   p.f2_form = "authors";
   Sud sud(SudParams{});
   GazeInput in = FreeInput(sud);
@@ -191,7 +189,6 @@ TEST(GazeForms, AuthorsF2IsLinearInTheLargerSpeedComponentWithoutDeadZone) {
 
 TEST(GazeForms, AuthorsF3IsATriangularBonusFlooredAtTwice) {
   GazeParams p;
-  p.domain = "free";
   p.f3_form = "authors";
   Sud sud(SudParams{});
   GazeInput in = FreeInput(sud);
@@ -234,7 +231,6 @@ TEST(GazeForms, PersonAbeamPullsThePrintedFormAwayAndNotTheAuthors) {
   in.v_W = Eigen::Vector2d(1.5, 0.0);
   in.obstacles.push_back({Eigen::Vector2d(0.0, 1.5), Eigen::Vector2d(0.0, -2.3)});
   GazeParams p;
-  p.domain = "free";
   const GazeResult paper = MakeGazePlanner("multi_objective", p)->Plan(in);
   EXPECT_NEAR(paper.yaw_W, kPi / 4, 1e-12);
   p.cost_form = "authors";
@@ -258,7 +254,7 @@ TEST(GazePlannerFactory, UnknownNameListsTheValidOnes) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("multi_objective, velocity"));
   }
   GazeParams bad;
-  bad.domain = "round";
+  bad.resolution_rad = 0.0;
   EXPECT_THROW(MakeGazePlanner("velocity", bad), std::invalid_argument);
   EXPECT_EQ(MakeGazePlanner("velocity", GazeParams{})->Name(), "velocity");
   EXPECT_EQ(MakeGazePlanner("multi_objective", GazeParams{})->Name(), "multi_objective");
@@ -295,8 +291,8 @@ TEST(VelocityPlanner, TargetsThePlannedFlightDirectionAndTheGoalWhenHovering) {
   EXPECT_NEAR(planner->Plan(in).yaw_W, -1.0, 1e-12);
   in.has_goal = false;
   // free domain: world yaw unwrapped next to the current angle
-  p.domain = "free";
   auto free_planner = MakeGazePlanner("velocity", p);
+  in.coordinate = GazeCoordinate::kWorldYaw;
   in.v_planned_W = Eigen::Vector2d(-1.0, 0.1);
   in.current_rad = -3.0 + 4.0 * kPi;
   r = free_planner->Plan(in);
@@ -318,13 +314,20 @@ struct World {
   std::function<std::vector<GazeObstacle>(double t, const Eigen::Vector2d& p_W)> obstacles;
 };
 
-LoopLog RunLoop(const std::string& planner_name, const GazeParams& gp, const SudParams& sp,
+// the planner's parameters and the coordinate it plans in
+struct LoopGaze {
+  GazeParams params;
+  GazeCoordinate coordinate = GazeCoordinate::kHinge;
+};
+
+LoopLog RunLoop(const std::string& planner_name, const LoopGaze& g, const SudParams& sp,
                 const World& w, double duration_s) {
   Sud sud(sp);
+  const GazeParams& gp = g.params;
   auto planner = MakeGazePlanner(planner_name, gp);
   LoopLog log;
   log.covered.assign(16, 0);
-  const bool limited = gp.domain == "limited";
+  const bool limited = g.coordinate == GazeCoordinate::kHinge;
   const double body_yaw = 0.0;  // servo paradigm: body yaw held
   double angle = 0.0;           // hinge (limited) or camera world yaw (free)
   double last = 0.0;
@@ -332,6 +335,7 @@ LoopLog RunLoop(const std::string& planner_name, const GazeParams& gp, const Sud
   for (int k = 0; k * kDt < duration_s; ++k) {
     const double t = k * kDt;
     GazeInput in;
+    in.coordinate = g.coordinate;
     in.sud = &sud;
     in.hfov_rad = kFov;
     in.reference_yaw_rad = limited ? body_yaw : angle;
@@ -364,9 +368,9 @@ LoopLog RunLoop(const std::string& planner_name, const GazeParams& gp, const Sud
 
 SudParams Nearest() { return SudParams{}; }  // the default hit rule
 
-GazeParams Domain(const std::string& d) {
-  GazeParams g;
-  g.domain = d;
+LoopGaze Domain(const std::string& d) {
+  LoopGaze g;
+  g.coordinate = d == "limited" ? GazeCoordinate::kHinge : GazeCoordinate::kWorldYaw;
   return g;
 }
 
