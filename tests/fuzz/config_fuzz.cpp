@@ -20,7 +20,7 @@
 #include "scenarios/scenario_config.hpp"
 #include "sim/config/world_config.hpp"
 #include "sim/config/yaml_config.hpp"
-#include "tools/experiment_config.hpp"
+#include "tools/experiment/experiment_config.hpp"
 
 namespace {
 

@@ -1,0 +1,6 @@
+# tests/tools/bench/bench.cmake: `asaa bench --scaling` in a tiny configuration
+# (structure and invariants of its JSON, never a time)
+add_test(NAME bench_scaling_test
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_LIST_DIR}/bench_scaling_test.py $<TARGET_FILE:asaa>
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(bench_scaling_test PROPERTIES TIMEOUT 300)
