@@ -10,7 +10,8 @@ add_library(asaa_experiment STATIC
   ${CMAKE_CURRENT_LIST_DIR}/sweep.cpp
   ${CMAKE_CURRENT_LIST_DIR}/merge.cpp
   ${CMAKE_CURRENT_LIST_DIR}/regress.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/slurm.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/slurm.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/slurm_submit.cpp)
 target_include_directories(asaa_experiment PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa_experiment PUBLIC asaa_scenarios asaa_config asaa_sim_io)
 asaa_target_defaults(asaa_experiment)
