@@ -3,6 +3,7 @@
 # include check: cmake/CheckCoreIsolation.cmake -DTOOLS_DIR, test tools_arrows)
 include(${CMAKE_CURRENT_SOURCE_DIR}/experiment/experiment.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/report/report.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cmake)
 
 # the same arrows between the targets: no library links one above it

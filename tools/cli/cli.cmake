@@ -14,7 +14,6 @@ add_executable(asaa
   ${CMAKE_CURRENT_LIST_DIR}/cmd_slurm.cpp)
 target_include_directories(asaa PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa PRIVATE asaa_scenarios asaa_config CLI11::CLI11)
-target_link_libraries(asaa PRIVATE asaa_report asaa_experiment)
-target_compile_definitions(asaa PRIVATE ASAA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # cmd_bench finds tools/bench/bench_figure.py
+target_link_libraries(asaa PRIVATE asaa_report asaa_bench asaa_experiment)
 set_target_properties(asaa PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 asaa_target_defaults(asaa)
