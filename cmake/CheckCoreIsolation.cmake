@@ -2,7 +2,8 @@
 # the compiler's SSE2 intrinsics and its own headers. Used at configure time (FATAL_ERROR) and as a CTest test
 # (cmake -DCORE_DIR=... -P CheckCoreIsolation.cmake). With -DSIM_DIR=...:
 # sim/ includes nothing from scenarios/ or tools/, and from core/ only its
-# top-level headers.
+# top-level headers. With -DTOOLS_DIR=...: the arrows inside tools/, cli ->
+# report -> experiment and bench -> experiment, nothing back.
 
 set(ASAA_STD_HEADERS
   algorithm any array atomic bitset cassert cctype cerrno cfloat charconv chrono cinttypes
@@ -60,6 +61,32 @@ function(asaa_sim_include_ok inc)
   endif()
 endfunction()
 
+# tools/: the command line (cli/) sits on the report (report/) and the bench
+# (bench/), both on the batch-experiment machinery (experiment/); nothing
+# points back: experiment/ includes neither report/, bench/ nor cli/, report/
+# neither bench/ nor cli/, bench/ neither report/ nor cli/
+function(asaa_tools_experiment_include_ok inc)
+  if(inc MATCHES "^tools/(report|bench|cli)/")
+    set(ok FALSE PARENT_SCOPE)
+  else()
+    set(ok TRUE PARENT_SCOPE)
+  endif()
+endfunction()
+function(asaa_tools_report_include_ok inc)
+  if(inc MATCHES "^tools/(bench|cli)/")
+    set(ok FALSE PARENT_SCOPE)
+  else()
+    set(ok TRUE PARENT_SCOPE)
+  endif()
+endfunction()
+function(asaa_tools_bench_include_ok inc)
+  if(inc MATCHES "^tools/(report|cli)/")
+    set(ok FALSE PARENT_SCOPE)
+  else()
+    set(ok TRUE PARENT_SCOPE)
+  endif()
+endfunction()
+
 function(asaa_check_core_isolation core_dir)
   asaa_include_violations(${core_dir} asaa_core_include_ok violations)
   if(violations)
@@ -73,6 +100,21 @@ if(CMAKE_SCRIPT_MODE_FILE AND SIM_DIR)
   if(violations)
     string(REPLACE ";" "\n  " msg "${violations}")
     message(FATAL_ERROR "sim/ may not include scenarios/, tools/ or a module inside a core/ folder (only core/*.hpp):\n  ${msg}")
+  endif()
+endif()
+
+if(CMAKE_SCRIPT_MODE_FILE AND TOOLS_DIR)
+  set(all "")
+  foreach(part experiment report bench)
+    if(NOT IS_DIRECTORY "${TOOLS_DIR}/${part}")
+      message(FATAL_ERROR "${TOOLS_DIR}/${part}: no such folder")
+    endif()
+    asaa_include_violations(${TOOLS_DIR}/${part} asaa_tools_${part}_include_ok violations)
+    list(APPEND all ${violations})
+  endforeach()
+  if(all)
+    string(REPLACE ";" "\n  " msg "${all}")
+    message(FATAL_ERROR "tools/ points cli -> report -> experiment and bench -> experiment, never back:\n  ${msg}")
   endif()
 endif()
 

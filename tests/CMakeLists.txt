@@ -22,6 +22,19 @@ add_test(NAME core_isolation_catch
 set_tests_properties(core_isolation_catch PROPERTIES PASS_REGULAR_EXPRESSION
   "bad\\.hpp: #include <sim/physics/world\\.hpp>.*bad\\.hpp: #include <yaml-cpp/yaml\\.h>")
 
+# tools/: cli -> report -> experiment and bench -> experiment, nothing back
+add_test(NAME tools_arrows
+  COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${PROJECT_SOURCE_DIR}/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+# the probe (tests/data/arrows/tools/): the check fails on it, naming every
+# include that points back
+add_test(NAME tools_arrows_fail
+  COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+set_tests_properties(tools_arrows_fail PROPERTIES WILL_FAIL TRUE)
+add_test(NAME tools_arrows_catch
+  COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+set_tests_properties(tools_arrows_catch PROPERTIES PASS_REGULAR_EXPRESSION
+  "experiment/bad\\.hpp: #include <tools/report/stats\\.hpp>.*experiment/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*experiment/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*report/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*report/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*bench/bad\\.hpp: #include <tools/report/report\\.hpp>.*bench/bad\\.hpp: #include <tools/cli/commands\\.hpp>")
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/perception/perception.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/gaze/gaze.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/map/map.cmake)
