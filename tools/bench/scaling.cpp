@@ -41,7 +41,7 @@ int ParseInt(const std::string& flag, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used != text.size() || v < 0) throw ScalingOptionError(flag, "expected integers >= 0, got \"" + text + "\"");
+  if (used != text.size() || v < 0) throw OptionError(flag, "expected integers >= 0, got \"" + text + "\"");
   return v;
 }
 
@@ -143,15 +143,15 @@ std::vector<ScalingPoint> ScalingPoints(const ScalingRequest& r, const sim::Worl
   for (const sim::PedestrianGroupConfig& g : world.pedestrian_groups) base += g.count;
   for (const std::string& v : SplitList(r.pedestrians)) {
     const int n = ParseInt("--pedestrians", v);
-    if (base == 0 && n > 0) throw ScalingOptionError("--pedestrians", "the world has no pedestrian groups to scale");
+    if (base == 0 && n > 0) throw OptionError("--pedestrians", "the world has no pedestrian groups to scale");
     const double scale = base > 0 ? static_cast<double>(n) / base : 0.0;
     if (scale > 10.0)
-      throw ScalingOptionError("--pedestrians", "at most 10x the world's " + std::to_string(base) + ", got " + v);
+      throw OptionError("--pedestrians", "at most 10x the world's " + std::to_string(base) + ", got " + v);
     add("pedestrians", v, {"world.density_scale=" + sim::FormatDouble(scale)});
   }
   for (const std::string& v : SplitList(r.images)) {
     const size_t x = v.find('x');
-    if (x == std::string::npos) throw ScalingOptionError("--images", "expected WxH sizes, got \"" + v + "\"");
+    if (x == std::string::npos) throw OptionError("--images", "expected WxH sizes, got \"" + v + "\"");
     const int w = ParseInt("--images", v.substr(0, x)), h = ParseInt("--images", v.substr(x + 1));
     add("image", v, {"camera.width=" + std::to_string(w), "camera.height=" + std::to_string(h)});
   }
@@ -159,7 +159,7 @@ std::vector<ScalingPoint> ScalingPoints(const ScalingRequest& r, const sim::Worl
     const int n = ParseInt("--maps", v);
     int log2 = 0;
     while ((1 << log2) < n) ++log2;
-    if ((1 << log2) != n) throw ScalingOptionError("--maps", "expected powers of two (voxels per axis), got " + v);
+    if ((1 << log2) != n) throw OptionError("--maps", "expected powers of two (voxels per axis), got " + v);
     add("map", v, {"map.size_log2=" + std::to_string(log2)});
   }
   return points;

@@ -5,12 +5,12 @@
 // a figure (tools/bench/bench_figure.py).
 
 #include <iosfwd>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "sim/config/world_config.hpp"
 #include "sim/loop_timer.hpp"
+#include "tools/experiment/option_error.hpp"
 
 namespace asaa::tools {
 
@@ -26,17 +26,6 @@ struct ScalingRequest {
   std::string plot;      // the figure; empty: the JSON path with .png, else bench_scaling.png
 };
 
-/// A request's list that cannot be flown: option() names it ("--maps").
-class ScalingOptionError : public std::invalid_argument {
- public:
-  ScalingOptionError(std::string option, const std::string& message)
-      : std::invalid_argument(message), option_(std::move(option)) {}
-  const std::string& option() const { return option_; }
-
- private:
-  std::string option_;
-};
-
 /// One point of the study: an axis, its value and the overrides that give it.
 struct ScalingPoint {
   std::string axis;   // "pedestrians", "image" or "map"
@@ -48,7 +37,7 @@ struct ScalingPoint {
 };
 
 /// The points of the three axes, each against the scenario's defaults
-/// elsewhere; throws ScalingOptionError on a list it cannot fly.
+/// elsewhere; throws OptionError on a list it cannot fly.
 std::vector<ScalingPoint> ScalingPoints(const ScalingRequest& r, const sim::WorldConfig& world);
 
 /// Flies every point `reps` times for `seconds` of sim time, a line on `progress` per point.

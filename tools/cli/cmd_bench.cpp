@@ -16,6 +16,7 @@
 #include "tools/bench/bench.hpp"
 #include "tools/bench/scaling.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/cli/option_errors.hpp"
 
 namespace asaa::tools {
 
@@ -44,11 +45,7 @@ void AddBenchCommand(CLI::App& app) {
     }
     opt->sc.scenario = opt->bench.scenario;
     opt->sc.json = opt->bench.json;
-    try {
-      RunScalingStudy(opt->sc, std::cout, std::cerr);
-    } catch (const ScalingOptionError& e) {
-      throw CLI::ValidationError(e.option(), e.what());
-    }
+    WithOptionErrors([&] { RunScalingStudy(opt->sc, std::cout, std::cerr); });
   });
 }
 
