@@ -11,23 +11,14 @@
 #include <CLI/CLI.hpp>
 
 #include "tools/cli/commands.hpp"
+#include "tools/cli/option_errors.hpp"
 #include "tools/experiment/merge.hpp"
 #include "tools/experiment/sweep.hpp"
 
 namespace asaa::tools {
 
 void AddSweepCommand(CLI::App& app) {
-  struct Options {
-    std::string experiment;
-    std::string out;
-    int jobs = 0;
-    bool resume = false;
-    bool retry_failed = false;
-    std::string shard;
-    std::vector<std::string> sets;
-    bool strict = false;
-  };
-  auto opt = std::make_shared<Options>();
+  auto opt = std::make_shared<SweepRequest>();
   CLI::App* cmd = app.add_subcommand(
       "sweep", "Run every episode of an experiment, each in its own process, into DIR/runs and DIR/summary.csv");
   cmd->add_option("experiment", opt->experiment, "Experiment file (experiments/*.yaml)")->required();
@@ -42,21 +33,9 @@ void AddSweepCommand(CLI::App& app) {
   cmd->add_option("--set", opt->sets, "Override a parameter of every run: key.path=value (repeatable)");
   cmd->add_flag("--strict", opt->strict, "A run with a warning (a module switched off, a stream stopped) fails");
   cmd->callback([opt] {
-    const ExperimentConfig e = LoadExperiment(opt->experiment);
-    SweepPlan plan = PlanSweep(e, opt->experiment, opt->sets);
-    plan.strict = opt->strict;
-    SweepOptions so;
-    so.out_dir = opt->out.empty() ? "results/" + e.name : opt->out;
-    so.jobs = opt->jobs;
-    so.resume = opt->resume;
-    if (!opt->shard.empty()) ParseShard(opt->shard, &so.shard_index, &so.shard_count);
-    so.retry_failed = opt->retry_failed;
-    if (so.retry_failed && !so.resume) throw CLI::ValidationError("--retry-failed", "needs --resume");
-    so.progress = &std::cerr;
-    const SweepResult r = RunSweep(plan, so);
+    SweepResult r;
+    WithOptionErrors([&] { r = SweepExperiment(*opt, std::cerr); });
     if (r.failed > 0) {
-      std::cerr << "sweep: " << r.failed << " of " << r.total << " runs failed; the reasons are in "
-                << so.out_dir << "/runs/<run>/metrics.json (failure_reason) and stderr.txt\n";
       std::cerr.flush();
       std::exit(1);  // 1: runs failed (main maps errors to 2)
     }

@@ -21,6 +21,7 @@
 #include "sim/meters/metrics.hpp"
 #include "sim/config/yaml_config.hpp"
 #include "scenarios/revision.hpp"
+#include "tools/experiment/option_error.hpp"
 #include "tools/experiment/process_pool.hpp"
 #include "tools/experiment/summary.hpp"
 
@@ -457,6 +458,27 @@ FolderState InspectSweepFolder(const std::string& dir, const std::vector<Planned
     st.missing_ids.push_back(r.id);
   }
   return st;
+}
+
+SweepResult SweepExperiment(const SweepRequest& r, std::ostream& progress) {
+  // the plan of every run, then this sweep's folder, shard and pace
+  const ExperimentConfig e = LoadExperiment(r.experiment);
+  SweepPlan plan = PlanSweep(e, r.experiment, r.sets);
+  plan.strict = r.strict;
+  SweepOptions so;
+  so.out_dir = r.out.empty() ? "results/" + e.name : r.out;
+  so.jobs = r.jobs;
+  so.resume = r.resume;
+  if (!r.shard.empty()) ParseShard(r.shard, &so.shard_index, &so.shard_count);
+  so.retry_failed = r.retry_failed;
+  if (so.retry_failed && !so.resume) throw OptionError("--retry-failed", "needs --resume");
+  so.progress = &progress;
+  const SweepResult result = RunSweep(plan, so);
+  if (result.failed > 0) {
+    progress << "sweep: " << result.failed << " of " << result.total << " runs failed; the reasons are in "
+             << so.out_dir << "/runs/<run>/metrics.json (failure_reason) and stderr.txt\n";
+  }
+  return result;
 }
 
 }  // namespace asaa::tools

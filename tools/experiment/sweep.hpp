@@ -82,4 +82,21 @@ FolderState InspectSweepFolder(const std::string& dir, const std::vector<Planned
 /// when DIR already holds runs and resume is off.
 SweepResult RunSweep(const SweepPlan& plan, const SweepOptions& options);
 
+/// `asaa sweep EXPERIMENT`'s options as given.
+struct SweepRequest {
+  std::string experiment;         // experiments/*.yaml
+  std::string out;                // DIR; empty: results/<experiment name>
+  int jobs = 0;                   // runs at a time; 0: the experiment's
+  bool resume = false;            // keep finished runs in DIR
+  bool retry_failed = false;      // with resume: redo every failed run
+  std::string shard;              // "K/N"; empty: every run
+  std::vector<std::string> sets;  // key.path=value overrides of every run
+  bool strict = false;            // a run with a warning fails
+};
+
+/// `asaa sweep`: loads and plans the experiment, runs it (progress on
+/// `progress`) and, when runs failed, says there where their reasons are;
+/// throws OptionError for --retry-failed without --resume.
+SweepResult SweepExperiment(const SweepRequest& request, std::ostream& progress);
+
 }  // namespace asaa::tools
