@@ -32,11 +32,7 @@ void AddReportCommand(CLI::App& app) {
     ro.bootstrap.resamples = opt->resamples;
     ro.bootstrap.seed = opt->seed;
     ro.figures = !opt->no_figures;
-    const std::string path = WriteReport(opt->dir, ro, std::cerr);
-    // the claims' verdicts per variant, then the page's path (the last line)
-    std::cout << "The paper's claims beside ours (" << opt->dir << "/summary.md):\n\n"
-              << ClaimsMarkdown(ReadReportRows(opt->dir), ro) << "\n"
-              << path << "\n";
+    Report(opt->dir, ro, std::cout, std::cerr);
   });
 }
 

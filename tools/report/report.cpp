@@ -583,4 +583,12 @@ std::string WriteReport(const std::string& dir, const ReportOptions& options, st
   return WriteReportHtml(dir, options, figures, figures_note);
 }
 
+void Report(const std::string& dir, const ReportOptions& options, std::ostream& os, std::ostream& log) {
+  const std::string path = WriteReport(dir, options, log);
+  // the claims' verdicts per variant, then the page's path (the last line)
+  os << "The paper's claims beside ours (" << dir << "/summary.md):\n\n"
+     << ClaimsMarkdown(ReadReportRows(dir), options) << "\n"
+     << path << "\n";
+}
+
 }  // namespace asaa::tools

@@ -121,6 +121,10 @@ std::string ForestCsv(const std::vector<ForestRow>& forest);
 /// missing") go to `log`.
 std::string WriteReport(const std::string& dir, const ReportOptions& options, std::ostream& log);
 
+/// `asaa report DIR`: WriteReport, then on `os` the claims' verdicts per
+/// variant (ClaimsMarkdown) and the path of report.html (the last line).
+void Report(const std::string& dir, const ReportOptions& options, std::ostream& os, std::ostream& log);
+
 /// tools/report/report_figures.py of this build (ASAA_SOURCE_DIR, else beside the
 /// binary's parent folder); empty when not found.
 std::string FindFiguresScript();
