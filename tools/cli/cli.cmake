@@ -7,7 +7,6 @@ add_executable(asaa
   ${CMAKE_CURRENT_LIST_DIR}/cmd_config.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_run.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_bench.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/run_output.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_sweep.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_report.cpp
   ${CMAKE_CURRENT_LIST_DIR}/cmd_regress.cpp
