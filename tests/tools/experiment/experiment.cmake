@@ -25,3 +25,5 @@ set_tests_properties(ci_regress PROPERTIES TIMEOUT 900 LABELS regress)
 asaa_test(shipped_configs_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/shipped_configs_test.cpp LIBS asaa_experiment)
 # `asaa slurm`'s scripts, option checks and shard states (the cluster test is tests/slurm/)
 asaa_test(tools_slurm_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/slurm_test.cpp LIBS asaa_experiment)
+# SubmitSlurm: its checks, a dry run, submissions through an sbatch stand-in
+asaa_test(tools_slurm_submit_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/slurm_submit_test.cpp LIBS asaa_experiment)
