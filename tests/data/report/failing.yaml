@@ -1,4 +1,4 @@
-# The report with failed runs and no clips (tests/tools/report_html_test.py):
+# The report with failed runs and no clips (tests/tools/report/report_html_test.py):
 # 2 s of the street for two paradigms, and the same with a thrown fault.
 name: report_failing
 description: "Report test: short street runs, half of them failing, no clips"

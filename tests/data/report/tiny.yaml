@@ -1,4 +1,4 @@
-# The report's tests (tests/tools/report_browser_test.py, report_html_test.py):
+# The report's tests (tests/tools/report/report_browser_test.py, report_html_test.py):
 # the first 16 m of the street, seed 1, every paradigm, with collision clips
 # (about 15 s on 2 cores; every paradigm collides there at least once).
 name: report_tiny
