@@ -1,8 +1,10 @@
 #pragma once
-// The `asaa` subcommands: one function per command file (tools/cmd_<name>.cpp),
-// each adding its subcommand (options and callback) to the app. Callbacks
-// throw asaa::config::ConfigError / std::exception on bad input; main prints
-// `error: <message>` and exits 2 (exit 1 is reserved for "regression found").
+// The `asaa` subcommands: one function per command file (tools/cli/cmd_<name>.cpp),
+// each adding its subcommand (options and callback) to the app; a callback
+// calls one function of the command's library (tools/experiment, tools/report,
+// tools/bench). Callbacks throw asaa::config::ConfigError / std::exception on
+// bad input; main prints `error: <message>` and exits 2 (exit 1 is reserved
+// for "regression found").
 
 namespace CLI {
 class App;
