@@ -37,6 +37,19 @@ set_tests_properties(doc_refs_catch_each PROPERTIES
   PASS_REGULAR_EXPRESSION "bad\\.hpp:2: cites [A-Z]+\\.md, which is not in the repository.*bad\\.hpp:3: cites docs/NO_SUCH_PAGE\\.md.*bad\\.hpp:4: docs/ARCHITECTURE\\.md has no section.*bad\\.hpp:5: results/README\\.md has no section \"The paper's claims nowhere\".*bad\\.hpp:7: FIDELITY\\.md has no row 999.*bad\\.md:3: link to missing_page\\.md.*bad\\.md:4: link to [^\n]*no_such_picture\\.png.*7 broken document reference"
   FAIL_REGULAR_EXPRESSION "good\\.md:")
 
+# tools/: cli -> report -> experiment and bench -> experiment, nothing back
+add_test(NAME tools_arrows
+  COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${PROJECT_SOURCE_DIR}/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+# the probe (tests/data/arrows/tools/): the check fails on it, naming every
+# include that points back
+add_test(NAME tools_arrows_fail
+  COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+set_tests_properties(tools_arrows_fail PROPERTIES WILL_FAIL TRUE)
+add_test(NAME tools_arrows_catch
+  COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
+set_tests_properties(tools_arrows_catch PROPERTIES PASS_REGULAR_EXPRESSION
+  "experiment/bad\\.hpp: #include <tools/report/stats\\.hpp>.*experiment/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*experiment/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*report/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*report/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*bench/bad\\.hpp: #include <tools/report/report\\.hpp>.*bench/bad\\.hpp: #include <tools/cli/commands\\.hpp>")
+
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/perception/perception.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/gaze/gaze.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/map/map.cmake)
@@ -54,8 +67,10 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/sim/video/video.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/scenarios/scenarios.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/integration/integration.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/tools/tools.cmake)
-include(${CMAKE_CURRENT_SOURCE_DIR}/tools/bench.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/experiment/experiment.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/report/report.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/bench.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm.cmake)
 
