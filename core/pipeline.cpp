@@ -49,6 +49,16 @@ ParadigmParts PartsOf(Paradigm p) {
   throw std::invalid_argument("unknown paradigm");
 }
 
+GazeParts GazePartsOf(const PipelineParams& p) {
+  if (p.policy.name.empty()) {
+    const ParadigmParts parts = PartsOf(ParseParadigm(p.paradigm));
+    return {parts.gaze_planner, parts.actuator};
+  }
+  if (p.policy.actuator.empty())
+    throw std::invalid_argument("policy.actuator: a policy needs its actuator, servo or body_yaw");
+  return {p.policy.name, ParseActuator(p.policy.actuator)};
+}
+
 namespace {
 
 // the modules' parameters that come from the one gaze rate limit and the
@@ -66,11 +76,10 @@ PipelineParams WithCalibration(PipelineParams p) {
 Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
     : params_(WithCalibration(params)),
       vehicle_(vehicle),
-      paradigm_(ParseParadigm(params.paradigm)),
       sync_(params_.time_sync),
       sud_(params_.sud, params_.gaze.cost_form),
-      gaze_(MakeGazePlanner(PartsOf(paradigm_).gaze_planner, params_.gaze)),
-      actuator_(MakeGazeActuator(PartsOf(paradigm_).actuator, params_.servo, params_.gaze_rate_max_rad_s,
+      policy_(MakeGazePolicy({GazePartsOf(params_).policy, params_.gaze})),
+      actuator_(MakeGazeActuator(GazePartsOf(params_).actuator, params_.servo, params_.gaze_rate_max_rad_s,
                                  params_.calibration.encoder_step_deg)),
       tracker_(params.tracker),
       map_(params.map),
@@ -80,7 +89,7 @@ Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
 RobotSnapshot Pipeline::Snapshot(double t_s) const {
   RobotSnapshot s;
   s.t_s = t_s;
-  s.paradigm = paradigm_;
+  s.paradigm = params_.paradigm;
   s.status = debug_;
   s.predictions = tracker_.Predictions(t_s);
   for (const Track& tr : tracker_.Tracks()) {
@@ -251,34 +260,52 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   ++timings_.sud_n;
   debug_.camera_yaw_W = camera_yaw_W;
 
-  // gaze planning from the newest state
+  // gaze planning from the newest state: what the robot knows, to the policy
   const auto t_gaze = Clock::now();
   const double body_yaw = YawOf(pose_.q_WB);
-  GazeInput in;
-  in.coordinate = actuator_->Coordinate();
-  in.reference_yaw_rad = body_yaw;
-  in.current_rad = actuator_->Current(body_yaw, angle_.angle_rad);
-  in.last_planned_rad = gaze_last_planned_;
-  in.has_goal = has_goal_;
-  const Eigen::Vector3d to_goal = goal_W_ - pose_.p_WB;
-  in.goal_dir_W = std::atan2(to_goal.y(), to_goal.x());
-  in.v_W = pose_.v_WB.head<2>();
-  if (has_plan_) in.v_planned_W = CurrentSetpoint(t_s).v_W.head<2>();
-  in.has_path = debug_.has_path;
-  in.chosen_dir_W = chosen_dir_W_;
-  in.v_max_mps = params_.planner.speed_mps;
+  GazeObservation obs;
+  obs.t_s = t_s;
+  obs.p_W = pose_.p_WB;
+  obs.v_W = pose_.v_WB;
+  obs.body_yaw_W = body_yaw;
+  obs.hinge_rad = angle_.angle_rad;
+  obs.camera_yaw_W = WrapPi(body_yaw + angle_.angle_rad);
+  obs.has_goal = has_goal_;
+  obs.goal_W = goal_W_;
+  if (has_plan_) obs.v_planned_W = CurrentSetpoint(t_s).v_W;
+  obs.v_planned_W.z() = 0.0;
+  obs.has_path = debug_.has_path;
+  obs.chosen_dir_W = chosen_dir_W_;
+  for (int i = 0; i < sud_.Size(); ++i) obs.sud_dirs_W.push_back(sud_.Direction(i));
+  obs.sud_values = sud_.Values();
+  obs.sud_l_min = sud_.params().l_min;
+  obs.sud_l_max = sud_.params().l_max;
   for (const ObstaclePrediction& o : tracker_.Predictions(t_s)) {
-    GazeObstacle g;
-    g.p_rel_W = (o.CentreAt(t_s) - pose_.p_WB).head<2>();
-    g.v_rel_W = (o.v_W - pose_.v_WB).head<2>();
-    in.obstacles.push_back(g);
+    GazeTrack g;
+    g.id = o.id;
+    g.p_W = o.CentreAt(t_s);
+    g.v_W = o.v_W;
+    g.P_W = o.CovarianceAt(t_s);
+    g.radius_m = o.radius_m;
+    g.height_m = o.height_m;
+    g.last_seen_s = o.last_seen_s;
+    obs.tracks.push_back(g);
   }
-  in.sud = &sud_;
-  in.hfov_rad = hfov_rad;
-  const GazeResult r = gaze_->Plan(in);
-  // the plan in the actuator's coordinate, or a commanded gaze (a world yaw) instead
-  GazeTarget target{r.yaw_W, r.angle_rad};
+  obs.hfov_rad = hfov_rad;
+  obs.rate_max_rad_s = actuator_->RateMax();
+  obs.actuator = actuator_->Kind();
+  obs.last_target_yaw_W = debug_.gaze_target_yaw_W;
+  obs.sud = &sud_;
+  obs.coordinate = actuator_->Coordinate();
+  obs.current_rad = actuator_->Current(body_yaw, angle_.angle_rad);
+  obs.last_planned_rad = gaze_last_planned_;
+  obs.v_max_mps = params_.planner.speed_mps;
+  // the policy's target, or a commanded gaze (a world yaw) instead
+  GazeTarget target = policy_->Plan(obs);
   if (gaze_override_yaw_W_) target = GazeTarget{WrapPi(*gaze_override_yaw_W_), std::nullopt};
+  if (!std::isfinite(target.yaw_W) || (target.angle_rad && !std::isfinite(*target.angle_rad)))
+    throw std::runtime_error("gaze policy \"" + policy_->Name() + "\" returned a non-finite target at t = " +
+                             std::to_string(t_s) + " s");
   gaze_last_planned_ = actuator_->SetTarget(target, body_yaw, angle_.angle_rad);
   debug_.gaze_target_yaw_W = target.yaw_W;
   timings_.gaze_us += MicrosSince(t_gaze);

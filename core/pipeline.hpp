@@ -18,6 +18,7 @@
 #include "core/control/flight_controller.hpp"
 #include "core/gaze/gaze_actuator.hpp"
 #include "core/gaze/gaze_planner.hpp"
+#include "core/gaze/gaze_policy.hpp"
 #include "core/map/local_map.hpp"
 #include "core/messages.hpp"
 #include "core/obstacle.hpp"
@@ -58,10 +59,29 @@ struct RobotCalibration {
   double depth_range_m = 10.0;       // L_h, the camera's valid depth (m, Sec. III-A)
 };
 
+/// A gaze policy of the user's instead of a paradigm's planner (gaze_policy.hpp).
+struct PolicyParams {
+  // a registered policy ("multi_objective", "velocity", a C++ policy) or
+  // path/to/file.py:Class; empty: the paradigm's planner
+  std::string name;
+  std::string actuator;  // "servo" or "body_yaw", with name; empty: the paradigm's
+  // a Python policy call that takes longer fails the run (s)
+  double budget_s = 0.05;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name);
+    a->Visit("actuator", &actuator, Check().OneOf({"", "servo", "body_yaw"}));
+    a->Visit("budget_s", &budget_s, Check().Positive());
+  }
+};
+
 /// Everything the robot stack is configured with, shared by all paradigms
 /// except the one `paradigm` key.
 struct PipelineParams {
+  // one of ParadigmNames(), or the name of a run of `policy`
   std::string paradigm = "asaa";
+  PolicyParams policy;
   SudParams sud;
   GazeParams gaze;
   TimeSyncParams time_sync;
@@ -75,6 +95,14 @@ struct PipelineParams {
   double gaze_rate_max_rad_s = 1.2;  // limit on the gaze rate, servo or body yaw (Sec. IV-A)
   bool use_time_sync = true;         // false: use the newest pose and angle (ablation)
 };
+
+/// The planner and actuator a configuration names: its paradigm's, or its
+/// policy's (PolicyParams). Throws std::invalid_argument for a bad name.
+struct GazeParts {
+  std::string policy;
+  ActuatorKind actuator;
+};
+GazeParts GazePartsOf(const PipelineParams& p);
 
 /// A snapshot of what the robot believes, for metrics and videos.
 struct PipelineDebug {
@@ -102,7 +130,7 @@ struct PipelineDebug {
 /// module. Built on request (Pipeline::Snapshot), at the reader's rate.
 struct RobotSnapshot {
   double t_s = 0.0;
-  Paradigm paradigm = Paradigm::kAsaa;
+  std::string paradigm;                         // the paradigm's (or the policy run's) name
   PipelineDebug status;                         // flags, last plan, gaze target, setpoint
   std::vector<ObstaclePrediction> predictions;  // at t_s, as the planner predicts (eq:Sigma)
   std::vector<int> confirmed_track_ids;         // every confirmed track, predicted or not
@@ -146,7 +174,8 @@ class Pipeline {
   /// (after a crash reset). The map and the tracks are kept.
   void ResetMotion(double t_s);
 
-  [[nodiscard]] Paradigm paradigm() const { return paradigm_; }
+  [[nodiscard]] const std::string& paradigm() const { return params_.paradigm; }
+  [[nodiscard]] const GazePolicy& policy() const { return *policy_; }
   /// What realises the gaze target (the servo or the body yaw).
   [[nodiscard]] const GazeActuator& actuator() const { return *actuator_; }
   [[nodiscard]] const PipelineParams& params() const { return params_; }
@@ -177,11 +206,10 @@ class Pipeline {
 
   PipelineParams params_;
   VehicleParams vehicle_;
-  Paradigm paradigm_;
 
   TimeSync sync_;
   Sud sud_;
-  std::unique_ptr<GazePlanner> gaze_;
+  std::unique_ptr<GazePolicy> policy_;
   std::unique_ptr<GazeActuator> actuator_;
   Tracker tracker_;
   LocalMap map_;

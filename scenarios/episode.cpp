@@ -52,8 +52,20 @@ constexpr double kSafeStateHz = 4.0;
 const std::string kWorldSeparator = "\n---\n";
 
 // the resolved configuration: the scenario, a "---" line, the world
+// the policy file's content is part of the configuration: a changed policy
+// is a different one (config.yaml and config_hash record it)
+std::string PolicyFileLine(const core::PolicyParams& policy) {
+  if (!IsPythonPolicy(policy.name)) return "";
+  const std::string file = policy.name.substr(0, policy.name.rfind(':'));
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return "";  // CheckCrossFields names the file
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return "# policy file: " + file + " fnv1a64 " + HashText(text) + "\n";
+}
+
 std::string ResolvedYaml(const ScenarioConfig& config, const sim::WorldConfig& world) {
-  return config::DumpYaml(config) + kWorldSeparator.substr(1) + config::DumpYaml(world);
+  return config::DumpYaml(config) + PolicyFileLine(config.robot.policy) + kWorldSeparator.substr(1) +
+         config::DumpYaml(world);
 }
 
 struct SafeState {
@@ -96,6 +108,13 @@ SafeState ResetState(const std::deque<SafeState>& safe, double t_latest_s,
 }
 
 }  // namespace
+
+bool IsPythonPolicy(const std::string& name) {
+  const size_t colon = name.rfind(':');
+  if (colon == std::string::npos || colon + 1 >= name.size()) return false;
+  const std::string file = name.substr(0, colon);
+  return file.size() > 3 && file.compare(file.size() - 3, 3, ".py") == 0;
+}
 
 std::string HashText(const std::string& text) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -170,6 +189,44 @@ void CheckTaskPlaces(const ScenarioConfig& c, const sim::WorldConfig& world, con
 
 // rules that span sections of the scenario: each a combination that switches
 // a module off (found by the property sweep, tests/integration/property_sweep_test.cpp)
+// the paradigm, or a run of a policy of the user's with a name of its own
+template <typename Fail>
+void CheckGazePolicy(const core::PipelineParams& r, const Fail& fail) {
+  const std::vector<std::string>& builtin = core::ParadigmNames();
+  const bool is_builtin = std::find(builtin.begin(), builtin.end(), r.paradigm) != builtin.end();
+  std::string valid;
+  for (const std::string& n : builtin) valid += (valid.empty() ? "" : ", ") + n;
+  if (r.policy.name.empty()) {
+    if (!is_builtin)
+      fail("paradigm", "expected one of " + valid + ", got \"" + r.paradigm +
+                           "\" (a run of a gaze policy of your own sets policy.name and policy.actuator)");
+    if (!r.policy.actuator.empty()) fail("policy.actuator", "set without policy.name: it names the policy's actuator");
+    return;
+  }
+  if (is_builtin)
+    fail("paradigm", "\"" + r.paradigm + "\" is a built-in paradigm; a run of policy.name \"" + r.policy.name +
+                         "\" needs a name of its own");
+  const bool name_ok = !r.paradigm.empty() && std::all_of(r.paradigm.begin(), r.paradigm.end(), [](char ch) {
+    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-';
+  });
+  if (!name_ok)
+    fail("paradigm", "expected a name of letters, digits, '_' and '-' for the run of policy.name, got \"" +
+                         r.paradigm + "\"");
+  if (r.policy.actuator.empty()) fail("policy.actuator", "expected servo or body_yaw: the actuator the policy turns");
+  if (IsPythonPolicy(r.policy.name)) {
+    const std::string file = r.policy.name.substr(0, r.policy.name.rfind(':'));
+    if (!std::filesystem::is_regular_file(file))
+      fail("policy.name", "cannot open the Python file \"" + file +
+                              "\" (a relative path is taken from the working directory, " +
+                              std::filesystem::current_path().string() + ")");
+  } else if (!core::IsGazePolicy(r.policy.name)) {
+    std::string names;
+    for (const std::string& n : core::GazePolicyNames()) names += (names.empty() ? "" : ", ") + n;
+    fail("policy.name", "unknown gaze policy \"" + r.policy.name + "\" (registered: " + names +
+                            "; or a Python file as path/to/file.py:Class)");
+  }
+}
+
 void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
   auto fail = [&](const std::string& key, const std::string& why) {
     throw config::ConfigError(config::KeyLocation(tree, key) + key + ": " + why);
@@ -180,6 +237,7 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
     return std::string(b);
   };
   const core::PipelineParams& r = c.robot;
+  CheckGazePolicy(r, fail);
   const double range = r.calibration.depth_range_m;
   if (r.lifting.min_depth_m >= range)
     fail("lifting.min_depth_m", "expected below the robot's depth range (" + num(range) +
@@ -308,9 +366,14 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   return out;
 }
 
-void SetParadigm(LoadedScenario* scenario, const std::string& paradigm) {
-  core::ParseParadigm(paradigm);  // throws on a bad name, listing the valid ones
-  scenario->config.robot.paradigm = paradigm;
+void SetParadigm(LoadedScenario* scenario, const std::string& paradigm, const core::PolicyParams* policy) {
+  core::PipelineParams r = scenario->config.robot;
+  r.paradigm = paradigm;
+  if (policy != nullptr) r.policy = *policy;
+  CheckGazePolicy(r, [](const std::string& key, const std::string& why) {
+    throw std::invalid_argument(key + ": " + why);
+  });
+  scenario->config.robot = r;
   scenario->resolved_yaml = ResolvedYaml(scenario->config, scenario->world);
 }
 
@@ -352,7 +415,9 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
   setup.vehicle = cfg.vehicle;
   setup.robot = cfg.robot;
   if (!options.paradigm.empty()) setup.robot.paradigm = options.paradigm;
-  core::ParseParadigm(setup.robot.paradigm);  // throws on a bad name
+  CheckGazePolicy(setup.robot, [](const std::string& key, const std::string& why) {
+    throw std::invalid_argument(key + ": " + why);
+  });
   setup.seed = options.seed;
 
   sim::RunMetrics m;

@@ -35,7 +35,10 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
 
 /// Flies `paradigm` instead of the file's; the resolved configuration (and so
 /// config.yaml and config_hash) says so. Throws std::invalid_argument on a bad name.
-void SetParadigm(LoadedScenario* scenario, const std::string& paradigm);
+/// Sets the paradigm (and, for a run of a policy of the user's, the policy);
+/// throws std::invalid_argument naming the key for a bad combination.
+void SetParadigm(LoadedScenario* scenario, const std::string& paradigm,
+                 const core::PolicyParams* policy = nullptr);
 
 /// The task's view of the episode, passed to observers (sim/meters/task_state.hpp).
 using TaskState = sim::TaskState;
@@ -65,5 +68,8 @@ Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig&
 
 /// FNV-1a 64-bit hash of a text, as 16 hex digits.
 std::string HashText(const std::string& text);
+
+/// True for a policy name of the form path/to/file.py:Class.
+bool IsPythonPolicy(const std::string& name);
 
 }  // namespace asaa::scenarios

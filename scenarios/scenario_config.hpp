@@ -136,7 +136,9 @@ struct ScenarioConfig {
   void Serialize(Archive* a) {
     a->Visit("world", &world, Check().Required());
     a->Visit("task", &task, Check().Required());
-    a->Visit("paradigm", &robot.paradigm, Check().OneOf(core::ParadigmNames()));
+    // one of core::ParadigmNames(), or a name of its own for a run of `policy` (CheckCrossFields)
+    a->Visit("paradigm", &robot.paradigm);
+    a->Visit("policy", &robot.policy);
     a->Visit("rates", &rates);
     a->Visit("sud", &robot.sud);
     a->Visit("gaze", &robot.gaze);

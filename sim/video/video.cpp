@@ -358,7 +358,7 @@ OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& tas
   const double t = loop.Time();
   const core::RobotSnapshot robot = loop.robot().Snapshot(t);
   s.t_s = t;
-  s.paradigm = core::ToString(robot.paradigm);
+  s.paradigm = robot.paradigm;
 
   // robot (truth)
   const QuadState& q = world.Quad();
