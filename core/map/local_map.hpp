@@ -13,7 +13,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/map/backprojection.hpp"
 #include "core/map/distance_field.hpp"
+#include "core/map/end_voxels.hpp"
+#include "core/map/ray_walk.hpp"
 #include "core/messages.hpp"
 #include "core/obstacle.hpp"
 #include "core/serialize.hpp"
@@ -178,24 +181,16 @@ class LocalMap : public StaticDistance {
   [[nodiscard]] OccupancyView Occupancy() const { return {log_odds_.data(), threshold_}; }
   [[nodiscard]] double DistanceAt(size_t s) const;
   void ClearSlab(int axis, int lo, int hi);
-  void PrepareColumns(const CameraIntrinsics& K, const Eigen::Matrix3d& R_WC);
-  void PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry3d& T_WC,
-                  const std::vector<Eigen::AlignedBox3d>& exclusion_W);
-  [[nodiscard]] size_t CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC);
-  void CastRays(const Eigen::Vector3d& p_WC, size_t n_ends);
-  std::size_t last_inserted_ends_ = 0;
-  void CastRay(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, bool hit, double merge_tau);
-  void WalkBresenham(const Eigen::Vector3i& far, const Eigen::Vector3i& near, double merge_tau);
+  void CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC);
+  void CastRays(const Eigen::Vector3d& p_WC);
   void ApplyFlags();
   void ClearBoxes(const std::vector<Eigen::AlignedBox3d>& exclusion_W);
-  size_t EndpointSlot(uint64_t key);
-  void GrowEndpointHash();
 
   // parameters and derived constants
   MapParams params_;
   float threshold_ = 0.f;
   float free_threshold_ = -0.4f;
-  bool bresenham_ = false;  // ray_walk == "bresenham"
+  RayWalk ray_walk_ = RayWalk::kDda;
 
   // state
   VoxelWindow win_;              // size and origin
@@ -203,31 +198,11 @@ class LocalMap : public StaticDistance {
   DistanceField field_;          // of the occupancy, pending the changes since its last update
 
   // scratch, reused between calls
-  static constexpr uint8_t kFree = 1, kHit = 2;  // bits of flags_
-  std::vector<uint8_t> flags_;     // (N^3) window-relative, per frame: crossed by a ray, a ray's hit
-  int end_side_ = 0;               // side of the cube of end voxels around the camera (voxels), 0: none
-  Eigen::Vector3i end_lo_ = Eigen::Vector3i::Zero();  // its lowest index this frame
-  std::vector<uint64_t> end_bits_, end_hit_bits_;     // (side^3 bits) end voxel seen, with a hit
-  std::vector<uint32_t> ends_;     // (min(width x height, side^3 + 1)) cube coordinates (8 bits each,
-                                   // x lowest) of the end voxels in insertion order
-  Eigen::Vector3i flag_lo_, flag_hi_;  // window-relative box of the voxels flagged this frame
-  std::vector<uint64_t> hash_keys_;   // dedupe of end voxels outside the cube (open addressing)
-  std::vector<uint32_t> hash_stamp_;  // generation of each slot
-  std::vector<uint8_t> hash_hit_;     // endpoint has a hit
-  uint32_t hash_gen_ = 0;
-  std::vector<uint32_t> endpoints_;  // slots in insertion order
-  std::vector<double> col_x_, col_y_, col_z_;  // (width) per image column: a_u R_WC.col(1), see InsertDepth
-  std::vector<double> col_a2_;       // (width) per image column: a_u^2
-  std::vector<double> far_scale_;    // (height x width) per pixel: the depth at max range, see InsertDepth
-  CameraIntrinsics far_k_;           // the intrinsics far_scale_ is for
-  std::vector<uint64_t> row_keys_;   // (3 x width) end voxel keys of two grid rows and one between
-  std::vector<int> row_cols_;        // (width) columns of one row to back-project
-  struct BoxRect {  // an exclusion box and the pixel rectangle (inclusive) its hit points can lie in
-    const Eigen::AlignedBox3d* box;
-    int u0, u1, v0, v1;
-  };
-  std::vector<BoxRect> rects_;               // this frame's, see PruneBoxes
-  std::vector<const BoxRect*> row_rects_;    // those holding the current image row
+  BackProjection projection_;       // a frame's pixels to end voxel keys
+  std::vector<uint64_t> key_rows_;  // (3 x width) end voxel keys of two grid rows and one between
+  EndVoxelSet ends_;                // a frame's end voxels, each once
+  RayFlags rays_;                   // the voxels a frame's rays crossed and ended in
+  std::size_t last_inserted_ends_ = 0;
 };
 
 /// Boxes of size params.clear_box_m centred on each tracked obstacle's

@@ -10,6 +10,12 @@
 
 namespace asaa::core {
 
+/// floor(x) without a libm call (x within int range).
+inline int FloorToInt(double x) {
+  const int i = static_cast<int>(x);
+  return i - static_cast<int>(x < static_cast<double>(i));  // branch free: the sign varies a lot
+}
+
 /// Inclusive voxel index box; empty when lo > hi on any axis.
 struct VoxelBox {
   Eigen::Vector3i lo{1, 1, 1};

@@ -1,0 +1,247 @@
+#include "core/map/backprojection.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/map/end_voxels.hpp"
+#include "core/map/voxel_window.hpp"
+
+namespace asaa::core {
+
+BackProjection::BackProjection(double min_range_m, double max_range_m, double resolution_m, int pixel_stride)
+    : max_range_m_(max_range_m),
+      stride_(pixel_stride),
+      inv_res_(1.0 / resolution_m),
+      min_r2_(min_range_m * min_range_m),
+      max_r2_(max_range_m * max_range_m) {}
+
+void BackProjection::BeginFrame(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
+                                const std::vector<Eigen::AlignedBox3d>& exclusion_W) {
+  depth_ = &depth;
+  R_WC_ = T_WC.linear();
+  p_WC_ = T_WC.translation();
+  cols_.resize(static_cast<size_t>(depth.K.width));
+  PrepareColumns(depth.K, R_WC_);
+  PruneBoxes(depth.K, T_WC, exclusion_W);
+}
+
+// the per-column and per-pixel tables of back-projection for intrinsics K
+// and camera rotation R_WC
+void BackProjection::PrepareColumns(const CameraIntrinsics& K, const Eigen::Matrix3d& R_WC) {
+  const int w_px = K.width, h_px = K.height;
+  // a pixel centre (u + 0.5, v + 0.5) at depth x has p_C = x (1, a_u, b_v)
+  // (CameraIntrinsics::BackProject), so p_W = p_WC + x (R_WC.col(0) +
+  // b_v R_WC.col(2) + a_u R_WC.col(1)) and |p_C|^2 = x^2 (1 + b_v^2 + a_u^2):
+  // the a_u terms per column, the b_v terms per row
+  col_x_.resize(static_cast<size_t>(w_px));
+  col_y_.resize(static_cast<size_t>(w_px));
+  col_z_.resize(static_cast<size_t>(w_px));
+  col_a2_.resize(static_cast<size_t>(w_px));
+  for (int u = 0; u < w_px; ++u) {
+    const double a = -(u + 0.5 - K.cx) / K.fx;
+    col_x_[u] = a * R_WC(0, 1);
+    col_y_[u] = a * R_WC(1, 1);
+    col_z_[u] = a * R_WC(2, 1);
+    col_a2_[u] = a * a;
+  }
+  // per pixel, the depth that puts its point at max range: max_range /
+  // sqrt(1 + b_v^2 + a_u^2), which depends on the intrinsics only (kept
+  // between frames with the intrinsics it was made for)
+  const bool same_k = far_scale_.size() == static_cast<size_t>(w_px) * h_px && far_k_.width == K.width &&
+                      far_k_.height == K.height && far_k_.fx == K.fx && far_k_.fy == K.fy && far_k_.cx == K.cx &&
+                      far_k_.cy == K.cy;
+  if (!same_k) {
+    far_k_ = K;
+    far_scale_.resize(static_cast<size_t>(w_px) * h_px);
+    for (int v = 0; v < h_px; ++v) {
+      const double b = -(v + 0.5 - K.cy) / K.fy;
+      const double row_q = 1.0 + b * b;
+      for (int u = 0; u < w_px; ++u)
+        far_scale_[static_cast<size_t>(v) * w_px + u] = max_range_m_ / std::sqrt(row_q + col_a2_[u]);
+    }
+  }
+}
+
+// rects_: the exclusion boxes a hit point can lie in, with their pixel rectangles
+void BackProjection::PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry3d& T_WC,
+                                const std::vector<Eigen::AlignedBox3d>& exclusion_W) {
+  const Eigen::Matrix3d R_WC = T_WC.linear();
+  const Eigen::Vector3d p_WC = T_WC.translation();
+  const int w_px = K.width, h_px = K.height;
+  // exclusion boxes pruned per frame to those a hit point can lie in, each
+  // with a conservative pixel rectangle (inclusive) holding every pixel whose
+  // point can: a hit point is within max range of the camera, in front of it
+  // (x_C = depth > 0), and a box wholly in front (x_C >= kFront at every
+  // corner) projects into the hull of its corners' projections (u + 0.5 = cx
+  // - fx y_C / x_C, likewise v), widened by a pixel for rounding (the point's
+  // error, ~1e-14 m, moves it under 1e-8 px); a box reaching behind that
+  // plane keeps the whole image. A pixel tests only the boxes whose
+  // rectangle holds it, which drops exactly the points testing all would
+  rects_.clear();
+  {
+    constexpr double kFront = 1e-3;  // (m)
+    const double reach2 = (max_range_m_ + 1e-6) * (max_range_m_ + 1e-6);
+    const bool finite_k = std::isfinite(K.fx) && std::isfinite(K.fy) && std::isfinite(K.cx) &&
+                          std::isfinite(K.cy) && K.fx != 0.0 && K.fy != 0.0;
+    for (const auto& box : exclusion_W) {
+      // empty (or NaN) boxes contain nothing
+      if (!(box.min().array() <= box.max().array()).all()) continue;
+      // squared distance from the camera to the box
+      double d2 = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double g = std::max({0.0, box.min()[a] - p_WC[a], p_WC[a] - box.max()[a]});
+        d2 += g * g;
+      }
+      if (d2 > reach2) continue;
+      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1};
+      double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
+      bool front = finite_k;
+      bool behind = true;
+      for (int c = 0; c < 8; ++c) {
+        const Eigen::Vector3d corner(c & 1 ? box.max().x() : box.min().x(), c & 2 ? box.max().y() : box.min().y(),
+                                     c & 4 ? box.max().z() : box.min().z());
+        const Eigen::Vector3d p_C = R_WC.transpose() * (corner - p_WC);
+        behind = behind && p_C.x() < -1e-6;
+        if (!(p_C.x() >= kFront && p_C.allFinite())) {
+          front = false;
+          continue;
+        }
+        const double uc = K.cx - K.fx * p_C.y() / p_C.x(), vc = K.cy - K.fy * p_C.z() / p_C.x();
+        u_lo = std::min(u_lo, uc);
+        u_hi = std::max(u_hi, uc);
+        v_lo = std::min(v_lo, vc);
+        v_hi = std::max(v_hi, vc);
+      }
+      if (behind) continue;  // every point of it has x_C < 0
+      if (front) {
+        // pixel u has u + 0.5 in [u_lo, u_hi], widened by a pixel
+        auto clip = [](double x, int lo, int hi) {
+          return static_cast<int>(std::min(static_cast<double>(hi), std::max(static_cast<double>(lo), x)));
+        };
+        r.u0 = clip(std::floor(u_lo - 0.5) - 1.0, -1, w_px);
+        r.u1 = clip(std::ceil(u_hi - 0.5) + 1.0, -1, w_px);
+        r.v0 = clip(std::floor(v_lo - 0.5) - 1.0, -1, h_px);
+        r.v1 = clip(std::ceil(v_hi - 0.5) + 1.0, -1, h_px);
+        r.u0 = std::max(r.u0, 0);
+        r.v0 = std::max(r.v0, 0);
+        r.u1 = std::min(r.u1, w_px - 1);
+        r.v1 = std::min(r.v1, h_px - 1);
+        if (r.u0 > r.u1 || r.v0 > r.v1) continue;
+      }
+      rects_.push_back(r);
+    }
+  }
+}
+
+// one row's terms for the keys of its pixels, held by value in the row loops
+// (their fields then stay in registers)
+struct BackProjection::RowKeyer {
+  const float* depth;                        // (width) the row's depths (m)
+  const double *col_x, *col_y, *col_z;       // (width) see col_x_
+  const double* col_a2;                      // (width) see col_a2_
+  const double* far;                         // (width) the row's far_scale_
+  Eigen::Vector3d p_WC;                      // camera position (m)
+  Eigen::Vector3d dir;                       // R_WC.col(0) + b_v R_WC.col(2)
+  double q;                                  // 1 + b_v^2
+  double inv_res, min_r2, max_r2;            // see BackProjection
+  const BoxRect* const* rects;               // the rectangles holding the row
+  const BoxRect* const* rects_end;
+  int u_lo, u_hi;                            // the span of their columns
+
+  // the end voxel key of pixel u (kEndHitBit set for a hit), kNoEndKey
+  // without one (branch light: depth noise and dropouts make the outcome of
+  // a test at one pixel a poor guess of the next one's)
+  [[nodiscard]] uint64_t Key(int u) const {
+    const double dep_in = depth[u];
+    const bool valid = dep_in > 0.0 && dep_in < std::numeric_limits<double>::infinity();
+    const double dep = valid ? dep_in : 0.0;
+    // squared range, then the point (clipped to max range: free space only)
+    const double q_u = q + col_a2[u];
+    const double r2 = dep * dep * q_u;
+    const bool in_range = r2 <= max_r2;
+    const bool hit = valid && in_range;
+    double scale = dep;
+    if (!in_range) scale = far[u];
+    const Eigen::Vector3d p_W(p_WC.x() + scale * (dir.x() + col_x[u]), p_WC.y() + scale * (dir.y() + col_y[u]),
+                              p_WC.z() + scale * (dir.z() + col_z[u]));
+    bool keep = valid && !(r2 < min_r2);
+    if (hit && u >= u_lo && u <= u_hi)
+      for (const BoxRect* const* r = rects; r != rects_end; ++r)
+        if (u >= (*r)->u0 && u <= (*r)->u1 && (*r)->box->contains(p_W)) keep = false;
+    const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
+                              FloorToInt(p_W.z() * inv_res));
+    const uint64_t key = PackEndKey(idx) | (hit ? kEndHitBit : 0);
+    return keep ? key : kNoEndKey;
+  }
+};
+
+// the terms of row v: its direction, far scales and exclusion rectangles
+BackProjection::RowKeyer BackProjection::Row(int v) {
+  const CameraIntrinsics& K = depth_->K;
+  const int w_px = K.width;
+  const double b = -(v + 0.5 - K.cy) / K.fy;
+  RowKeyer k;
+  k.depth = depth_->depth_m.data() + static_cast<size_t>(v) * w_px;
+  k.col_x = col_x_.data();
+  k.col_y = col_y_.data();
+  k.col_z = col_z_.data();
+  k.col_a2 = col_a2_.data();
+  k.far = far_scale_.data() + static_cast<size_t>(v) * w_px;
+  k.p_WC = p_WC_;
+  k.dir = R_WC_.col(0) + b * R_WC_.col(2);
+  k.q = 1.0 + b * b;
+  k.inv_res = inv_res_;
+  k.min_r2 = min_r2_;
+  k.max_r2 = max_r2_;
+  row_rects_.clear();
+  k.u_lo = w_px;
+  k.u_hi = -1;
+  for (const BoxRect& r : rects_)
+    if (v >= r.v0 && v <= r.v1) {
+      row_rects_.push_back(&r);
+      k.u_lo = std::min(k.u_lo, r.u0);
+      k.u_hi = std::max(k.u_hi, r.u1);
+    }
+  k.rects = row_rects_.data();
+  k.rects_end = row_rects_.data() + row_rects_.size();
+  return k;
+}
+
+// the columns to back-project are listed first (branch free), then their keys computed
+void BackProjection::GridRowKeys(int v, uint64_t* keys) {
+  const int w_px = depth_->K.width;
+  const int stride = stride_;
+  int* cols = cols_.data();
+  const RowKeyer row = Row(v);
+  // the grid columns, then those between two whose keys differ
+  for (int a = 0; a < w_px - 1; a += stride) keys[a] = row.Key(a);
+  keys[w_px - 1] = row.Key(w_px - 1);
+  int n = 0;
+  for (int a = 0; a < w_px - 1; a += stride) {
+    const int b = std::min(a + stride, w_px - 1);
+    const uint64_t ka = keys[a];
+    const bool differ = ka != keys[b];
+    for (int u = a + 1; u < b; ++u) {
+      keys[u] = ka;
+      cols[n] = u;
+      n += differ;
+    }
+  }
+  for (int j = 0; j < n; ++j) keys[cols[j]] = row.Key(cols[j]);
+}
+
+int BackProjection::BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi, uint64_t* mid) {
+  const int w_px = depth_->K.width;
+  int* cols = cols_.data();
+  const RowKeyer row = Row(v);
+  int n = 0;
+  for (int u = 0; u < w_px; ++u) {
+    cols[n] = u;
+    n += lo[u] != hi[u];
+  }
+  for (int j = 0; j < n; ++j) mid[j] = row.Key(cols[j]);
+  return n;
+}
+
+}  // namespace asaa::core
