@@ -1,126 +1,24 @@
 #include "sim/render/renderer.hpp"
-#include "core/units.hpp"
-
-#include <GL/osmesa.h>  // pulls gl.h and glext.h (PFNGL...PROC typedefs)
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
-#include <cstring>
 #include <limits>
-#include <map>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
+
+#include "core/units.hpp"
+#include "sim/render/gl_functions.hpp"
+#include "sim/render/scene_meshes.hpp"
+#include "sim/render/shaders.hpp"
 
 namespace asaa::sim {
 
 namespace {
 
 using ::asaa::core::kPi;
-
-// the GL 3.3 entry points we use, loaded with OSMesaGetProcAddress (no GLEW)
-#define ASAA_GL_FUNCS(X)                                        \
-  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                  \
-  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                  \
-  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)            \
-  X(PFNGLGENBUFFERSPROC, GenBuffers)                            \
-  X(PFNGLBINDBUFFERPROC, BindBuffer)                            \
-  X(PFNGLBUFFERDATAPROC, BufferData)                            \
-  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                      \
-  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)          \
-  X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer)        \
-  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)  \
-  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)          \
-  X(PFNGLVERTEXATTRIB3FPROC, VertexAttrib3f)                    \
-  X(PFNGLCREATESHADERPROC, CreateShader)                        \
-  X(PFNGLSHADERSOURCEPROC, ShaderSource)                        \
-  X(PFNGLCOMPILESHADERPROC, CompileShader)                      \
-  X(PFNGLGETSHADERIVPROC, GetShaderiv)                          \
-  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                \
-  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                      \
-  X(PFNGLATTACHSHADERPROC, AttachShader)                        \
-  X(PFNGLLINKPROGRAMPROC, LinkProgram)                          \
-  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                        \
-  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)              \
-  X(PFNGLDELETESHADERPROC, DeleteShader)                        \
-  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                      \
-  X(PFNGLUSEPROGRAMPROC, UseProgram)                            \
-  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)            \
-  X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                \
-  X(PFNGLUNIFORM4FPROC, Uniform4f)                              \
-  X(PFNGLUNIFORM3FPROC, Uniform3f)                              \
-  X(PFNGLGENFRAMEBUFFERSPROC, GenFramebuffers)                  \
-  X(PFNGLBINDFRAMEBUFFERPROC, BindFramebuffer)                  \
-  X(PFNGLFRAMEBUFFERRENDERBUFFERPROC, FramebufferRenderbuffer)  \
-  X(PFNGLCHECKFRAMEBUFFERSTATUSPROC, CheckFramebufferStatus)    \
-  X(PFNGLDELETEFRAMEBUFFERSPROC, DeleteFramebuffers)            \
-  X(PFNGLGENRENDERBUFFERSPROC, GenRenderbuffers)                \
-  X(PFNGLBINDRENDERBUFFERPROC, BindRenderbuffer)                \
-  X(PFNGLRENDERBUFFERSTORAGEPROC, RenderbufferStorage)          \
-  X(PFNGLDELETERENDERBUFFERSPROC, DeleteRenderbuffers)          \
-  X(PFNGLDRAWBUFFERSPROC, DrawBuffers)                          \
-  X(PFNGLCLEARBUFFERFVPROC, ClearBufferfv)                      \
-  X(PFNGLCLEARBUFFERIVPROC, ClearBufferiv)                      \
-  X(PFNGLDRAWELEMENTSINSTANCEDPROC, DrawElementsInstanced)      \
-  X(PFNGLMULTIDRAWELEMENTSPROC, MultiDrawElements)
-
-using PfnViewport = void (*)(GLint, GLint, GLsizei, GLsizei);
-using PfnEnable = void (*)(GLenum);
-using PfnCullFace = void (*)(GLenum);
-using PfnDepthFunc = void (*)(GLenum);
-using PfnDrawArrays = void (*)(GLenum, GLint, GLsizei);
-using PfnReadBuffer = void (*)(GLenum);
-using PfnReadPixels = void (*)(GLint, GLint, GLsizei, GLsizei, GLenum, GLenum, void*);
-using PfnPixelStorei = void (*)(GLenum, GLint);
-using PfnGetError = GLenum (*)();
-using PfnFinish = void (*)();
-
-#define ASAA_GL_BASE_FUNCS(X)   \
-  X(PfnViewport, Viewport)      \
-  X(PfnEnable, Enable)          \
-  X(PfnEnable, Disable)         \
-  X(PfnCullFace, CullFace)      \
-  X(PfnCullFace, FrontFace)     \
-  X(PfnDepthFunc, DepthFunc)    \
-  X(PfnDrawArrays, DrawArrays)  \
-  X(PfnReadBuffer, ReadBuffer)  \
-  X(PfnReadPixels, ReadPixels)  \
-  X(PfnPixelStorei, PixelStorei) \
-  X(PfnGetError, GetError)      \
-  X(PfnFinish, Finish)
-
-struct Gl {
-#define ASAA_DECLARE(type, name) type name = nullptr;
-  ASAA_GL_FUNCS(ASAA_DECLARE)
-  ASAA_GL_BASE_FUNCS(ASAA_DECLARE)
-#undef ASAA_DECLARE
-
-  void Load() {
-#define ASAA_LOAD(type, name)                                                          \
-  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name));                      \
-  if (name == nullptr) throw std::runtime_error("OSMesa: no GL entry point gl" #name);
-    ASAA_GL_FUNCS(ASAA_LOAD)
-    ASAA_GL_BASE_FUNCS(ASAA_LOAD)
-#undef ASAA_LOAD
-  }
-};
-
-// static geometry vertex
-struct Vtx {
-  float p[3];
-  float n[3];
-  float c[3];
-  int32_t inst;
-  int32_t tex;
-};
-
-// unit-mesh vertex (pedestrian parts)
-struct UnitVtx {
-  float p[3];
-  float n[3];
-};
 
 // one pedestrian part instance: world = o + mx * x + my * y + mz * z
 struct PartInst {
@@ -133,106 +31,10 @@ struct PartInst {
   int32_t tex;
 };
 
-constexpr int kGroundTexture = 1;      // the ground is textured (asphalt) for stereo
-constexpr int kPedestrianTexture = 2;  // clothing
-constexpr int kPedCylinderSegments = 12;
-constexpr int kPedSphereRings = 6;
-constexpr int kPedSphereSectors = 10;
 // depth culling's margin beyond DepthIdFrame::cull_depth_m: above the z-buffer's
 // resolution (depth^2 / (near 2^24): 1.1 mm at 30 m with near 0.05 m) and the
 // float error of the depth written, at the depths the sensors cull at (m)
 constexpr double kCullSlack = 0.05;
-
-const char* kCommonVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_nrm;
-layout(location = 2) in vec3 a_col;
-layout(location = 3) in int a_inst;
-layout(location = 4) in int a_tex;
-layout(location = 5) in vec3 a_o;
-layout(location = 6) in vec3 a_mx;
-layout(location = 7) in vec3 a_my;
-layout(location = 8) in vec3 a_mz;
-uniform mat4 u_mvp;
-uniform vec4 u_depth_row;
-)";
-
-const char* kDepthVs = R"(
-out float v_depth;
-flat out int v_inst;
-void main() {
-  vec3 pw = a_o + a_mx * a_pos.x + a_my * a_pos.y + a_mz * a_pos.z;
-  v_depth = dot(u_depth_row.xyz, pw) + u_depth_row.w;
-  v_inst = a_inst;
-  gl_Position = u_mvp * vec4(pw, 1.0);
-}
-)";
-
-const char* kDepthFs = R"(#version 330 core
-in float v_depth;
-flat in int v_inst;
-layout(location = 0) out float o_depth;
-layout(location = 1) out int o_inst;
-void main() {
-  o_depth = v_depth;
-  o_inst = v_inst;
-}
-)";
-
-const char* kColorVs = R"(
-out vec3 v_pw;
-out vec3 v_n;
-out vec3 v_col;
-flat out int v_tex;
-void main() {
-  vec3 pw = a_o + a_mx * a_pos.x + a_my * a_pos.y + a_mz * a_pos.z;
-  v_pw = pw;
-  v_n = normalize(a_mx * a_nrm.x + a_my * a_nrm.y + a_mz * a_nrm.z);
-  v_col = a_col;
-  v_tex = a_tex;
-  gl_Position = u_mvp * vec4(pw, 1.0);
-}
-)";
-
-const char* kColorFs = R"(#version 330 core
-in vec3 v_pw;
-in vec3 v_n;
-in vec3 v_col;
-flat in int v_tex;
-uniform vec3 u_light;
-layout(location = 0) out vec4 o_col;
-float hash(ivec3 q) {
-  uint h = uint(q.x) * 73856093u ^ uint(q.y) * 19349663u ^ uint(q.z) * 83492791u;
-  h ^= h >> 13;
-  h *= 0x5bd1e995u;
-  h ^= h >> 15;
-  return float(h & 0xffffu) / 65535.0;
-}
-float vnoise(vec3 x) {
-  vec3 i = floor(x);
-  vec3 f = x - i;
-  f = f * f * (3.0 - 2.0 * f);
-  ivec3 b = ivec3(i);
-  float n000 = hash(b), n100 = hash(b + ivec3(1, 0, 0));
-  float n010 = hash(b + ivec3(0, 1, 0)), n110 = hash(b + ivec3(1, 1, 0));
-  float n001 = hash(b + ivec3(0, 0, 1)), n101 = hash(b + ivec3(1, 0, 1));
-  float n011 = hash(b + ivec3(0, 1, 1)), n111 = hash(b + ivec3(1, 1, 1));
-  return mix(mix(mix(n000, n100, f.x), mix(n010, n110, f.x), f.y),
-             mix(mix(n001, n101, f.x), mix(n011, n111, f.x), f.y), f.z);
-}
-float pattern(int tex, vec3 p) {
-  if (tex == 0) return 1.0;
-  float s = 5.0 + 3.0 * float(tex % 4);
-  float n = 0.5 * vnoise(p * s) + 0.3 * vnoise(p * s * 2.7 + 17.0) +
-            0.2 * vnoise(p * s * 7.1 + 5.0);
-  return 0.35 + 1.3 * n;
-}
-void main() {
-  float lambert = max(dot(normalize(v_n), -u_light), 0.0);
-  vec3 c = v_col * pattern(v_tex, v_pw) * (0.35 + 0.65 * lambert);
-  o_col = vec4(clamp(c, 0.0, 1.0), 1.0);
-}
-)";
 
 Eigen::Vector3d PedColor(int id) {
   static constexpr std::array<std::array<double, 3>, 8> kPalette{{{0.80, 0.20, 0.20},
@@ -245,244 +47,6 @@ Eigen::Vector3d PedColor(int id) {
                                                                   {0.85, 0.85, 0.85}}};
   const auto& c = kPalette[static_cast<size_t>(((id % 8) + 8) % 8)];
   return {c[0], c[1], c[2]};
-}
-
-// appends triangle (a, b, c) to `out`, wound counter-clockwise seen from `outward`
-template <typename V>
-void AddTri(V a, V b, V c, const Eigen::Vector3d& outward, std::vector<V>* out) {
-  const Eigen::Vector3d pa(a.p[0], a.p[1], a.p[2]), pb(b.p[0], b.p[1], b.p[2]),
-      pc(c.p[0], c.p[1], c.p[2]);
-  if ((pb - pa).cross(pc - pa).dot(outward) < 0.0) std::swap(b, c);
-  out->push_back(a);
-  out->push_back(b);
-  out->push_back(c);
-}
-
-Vtx MakeVtx(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& c,
-            int inst, int tex) {
-  Vtx v{};
-  for (int i = 0; i < 3; ++i) {
-    v.p[i] = static_cast<float>(p[i]);
-    v.n[i] = static_cast<float>(n[i]);
-    v.c[i] = static_cast<float>(c[i]);
-  }
-  v.inst = inst;
-  v.tex = tex;
-  return v;
-}
-
-UnitVtx MakeUnit(const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-  UnitVtx v{};
-  for (int i = 0; i < 3; ++i) {
-    v.p[i] = static_cast<float>(p[i]);
-    v.n[i] = static_cast<float>(n[i]);
-  }
-  return v;
-}
-
-// polygon radius whose deviation from the true circle is symmetric (+-)
-double SymmetricRadius(double r, int segments) {
-  return 2.0 * r / (1.0 + std::cos(kPi / segments));
-}
-
-void AddQuad(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-             const Eigen::Vector3d& d, const Eigen::Vector3d& n, const Eigen::Vector3d& col,
-             int inst, int tex, std::vector<Vtx>* out) {
-  AddTri(MakeVtx(a, n, col, inst, tex), MakeVtx(b, n, col, inst, tex),
-         MakeVtx(c, n, col, inst, tex), n, out);
-  AddTri(MakeVtx(a, n, col, inst, tex), MakeVtx(c, n, col, inst, tex),
-         MakeVtx(d, n, col, inst, tex), n, out);
-}
-
-// a contiguous run of static vertices (one ground tile or one object) and
-// its bounding sphere, for frustum culling; after indexing, first and count
-// are in the index buffer
-struct Range {
-  GLint first = 0;
-  GLsizei count = 0;
-  Eigen::Vector3d c = Eigen::Vector3d::Zero();
-  double r = 0.0;
-};
-
-// the triangle list soup[first, first + count) as unique vertices appended to
-// `verts` and indices appended to `idx`, same triangles in the same order
-// (llvmpipe then shades each vertex once, not once per triangle); returns
-// the index of the first new index
-template <typename V>
-size_t AppendIndexed(const std::vector<V>& soup, size_t first, size_t count, std::vector<V>* verts,
-                     std::vector<uint32_t>* idx) {
-  static_assert(std::is_trivially_copyable_v<V>, "vertices are compared bytewise");
-  auto less = [](const V& a, const V& b) { return std::memcmp(&a, &b, sizeof(V)) < 0; };
-  std::map<V, uint32_t, decltype(less)> seen(less);
-  const size_t start = idx->size();
-  for (size_t i = first; i < first + count; ++i) {
-    const auto it = seen.find(soup[i]);
-    if (it != seen.end()) {
-      idx->push_back(it->second);
-      continue;
-    }
-    const auto k = static_cast<uint32_t>(verts->size());
-    seen.emplace(soup[i], k);
-    verts->push_back(soup[i]);
-    idx->push_back(k);
-  }
-  return start;
-}
-
-void CloseRange(const std::vector<Vtx>& v, size_t first, std::vector<Range>* ranges) {
-  if (v.size() == first) return;
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-  for (size_t i = first; i < v.size(); ++i) {
-    const Eigen::Vector3d p(v[i].p[0], v[i].p[1], v[i].p[2]);
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  Range r;
-  r.first = static_cast<GLint>(first);
-  r.count = static_cast<GLsizei>(v.size() - first);
-  r.c = 0.5 * (lo + hi);
-  r.r = 0.5 * (hi - lo).norm() + 1e-3;
-  ranges->push_back(r);
-}
-
-void BuildStatic(const WorldConfig& world, std::vector<Vtx>* out, std::vector<Range>* ranges) {
-  // ground: tiles of at most 4 m so that interpolation stays well conditioned
-  const Eigen::Vector2d lo = world.bounds.min, hi = world.bounds.max;
-  if (hi.x() > lo.x() && hi.y() > lo.y()) {
-    const int nx = std::max(1, static_cast<int>(std::ceil((hi.x() - lo.x()) / 4.0)));
-    const int ny = std::max(1, static_cast<int>(std::ceil((hi.y() - lo.y()) / 4.0)));
-    const double dx = (hi.x() - lo.x()) / nx, dy = (hi.y() - lo.y()) / ny;
-    const Eigen::Vector3d up(0, 0, 1);
-    for (int i = 0; i < nx; ++i) {
-      for (int j = 0; j < ny; ++j) {
-        const double x0 = lo.x() + i * dx, y0 = lo.y() + j * dy;
-        const size_t first = out->size();
-        AddQuad({x0, y0, 0}, {x0 + dx, y0, 0}, {x0 + dx, y0 + dy, 0}, {x0, y0 + dy, 0}, up,
-                world.ground_color, kInstanceGround, kGroundTexture, out);
-        CloseRange(*out, first, ranges);
-      }
-    }
-  }
-  for (size_t k = 0; k < world.objects.size(); ++k) {
-    const ObjectConfig& o = world.objects[k];
-    const size_t first = out->size();
-    const int inst = StaticInstance(static_cast<int>(k));
-    const double yaw = o.yaw_deg * kPi / 180.0;
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    if (o.type == "box") {
-      const Eigen::Vector3d h = 0.5 * o.size;
-      auto corner = [&](double sx, double sy, double sz) -> Eigen::Vector3d {
-        return o.position + R * Eigen::Vector3d(sx * h.x(), sy * h.y(), sz * h.z());
-      };
-      for (int axis = 0; axis < 3; ++axis) {
-        for (int s = -1; s <= 1; s += 2) {
-          Eigen::Vector3d n_local = Eigen::Vector3d::Zero();
-          n_local[axis] = s;
-          const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-          std::array<Eigen::Vector3d, 4> q;
-          const std::array<std::array<int, 2>, 4> signs{{{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}};
-          for (int c = 0; c < 4; ++c) {
-            Eigen::Vector3d sv;
-            sv[axis] = s;
-            sv[a1] = signs[static_cast<size_t>(c)][0];
-            sv[a2] = signs[static_cast<size_t>(c)][1];
-            q[static_cast<size_t>(c)] = corner(sv.x(), sv.y(), sv.z());
-          }
-          AddQuad(q[0], q[1], q[2], q[3], R * n_local, o.color, inst, o.texture, out);
-        }
-      }
-    } else {  // cylinder, vertical, centred on position
-      // segments so that the polygon deviates at most ~0.25 mm from the circle
-      const double tol = 0.00025;
-      int n = static_cast<int>(std::ceil(kPi / std::acos(std::max(-1.0, 1.0 - 2.0 * tol / o.radius))));
-      n = std::clamp(n, 12, 128);
-      const double rv = SymmetricRadius(o.radius, n);
-      const double z0 = o.position.z() - 0.5 * o.height, z1 = o.position.z() + 0.5 * o.height;
-      const Eigen::Vector3d c0(o.position.x(), o.position.y(), z0), c1(o.position.x(), o.position.y(), z1);
-      for (int i = 0; i < n; ++i) {
-        const double t0 = yaw + 2.0 * kPi * i / n, t1 = yaw + 2.0 * kPi * (i + 1) / n;
-        const Eigen::Vector3d d0(std::cos(t0), std::sin(t0), 0), d1(std::cos(t1), std::sin(t1), 0);
-        const Eigen::Vector3d dm = (d0 + d1).normalized();
-        const Eigen::Vector3d p00 = c0 + rv * d0, p01 = c0 + rv * d1, p10 = c1 + rv * d0,
-                              p11 = c1 + rv * d1;
-        AddTri(MakeVtx(p00, d0, o.color, inst, o.texture), MakeVtx(p01, d1, o.color, inst, o.texture),
-               MakeVtx(p11, d1, o.color, inst, o.texture), dm, out);
-        AddTri(MakeVtx(p00, d0, o.color, inst, o.texture), MakeVtx(p11, d1, o.color, inst, o.texture),
-               MakeVtx(p10, d0, o.color, inst, o.texture), dm, out);
-        const Eigen::Vector3d up(0, 0, 1);
-        AddTri(MakeVtx(c1, up, o.color, inst, o.texture), MakeVtx(p10, up, o.color, inst, o.texture),
-               MakeVtx(p11, up, o.color, inst, o.texture), up, out);
-        AddTri(MakeVtx(c0, -up, o.color, inst, o.texture), MakeVtx(p00, -up, o.color, inst, o.texture),
-               MakeVtx(p01, -up, o.color, inst, o.texture), -up, out);
-      }
-    }
-    CloseRange(*out, first, ranges);
-  }
-}
-
-// unit cylinder (radius 1, z in [0, 1]) and unit sphere, counter-clockwise outward
-void BuildUnitMeshes(std::vector<UnitVtx>* out, int* cyl_count, int* sph_count) {
-  const int n = kPedCylinderSegments;
-  const double rv = SymmetricRadius(1.0, n);
-  for (int i = 0; i < n; ++i) {
-    const double t0 = 2.0 * kPi * i / n, t1 = 2.0 * kPi * (i + 1) / n;
-    const Eigen::Vector3d d0(std::cos(t0), std::sin(t0), 0), d1(std::cos(t1), std::sin(t1), 0);
-    const Eigen::Vector3d dm = (d0 + d1).normalized(), up(0, 0, 1);
-    const Eigen::Vector3d p00 = rv * d0, p01 = rv * d1, p10 = rv * d0 + up, p11 = rv * d1 + up;
-    AddTri(MakeUnit(p00, d0), MakeUnit(p01, d1), MakeUnit(p11, d1), dm, out);
-    AddTri(MakeUnit(p00, d0), MakeUnit(p11, d1), MakeUnit(p10, d0), dm, out);
-    AddTri(MakeUnit(up, up), MakeUnit(p10, up), MakeUnit(p11, up), up, out);
-    AddTri(MakeUnit(Eigen::Vector3d::Zero(), -up), MakeUnit(p00, -up), MakeUnit(p01, -up), -up, out);
-  }
-  *cyl_count = static_cast<int>(out->size());
-  const int rings = kPedSphereRings, sectors = kPedSphereSectors;
-  auto sp = [&](int r, int s) -> Eigen::Vector3d {
-    const double th = kPi * r / rings, ph = 2.0 * kPi * s / sectors;
-    return {std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)};
-  };
-  const double scale = SymmetricRadius(1.0, sectors);
-  for (int r = 0; r < rings; ++r) {
-    for (int s = 0; s < sectors; ++s) {
-      const Eigen::Vector3d a = sp(r, s), b = sp(r + 1, s), c = sp(r + 1, s + 1), d = sp(r, s + 1);
-      const Eigen::Vector3d out_dir = (a + b + c + d).normalized();
-      if (r != rings - 1) AddTri(MakeUnit(scale * a, a), MakeUnit(scale * b, b), MakeUnit(scale * c, c), out_dir, out);
-      if (r != 0) AddTri(MakeUnit(scale * a, a), MakeUnit(scale * c, c), MakeUnit(scale * d, d), out_dir, out);
-    }
-  }
-  *sph_count = static_cast<int>(out->size()) - *cyl_count;
-}
-
-GLuint Compile(const Gl& gl, GLenum type, const std::string& src) {
-  GLuint s = gl.CreateShader(type);
-  const char* p = src.c_str();
-  gl.ShaderSource(s, 1, &p, nullptr);
-  gl.CompileShader(s);
-  GLint ok = 0;
-  gl.GetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    std::array<char, 4096> log{};
-    gl.GetShaderInfoLog(s, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    throw std::runtime_error(std::string("renderer: shader compile failed: ") + log.data());
-  }
-  return s;
-}
-
-GLuint Link(const Gl& gl, const std::string& vs, const std::string& fs) {
-  GLuint v = Compile(gl, GL_VERTEX_SHADER, vs), f = Compile(gl, GL_FRAGMENT_SHADER, fs);
-  GLuint p = gl.CreateProgram();
-  gl.AttachShader(p, v);
-  gl.AttachShader(p, f);
-  gl.LinkProgram(p);
-  gl.DeleteShader(v);
-  gl.DeleteShader(f);
-  GLint ok = 0;
-  gl.GetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    std::array<char, 4096> log{};
-    gl.GetProgramInfoLog(p, static_cast<GLsizei>(log.size()), nullptr, log.data());
-    throw std::runtime_error(std::string("renderer: program link failed: ") + log.data());
-  }
-  return p;
 }
 
 void* Offset(size_t bytes) { return reinterpret_cast<void*>(bytes); }
@@ -564,7 +128,7 @@ struct Renderer::Impl {
   int static_triangles = 0;
   int cyl_count = 0, sph_count = 0;  // indices of the unit cylinder, then the sphere
   int n_cyl_inst = 0, n_sph_inst = 0;
-  std::vector<Range> ranges;
+  std::vector<MeshRange> ranges;
   std::vector<const void*> firsts;  // byte offsets into ebo_static
   std::vector<GLsizei> counts;
   bool id_target_on = true;  // fbo_depth draws into its instance target
@@ -632,7 +196,7 @@ struct Renderer::Impl {
     firsts.clear();
     counts.clear();
     GLint merged_end = -1;  // index after the last run in firsts
-    for (const Range& rg : ranges) {
+    for (const MeshRange& rg : ranges) {
       if (!visible(rg.c, rg.r)) continue;
       if (merged_end == rg.first) {
         counts.back() += rg.count;  // merge adjacent runs
@@ -671,6 +235,144 @@ struct Renderer::Impl {
     }
     gl.BindVertexArray(0);
   }
+
+  // the OSMesa context (GL 3.3 core, no default depth or stencil), made
+  // current, and the GL entry points
+  void CreateContext() {
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           0,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
+                           0};
+    ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (ctx == nullptr)
+      throw std::runtime_error("renderer: OSMesaCreateContextAttribs (GL 3.3 core) failed");
+    dummy.assign(16, 0u);
+    MakeCurrent();
+    gl.Load();
+  }
+
+  // the depth and colour programs and their uniforms
+  void LinkPrograms() {
+    prog_depth = LinkDepthProgram(gl);
+    prog_color = LinkColorProgram(gl);
+    depth_mvp = gl.GetUniformLocation(prog_depth, "u_mvp");
+    depth_row = gl.GetUniformLocation(prog_depth, "u_depth_row");
+    color_mvp = gl.GetUniformLocation(prog_color, "u_mvp");
+    color_row = gl.GetUniformLocation(prog_color, "u_depth_row");
+    color_light = gl.GetUniformLocation(prog_color, "u_light");
+  }
+
+  // the static scene, indexed range by range, in vao_static
+  void UploadStaticScene(const WorldConfig& world) {
+    std::vector<StaticVertex> soup, verts;
+    std::vector<uint32_t> idx;
+    BuildStaticScene(world, &soup, &ranges);
+    static_triangles = static_cast<int>(soup.size() / 3);
+    for (MeshRange& rg : ranges) {
+      const size_t first = AppendIndexed(soup, static_cast<size_t>(rg.first),
+                                         static_cast<size_t>(rg.count), &verts, &idx);
+      rg.first = static_cast<int32_t>(first);
+    }
+    gl.GenVertexArrays(1, &vao_static);
+    gl.BindVertexArray(vao_static);
+    gl.GenBuffers(1, &vbo_static);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo_static);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(StaticVertex)),
+                  verts.empty() ? nullptr : verts.data(), GL_STATIC_DRAW);
+    gl.GenBuffers(1, &ebo_static);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo_static);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(uint32_t)),
+                  idx.empty() ? nullptr : idx.data(), GL_STATIC_DRAW);
+    const GLsizei st = sizeof(StaticVertex);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(StaticVertex, p)));
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(StaticVertex, n)));
+    gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(StaticVertex, c)));
+    gl.VertexAttribIPointer(3, 1, GL_INT, st, Offset(offsetof(StaticVertex, inst)));
+    gl.VertexAttribIPointer(4, 1, GL_INT, st, Offset(offsetof(StaticVertex, tex)));
+    for (GLuint i = 0; i < 5; ++i) gl.EnableVertexAttribArray(i);
+  }
+
+  // the pedestrian unit meshes and the per-part instance buffer, in vao_ped
+  void UploadPedestrianMeshes() {
+    std::vector<UnitVertex> unit_soup, unit;
+    std::vector<uint32_t> unit_idx;
+    int cyl_verts = 0, sph_verts = 0;
+    BuildUnitMeshes(&unit_soup, &cyl_verts, &sph_verts);
+    AppendIndexed(unit_soup, 0, static_cast<size_t>(cyl_verts), &unit, &unit_idx);
+    AppendIndexed(unit_soup, static_cast<size_t>(cyl_verts), static_cast<size_t>(sph_verts), &unit,
+                  &unit_idx);
+    cyl_count = cyl_verts;  // one index per soup vertex
+    sph_count = sph_verts;
+    gl.GenVertexArrays(1, &vao_ped);
+    gl.BindVertexArray(vao_ped);
+    gl.GenBuffers(1, &vbo_unit);
+    gl.BindBuffer(GL_ARRAY_BUFFER, vbo_unit);
+    gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.size() * sizeof(UnitVertex)),
+                  unit.data(), GL_STATIC_DRAW);
+    gl.GenBuffers(1, &ebo_unit);
+    gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo_unit);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit_idx.size() * sizeof(uint32_t)),
+                  unit_idx.data(), GL_STATIC_DRAW);
+    gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(UnitVertex), Offset(offsetof(UnitVertex, p)));
+    gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(UnitVertex), Offset(offsetof(UnitVertex, n)));
+    gl.GenBuffers(1, &vbo_inst);
+    SetInstancePointers(0);
+    for (GLuint i = 0; i < 9; ++i) gl.EnableVertexAttribArray(i);
+    for (GLuint i = 2; i < 9; ++i) gl.VertexAttribDivisor(i, 1);
+    gl.BindVertexArray(0);
+  }
+
+  // the framebuffers: (R32F depth, R32I id, 24-bit z) and (RGBA8, 24-bit z)
+  void CreateFramebuffers(int width, int height) {
+    auto rb = [&](GLenum fmt) {
+      GLuint id = 0;
+      gl.GenRenderbuffers(1, &id);
+      gl.BindRenderbuffer(GL_RENDERBUFFER, id);
+      gl.RenderbufferStorage(GL_RENDERBUFFER, fmt, width, height);
+      return id;
+    };
+    rb_depth_f = rb(GL_R32F);
+    rb_inst = rb(GL_R32I);
+    rb_zbuf = rb(GL_DEPTH_COMPONENT24);
+    rb_rgba = rb(GL_RGBA8);
+    gl.GenFramebuffers(1, &fbo_depth);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo_depth);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_depth_f);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, rb_inst);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_zbuf);
+    const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
+    gl.DrawBuffers(2, bufs);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("renderer: depth/id framebuffer incomplete");
+    gl.GenFramebuffers(1, &fbo_color);
+    gl.BindFramebuffer(GL_FRAMEBUFFER, fbo_color);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_rgba);
+    gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_zbuf);
+    gl.DrawBuffers(1, bufs);
+    if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw std::runtime_error("renderer: colour framebuffer incomplete");
+  }
+
+  // viewport, depth test, back-face culling, pixel packing
+  void SetFixedState(int width, int height) {
+    gl.Viewport(0, 0, width, height);
+    gl.Enable(GL_DEPTH_TEST);
+    gl.DepthFunc(GL_LESS);
+    gl.Enable(GL_CULL_FACE);
+    gl.CullFace(GL_BACK);
+    gl.FrontFace(GL_CW);  // the flipped rows mirror the winding
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    if (gl.GetError() != GL_NO_ERROR) throw std::runtime_error("renderer: GL error during setup");
+  }
 };
 
 Renderer::Renderer(const WorldConfig& world, int width, int height, int threads, double near_m,
@@ -690,129 +392,13 @@ Renderer::Renderer(const WorldConfig& world, int width, int height, int threads,
   m.light_dir = world.light_direction.norm() > 1e-9 ? world.light_direction.normalized()
                                                      : Eigen::Vector3d(0, 0, -1);
   m.sky = world.sky_color;
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         0,
-                         OSMESA_STENCIL_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         3,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         3,
-                         0};
-  m.ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (m.ctx == nullptr)
-    throw std::runtime_error("renderer: OSMesaCreateContextAttribs (GL 3.3 core) failed");
-  m.dummy.assign(16, 0u);
-  m.MakeCurrent();
-  m.gl.Load();
-  Gl& gl = m.gl;
-
-  const std::string common = kCommonVs;
-  m.prog_depth = Link(gl, common + kDepthVs, kDepthFs);
-  m.prog_color = Link(gl, common + kColorVs, kColorFs);
-  m.depth_mvp = gl.GetUniformLocation(m.prog_depth, "u_mvp");
-  m.depth_row = gl.GetUniformLocation(m.prog_depth, "u_depth_row");
-  m.color_mvp = gl.GetUniformLocation(m.prog_color, "u_mvp");
-  m.color_row = gl.GetUniformLocation(m.prog_color, "u_depth_row");
-  m.color_light = gl.GetUniformLocation(m.prog_color, "u_light");
-
-  // static scene, indexed range by range
-  std::vector<Vtx> soup, verts;
-  std::vector<uint32_t> idx;
-  BuildStatic(world, &soup, &m.ranges);
-  m.static_triangles = static_cast<int>(soup.size() / 3);
-  for (Range& rg : m.ranges) {
-    const size_t first = AppendIndexed(soup, static_cast<size_t>(rg.first),
-                                       static_cast<size_t>(rg.count), &verts, &idx);
-    rg.first = static_cast<GLint>(first);
-  }
-  gl.GenVertexArrays(1, &m.vao_static);
-  gl.BindVertexArray(m.vao_static);
-  gl.GenBuffers(1, &m.vbo_static);
-  gl.BindBuffer(GL_ARRAY_BUFFER, m.vbo_static);
-  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(Vtx)),
-                verts.empty() ? nullptr : verts.data(), GL_STATIC_DRAW);
-  gl.GenBuffers(1, &m.ebo_static);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo_static);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(idx.size() * sizeof(uint32_t)),
-                idx.empty() ? nullptr : idx.data(), GL_STATIC_DRAW);
-  const GLsizei st = sizeof(Vtx);
-  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(Vtx, p)));
-  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(Vtx, n)));
-  gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, st, Offset(offsetof(Vtx, c)));
-  gl.VertexAttribIPointer(3, 1, GL_INT, st, Offset(offsetof(Vtx, inst)));
-  gl.VertexAttribIPointer(4, 1, GL_INT, st, Offset(offsetof(Vtx, tex)));
-  for (GLuint i = 0; i < 5; ++i) gl.EnableVertexAttribArray(i);
-
-  // pedestrian unit meshes and the per-part instance buffer
-  std::vector<UnitVtx> unit_soup, unit;
-  std::vector<uint32_t> unit_idx;
-  int cyl_verts = 0, sph_verts = 0;
-  BuildUnitMeshes(&unit_soup, &cyl_verts, &sph_verts);
-  AppendIndexed(unit_soup, 0, static_cast<size_t>(cyl_verts), &unit, &unit_idx);
-  AppendIndexed(unit_soup, static_cast<size_t>(cyl_verts), static_cast<size_t>(sph_verts), &unit,
-                &unit_idx);
-  m.cyl_count = cyl_verts;  // one index per soup vertex
-  m.sph_count = sph_verts;
-  gl.GenVertexArrays(1, &m.vao_ped);
-  gl.BindVertexArray(m.vao_ped);
-  gl.GenBuffers(1, &m.vbo_unit);
-  gl.BindBuffer(GL_ARRAY_BUFFER, m.vbo_unit);
-  gl.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit.size() * sizeof(UnitVtx)),
-                unit.data(), GL_STATIC_DRAW);
-  gl.GenBuffers(1, &m.ebo_unit);
-  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, m.ebo_unit);
-  gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(unit_idx.size() * sizeof(uint32_t)),
-                unit_idx.data(), GL_STATIC_DRAW);
-  gl.VertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(UnitVtx), Offset(offsetof(UnitVtx, p)));
-  gl.VertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(UnitVtx), Offset(offsetof(UnitVtx, n)));
-  gl.GenBuffers(1, &m.vbo_inst);
-  m.SetInstancePointers(0);
-  for (GLuint i = 0; i < 9; ++i) gl.EnableVertexAttribArray(i);
-  for (GLuint i = 2; i < 9; ++i) gl.VertexAttribDivisor(i, 1);
-  gl.BindVertexArray(0);
-
-  // framebuffers: (R32F depth, R32I id, 24-bit z) and (RGBA8, 24-bit z)
-  auto rb = [&](GLenum fmt) {
-    GLuint id = 0;
-    gl.GenRenderbuffers(1, &id);
-    gl.BindRenderbuffer(GL_RENDERBUFFER, id);
-    gl.RenderbufferStorage(GL_RENDERBUFFER, fmt, width, height);
-    return id;
-  };
-  m.rb_depth_f = rb(GL_R32F);
-  m.rb_inst = rb(GL_R32I);
-  m.rb_zbuf = rb(GL_DEPTH_COMPONENT24);
-  m.rb_rgba = rb(GL_RGBA8);
-  gl.GenFramebuffers(1, &m.fbo_depth);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_depth);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.rb_depth_f);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, m.rb_inst);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.rb_zbuf);
-  const GLenum bufs[2] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-  gl.DrawBuffers(2, bufs);
-  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("renderer: depth/id framebuffer incomplete");
-  gl.GenFramebuffers(1, &m.fbo_color);
-  gl.BindFramebuffer(GL_FRAMEBUFFER, m.fbo_color);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, m.rb_rgba);
-  gl.FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, m.rb_zbuf);
-  gl.DrawBuffers(1, bufs);
-  if (gl.CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw std::runtime_error("renderer: colour framebuffer incomplete");
-
-  gl.Viewport(0, 0, width, height);
-  gl.Enable(GL_DEPTH_TEST);
-  gl.DepthFunc(GL_LESS);
-  gl.Enable(GL_CULL_FACE);
-  gl.CullFace(GL_BACK);
-  gl.FrontFace(GL_CW);  // the flipped rows mirror the winding
-  gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
-  if (gl.GetError() != GL_NO_ERROR) throw std::runtime_error("renderer: GL error during setup");
+  // context, programs, meshes, render targets, then the fixed GL state
+  m.CreateContext();
+  m.LinkPrograms();
+  m.UploadStaticScene(world);
+  m.UploadPedestrianMeshes();
+  m.CreateFramebuffers(width, height);
+  m.SetFixedState(width, height);
 }
 
 Renderer::~Renderer() {
