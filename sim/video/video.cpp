@@ -1,32 +1,21 @@
 #include "sim/video/video.hpp"
 
 #include <algorithm>
-#include <array>
-#include <atomic>
-#include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <cstring>
-#include <deque>
 #include <filesystem>
-#include <functional>
-#include <mutex>
-#include <sstream>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
 #include <opencv2/imgproc.hpp>
 
-#include "core/pipeline.hpp"
+#include "core/units.hpp"
+#include "sim/io/file.hpp"
 #include "sim/loop.hpp"
 #include "sim/render/renderer.hpp"
-#include "sim/sensors/sensors.hpp"
+#include "sim/video/clip_recorder.hpp"
 #include "sim/video/ffmpeg.hpp"
-#include "sim/io/file.hpp"
-#include "core/units.hpp"
+#include "sim/video/frame_writer.hpp"
 
 #include <fcntl.h>
 
@@ -34,18 +23,10 @@ namespace asaa::sim {
 namespace {
 
 using ::asaa::core::kPi;
-constexpr double kTickEps = 1e-6;       // slack on the clip and still times (s)
-constexpr double kTrailHz = 30.0;       // trail points (Hz)
-constexpr double kTrailS = 3.0;         // trail length (s)
-constexpr double kFadeAfterS = 0.5;     // tracks unseen this long are faded (s)
-constexpr double kPredictAheadS = 1.0;  // second predicted position (s)
-
-double YawOf(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
-
 using ::asaa::core::WrapPi;
+constexpr double kTrailHz = 30.0;  // trail points (Hz)
 
 }  // namespace
-
 
 void ParseVideoSize(const std::string& wxh, VideoOptions* options) {
   int w = 0, h = 0;
@@ -63,79 +44,6 @@ std::string StillFileName(double t_s) {
   std::snprintf(buf, sizeof(buf), "still_%.1f.png", t_s);
   return buf;
 }
-
-// feeds frames to ffmpeg on a worker thread, in order, at most kQueue frames behind
-struct VideoRecorder::Writer {
-  static constexpr size_t kQueue = 4;
-  std::unique_ptr<FfmpegProcess> ffmpeg;
-  std::thread worker;
-  std::mutex mu;
-  std::condition_variable has_frame, has_space;
-  std::deque<cv::Mat> queue;
-  bool stop = false;
-  std::atomic<int> write_errno{0};  // of the first failed write; later frames are dropped
-
-  void Start() {
-    worker = std::thread([this] {
-      for (;;) {
-        cv::Mat f;
-        {
-          std::unique_lock<std::mutex> lk(mu);
-          has_frame.wait(lk, [this] { return stop || !queue.empty(); });
-          if (queue.empty()) return;
-          f = std::move(queue.front());
-          queue.pop_front();
-        }
-        has_space.notify_one();
-        if (write_errno.load() != 0) continue;
-        const int err = ffmpeg->Write(f);
-        if (err != 0) write_errno.store(err);
-      }
-    });
-  }
-  [[nodiscard]] bool Failed() const { return write_errno.load() != 0; }
-  void Push(cv::Mat f) {
-    std::unique_lock<std::mutex> lk(mu);
-    has_space.wait(lk, [this] { return queue.size() < kQueue; });
-    queue.push_back(std::move(f));
-    has_frame.notify_one();
-  }
-  // sends the queued frames, ends the input and waits for ffmpeg; empty on
-  // success, else what went wrong
-  [[nodiscard]] std::string Close() {
-    {
-      std::lock_guard<std::mutex> lk(mu);
-      stop = true;
-    }
-    has_frame.notify_one();
-    if (worker.joinable()) worker.join();
-    std::string err = ffmpeg->Wait();
-    const int werr = write_errno.load();
-    if (werr != 0) {
-      const std::string lost = "it stopped reading frames (" + ErrnoText(werr) + ")";
-      err = err.empty() ? "ffmpeg: " + lost : err + "; " + lost;
-    }
-    return err;
-  }
-};
-
-// the collision clips: the recent ticks and the clips being written
-struct VideoRecorder::ClipState {
-  struct Frame {
-    OverlayState s;
-    std::vector<PedestrianState> peds;  // where they were at s.t_s
-  };
-  struct Clip {
-    std::string path, tmp_path;
-    double t_begin_s = 0.0, t_end_s = 0.0;  // the window (s)
-    double last_t_s = -1e300;               // the newest frame sent (s)
-    ViewSmoothing view;                     // its own chase camera, from the window's start
-    std::unique_ptr<Writer> writer;
-  };
-  std::deque<Frame> ring;  // the ticks of the last clip_before_s + event_window_s, oldest first
-  std::vector<Clip> open;  // clips whose window has not ended, in encounter order
-  int encounters_seen = 0;
-};
 
 std::string ClipFileName(int n, double t_s) {
   char buf[64];
@@ -218,7 +126,12 @@ VideoRecorder::VideoRecorder(const WorldConfig& world, const VideoOptions& optio
       for (const char* a : {"-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
         encode_args_.emplace_back(a);
     }
-    if (!opt_.path.empty()) writer_ = OpenWriter(tmp_path_);
+    if (!opt_.path.empty()) {
+      std::vector<std::string> args = encode_args_;
+      args.push_back(tmp_path_);
+      writer_ = std::make_unique<FrameWriter>(opt_.width, opt_.height, opt_.fps, args);
+    }
+    if (opt_.max_clips > 0) clips_ = std::make_unique<ClipRecorder>(opt_, encode_args_);
   } catch (const std::exception&) {
     std::error_code ec;
     if (!tmp_path_.empty()) fs::remove(tmp_path_, ec);
@@ -237,7 +150,7 @@ VideoRecorder::~VideoRecorder() {
 }
 
 void VideoRecorder::CloseVideo() {
-  const std::unique_ptr<Writer> w = std::move(writer_);
+  const std::unique_ptr<FrameWriter> w = std::move(writer_);
   const std::string err = w->Close();
   std::error_code ec;
   if (!err.empty()) {
@@ -250,93 +163,9 @@ void VideoRecorder::CloseVideo() {
                         ec.message());
 }
 
-std::unique_ptr<VideoRecorder::Writer> VideoRecorder::OpenWriter(const std::string& path) {
-  std::vector<std::string> args = encode_args_;
-  args.push_back(path);
-  auto w = std::make_unique<Writer>();
-  w->ffmpeg = std::make_unique<FfmpegProcess>(opt_.width, opt_.height, opt_.fps, args);
-  w->Start();
-  return w;
-}
-
-void VideoRecorder::ClipStep(const ClosedLoop& loop, const TaskState& task, bool tick) {
-  namespace fs = std::filesystem;
-  if (!clip_) clip_ = std::make_unique<ClipState>();
-  ClipState& c = *clip_;
-  const double t = loop.Time();
-  // keep this tick's state; drop what no new clip can need (an encounter
-  // is known up to event_window_s after its first contact)
-  if (tick) {
-    c.ring.push_back({Capture(loop, task), loop.world().Pedestrians()});
-    const double keep_s = opt_.clip_before_s + loop.setup().physics.event_window_s + 2.0 / opt_.fps;
-    while (c.ring.size() > 1 && c.ring.front().s.t_s < t - keep_s) c.ring.pop_front();
-  }
-  // a clip for each encounter begun, up to max_clips
-  while (c.encounters_seen < static_cast<int>(task.encounter_t_s.size())) {
-    const double t0 = task.encounter_t_s[static_cast<size_t>(c.encounters_seen)];
-    ++c.encounters_seen;
-    if (c.encounters_seen > opt_.max_clips) continue;
-    std::error_code ec;
-    fs::create_directories(opt_.clip_dir, ec);
-    if (ec) throw std::runtime_error("video: cannot create folder " + opt_.clip_dir + ": " + ec.message());
-    ClipState::Clip clip;
-    const std::string name = ClipFileName(c.encounters_seen, t0);
-    clip.path = (fs::path(opt_.clip_dir) / name).string();
-    clip.tmp_path = (fs::path(opt_.clip_dir) / ("." + fs::path(name).stem().string() + ".tmp.mp4")).string();
-    clip.t_begin_s = t0 - opt_.clip_before_s;
-    clip.t_end_s = t0 + opt_.clip_after_s;
-    clip.writer = OpenWriter(clip.tmp_path);
-    c.open.push_back(std::move(clip));
-  }
-  // each open clip: the kept frames of its window it has not had yet
-  for (ClipState::Clip& clip : c.open) {
-    std::swap(view_, clip.view);
-    for (const ClipState::Frame& f : c.ring) {
-      if (f.s.t_s <= clip.last_t_s || f.s.t_s < clip.t_begin_s - kTickEps || f.s.t_s > clip.t_end_s + kTickEps)
-        continue;
-      if (clip.writer->Failed()) break;
-      clip.writer->Push(Compose(f.peds, f.s));
-      clip.last_t_s = f.s.t_s;
-    }
-    std::swap(view_, clip.view);
-  }
-  CloseClips(false);
-}
-
-void VideoRecorder::CloseClips(bool all) {
-  if (!clip_) return;
-  std::vector<ClipState::Clip>& open = clip_->open;
-  const double t = clip_->ring.empty() ? 0.0 : clip_->ring.back().s.t_s;
-  std::string error;
-  for (auto it = open.begin(); it != open.end();) {
-    if (!all && t + kTickEps < it->t_end_s) {
-      ++it;
-      continue;
-    }
-    const std::string err = it->writer->Close();
-    std::error_code ec;
-    if (err.empty()) {
-      MoveIntoPlace(it->tmp_path, it->path, &ec);
-      if (ec) {
-        error = "video: cannot rename " + it->tmp_path + " to " + it->path + ": " + ec.message();
-      } else {
-        clips_written_.push_back(it->path);
-      }
-    } else {
-      std::filesystem::remove(it->tmp_path, ec);
-      error = "video: cannot write " + it->path + ": " + err;
-    }
-    it = open.erase(it);
-  }
-  if (!error.empty()) {
-    for (ClipState::Clip& c : open) {
-      (void)c.writer->Close();
-      std::error_code ec;
-      std::filesystem::remove(c.tmp_path, ec);
-    }
-    open.clear();
-    throw std::runtime_error(error);
-  }
+const std::vector<std::string>& VideoRecorder::ClipsWritten() const {
+  static const std::vector<std::string> kNone;
+  return clips_ ? clips_->Written() : kNone;
 }
 
 void VideoRecorder::Finish() {
@@ -349,92 +178,16 @@ void VideoRecorder::Finish() {
     warnings_.push_back(buf);
   }
   if (writer_) CloseVideo();
-  CloseClips(true);
+  if (clips_) clips_->Close(true);
 }
 
 OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& task) {
-  OverlayState s;
-  const World& world = loop.world();
-  const double t = loop.Time();
-  const core::RobotSnapshot robot = loop.robot().Snapshot(t);
-  s.t_s = t;
-  s.paradigm = core::ToString(robot.paradigm);
-
-  // robot (truth)
-  const QuadState& q = world.Quad();
-  s.p_WB = q.p_WB;
-  s.body_yaw_rad = YawOf(q.q_WB.normalized().toRotationMatrix());
-  const Eigen::Isometry3d T_WC = CameraPoseFromQuad(q, world.Vehicle());
-  s.p_WC = T_WC.translation();
-  s.head_yaw_W_rad = YawOf(T_WC.linear());
-  s.hfov_rad = loop.sensors().Intrinsics().HorizontalFov();
-  s.speed_mps = q.v_WB.norm();
-  for (const auto& tp : trail_) s.trail_W.push_back(tp.second);
-
-  // planner: chosen primitive bright, the others faint
-  const core::PlanResult& plan = robot.status.last_plan;
-  s.candidates_from_W = s.p_WB;
-  if (plan.has_path && plan.chosen >= 0) {
-    const double T = plan.primitive.Duration();
-    const int n = std::max(2, static_cast<int>(std::ceil(T / 0.05)) + 1);
-    for (int i = 0; i < n; ++i) s.chosen_W.push_back(plan.primitive.Position(T * i / (n - 1)));
-    s.candidates_from_W = plan.primitive.Position(0.0);
-  }
-  for (size_t i = 0; i < plan.candidates.size(); ++i) {
-    if (static_cast<int>(i) == plan.chosen) continue;
-    const core::PlanCandidate& c = plan.candidates[i];
-    OverlayCandidate oc;
-    oc.end_W = c.end_W;
-    oc.status =
-        !c.checked ? OverlayCandidate::Status::kUnchecked
-                   : (c.safe ? OverlayCandidate::Status::kSafe : OverlayCandidate::Status::kUnsafe);
-    s.candidates.push_back(oc);
-  }
-  s.has_goal = true;
-  s.goal_W = task.goal_W;
-
-  // tracker: the predictions the planner checks against (eq:Sigma)
-  for (const core::ObstaclePrediction& o : robot.predictions) {
-    OverlayTrack ot;
-    ot.id = o.id;
-    ot.p_now_W = o.CentreAt(t);
-    ot.p_next_W = o.CentreAt(t + kPredictAheadS);
-    ot.cov_now = o.CovarianceAt(t).topLeftCorner<2, 2>();
-    ot.cov_next = o.CovarianceAt(t + kPredictAheadS).topLeftCorner<2, 2>();
-    ot.radius_m = o.radius_m > 0.0 ? o.radius_m : 0.25;
-    ot.ground_z_m = 0.0;
-    ot.faded = t - o.last_seen_s > kFadeAfterS;
-    s.tracks.push_back(ot);
-  }
-
-  // SUD, normalised to [0, 1]
-  const double lo = robot.sud_l_min, hi = robot.sud_l_max;
-  for (double v : robot.sud_values) s.sud_values.push_back(hi > lo ? (v - lo) / (hi - lo) : v);
-  s.sud_dirs_rad = robot.sud_dirs_W;
-  s.sud_step_rad = robot.sud_values.empty() ? 0.0 : 2.0 * kPi / static_cast<double>(robot.sud_values.size());
-
-  // inset: the noisy depth the robot got last, or the truth frame before that
-  if (last_depth_w_ > 0) {
-    s.depth_width = last_depth_w_;
-    s.depth_height = last_depth_h_;
-    s.depth_m = last_depth_;
-  } else if (loop.sensors().LastFrame().width > 0) {
-    const DepthIdFrame& f = loop.sensors().LastFrame();
-    s.depth_width = f.width;
-    s.depth_height = f.height;
-    s.depth_m = f.depth_m;
-  }
-  s.boxes = last_boxes_;
-  s.max_depth_m = loop.sensors().Params().stereo.max_depth_m;
-
-  s.collisions = collisions_;
-  s.crashes = crashes_;
-  s.since_collision_s = collisions_ > 0 ? t - last_collision_s_ : -1.0;
-  s.since_crash_s = crashes_ > 0 ? t - last_crash_s_ : -1.0;
-  return s;
+  return CaptureOverlay(loop, task, history_);
 }
 
-ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
+ViewCamera VideoRecorder::ViewFor(const OverlayState& s) { return ViewFor(s, &view_); }
+
+ViewCamera VideoRecorder::ViewFor(const OverlayState& s, ViewSmoothing* view) {
   const double hfov = 70.0 * kPi / 180.0;
   const Eigen::Vector2d lo = world_.bounds.min, hi = world_.bounds.max;
   if (opt_.view == "birdseye") {
@@ -447,41 +200,46 @@ ViewCamera VideoRecorder::ViewFor(const OverlayState& s) {
     double h = h_fit;
     if (h_fit > 20.0) {
       h = 12.0;
-      const double dt = view_.init ? std::max(0.0, s.t_s - view_.t_s) : 0.0;
-      const double a = view_.init ? 1.0 - std::exp(-dt / 0.5) : 1.0;
-      view_.focus_W += a * (Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0) - view_.focus_W);
-      view_.init = true;
-      view_.t_s = s.t_s;
-      centre = view_.focus_W;
+      const double dt = view->init ? std::max(0.0, s.t_s - view->t_s) : 0.0;
+      const double a = view->init ? 1.0 - std::exp(-dt / 0.5) : 1.0;
+      view->focus_W += a * (Eigen::Vector3d(s.p_WB.x(), s.p_WB.y(), 0.0) - view->focus_W);
+      view->init = true;
+      view->t_s = s.t_s;
+      centre = view->focus_W;
     }
     return LookAtCamera(centre + Eigen::Vector3d(0.0, 0.0, h), centre, Eigen::Vector3d::UnitY(),
                         opt_.width, opt_.height, hfov);
   }
   // chase: behind the robot along its (smoothed) body yaw, high above, looking down at it
-  const double dt = view_.init ? std::max(0.0, s.t_s - view_.t_s) : 0.0;
-  if (!view_.init) {
-    view_.focus_W = s.p_WB;
-    view_.yaw_rad = s.body_yaw_rad;
+  const double dt = view->init ? std::max(0.0, s.t_s - view->t_s) : 0.0;
+  if (!view->init) {
+    view->focus_W = s.p_WB;
+    view->yaw_rad = s.body_yaw_rad;
   } else {
     const double a_p = 1.0 - std::exp(-dt / 0.4);
     const double a_y = 1.0 - std::exp(-dt / 1.5);
-    view_.focus_W += a_p * (s.p_WB - view_.focus_W);
-    view_.yaw_rad = WrapPi(view_.yaw_rad + a_y * WrapPi(s.body_yaw_rad - view_.yaw_rad));
+    view->focus_W += a_p * (s.p_WB - view->focus_W);
+    view->yaw_rad = WrapPi(view->yaw_rad + a_y * WrapPi(s.body_yaw_rad - view->yaw_rad));
   }
-  view_.init = true;
-  view_.t_s = s.t_s;
-  const Eigen::Vector3d fwd(std::cos(view_.yaw_rad), std::sin(view_.yaw_rad), 0.0);
-  const Eigen::Vector3d target = view_.focus_W + 1.2 * fwd - Eigen::Vector3d(0.0, 0.0, 0.5);
-  const Eigen::Vector3d eye = view_.focus_W - 3.2 * fwd + Eigen::Vector3d(0.0, 0.0, 6.5);
+  view->init = true;
+  view->t_s = s.t_s;
+  const Eigen::Vector3d fwd(std::cos(view->yaw_rad), std::sin(view->yaw_rad), 0.0);
+  const Eigen::Vector3d target = view->focus_W + 1.2 * fwd - Eigen::Vector3d(0.0, 0.0, 0.5);
+  const Eigen::Vector3d eye = view->focus_W - 3.2 * fwd + Eigen::Vector3d(0.0, 0.0, 6.5);
   return LookAtCamera(eye, target, Eigen::Vector3d::UnitZ(), opt_.width, opt_.height, hfov);
 }
 
 cv::Mat VideoRecorder::Compose(const ClosedLoop& loop, const OverlayState& s) {
-  return Compose(loop.world().Pedestrians(), s);
+  return Compose(loop.world().Pedestrians(), s, &view_);
 }
 
 cv::Mat VideoRecorder::Compose(const std::vector<PedestrianState>& peds, const OverlayState& s) {
-  const ViewCamera view = ViewFor(s);
+  return Compose(peds, s, &view_);
+}
+
+cv::Mat VideoRecorder::Compose(const std::vector<PedestrianState>& peds, const OverlayState& s,
+                               ViewSmoothing* smoothing) {
+  const ViewCamera view = ViewFor(s, smoothing);
   if (!renderer_)
     renderer_ = std::make_unique<Renderer>(world_, opt_.width, opt_.height, -1, 0.1, 300.0);
   renderer_->SetPedestrians(peds);
@@ -502,38 +260,20 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
     ticking_ = true;
   }
 
-  // per-step bookkeeping: events, newest depth image and boxes
-  if (task.collision_now) {
-    ++collisions_;
-    last_collision_s_ = t;
-  }
-  if (task.crash_now) {
-    ++crashes_;
-    last_crash_s_ = t;
-    trail_.clear();  // the robot was put back: no line across the jump
-  }
-  const SensorOutbox& out = loop.StepMessages();
-  if (!out.depth_images.empty()) {
-    const core::DepthImage& d = out.depth_images.back();
-    last_depth_ = d.depth_m;
-    last_depth_w_ = d.K.width;
-    last_depth_h_ = d.K.height;
-  }
-  if (!out.detections.empty()) last_boxes_ = out.detections.back().boxes;
-  if (trail_.empty() || trail_tick_.At(k)) {
-    trail_.emplace_back(t, loop.world().Quad().p_WB);
-    while (trail_.front().first < t - kTrailS) trail_.pop_front();
-  }
+  // per-step bookkeeping: events, newest depth image and boxes, trail
+  history_.Update(loop, task, trail_tick_.At(k));
 
   const bool on_tick = frame_tick_.Poll(k);
   if (opt_.max_clips > 0) {
     // clips only: the whole video and stills are other recorders' work
-    ClipStep(loop, task, on_tick);
+    clips_->Step(loop, task, on_tick, history_, [this](const ClipFrame& f, ViewSmoothing* view) {
+      return Compose(f.peds, f.s, view);
+    });
     return;
   }
   const bool tick = writer_ && on_tick;
   const bool still =
-      next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_];
+      next_still_ < stills_sorted_.size() && t + kVideoTickEps >= stills_sorted_[next_still_];
   if (!tick && !still) return;
 
   const OverlayState s = Capture(loop, task);
@@ -546,7 +286,11 @@ void VideoRecorder::OnStep(const ClosedLoop& loop, const TaskState& task) {
     writer_->Push(frame);
     ++frames_;
   }
-  while (next_still_ < stills_sorted_.size() && t + kTickEps >= stills_sorted_[next_still_]) {
+  WriteStills(t, frame);
+}
+
+void VideoRecorder::WriteStills(double t, const cv::Mat& frame) {
+  while (next_still_ < stills_sorted_.size() && t + kVideoTickEps >= stills_sorted_[next_still_]) {
     const std::string path =
         (std::filesystem::path(opt_.still_dir) / StillFileName(stills_sorted_[next_still_]))
             .string();

@@ -5,17 +5,17 @@
 // with 2-sigma ellipses, SUD ring), a depth inset with the detector's boxes
 // and a status line; H.264 MP4 at 30 frames per second of sim time, PNG
 // stills on request, both encoded by the ffmpeg program (frames piped to
-// it, sim/video/ffmpeg.hpp). Collision clips (max_clips > 0): the overlay state of the last
-// clip_before_s kept in a ring buffer at the frame rate and rendered only
-// for the window of each collision encounter, clip_before_s before its first
-// contact to clip_after_s after it. The recorder only reads the loop's
+// it, sim/video/ffmpeg.hpp, on a worker thread, sim/video/frame_writer.hpp).
+// Collision clips (max_clips > 0, sim/video/clip_recorder.hpp): the overlay
+// state of the last clip_before_s kept in a ring buffer at the frame rate and
+// rendered only for the window of each collision encounter, clip_before_s
+// before its first contact to clip_after_s after it. The overlay state comes
+// from sim/video/overlay_capture.hpp. The recorder only reads the loop's
 // state: recording changes no metric.
 
 #include <cstdint>
-#include <deque>
 #include <memory>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -29,11 +29,17 @@
 #include "sim/physics/world_state.hpp"
 #include "sim/schedule.hpp"
 #include "sim/video/overlay.hpp"
+#include "sim/video/overlay_capture.hpp"
 
 namespace asaa::sim {
 
+class ClipRecorder;
 class ClosedLoop;
+class FrameWriter;
 class Renderer;
+
+/// Slack on the clip and still times (s).
+constexpr double kVideoTickEps = 1e-6;
 
 struct VideoOptions {
   int width = 1280;            // frame width (px)
@@ -60,6 +66,14 @@ std::string StillFileName(double t_s);
 /// collisions.csv) begun at sim time t: "collision_<n>_t<t with 1 decimal>.mp4".
 std::string ClipFileName(int n, double t_s);
 
+/// The smoothed state of a main view camera: the video's, or one clip's.
+struct ViewSmoothing {
+  bool init = false;
+  double t_s = 0.0;                                   // of the last update (s)
+  Eigen::Vector3d focus_W = Eigen::Vector3d::Zero();  // point followed (m)
+  double yaw_rad = 0.0;                               // chase: the smoothed body yaw (rad)
+};
+
 class VideoRecorder {
  public:
   /// Starts ffmpeg on the video file (when options.path is set). Throws
@@ -84,7 +98,7 @@ class VideoRecorder {
   [[nodiscard]] int FramesWritten() const { return frames_; }
   [[nodiscard]] const std::vector<std::string>& StillsWritten() const { return stills_written_; }
   /// Paths of the collision clips finished so far, in encounter order.
-  [[nodiscard]] const std::vector<std::string>& ClipsWritten() const { return clips_written_; }
+  [[nodiscard]] const std::vector<std::string>& ClipsWritten() const;
   /// The codec tag in use: "avc1" (H.264) or "mp4v" (MPEG-4 Part 2, when
   /// ffmpeg has no libx264); empty without a video file.
   [[nodiscard]] const std::string& Codec() const { return codec_; }
@@ -101,28 +115,18 @@ class VideoRecorder {
   cv::Mat Compose(const std::vector<PedestrianState>& peds, const OverlayState& s);
 
  private:
-  struct Writer;
-  struct ClipState;
-  // the smoothed main view: the video's, or one clip's
-  struct ViewSmoothing {
-    bool init = false;
-    double t_s = 0.0;
-    Eigen::Vector3d focus_W = Eigen::Vector3d::Zero();
-    double yaw_rad = 0.0;
-  };
+  // the main view camera for s, smoothed in *view
+  ViewCamera ViewFor(const OverlayState& s, ViewSmoothing* view);
+  // the frame of s with the pedestrians peds, seen through *view
+  cv::Mat Compose(const std::vector<PedestrianState>& peds, const OverlayState& s, ViewSmoothing* view);
   // ends ffmpeg and renames the file; throws on its failure
   void CloseVideo();
-  // a writer of an H.264 (or MPEG-4) MP4 at path
-  std::unique_ptr<Writer> OpenWriter(const std::string& path);
-  // clips: keeps this tick's state, starts the clips of new encounters,
-  // renders the frames of the open ones and closes those that are done
-  void ClipStep(const ClosedLoop& loop, const TaskState& task, bool tick);
-  // renders and closes every open clip (at the end of the run)
-  void CloseClips(bool all);
+  // writes the stills due at sim time t from frame
+  void WriteStills(double t, const cv::Mat& frame);
   WorldConfig world_;
   VideoOptions opt_;
   std::unique_ptr<Renderer> renderer_;
-  std::unique_ptr<Writer> writer_;
+  std::unique_ptr<FrameWriter> writer_;
   std::string codec_;
   std::string tmp_path_;  // the file being written, renamed to opt_.path by Finish
   std::vector<std::string> warnings_;
@@ -133,18 +137,11 @@ class VideoRecorder {
   std::vector<double> stills_sorted_;
   std::vector<std::string> stills_written_;
   std::vector<std::string> encode_args_;  // ffmpeg output options before the file name
-  std::unique_ptr<ClipState> clip_;       // with max_clips > 0
-  std::vector<std::string> clips_written_;
+  std::unique_ptr<ClipRecorder> clips_;   // with max_clips > 0
   int frames_ = 0;
   bool finished_ = false;
-  // task state kept between calls
-  int collisions_ = 0, crashes_ = 0;
-  double last_collision_s_ = -1e9, last_crash_s_ = -1e9;
-  std::deque<std::pair<double, Eigen::Vector3d>> trail_;  // (t, p_WB)
-  std::vector<float> last_depth_;
-  int last_depth_w_ = 0, last_depth_h_ = 0;
-  std::vector<core::BoundingBox> last_boxes_;
-  ViewSmoothing view_;  // smoothed chase camera
+  OverlayHistory history_;  // task state kept between calls
+  ViewSmoothing view_;      // smoothed chase camera
   std::vector<uint8_t> rgb_;
 };
 
