@@ -78,7 +78,7 @@ Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
       vehicle_(vehicle),
       sync_(params_.time_sync),
       sud_(params_.sud, params_.gaze.cost_form),
-      policy_(MakeGazePolicy({GazePartsOf(params_).policy, params_.gaze})),
+      policy_(MakeGazePolicy({GazePartsOf(params_).policy, params_.gaze, params_.policy.budget_s})),
       actuator_(MakeGazeActuator(GazePartsOf(params_).actuator, params_.servo, params_.gaze_rate_max_rad_s,
                                  params_.calibration.encoder_step_deg)),
       tracker_(params.tracker),

@@ -71,8 +71,9 @@ class GazePolicy {
 
 /// What a policy is built with.
 struct GazePolicyContext {
-  std::string name;  // as named in the configuration
-  GazeParams gaze;   // the gaze section (lambdas, resolution, forms)
+  std::string name;      // as named in the configuration
+  GazeParams gaze;       // the gaze section (lambdas, resolution, forms)
+  double budget_s = 0.05;  // policy.budget_s: a slower call fails the run (Python policies)
 };
 
 using GazePolicyFactory = std::function<std::unique_ptr<GazePolicy>(const GazePolicyContext&)>;
