@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "core/units.hpp"
@@ -18,6 +19,12 @@ double MicrosSince(Clock::time_point t0) {
 
 
 constexpr std::size_t kMaxStoredImages = 32;
+
+std::string AtTime(const std::string& what, double t_s) {
+  char buf[48];
+  std::snprintf(buf, sizeof(buf), " at t = %.3f s", t_s);
+  return what + buf;
+}
 
 }  // namespace
 
@@ -301,11 +308,15 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   obs.last_planned_rad = gaze_last_planned_;
   obs.v_max_mps = params_.planner.speed_mps;
   // the policy's target, or a commanded gaze (a world yaw) instead
-  GazeTarget target = policy_->Plan(obs);
-  if (gaze_override_yaw_W_) target = GazeTarget{WrapPi(*gaze_override_yaw_W_), std::nullopt};
+  GazeTarget target;
+  try {
+    target = policy_->Plan(obs);
+  } catch (const std::exception& e) {
+    throw GazePolicyError(AtTime("gaze policy \"" + policy_->Name() + "\" failed", t_s) + ": " + e.what());
+  }
   if (!std::isfinite(target.yaw_W) || (target.angle_rad && !std::isfinite(*target.angle_rad)))
-    throw std::runtime_error("gaze policy \"" + policy_->Name() + "\" returned a non-finite target at t = " +
-                             std::to_string(t_s) + " s");
+    throw GazePolicyError(AtTime("gaze policy \"" + policy_->Name() + "\" returned a non-finite target", t_s));
+  if (gaze_override_yaw_W_) target = GazeTarget{WrapPi(*gaze_override_yaw_W_), std::nullopt};
   gaze_last_planned_ = actuator_->SetTarget(target, body_yaw, angle_.angle_rad);
   debug_.gaze_target_yaw_W = target.yaw_W;
   timings_.gaze_us += MicrosSince(t_gaze);

@@ -402,64 +402,111 @@ Eigen::Vector3d SampleEscapeGoal(const TaskConfig& task, const sim::WorldConfig&
   return {g.x(), g.y(), task.goal_W.z()};
 }
 
-sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions& options) {
+// One episode's state between steps: the loop, the meters, the task.
+struct Episode::State {
+  State(const LoadedScenario& sc, const EpisodeOptions& o)
+      : scenario(sc),
+        options(o),
+        wall0(std::chrono::steady_clock::now()),
+        loop(Setup(sc, o)),
+        safe_tick(kSafeStateHz, sc.config.rates.physics_hz, "safe-state sampling"),
+        hfov(loop.sensors().Intrinsics().HorizontalFov()),
+        encounters(sc.world, hfov, sc.config.sensors.stereo.max_depth_m),
+        meter(sc.config.rates, hfov, sc.config.sensors.stereo.max_depth_m, sc.config.task.start_W),
+        invariants(sc.config.rates, hfov, sc.config.sensors.detector.max_range_m),
+        goal_rng(o.seed * 0xD1B54A32D192ED03ULL + 7) {}
+
+  static sim::LoopSetup Setup(const LoadedScenario& scenario, const EpisodeOptions& options) {
+    const ScenarioConfig& cfg = scenario.config;
+    sim::LoopSetup setup;
+    setup.world = scenario.world;
+    setup.rates = cfg.rates;
+    setup.physics = cfg.physics;
+    setup.sensors = cfg.sensors;
+    setup.vehicle = cfg.vehicle;
+    setup.robot = cfg.robot;
+    if (!options.paradigm.empty()) setup.robot.paradigm = options.paradigm;
+    CheckGazePolicy(setup.robot, [](const std::string& key, const std::string& why) {
+      throw std::invalid_argument(key + ": " + why);
+    });
+    setup.seed = options.seed;
+    return setup;
+  }
+
+  const LoadedScenario& scenario;
+  EpisodeOptions options;
+  std::chrono::steady_clock::time_point wall0;
+  sim::ClosedLoop loop;
+  sim::Ticker safe_tick;
+  double hfov;
+  sim::EncounterMeter encounters;
+  sim::EpisodeMeter meter;
+  sim::InvariantMeter invariants;
+  std::mt19937_64 goal_rng;
+  sim::RunMetrics m;
+  TaskState ts;
+  std::deque<SafeState> safe;
+  bool reached = false;
+  bool stopped = false;   // the loop ended: done, failed, or past its end time
+  bool finished = false;  // Finish has written the totals
+  double end_s = 0.0;
+};
+
+Episode::Episode(const LoadedScenario& scenario, const EpisodeOptions& options)
+    : s_(std::make_unique<State>(scenario, options)) {
+  State& e = *s_;
   const ScenarioConfig& cfg = scenario.config;
   const TaskConfig& task = cfg.task;
-  const auto wall0 = std::chrono::steady_clock::now();
+  e.m.scenario = task.type;
+  e.m.paradigm = e.loop.setup().robot.paradigm;
+  e.m.seed = options.seed;
+  e.m.version = GitRevision();
+  e.m.config_hash = HashText(scenario.resolved_yaml);
 
-  sim::LoopSetup setup;
-  setup.world = scenario.world;
-  setup.rates = cfg.rates;
-  setup.physics = cfg.physics;
-  setup.sensors = cfg.sensors;
-  setup.vehicle = cfg.vehicle;
-  setup.robot = cfg.robot;
-  if (!options.paradigm.empty()) setup.robot.paradigm = options.paradigm;
-  CheckGazePolicy(setup.robot, [](const std::string& key, const std::string& why) {
-    throw std::invalid_argument(key + ": " + why);
-  });
-  setup.seed = options.seed;
-
-  sim::RunMetrics m;
-  m.scenario = task.type;
-  m.paradigm = setup.robot.paradigm;
-  m.seed = options.seed;
-  m.version = GitRevision();
-  m.config_hash = HashText(scenario.resolved_yaml);
-
-  sim::ClosedLoop loop(setup);
   const double start_yaw = task.start_yaw_deg * kPi / 180.0;
-  loop.ResetRobot(task.start_W, start_yaw);
+  e.loop.ResetRobot(task.start_W, start_yaw);
+  e.ts.goal_W = task.goal_W;
+  e.loop.robot().SetGoal(e.ts.goal_W);
+  e.end_s = options.duration_s > 0.0 ? std::min(options.duration_s, task.timeout_s) : task.timeout_s;
+  e.safe.push_back({0.0, task.start_W, start_yaw});
+  if (options.loop_cpu != nullptr) e.loop.timer().Start();
+}
 
-  std::mt19937_64 goal_rng(options.seed * 0xD1B54A32D192ED03ULL + 7);
-  TaskState ts;
-  ts.goal_W = task.goal_W;
-  loop.robot().SetGoal(ts.goal_W);
+Episode::~Episode() = default;
 
+bool Episode::Done() const { return s_->stopped; }
+double Episode::Time() const { return s_->loop.Time(); }
+const sim::ClosedLoop& Episode::loop() const { return s_->loop; }
+core::Pipeline& Episode::robot() { return s_->loop.robot(); }
+const TaskState& Episode::task() const { return s_->ts; }
+
+bool Episode::Step(double seconds) {
+  State& e = *s_;
+  if (e.stopped) return true;
+  const ScenarioConfig& cfg = e.scenario.config;
+  const TaskConfig& task = cfg.task;
+  sim::ClosedLoop& loop = e.loop;
+  sim::RunMetrics& m = e.m;
+  TaskState& ts = e.ts;
   const double dt = cfg.physics.dt_s;
-  const double end_s = options.duration_s > 0.0 ? std::min(options.duration_s, task.timeout_s)
-                                                : task.timeout_s;
-  const sim::Ticker safe_tick(kSafeStateHz, cfg.rates.physics_hz, "safe-state sampling");
-  const double hfov = loop.sensors().Intrinsics().HorizontalFov();
-  const double fov_range_m = cfg.sensors.stereo.max_depth_m;
-
-  sim::EncounterMeter encounters(scenario.world, hfov, fov_range_m);
-  sim::EpisodeMeter meter(cfg.rates, hfov, fov_range_m, task.start_W);
-  sim::InvariantMeter invariants(cfg.rates, hfov, cfg.sensors.detector.max_range_m);
-  std::deque<SafeState> safe;
-  safe.push_back({0.0, task.start_W, start_yaw});
-  bool reached = false;
-
+  const double until_s = std::min(e.end_s, loop.Time() + seconds);
   sim::LoopTimer& timer = loop.timer();
-  if (options.loop_cpu != nullptr) timer.Start();
-  while (loop.Time() < end_s - 0.5 * dt) {
+  while (loop.Time() < until_s - 0.5 * dt) {
     // a stream cut from fault_at_s on: the messages of the step that begins there are lost too
     if (loop.Time() >= cfg.debug.fault_at_s - 0.5 * dt) {
       if (cfg.debug.fault == "cut_depth") loop.CutStream(sim::ClosedLoop::Stream::kDepth);
       if (cfg.debug.fault == "cut_pose") loop.CutStream(sim::ClosedLoop::Stream::kPose);
       if (cfg.debug.fault == "cut_encoder") loop.CutStream(sim::ClosedLoop::Stream::kEncoder);
     }
-    loop.Step();
+    try {
+      loop.Step();
+    } catch (const core::GazePolicyError& err) {
+      // a policy of the user's that failed ends the run, with its reason
+      m.status = "failed";
+      m.failure_reason = err.what();
+      e.stopped = true;
+      return true;
+    }
     const double t = loop.Time();
     if (cfg.debug.fault != "none" && t >= cfg.debug.fault_at_s) {
       if (cfg.debug.fault == "abort") std::abort();
@@ -475,32 +522,33 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
       char buf[96];
       std::snprintf(buf, sizeof(buf), "non-finite robot state at t = %.3f s", t);
       m.failure_reason = buf;
-      break;
+      e.stopped = true;
+      return true;
     }
 
-    meter.Progress(loop, q);
+    e.meter.Progress(loop, q);
 
     // collision encounters and crashes, with their circumstances
-    encounters.OnStep(loop, loop.StepEvents());
-    ts.collision_now = encounters.CollisionNow();
-    ts.crash_now = encounters.CrashNow();
-    while (ts.encounter_t_s.size() < encounters.Records().size())
-      ts.encounter_t_s.push_back(encounters.Records()[ts.encounter_t_s.size()].t_s);
+    e.encounters.OnStep(loop, loop.StepEvents());
+    ts.collision_now = e.encounters.CollisionNow();
+    ts.crash_now = e.encounters.CrashNow();
+    while (ts.encounter_t_s.size() < e.encounters.Records().size())
+      ts.encounter_t_s.push_back(e.encounters.Records()[ts.encounter_t_s.size()].t_s);
     if (ts.crash_now) {
-      const SafeState s = ResetState(safe, t - task.safe_state_age_s, loop.world().Pedestrians());
+      const SafeState s = ResetState(e.safe, t - task.safe_state_age_s, loop.world().Pedestrians());
       loop.ResetRobot(s.p_W, s.yaw_rad);
-      meter.OnReset(s.p_W);
+      e.meter.OnReset(s.p_W);
     }
-    meter.Sample(loop, q, &timer);
-    invariants.Sample(loop, q);
+    e.meter.Sample(loop, q, &timer);
+    e.invariants.Sample(loop, q);
 
     // safe states to reset to (Bullet distance queries, timed as collisions)
-    if (safe_tick.At(loop.StepIndex())) {
+    if (e.safe_tick.At(loop.StepIndex())) {
       timer.Mark(sim::LoopModule::kOther);
       if (!loop.world().InContact() && loop.world().ClearanceStatic() > 0.3 &&
           loop.world().ClearancePedestrian() > 0.3) {
-        safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
-        while (safe.size() > 64) safe.pop_front();
+        e.safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
+        while (e.safe.size() > 64) e.safe.pop_front();
       }
       timer.Mark(sim::LoopModule::kCollisions);
     }
@@ -510,33 +558,54 @@ sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions&
     if (task.type == "street") {
       if (to_goal < task.goal_tolerance_m) {
         m.goals_reached = 1;
-        reached = true;
+        e.reached = true;
         ts.done = true;
       }
     } else if (to_goal < task.capture_radius_m) {
       ++ts.goal_changes;
       ++m.goals_reached;
-      ts.goal_W = SampleEscapeGoal(task, scenario.world, q.p_WB, &goal_rng);
+      ts.goal_W = SampleEscapeGoal(task, e.scenario.world, q.p_WB, &e.goal_rng);
       loop.robot().SetGoal(ts.goal_W);
       if (ts.goal_changes >= task.goal_changes) ts.done = true;
     }
-    if (options.observer) options.observer(loop, ts);
-    if (ts.done) break;
+    if (e.options.observer) e.options.observer(loop, ts);
+    if (ts.done) {
+      e.stopped = true;
+      return true;
+    }
   }
+  if (loop.Time() >= e.end_s - 0.5 * dt) e.stopped = true;
+  return e.stopped;
+}
 
+sim::RunMetrics Episode::Finish() {
+  State& e = *s_;
+  if (e.finished) return e.m;
+  e.finished = true;
+  e.stopped = true;
+  const TaskConfig& task = e.scenario.config.task;
+  sim::RunMetrics& m = e.m;
+  sim::ClosedLoop& loop = e.loop;
   // totals
-  if (options.loop_cpu != nullptr) *options.loop_cpu = timer.Stop();
-  encounters.Finish(&m);
+  if (e.options.loop_cpu != nullptr) *e.options.loop_cpu = loop.timer().Stop();
+  e.encounters.Finish(&m);
   m.sim_time_s = loop.Time();
-  m.goal_changes = ts.goal_changes;
-  meter.Finish(loop, &m);
-  invariants.Finish(loop, &m);
-  if (m.status == "ok" && task.type == "street" && !reached && options.duration_s <= 0.0) {
+  m.goal_changes = e.ts.goal_changes;
+  e.meter.Finish(loop, &m);
+  e.invariants.Finish(loop, &m);
+  if (m.status == "ok" && task.type == "street" && !e.reached && e.options.duration_s <= 0.0) {
     m.status = "timeout";
   }
-  m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - e.wall0).count();
   m.real_time_factor = m.wall_time_s > 0.0 ? m.sim_time_s / m.wall_time_s : 0.0;
   return m;
+}
+
+sim::RunMetrics RunEpisode(const LoadedScenario& scenario, const EpisodeOptions& options) {
+  Episode episode(scenario, options);
+  while (!episode.Step(std::numeric_limits<double>::infinity())) {
+  }
+  return episode.Finish();
 }
 
 }  // namespace asaa::scenarios

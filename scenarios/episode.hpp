@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -55,6 +56,33 @@ struct EpisodeOptions {
   /// When set, the loop's CPU split per module (sim/loop_timer.hpp) over the
   /// steps is measured and written here (`asaa bench`); timing changes no result.
   sim::LoopCpu* loop_cpu = nullptr;
+};
+
+/// One episode, stepped: the loop, its meters and the task. RunEpisode is
+/// Step until done, then Finish; the Python package steps it.
+class Episode {
+ public:
+  Episode(const LoadedScenario& scenario, const EpisodeOptions& options);
+  ~Episode();
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+  /// Flies up to `seconds` more of sim time; true once the episode is over
+  /// (goal, goal changes, timeout or duration, failure). A gaze policy that
+  /// fails ends it with status "failed" and its reason.
+  bool Step(double seconds);
+  [[nodiscard]] bool Done() const;
+  [[nodiscard]] double Time() const;
+  /// The totals (status "timeout" for a street run that did not arrive); the
+  /// episode is over after it. Calling it again returns the same.
+  sim::RunMetrics Finish();
+  [[nodiscard]] const sim::ClosedLoop& loop() const;
+  /// The robot, for mission commands (Pipeline::SetGazeOverride).
+  core::Pipeline& robot();
+  [[nodiscard]] const TaskState& task() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 /// Runs one episode and returns its metrics (status "failed" with a reason

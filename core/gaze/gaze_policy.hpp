@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,13 @@ struct GazeObservation {
   double current_rad = 0.0;
   double last_planned_rad = 0.0;
   double v_max_mps = 0.0;                          // the planner's cruise speed (m/s)
+};
+
+/// A policy that failed at run time (raised, returned no finite yaw, took
+/// too long); the run ends as failed with this reason.
+class GazePolicyError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 class GazePolicy {

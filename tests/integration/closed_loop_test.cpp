@@ -122,6 +122,65 @@ TEST(ClosedLoop, ARobotStartedInsideDminLeavesIt) {
   }
 }
 
+// a policy of the user's that fails ends its run as failed, with the reason
+class ThrowingPolicy final : public core::GazePolicy {
+ public:
+  explicit ThrowingPolicy(const core::GazePolicyContext&) {}
+  core::GazeTarget Plan(const core::GazeObservation& obs) override {
+    if (obs.t_s > 1.0) throw std::runtime_error("no idea where to look");
+    return {obs.body_yaw_W, std::nullopt};
+  }
+  std::string Name() const override { return "test_throws"; }
+};
+ASAA_REGISTER_GAZE_POLICY(test_throws, ThrowingPolicy);
+
+class NanPolicy final : public core::GazePolicy {
+ public:
+  explicit NanPolicy(const core::GazePolicyContext&) {}
+  core::GazeTarget Plan(const core::GazeObservation&) override { return {std::nan(""), std::nullopt}; }
+  std::string Name() const override { return "test_nan"; }
+};
+ASAA_REGISTER_GAZE_POLICY(test_nan, NanPolicy);
+
+TEST(ClosedLoop, AFailingGazePolicyFailsItsRunWithTheReason) {
+  for (const char* actuator : {"servo", "body_yaw"}) {
+    const auto sc = LoadScenario("scenarios/street.yaml", {"paradigm=throws", "policy.name=test_throws",
+                                                          std::string("policy.actuator=") + actuator});
+    EpisodeOptions o;
+    o.duration_s = 3.0;
+    const sim::RunMetrics m = RunEpisode(sc, o);
+    EXPECT_EQ(m.status, "failed") << actuator;
+    EXPECT_THAT(m.failure_reason, ::testing::MatchesRegex(
+                                      "gaze policy \"test_throws\" failed at t = 1\\.[0-9]+ s: no idea where to look"));
+    EXPECT_LT(m.sim_time_s, 1.2) << actuator;
+    EXPECT_EQ(m.paradigm, "throws");
+  }
+  const auto nan = LoadScenario("scenarios/street.yaml",
+                                {"paradigm=nan", "policy.name=test_nan", "policy.actuator=servo"});
+  EpisodeOptions o;
+  o.duration_s = 2.0;
+  const sim::RunMetrics m = RunEpisode(nan, o);
+  EXPECT_EQ(m.status, "failed");
+  EXPECT_THAT(m.failure_reason, ::testing::HasSubstr("gaze policy \"test_nan\" returned a non-finite target at t = "));
+}
+
+// stepping an episode in pieces flies the same episode as running it whole
+TEST(ClosedLoop, AnEpisodeSteppedInPiecesIsTheEpisodeRunWhole) {
+  const auto sc = LoadScenario("scenarios/arena.yaml", {"task.goal_changes=2"});
+  EpisodeOptions o;
+  o.paradigm = "asaa";
+  o.seed = 3;
+  o.duration_s = 6.0;
+  const std::string whole = RunEpisode(sc, o).ToJsonWithoutWallClock();
+  scenarios::Episode e(sc, o);
+  int steps = 0;
+  while (!e.Step(0.37)) ++steps;
+  EXPECT_GE(steps, 10);
+  EXPECT_TRUE(e.Done());
+  EXPECT_EQ(e.Finish().ToJsonWithoutWallClock(), whole);
+  EXPECT_TRUE(e.Step(1.0));  // over: nothing more
+}
+
 TEST(ClosedLoop, PedestriansAreIdenticalAcrossParadigms) {
   const auto sc = LoadScenario("scenarios/street.yaml");
   std::vector<Crowd> crowds;
