@@ -164,6 +164,25 @@ TEST(ClosedLoop, AFailingGazePolicyFailsItsRunWithTheReason) {
   EXPECT_THAT(m.failure_reason, ::testing::HasSubstr("gaze policy \"test_nan\" returned a non-finite target at t = "));
 }
 
+// a built-in planner named as a policy, on a paradigm's actuator, is that paradigm
+TEST(ClosedLoop, TheVelocityPlannerAsAPolicyOnTheServoIsRotatingVelocity) {
+  EpisodeOptions o;
+  o.seed = 2;
+  o.duration_s = 5.0;
+  o.paradigm = "rotating_velocity";
+  sim::RunMetrics a = RunEpisode(LoadScenario("scenarios/street.yaml"), o);
+  o.paradigm.clear();
+  sim::RunMetrics b = RunEpisode(LoadScenario("scenarios/street.yaml", {"paradigm=velocity_on_servo",
+                                                                      "policy.name=velocity",
+                                                                      "policy.actuator=servo"}),
+                                 o);
+  EXPECT_EQ(b.paradigm, "velocity_on_servo");
+  EXPECT_NE(a.config_hash, b.config_hash);
+  b.paradigm = a.paradigm;
+  b.config_hash = a.config_hash;
+  EXPECT_EQ(a.ToJsonWithoutWallClock(), b.ToJsonWithoutWallClock());
+}
+
 // stepping an episode in pieces flies the same episode as running it whole
 TEST(ClosedLoop, AnEpisodeSteppedInPiecesIsTheEpisodeRunWhole) {
   const auto sc = LoadScenario("scenarios/arena.yaml", {"task.goal_changes=2"});

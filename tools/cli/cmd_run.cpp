@@ -27,6 +27,13 @@ void AddRunCommand(CLI::App& app) {
       ->default_val("1");
   cmd->add_option("--out", opt->out, "Output folder (metrics.json)");
   cmd->add_option("--set", opt->sets, "Override a parameter: key.path=value (repeatable)");
+  auto policy = std::make_shared<std::string>();
+  auto actuator = std::make_shared<std::string>();
+  cmd->add_option("--gaze-policy", *policy,
+                  "A gaze policy of your own instead of the paradigm's planner: a registered name or "
+                  "path/to/file.py:Class (the same as --set policy.name=...; name the run with --paradigm)");
+  cmd->add_option("--actuator", *actuator, "What turns the camera for --gaze-policy: servo or body_yaw")
+      ->check(CLI::IsMember({"servo", "body_yaw"}));
   cmd->add_option("--duration", opt->duration_s, "Stop after this much sim time (s); 0: the task's end")
       ->check(CLI::Validator(
           [](std::string& text) {
@@ -54,10 +61,14 @@ void AddRunCommand(CLI::App& app) {
                   "Write DIR/clips/collision_<n>_t<T>.mp4 for the first N collision encounters, 3 s "
                   "before to 1 s after each first contact (size and view of --video-size, --video-view)")
       ->check(CLI::Range(0, 100000));
-  cmd->callback([opt] {
+  cmd->callback([opt, policy, actuator] {
+    if (!policy->empty()) opt->sets.push_back("policy.name=" + *policy);
+    if (!actuator->empty()) opt->sets.push_back("policy.actuator=" + *actuator);
     sim::RunMetrics m;
     WithOptionErrors([&] { m = RunOne(*opt, std::cout); });
-    if (opt->strict && m.status == "failed") {
+    // a gaze policy that failed fails the run (exit 1), as --strict does for a warning
+    const bool policy_failed = m.status == "failed" && m.failure_reason.rfind("gaze policy", 0) == 0;
+    if ((opt->strict || policy_failed) && m.status == "failed") {
       std::cerr << "run: " << m.failure_reason << "\n";
       std::cout.flush();
       std::cerr.flush();

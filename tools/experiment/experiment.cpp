@@ -286,6 +286,8 @@ ExperimentConfig LoadExperiment(const std::string& path, const std::vector<std::
   tree.ApplySets(sets);
   ExperimentConfig e;
   config::LoadYamlNode(tree, "", &e);
+  e.paradigms.clear();
+  for (const ParadigmEntry& p : e.paradigm_entries) e.paradigms.push_back(p.name);
   // what spans fields, in file order
   CheckName(tree, "name", e.name, false);
   const std::set<std::string> scenario_names = CheckScenarios(tree, e);
@@ -385,7 +387,19 @@ void AppendRuns(const ExperimentConfig& e, const ExperimentScenario& s, const Va
       r.seed = seed;
       r.sets = o.sets;
       scenarios::LoadedScenario flown = loaded;
-      scenarios::SetParadigm(&flown, p);
+      const auto entry = std::find_if(e.paradigm_entries.begin(), e.paradigm_entries.end(),
+                                      [&](const ParadigmEntry& x) { return x.name == p; });
+      if (entry != e.paradigm_entries.end() && !entry->policy.empty()) {
+        // a policy's runs: its name and actuator are sets of each run
+        core::PolicyParams policy = loaded.config.robot.policy;
+        policy.name = entry->policy;
+        policy.actuator = entry->actuator;
+        r.sets.push_back("policy.name=" + entry->policy);
+        r.sets.push_back("policy.actuator=" + entry->actuator);
+        scenarios::SetParadigm(&flown, p, &policy);
+      } else {
+        scenarios::SetParadigm(&flown, p);
+      }
       r.config_hash = scenarios::HashText(flown.resolved_yaml);
       r.timeout_s = loaded.config.task.timeout_s;
       r.id = r.scenario + "__" + p + "__" + r.variant + "__s" + std::to_string(seed);

@@ -20,6 +20,7 @@
 //   video: [{scenario: street, paradigm: asaa, seed: 1}]
 //   clips: {max_per_run: 5, size: 960x540}   # collision clips of every run
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -133,11 +134,36 @@ struct RegressTolerance {
   }
 };
 
+/// A paradigm of an experiment given as a map: a run of a gaze policy of the
+/// user's under a name of its own, e.g. {name: look_behind, policy:
+/// examples/policies/look_behind.py:LookBehind, actuator: servo}.
+struct PolicyParadigm {
+  std::string name;
+  std::string policy;    // policy.name of its runs
+  std::string actuator;  // policy.actuator of its runs
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name, Check().Required());
+    a->Visit("policy", &policy, Check().Required());
+    a->Visit("actuator", &actuator, Check().Required().OneOf({"servo", "body_yaw"}));
+  }
+};
+
+/// One entry of `paradigms:`: a built-in paradigm's name, or a PolicyParadigm map.
+struct ParadigmEntry {
+  std::string name;
+  std::string policy;    // empty: a built-in paradigm
+  std::string actuator;
+};
+
 struct ExperimentConfig {
   std::string name;         // experiment name ([A-Za-z0-9_.-]); default output results/<name>
   std::string description;  // free text
   std::vector<ExperimentScenario> scenarios;
+  // the paradigms' names (from paradigm_entries, LoadExperiment), in order
   std::vector<std::string> paradigms = {"asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"};
+  std::vector<ParadigmEntry> paradigm_entries = {{"asaa", "", ""}, {"rotating_velocity", "", ""},
+                                                 {"yaw_planned", "", ""}, {"yaw_velocity", "", ""}};
   std::vector<std::string> sets;            // overrides applied to every run
   std::vector<GridAxis> grid;               // cartesian product -> variants "k1=v1,k2=v2"
   std::vector<ExperimentVariant> variants;  // named variants (ablations)
@@ -150,8 +176,7 @@ struct ExperimentConfig {
     a->Visit("name", &name, Check().Required());
     a->Visit("description", &description);
     a->Visit("scenarios", &scenarios, Check().Required());
-    a->Visit("paradigms", &paradigms,
-             Check().OneOf({"asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"}));
+    a->Visit("paradigms", &paradigm_entries);
     a->Visit("sets", &sets);
     a->Visit("grid", &grid);
     a->Visit("variants", &variants);
@@ -198,6 +223,41 @@ inline void LoadArchive::Read<tools::SeedList>(const detail::Cursor& c, tools::S
             std::to_string(static_cast<long long>(r.first) + r.count - 1) + ")");
   field->values.clear();
   for (int i = 0; i < r.count; ++i) field->values.push_back(r.first + i);
+}
+
+// A paradigm: a built-in's name, or a map {name, policy, actuator}.
+template <>
+inline void LoadArchive::Read<tools::ParadigmEntry>(const detail::Cursor& c, tools::ParadigmEntry* field,
+                                                    const Check& /*check*/) {
+  static const std::vector<std::string> kBuiltin = {"asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"};
+  std::string name;
+  bool scalar = true;
+  try {
+    name = c.ReadString(Check());
+  } catch (const ConfigError&) {
+    scalar = false;
+  }
+  if (scalar) {
+    if (std::find(kBuiltin.begin(), kBuiltin.end(), name) == kBuiltin.end())
+      c.Throw("expected one of \"asaa\", \"rotating_velocity\", \"yaw_planned\", \"yaw_velocity\" or a map "
+              "{name, policy, actuator} (a gaze policy of your own), got \"" + name + "\"");
+    *field = {name, "", ""};
+    return;
+  }
+  tools::PolicyParadigm p;
+  Read(c, &p, Check());
+  if (std::find(kBuiltin.begin(), kBuiltin.end(), p.name) != kBuiltin.end())
+    c.Throw("name: \"" + p.name + "\" is a built-in paradigm; a policy's runs need a name of their own");
+  *field = {p.name, p.policy, p.actuator};
+}
+
+template <>
+inline void DumpArchive::Write<tools::ParadigmEntry>(const tools::ParadigmEntry& v) {
+  if (v.policy.empty()) {
+    Write(v.name);
+  } else {
+    Write(tools::PolicyParadigm{v.name, v.policy, v.actuator});
+  }
 }
 
 // SeedList dumps as the expanded list.

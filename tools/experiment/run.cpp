@@ -1,5 +1,6 @@
 #include "tools/experiment/run.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -111,7 +112,12 @@ std::uint64_t ParseSeed(const std::string& text) {
 }
 
 sim::RunMetrics RunOne(const RunRequest& r, std::ostream& os) {
-  scenarios::LoadedScenario sc = scenarios::LoadScenario(r.scenario, r.sets);
+  // a run of a policy of the user's is checked with its own paradigm name
+  std::vector<std::string> sets = r.sets;
+  const bool policy_set = std::any_of(sets.begin(), sets.end(),
+                                      [](const std::string& kv) { return kv.rfind("policy.", 0) == 0; });
+  if (policy_set && !r.paradigm.empty()) sets.insert(sets.begin(), "paradigm=" + r.paradigm);
+  scenarios::LoadedScenario sc = scenarios::LoadScenario(r.scenario, sets);
   if (!r.paradigm.empty()) scenarios::SetParadigm(&sc, r.paradigm);
   // every output place proven writable before the episode flies
   if (!r.out.empty()) ProveWritable((std::filesystem::path(r.out) / "metrics.json").string(), "--out");
