@@ -13,7 +13,7 @@
 #                   the authors' 62 deg CAMERA_H_FOV, a cruise speed of 0.8
 #                   m/s (the authors' MAX_V_XY; timeout 300 s to match), a
 #                   pedestrian's contact that only counts (a kinematic
-#                   actor), the authors' two-hit occupied threshold; on the
+#                   actor), one hit to occupy a voxel (the default is the authors' two); on the
 #                   street, pedestrian density x0.5 and x2 and walkers at
 #                   0.5-1.0 m/s; in the arena, walkers at 0.3-0.5 m/s
 #                   (the real-world ground robots) and 2 or 6 walkers.
@@ -81,8 +81,8 @@ variants:
     sets: ["camera.fov_deg=62"]
   - name: cruise_0.8
     sets: ["planner.speed_mps=0.8", "task.timeout_s=300"]
-  - name: occupied_two_hits
-    sets: ["map.occupied_threshold=0.85"]
+  - name: occupied_one_hit
+    sets: ["map.occupied_threshold=0"]
   - name: density_x0.5
     scenarios: [street]
     sets: ["world.density_scale=0.5"]

@@ -14,6 +14,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "core/hash.hpp"
 #include "core/units.hpp"
 #include "sim/meters/encounter_meter.hpp"
 #include "sim/meters/map_quality.hpp"
@@ -117,11 +118,7 @@ bool IsPythonPolicy(const std::string& name) {
 }
 
 std::string HashText(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ULL;
-  }
+  const std::uint64_t h = core::Fnv1a64(text);
   char buf[17];
   std::snprintf(buf, sizeof(buf), "%016llx", static_cast<unsigned long long>(h));
   return buf;

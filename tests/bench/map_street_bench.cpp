@@ -10,6 +10,8 @@
 // frame) and a checksum of the final map (log-odds and field) to compare
 // builds bit for bit (print it exactly with --benchmark_format=json).
 
+#include "core/hash.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -109,11 +111,11 @@ void Insert(const Frame& f, core::LocalMap* map) {
 
 // FNV-1a over the log-odds and squared distances of the whole map window
 double Checksum(const core::LocalMap& map) {
-  uint64_t h = 1469598103934665603ULL;
+  uint64_t h = core::kFnv1a64Basis;
   auto mix = [&h](float v) {
-    uint32_t b = 0;
-    std::memcpy(&b, &v, sizeof b);
-    h = (h ^ b) * 1099511628211ULL;
+    char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    h = core::Fnv1a64(std::string_view(b, sizeof b), h);
   };
   core::testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
     mix(map.LogOdds(i));

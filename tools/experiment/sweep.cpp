@@ -118,10 +118,26 @@ std::string ExitText(int status, bool* ok) {
   return "ended with wait status " + std::to_string(status);
 }
 
+// how config_hash is computed (scenarios::HashText); a folder written with another is not resumed
+constexpr const char* kConfigHashScheme = "fnv1a64";
+
 /// Throws when DIR/runs already holds entries and resume is off (a folder
 /// with runs is continued only on --resume).
 void CheckRunsFolder(const std::string& runs_dir, bool resume) {
-  if (!fs::exists(runs_dir) || resume) return;
+  if (!fs::exists(runs_dir)) return;
+  if (resume) {
+    // config_hash changed once, with the FNV-1a offset basis (issue 31): a
+    // folder of older runs cannot be continued without mixing the two
+    const std::string sweep_json = (fs::path(runs_dir).parent_path() / "sweep.json").string();
+    if (fs::exists(sweep_json) &&
+        sim::ReadTextFile(sweep_json).find("\"config_hash_scheme\": \"" + std::string(kConfigHashScheme) + "\"") ==
+            std::string::npos)
+      throw std::runtime_error(fs::path(runs_dir).parent_path().string() +
+                               " was written by an asaa whose config_hash is computed otherwise (before the "
+                               "FNV-1a fix): --resume would mix its runs with new ones; sweep into a new --out "
+                               "folder");
+    return;
+  }
   std::size_t n = 0;
   for (const auto& entry : fs::directory_iterator(runs_dir)) {
     (void)entry;
@@ -147,7 +163,8 @@ void WriteSweepJson(const std::string& out, const SweepPlan& plan, const SweepOp
       .String("started_utc", started_utc)
       .String("host", HostName())
       .String("cpu", CpuModel())
-      .Raw("cores", std::to_string(::sysconf(_SC_NPROCESSORS_ONLN)));
+      .Raw("cores", std::to_string(::sysconf(_SC_NPROCESSORS_ONLN)))
+      .String("config_hash_scheme", kConfigHashScheme);
   if (!finished_utc.empty()) o.String("finished_utc", finished_utc).Raw("wall_s", sim::FormatDouble(wall_s));
   sim::WriteFileAtomic(out + "/sweep.json", o.Lines());
 }

@@ -1,5 +1,7 @@
 #include "tools/report/report.hpp"
 
+#include "core/hash.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -75,11 +77,7 @@ double Total(const std::vector<double>& v) {
 }  // namespace
 
 BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& key) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (char c : key) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
+  const std::uint64_t h = core::Fnv1a64(key);
   BootstrapOptions o = base;
   o.seed = base.seed ^ h;
   return o;
