@@ -381,6 +381,43 @@ TEST(LocalMapTest, PedestrianPointsAreNotInsertedAndItsBoxIsFree) {
   EXPECT_TRUE(plain.IsOccupied({2.0, 0.0, 0.0}));
 }
 
+// Walker residue (issue 29). A walker seen while no detection was at hand
+// (two frames: the default's two hits) leaves its voxels occupied; 1 s later
+// it is tracked 1 m further on and its box is cleared there. The authors'
+// removePointCloud clears only the box at the track's current position, so
+// the voxels it walked through stay occupied, as they do here, until a frame
+// sees through them; then they are free.
+TEST(LocalMapTest, AWalkersOldVoxelsStayUntilSeenFreeAsTheAuthorsRuleLeavesThem) {
+  MapParams p;  // two hits
+  LocalMap map(p);
+  map.Recenter({2.0, 0.0, 0.0});
+  const Eigen::Vector3d walked(2.0, 0.0, 0.0);
+  auto walker_at = [](double y) {
+    return [y](int u, int v) {
+      // the walker's columns at 2 m (|y - walker| < 0.2 m), a wall at 3.5 m elsewhere
+      const double y_px = -(u + 0.5 - 80.0) / 80.0 * std::tan(0.75) * 2.0;
+      return (std::abs(y_px - y) < 0.2 && std::abs(v - 60) < 40) ? 2.0 : 3.5;
+    };
+  };
+  const DepthImage there = MakeDepth(160, 120, 1.5, walker_at(0.0));
+  map.InsertDepth(there, Eigen::Isometry3d::Identity(), {});
+  map.InsertDepth(there, Eigen::Isometry3d::Identity(), {});
+  ASSERT_TRUE(map.IsOccupied(walked));  // no detection: inserted like any surface
+  // 1 s later: detected 1 m to the left, its box cleared there, not where it was
+  const DepthImage moved = MakeDepth(160, 120, 1.5, walker_at(1.0));
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(1.7, 0.7, -1.2), Eigen::Vector3d(2.3, 1.3, 1.2));
+  ASSERT_FALSE(box.contains(walked));
+  // the camera looks past the old place from the side only (rays to the wall
+  // beside it), so nothing walks through the old voxel
+  Eigen::Isometry3d aside = Eigen::Isometry3d::Identity();
+  aside.translation() = Eigen::Vector3d(0.0, 1.5, 0.0);
+  map.InsertDepth(MakeDepth(160, 120, 0.5, [](int, int) { return 3.5; }), aside, {box});
+  EXPECT_TRUE(map.IsOccupied(walked)) << "the authors' rule clears only the box where the walker is now";
+  // a frame that sees through the old place frees it (misses outweigh the two hits)
+  for (int k = 0; k < 4; ++k) map.InsertDepth(moved, Eigen::Isometry3d::Identity(), {box});
+  EXPECT_FALSE(map.IsOccupied(walked));
+}
+
 TEST(LocalMapTest, RotatedAndTranslatedCameraHitsWhereTheGeometrySays) {
   MapParams p = OneHit();
   LocalMap map(p);
