@@ -12,6 +12,11 @@ constexpr double kPi = 3.14159265358979323846;
 /// robot's calibration, and the motion primitives' feasibility check (m/s^2).
 constexpr double kGravity_mps2 = 9.81;
 
+/// Degrees to radians and back, as x * pi / 180 and x * 180 / pi (in that
+/// order of operations, so every former inline conversion gives the same bits).
+constexpr double DegToRad(double deg) { return deg * kPi / 180.0; }
+constexpr double RadToDeg(double rad) { return rad * 180.0 / kPi; }
+
 /// Wrap an angle (rad) to (-pi, pi].
 inline double WrapPi(double a) {
   if (a > -kPi && a <= kPi) return a;  // the common case, exact

@@ -36,7 +36,7 @@ using ::asaa::core::kPi;
 double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
   const Eigen::Vector2d c = o.position.head<2>();
   if (o.type == "cylinder") return (p - c).norm() - o.radius;
-  const double yaw = o.yaw_deg * kPi / 180.0;
+  const double yaw = core::DegToRad(o.yaw_deg);
   const Eigen::Vector2d d = Eigen::Rotation2Dd(-yaw) * (p - c);
   const Eigen::Vector2d q = d.cwiseAbs() - 0.5 * o.size.head<2>();
   const Eigen::Vector2d outside = q.cwiseMax(0.0);
@@ -460,7 +460,7 @@ Episode::Episode(const LoadedScenario& scenario, const EpisodeOptions& options)
   e.m.version = GitRevision();
   e.m.config_hash = HashText(scenario.resolved_yaml);
 
-  const double start_yaw = task.start_yaw_deg * kPi / 180.0;
+  const double start_yaw = core::DegToRad(task.start_yaw_deg);
   e.loop.ResetRobot(task.start_W, start_yaw);
   e.ts.goal_W = task.goal_W;
   e.loop.robot().SetGoal(e.ts.goal_W);

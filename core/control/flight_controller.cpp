@@ -154,7 +154,7 @@ RotorCommand FlightController::Update(double dt_s, const PoseStamped& state,
     F.z() = T_max;
     limited = true;
   }
-  const double tilt_max = P.tilt_max_deg * kPi / 180.0;
+  const double tilt_max = DegToRad(P.tilt_max_deg);
   double h_max = F.z() * std::tan(tilt_max);
   h_max = std::min(h_max, std::sqrt(std::max(T_max * T_max - F.z() * F.z(), 0.0)));
   if (std::hypot(F.x(), F.y()) > h_max) {

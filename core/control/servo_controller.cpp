@@ -15,7 +15,7 @@ constexpr double kTwoPi = 2.0 * kPi;
 }  // namespace
 
 ServoController::ServoController(const ServoParams& params, double rate_max_rad_s, double encoder_step_deg)
-    : params_(params), rate_max_rad_s_(rate_max_rad_s), encoder_step_rad_(encoder_step_deg * kPi / 180.0) {
+    : params_(params), rate_max_rad_s_(rate_max_rad_s), encoder_step_rad_(DegToRad(encoder_step_deg)) {
   if (params_.angle_min_rad >= params_.angle_max_rad)
     throw std::invalid_argument("servo: angle_min_rad must be below angle_max_rad");
   if (!(rate_max_rad_s > 0.0)) throw std::invalid_argument("servo: the rate limit must be positive");

@@ -95,7 +95,7 @@ struct GazeInput {
   double v_max_mps = 1.5;     // the planner's cruise speed: the authors' f2 scale (m/s)
   std::vector<GazeObstacle> obstacles;
   const Sud* sud = nullptr;        // required by "multi_objective"
-  double hfov_rad = 80.0 * kPi / 180.0;  // theta_h (rad)
+  double hfov_rad = DegToRad(80.0);  // theta_h (rad)
 };
 
 struct GazeResult {

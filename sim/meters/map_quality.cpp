@@ -26,7 +26,7 @@ Solid SolidOf(const ObjectConfig& o) {
   Solid s;
   s.box = o.type == "box";
   s.c_W = o.position;
-  s.R_OW = Eigen::AngleAxisd(o.yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose();
+  s.R_OW = Eigen::AngleAxisd(core::DegToRad(o.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose();
   Eigen::Vector3d extent_W;
   if (s.box) {
     s.half = 0.5 * o.size;

@@ -165,7 +165,7 @@ CollisionWorld::CollisionWorld(const WorldConfig& world, const core::VehiclePara
     btTransform t;
     t.setIdentity();
     t.setOrigin(Bt(oc.position));
-    t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(oc.yaw_deg * kPi / 180.0)));
+    t.setRotation(btQuaternion(btVector3(0, 0, 1), static_cast<btScalar>(core::DegToRad(oc.yaw_deg))));
     obj->setWorldTransform(t);
     obj->setUserIndex(static_cast<int>(ContactKind::kStatic));
     obj->setUserIndex2(static_cast<int>(i));

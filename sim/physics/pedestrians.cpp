@@ -24,7 +24,7 @@ Pedestrians::Pedestrians(const WorldConfig& world, const PhysicsParams& physics,
     if (o.type == "box") {
       f.box = true;
       f.half = 0.5 * o.size.head<2>();
-      const double yaw = o.yaw_deg * kPi / 180.0;
+      const double yaw = core::DegToRad(o.yaw_deg);
       f.cos_yaw = std::cos(yaw);
       f.sin_yaw = std::sin(yaw);
       f.bound = f.half.norm();

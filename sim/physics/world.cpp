@@ -60,7 +60,7 @@ void World::ProcessContacts() {
   collision_.RobotContacts(&contacts_);
   const QuadState& q = quad_.State();
   const Eigen::Vector3d z_B = q.q_WB * Eigen::Vector3d::UnitZ();
-  const double tilt_deg = std::acos(std::clamp(z_B.z(), -1.0, 1.0)) * 180.0 / kPi;
+  const double tilt_deg = core::RadToDeg(std::acos(std::clamp(z_B.z(), -1.0, 1.0)));
   const auto& peds = peds_.States();
   // per other thing: the deepest point of this step
   std::map<std::pair<int, int>, const ContactPoint*> deepest;

@@ -134,7 +134,7 @@ void BuildStaticScene(const WorldConfig& world, std::vector<StaticVertex>* out, 
     const ObjectConfig& o = world.objects[k];
     const size_t first = out->size();
     const int inst = StaticInstance(static_cast<int>(k));
-    const double yaw = o.yaw_deg * kPi / 180.0;
+    const double yaw = core::DegToRad(o.yaw_deg);
     const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     if (o.type == "box") {
       const Eigen::Vector3d h = 0.5 * o.size;

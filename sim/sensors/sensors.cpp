@@ -45,9 +45,9 @@ Sensors::Sensors(const SensorParams& params, const WorldConfig& world,
     : p_(params),
       vehicle_(vehicle),
       K_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
-                                         params.camera.fov_deg * kPi / 180.0)),
+                                         core::DegToRad(params.camera.fov_deg))),
       K_info_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
-                                              params.camera.info_fov_deg.value_or(params.camera.fov_deg) * kPi / 180.0)),
+                                              core::DegToRad(params.camera.info_fov_deg.value_or(params.camera.fov_deg)))),
       renderer_(std::make_unique<Renderer>(world, params.camera.width, params.camera.height,
                                            params.camera.render_threads, params.camera.near_m,
                                            params.camera.far_m)),
@@ -172,7 +172,7 @@ void Sensors::Step(std::int64_t step, double t_s, const QuadState& quad, const s
   if (encoder_.At(step)) {
     core::HeadAngleStamped a;
     a.stamp_s = t_s;
-    const double res = p_.encoder.resolution_deg * kPi / 180.0;
+    const double res = core::DegToRad(p_.encoder.resolution_deg);
     a.angle_rad = res > 0.0 ? std::round(quad.head_angle_rad / res) * res : quad.head_angle_rad;
     out->head_angles.push_back(a);
   }

@@ -57,7 +57,7 @@ struct OverlayState {
   double body_yaw_rad = 0.0;
   Eigen::Vector3d p_WC = Eigen::Vector3d::Zero();  // camera position (m)
   double head_yaw_W_rad = 0.0;                     // true camera yaw in W (rad)
-  double hfov_rad = 80.0 * core::kPi / 180.0;
+  double hfov_rad = core::DegToRad(80.0);
   double fov_length_m = 2.0;  // wedge length (m)
   double speed_mps = 0.0;
   std::vector<Eigen::Vector3d> trail_W;  // last 3 s, oldest first (m)

@@ -188,7 +188,7 @@ OverlayState VideoRecorder::Capture(const ClosedLoop& loop, const TaskState& tas
 ViewCamera VideoRecorder::ViewFor(const OverlayState& s) { return ViewFor(s, &view_); }
 
 ViewCamera VideoRecorder::ViewFor(const OverlayState& s, ViewSmoothing* view) {
-  const double hfov = 70.0 * kPi / 180.0;
+  const double hfov = core::DegToRad(70.0);
   const Eigen::Vector2d lo = world_.bounds.min, hi = world_.bounds.max;
   if (opt_.view == "birdseye") {
     // the whole world when it fits under 20 m of height, else follow the robot

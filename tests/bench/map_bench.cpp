@@ -7,6 +7,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/units.hpp"
 #include "core/map/local_map.hpp"
 #include "tests/core/map/box_scene.hpp"
 
@@ -22,7 +23,7 @@ DepthImage SyntheticFrame() {
       {Eigen::Vector3d(5.5, -20.0, -20.0), Eigen::Vector3d(6.0, 20.0, 20.0)},  // wall
       {Eigen::Vector3d(-20.0, -20.0, -1.3), Eigen::Vector3d(20.0, 20.0, -1.0)}, // floor
   };
-  return testing::RenderAxisBoxes(boxes, Eigen::Isometry3d::Identity(), 320, 240, 87.0 * M_PI / 180.0);
+  return testing::RenderAxisBoxes(boxes, Eigen::Isometry3d::Identity(), 320, 240, core::DegToRad(87.0));
 }
 
 // one frame into an empty 64^3 map plus the EDF update (the paper's "map building")

@@ -48,8 +48,8 @@ struct Frame {
 // a slight weave, the head sweeping +-60 deg at 0.4 Hz; yaw rate (rad/s) out
 Eigen::Isometry3d CameraAt(double t, double* yaw_rate) {
   const double w = 2.0 * kPi * 0.4;
-  const double yaw = (60.0 * kPi / 180.0) * std::sin(w * t);
-  *yaw_rate = (60.0 * kPi / 180.0) * w * std::cos(w * t);
+  const double yaw = (core::DegToRad(60.0)) * std::sin(w * t);
+  *yaw_rate = (core::DegToRad(60.0)) * w * std::cos(w * t);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   T.translation() = Eigen::Vector3d(8.0 + 1.5 * t, 0.3 * std::sin(0.7 * t), 1.5 + 0.05 * std::sin(2.0 * t));
@@ -65,7 +65,7 @@ const std::vector<Frame>& StreetFrames() {
     sim::Pedestrians peds(world, physics, 1);
     const sim::SensorParams sensors;
     const auto K = core::CameraIntrinsics::FromFov(sensors.camera.width, sensors.camera.height,
-                                                   sensors.camera.fov_deg * kPi / 180.0);
+                                                   core::DegToRad(sensors.camera.fov_deg));
     sim::Renderer renderer(world, K.width, K.height, 0, sensors.camera.near_m, sensors.camera.far_m);
     const sim::DepthModel depth_model(sensors.stereo, K);
     std::mt19937_64 rng(1);

@@ -111,7 +111,7 @@ void BM_DepthIdPass(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0)), h = static_cast<int>(state.range(1));
   const WorldConfig world = Street();
   Renderer r(world, w, h, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(w, h, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(w, h, asaa::core::DegToRad(80.0));
   DepthIdFrame f;
   int k = 0;
   for (auto _ : state) {
@@ -131,7 +131,7 @@ BENCHMARK(BM_DepthIdPass)->Args({320, 240})->Args({640, 480})->Unit(benchmark::k
 void BM_DepthPass(benchmark::State& state) {
   const WorldConfig world = Street();
   Renderer r(world, 320, 240, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, asaa::core::DegToRad(80.0));
   const bool cull = state.range(0) != 0;
   DepthIdFrame f;
   int k = 0;
@@ -151,7 +151,7 @@ void BM_StereoSgbm(benchmark::State& state) {
   const int w = 320, h = 240;
   const WorldConfig world = Street();
   Renderer r(world, w, h, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(w, h, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(w, h, asaa::core::DegToRad(80.0));
   StereoParams sp;
   sp.mode = "sgbm";
   StereoMatcher m(sp, K);
@@ -173,7 +173,7 @@ BENCHMARK(BM_StereoSgbm)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()
 void BM_ColorPass(benchmark::State& state) {
   const WorldConfig world = Street();
   Renderer r(world, 320, 240, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, asaa::core::DegToRad(80.0));
   std::vector<uint8_t> rgb;
   int k = 0;
   for (auto _ : state) {
@@ -188,7 +188,7 @@ BENCHMARK(BM_ColorPass)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()-
 void BM_DepthModelAndDetector(benchmark::State& state) {
   const WorldConfig world = Street();
   Renderer r(world, 320, 240, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, asaa::core::DegToRad(80.0));
   DepthIdFrame f;
   const auto peds = Crowd(30, 0.0);
   r.SetPedestrians(peds);
@@ -209,7 +209,7 @@ BENCHMARK(BM_DepthModelAndDetector)->Unit(benchmark::kMillisecond);
 void BM_DepthModel(benchmark::State& state) {
   const WorldConfig world = Street();
   Renderer r(world, 320, 240, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, asaa::core::DegToRad(80.0));
   DepthIdFrame f;
   r.SetPedestrians(Crowd(30, 0.0));
   r.RenderDepthId(Camera(0), K, &f);
@@ -227,7 +227,7 @@ BENCHMARK(BM_DepthModel)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 void BM_Detector(benchmark::State& state) {
   const WorldConfig world = Street();
   Renderer r(world, 320, 240, 1);
-  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = asaa::core::CameraIntrinsics::FromFov(320, 240, asaa::core::DegToRad(80.0));
   DepthIdFrame f;
   const auto peds = Crowd(30, 0.0);
   r.SetPedestrians(peds);

@@ -7,6 +7,7 @@
 #include <random>
 #include <vector>
 
+#include "core/units.hpp"
 #include "core/gaze/gaze_planner.hpp"
 #include "core/gaze/sud.hpp"
 #include "core/perception/tracker.hpp"
@@ -14,7 +15,7 @@
 namespace asaa::core {
 namespace {
 
-constexpr double kFov = 80.0 * kPi / 180.0;
+constexpr double kFov = DegToRad(80.0);
 
 // one SUD update (eq:L, eq:update over 16 directions) and one query
 void BM_SudUpdateQuery(benchmark::State& state) {

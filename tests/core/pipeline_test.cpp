@@ -47,7 +47,7 @@ class Rig {
     PipelineParams p;
     p.paradigm = paradigm;
     robot_ = std::make_unique<Pipeline>(p, vehicle_);
-    K_ = CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+    K_ = CameraIntrinsics::FromFov(160, 120, DegToRad(80.0));
   }
   Pipeline& robot() { return *robot_; }
   double hinge() const { return hinge_; }

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/units.hpp"
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
 #include "sim/meters/map_quality.hpp"
@@ -38,7 +39,7 @@ struct Flight {
 
 Flight Fly(const std::string& paradigm) {
   const auto sc = scenarios::LoadScenario("tests/data/registration/corridor.yaml");
-  const double hfov = sc.config.sensors.camera.fov_deg * core::kPi / 180.0;
+  const double hfov = core::DegToRad(sc.config.sensors.camera.fov_deg);
   Flight f;
   int steps = 0;
   double rate_sum = 0.0;

@@ -84,7 +84,7 @@ TEST(Episode, NoValueIsNullInJsonAndEmptyInCsv) {
 double FootprintGap(const sim::ObjectConfig& o, const Eigen::Vector2d& g) {
   const Eigen::Vector2d d = g - o.position.head<2>();
   if (o.type == "cylinder") return d.norm() - o.radius;
-  const double yaw = o.yaw_deg * core::kPi / 180.0;
+  const double yaw = core::DegToRad(o.yaw_deg);
   const Eigen::Vector2d local(std::cos(yaw) * d.x() + std::sin(yaw) * d.y(),
                               -std::sin(yaw) * d.x() + std::cos(yaw) * d.y());
   const Eigen::Vector2d out = (local.cwiseAbs() - 0.5 * o.size.head<2>()).cwiseMax(0.0);

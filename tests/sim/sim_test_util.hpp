@@ -99,7 +99,7 @@ inline Hit CastWorld(const WorldConfig& w, const std::vector<PedestrianState>& p
     const ObjectConfig& ob = w.objects[k];
     Eigen::Affine3d M = Eigen::Affine3d::Identity();
     M.translation() = ob.position;
-    M.linear() = Eigen::AngleAxisd(ob.yaw_deg * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    M.linear() = Eigen::AngleAxisd(core::DegToRad(ob.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     double t = kInf;
     if (ob.type == "box") {
       M.linear() = M.linear() * (0.5 * ob.size).asDiagonal();

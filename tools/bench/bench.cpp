@@ -1,3 +1,4 @@
+#include "core/units.hpp"
 #include "tools/bench/bench.hpp"
 
 #include <algorithm>
@@ -320,7 +321,7 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
   const sim::CameraParams& cam = sc.config.sensors.camera;
   b.camera_hz = sc.config.rates.camera_hz;
   const core::CameraIntrinsics K =
-      core::CameraIntrinsics::FromFov(cam.width, cam.height, cam.fov_deg * M_PI / 180.0);
+      core::CameraIntrinsics::FromFov(cam.width, cam.height, core::DegToRad(cam.fov_deg));
   BenchRandom u;
 
   // the modules of the paper's table, one at a time

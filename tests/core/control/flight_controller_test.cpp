@@ -112,7 +112,7 @@ TEST(FlightController, HorizontalStepConvergesWithoutLargeOvershoot) {
   EXPECT_LT((quad.p - sp.p_W).norm(), 0.03);
   EXPECT_LT(x_max, 2.0 + 0.2);    // overshoot below 10 % of the step
   EXPECT_LT(z_dev, 0.15);          // altitude held while translating
-  EXPECT_LE(tilt_max, P.tilt_max_deg * kPi / 180.0 + 1e-9);
+  EXPECT_LE(tilt_max, DegToRad(P.tilt_max_deg) + 1e-9);
 }
 
 TEST(FlightController, VerticalStepConverges) {

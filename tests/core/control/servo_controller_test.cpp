@@ -35,7 +35,7 @@ Trace Simulate(const ServoParams& P, double start, double target, double duratio
   ServoController servo(P, kRateMax, kEncoderDeg);
   Hinge h;
   h.angle = start;
-  const double res = kEncoderDeg * kPi / 180.0;
+  const double res = DegToRad(kEncoderDeg);
   const double dt = 0.001;
   Trace tr;
   double cmd = 0.0;
@@ -54,7 +54,7 @@ Trace Simulate(const ServoParams& P, double start, double target, double duratio
 
 TEST(ServoController, ReachesTargetAtTheRateLimitAndSettlesWithinResolution) {
   ServoParams P;
-  const double res = kEncoderDeg * kPi / 180.0;
+  const double res = DegToRad(kEncoderDeg);
   const Trace tr = Simulate(P, 0.0, 2.0, 5.0);
   EXPECT_LE(tr.max_rate_cmd, kRateMax + 1e-12);
   EXPECT_DOUBLE_EQ(tr.max_rate_cmd, kRateMax);  // it does run at the limit
@@ -67,7 +67,7 @@ TEST(ServoController, ReachesTargetAtTheRateLimitAndSettlesWithinResolution) {
 
 TEST(ServoController, NegativeTargetsAndSmallSteps) {
   ServoParams P;
-  const double res = kEncoderDeg * kPi / 180.0;
+  const double res = DegToRad(kEncoderDeg);
   for (double target : {-3.5, -0.3, 0.01, 1.0}) {
     const Trace tr = Simulate(P, 0.2, target, 6.0);
     EXPECT_LE(std::abs(tr.final_angle - target), res) << target;
@@ -77,7 +77,7 @@ TEST(ServoController, NegativeTargetsAndSmallSteps) {
 
 TEST(ServoController, TargetClampedToCableLimits) {
   ServoParams P;
-  const double res = kEncoderDeg * kPi / 180.0;
+  const double res = DegToRad(kEncoderDeg);
   const Trace tr = Simulate(P, 3.0, 10.0, 5.0);
   EXPECT_LE(tr.final_angle, P.angle_max_rad + res);
   EXPECT_GE(tr.final_angle, P.angle_max_rad - res);

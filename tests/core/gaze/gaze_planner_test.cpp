@@ -1,3 +1,4 @@
+#include "core/units.hpp"
 #include "core/gaze/gaze_planner.hpp"
 
 #include <algorithm>
@@ -14,7 +15,7 @@
 namespace asaa::core {
 namespace {
 
-constexpr double kFov = 80.0 * kPi / 180.0;
+constexpr double kFov = DegToRad(80.0);
 constexpr double kRate = 1.2;        // gaze rate limit (rad/s)
 constexpr double kDt = 1.0 / 30.0;   // planning and SUD period (s)
 

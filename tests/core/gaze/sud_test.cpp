@@ -1,3 +1,4 @@
+#include "core/units.hpp"
 #include "core/gaze/sud.hpp"
 
 #include <algorithm>
@@ -11,7 +12,7 @@
 namespace asaa::core {
 namespace {
 
-constexpr double kFov = 80.0 * kPi / 180.0;
+constexpr double kFov = DegToRad(80.0);
 
 TEST(Sud, DirectionsCoverTheCircle) {
   Sud sud(SudParams{});
@@ -133,7 +134,7 @@ TEST(Sud, AuthorsHitRuleCountsNeighboursFromTheFov) {
     Sud s(p);
     std::vector<int> out;
     for (int i = 0; i < s.Size(); ++i)
-      if (s.IsHit(i, 2.0 * d + 0.01, fov_deg * kPi / 180.0)) out.push_back(i);
+      if (s.IsHit(i, 2.0 * d + 0.01, DegToRad(fov_deg))) out.push_back(i);
     return out;
   };
   EXPECT_EQ(hits(62.0), (std::vector<int>{2}));            // m = 2 -> 1: the nearest only
@@ -142,9 +143,9 @@ TEST(Sud, AuthorsHitRuleCountsNeighboursFromTheFov) {
   EXPECT_EQ(hits(10.0), (std::vector<int>{2}));            // narrower than a piece: the nearest
   // around the ring: the axis at direction 0 credits 15 and 1
   Sud s(p);
-  EXPECT_TRUE(s.IsHit(15, 0.0, 80.0 * kPi / 180.0));
-  EXPECT_TRUE(s.IsHit(1, 0.0, 80.0 * kPi / 180.0));
-  EXPECT_FALSE(s.IsHit(2, 0.0, 80.0 * kPi / 180.0));
+  EXPECT_TRUE(s.IsHit(15, 0.0, DegToRad(80.0)));
+  EXPECT_TRUE(s.IsHit(1, 0.0, DegToRad(80.0)));
+  EXPECT_FALSE(s.IsHit(2, 0.0, DegToRad(80.0)));
 }
 
 TEST(Sud, AuthorsMissIsScaledBySpeedWithoutDisplacementTerms) {

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/units.hpp"
 #include "core/map/distance_field.hpp"
 #include "core/map/local_map.hpp"
 #include "tests/core/map/box_scene.hpp"
@@ -80,7 +81,7 @@ DepthImage RenderBoxes(const Eigen::Isometry3d& T_WC) {
       {Eigen::Vector3d(3.5, 0.5, 0.0), Eigen::Vector3d(4.0, 1.2, 2.0)},
       {Eigen::Vector3d(6.0, -1.5, 0.0), Eigen::Vector3d(6.5, 0.0, 1.5)},
   };
-  return testing::RenderAxisBoxes(boxes, T_WC, 160, 120, 80.0 * M_PI / 180.0);
+  return testing::RenderAxisBoxes(boxes, T_WC, 160, 120, core::DegToRad(80.0));
 }
 
 // every voxel's field of a equals b's

@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "core/units.hpp"
 #include "core/map/local_map.hpp"
 #include "tests/core/map/box_scene.hpp"
 #include "tests/testing/sanitizer.hpp"
@@ -43,7 +44,7 @@ std::vector<Eigen::Vector3i> Occupied(const LocalMap& map) {
 // a w x h depth image of axis-aligned boxes seen from T_WC (depth along x of
 // C, 0 where no box is hit): a street-like scene with a floor, facades, a far
 // wall beyond max range, boxes and a thin pole
-DepthImage RenderScene(const Eigen::Isometry3d& T_WC, int w = 320, int h = 240, double hfov_rad = 80.0 * M_PI / 180.0) {
+DepthImage RenderScene(const Eigen::Isometry3d& T_WC, int w = 320, int h = 240, double hfov_rad = core::DegToRad(80.0)) {
   static const std::vector<Eigen::AlignedBox3d> boxes = {
       {Eigen::Vector3d(-20.0, -20.0, -0.3), Eigen::Vector3d(40.0, 20.0, 0.0)},   // floor
       {Eigen::Vector3d(-20.0, 3.0, 0.0), Eigen::Vector3d(40.0, 3.5, 6.0)},      // facade left
@@ -469,7 +470,7 @@ TEST(LocalMapTest, OneFrameMarksExactlyTheEndpointVoxelsOccupied) {
 
 TEST(LocalMapTest, PixelStrideKeepsTheVoxelsOfAWall) {
   // a wall facing the camera: the grid pixels' voxels and the skipped ones agree
-  const DepthImage img = MakeDepth(320, 240, 80.0 * M_PI / 180.0, [](int, int) { return 3.05; });
+  const DepthImage img = MakeDepth(320, 240, core::DegToRad(80.0), [](int, int) { return 3.05; });
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
   T_WC.translation() = Eigen::Vector3d(0.01, 0.02, 0.03);
   MapParams p = OneHit();
@@ -717,7 +718,7 @@ TEST(LocalMapTest, APoleNextToAPersonDetectedOneSecondEarlierStaysInTheMap) {
   const Eigen::AlignedBox3d pole(Eigen::Vector3d(1.95, -0.05, 0.0), Eigen::Vector3d(2.05, 0.05, 2.5));
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
   T_WC.translation() = Eigen::Vector3d(0.0, 0.0, 1.2);
-  const DepthImage img = testing::RenderAxisBoxes({pole}, T_WC, 160, 120, 80.0 * M_PI / 180.0, 30.0);
+  const DepthImage img = testing::RenderAxisBoxes({pole}, T_WC, 160, 120, core::DegToRad(80.0), 30.0);
   ObstaclePrediction person;
   person.stamp_s = 9.0;
   person.last_seen_s = 9.0;

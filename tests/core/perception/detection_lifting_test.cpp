@@ -23,7 +23,7 @@ struct Cylinder {
 DepthImage Render(const Cylinder& cyl, const Eigen::Isometry3d& T_WC, BoundingBox* box) {
   DepthImage img;
   img.stamp_s = 3.0;
-  img.K = CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  img.K = CameraIntrinsics::FromFov(320, 240, DegToRad(80.0));
   img.depth_m.assign(320 * 240, std::numeric_limits<float>::quiet_NaN());
   const Eigen::Vector3d o = T_WC.translation();
   double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;

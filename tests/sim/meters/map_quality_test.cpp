@@ -41,7 +41,7 @@ TEST(StaticSignedDistance, BoxRotatedByYaw) {
   WorldConfig w;
   const Eigen::Vector3d c(2.0, 1.0, 0.5);
   w.objects.push_back(Box(c, Eigen::Vector3d(2.0, 1.0, 1.0), 30.0));
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(30.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(core::DegToRad(30.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   // in the box's axes: past the +x face, past the x-y edge, inside near the +x face, above the top
   EXPECT_NEAR(StaticSignedDistance(w, c + R * Eigen::Vector3d(1.3, 0.0, 0.0), false), 0.3, 1e-12);
   EXPECT_NEAR(StaticSignedDistance(w, c + R * Eigen::Vector3d(1.3, 0.9, 0.0), false), 0.5, 1e-12);

@@ -25,7 +25,7 @@ constexpr double kDt = 0.01;  // 100 Hz, the default pedestrian rate
 double FootprintDistance(const ObjectConfig& o, const Eigen::Vector2d& p) {
   const Eigen::Vector2d d = p - o.position.head<2>();
   if (o.type == "cylinder") return std::max(0.0, d.norm() - o.radius);
-  const double yaw = o.yaw_deg * core::kPi / 180.0;
+  const double yaw = core::DegToRad(o.yaw_deg);
   const double lx = std::cos(yaw) * d.x() + std::sin(yaw) * d.y();
   const double ly = -std::sin(yaw) * d.x() + std::cos(yaw) * d.y();
   const double ex = std::max(0.0, std::abs(lx) - 0.5 * o.size.x());

@@ -155,7 +155,7 @@ TEST(Quadrotor, HeadReactionMatchesEqMoment) {
   EXPECT_GT(Yaw(quad.State().q_WH) - Yaw(quad.State().q_WB), 1.5);
   // and the body's yaw moved by less than 1 deg, the other way
   const double yaw_b = Yaw(quad.State().q_WB);
-  EXPECT_LT(std::abs(yaw_b), 1.0 * kPi / 180.0);
+  EXPECT_LT(std::abs(yaw_b), core::DegToRad(1.0));
   EXPECT_LT(yaw_b, 0.0);
   EXPECT_NEAR(yaw_b, -izz_h / (izz_b + izz_h) * quad.State().head_angle_rad, 2e-4);
 }

@@ -122,10 +122,10 @@ TEST_P(WorldAtRate, BrushIsOneCollisionNotACrashAndTheRobotRecovers) {
   EXPECT_NEAR(e.p_W.x(), 1.0, 0.03);
   // recovered: out of contact, level, at altitude, moving away from the wall
   EXPECT_FALSE(r.in_contact_at_end);
-  EXPECT_LT(Tilt(r.end), 2.0 * kPi / 180.0);
+  EXPECT_LT(Tilt(r.end), core::DegToRad(2.0));
   EXPECT_NEAR(r.end.p_WB.z(), 1.5, 0.05);
   EXPECT_LT(r.end.v_WB.x(), -0.02);
-  EXPECT_LT(r.max_tilt, 20.0 * kPi / 180.0);
+  EXPECT_LT(r.max_tilt, core::DegToRad(20.0));
 }
 
 TEST_P(WorldAtRate, ImpactAt3mpsIsACrash) {
@@ -307,7 +307,7 @@ TEST(World, TippingOverOnTheGroundEscalatesToACrash) {
   for (int k = 0; k < 400; ++k) {
     world.Step(tip, core::HeadCommand{});
     for (const auto& e : world.TakeNewEvents()) events.push_back(e);
-    if (Tilt(world.Quad()) > 80.0 * kPi / 180.0) tip = off;
+    if (Tilt(world.Quad()) > core::DegToRad(80.0)) tip = off;
   }
   ASSERT_GE(events.size(), 2u);
   EXPECT_EQ(events[1].kind, "ground");

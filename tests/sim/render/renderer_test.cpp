@@ -1,3 +1,4 @@
+#include "core/units.hpp"
 #include "sim/render/renderer.hpp"
 
 #include <cmath>
@@ -20,7 +21,7 @@ using testing::kPi;
 TEST(Renderer, DepthMatchesAnalyticRaysAcrossYawsAndHeadAngles) {
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  const auto K = core::CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(160, 120, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   r.SetPedestrians({});
   DepthIdFrame f;
@@ -59,7 +60,7 @@ TEST(Renderer, DepthMatchesAnalyticRaysAcrossYawsAndHeadAngles) {
 TEST(Renderer, EveryObjectTypeIsSeenAndMeasured) {
   // the camera faces each object in turn: the checked pixels include all instances
   const WorldConfig world = testing::TestWorld();
-  const auto K = core::CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(160, 120, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   DepthIdFrame f;
   std::vector<Hit> hits;
@@ -87,7 +88,7 @@ TEST(Renderer, EveryObjectTypeIsSeenAndMeasured) {
 TEST(Renderer, PedestrianSilhouetteIdsMatchAnalyticParts) {
   WorldConfig world = testing::TestWorld();
   world.objects.clear();
-  const auto K = core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(320, 240, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   std::vector<PedestrianState> peds(3);
   peds[0].id = 7;
@@ -130,7 +131,7 @@ TEST(Renderer, PedestrianSilhouetteIdsMatchAnalyticParts) {
 TEST(Renderer, DepthOnlyPassGivesTheSameDepthWithoutIds) {
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  const auto K = core::CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(160, 120, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   std::vector<PedestrianState> peds(2);
   peds[0].id = 4;
@@ -159,7 +160,7 @@ TEST(Renderer, DepthOnlyPassGivesTheSameDepthWithoutIds) {
 
 TEST(Renderer, ColorPassIsLitAndRowZeroIsTheTop) {
   WorldConfig world = testing::TestWorld();
-  const auto K = core::CameraIntrinsics::FromFov(64, 48, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(64, 48, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
   T_WC.translation() = Eigen::Vector3d(0.0, 0.0, 1.0);
@@ -176,7 +177,7 @@ TEST(Renderer, ColorPassIsLitAndRowZeroIsTheTop) {
 
 TEST(Renderer, SeveralRenderersCoexist) {
   const WorldConfig world = testing::TestWorld();
-  const auto K = core::CameraIntrinsics::FromFov(64, 48, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(64, 48, core::DegToRad(80.0));
   Renderer a(world, 64, 48, 1);
   Renderer b(world, 64, 48, 1);
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
@@ -209,7 +210,7 @@ long VmRssKb() {
 
 TEST(Renderer, TenThousandFramesWithoutMemoryGrowth) {
   const WorldConfig world = testing::TestWorld();
-  const auto K = core::CameraIntrinsics::FromFov(64, 48, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(64, 48, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   std::vector<PedestrianState> peds(10);
   DepthIdFrame f;
@@ -243,7 +244,7 @@ TEST(Renderer, DepthCullingChangesNoPixelWithinTheCullDepth) {
   // both are sky or beyond it
   const WorldConfig world = testing::DeepWorld();
   const core::VehicleParams vp;
-  const auto K = core::CameraIntrinsics::FromFov(160, 120, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(160, 120, core::DegToRad(80.0));
   Renderer r(world, K.width, K.height, 1);
   DepthIdFrame full, culled;
   int exact = 0, changed = 0, edge = 0;

@@ -132,7 +132,7 @@ TEST(SceneMeshesTest, BoxHasTwelveTrianglesClosedOutwardWithItsVolume) {
   ExpectUnitNormals(soup);
   EXPECT_NEAR(CheckClosed(soup, 0, soup.size()), size.prod(), 1e-5);
   // inside the rotated box, inside the range's bounding sphere, instance of object 0
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(30.0 * kPi / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(core::DegToRad(30.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (const StaticVertex& v : soup) {
     const Eigen::Vector3d local = R.transpose() * (P(v) - centre);
     EXPECT_TRUE((local.cwiseAbs() - 0.5 * size).maxCoeff() < 1e-5);

@@ -46,7 +46,7 @@ Stats ErrorStats(const DepthModel& m, double z, double omega, int frames, std::m
   return st;
 }
 
-const core::CameraIntrinsics kK = core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+const core::CameraIntrinsics kK = core::CameraIntrinsics::FromFov(320, 240, core::DegToRad(80.0));
 
 TEST(DepthModel, NoiseMeanAndStdFollowTheFormulaAt2_4_8m) {
   StereoParams p;

@@ -1,3 +1,4 @@
+#include "core/units.hpp"
 #include "sim/sensors/detector_model.hpp"
 
 #include <cmath>
@@ -13,7 +14,7 @@ namespace {
 
 using testing::kPi;
 
-const core::CameraIntrinsics kK = core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+const core::CameraIntrinsics kK = core::CameraIntrinsics::FromFov(320, 240, core::DegToRad(80.0));
 
 WorldConfig Empty() {
   WorldConfig w = testing::TestWorld();

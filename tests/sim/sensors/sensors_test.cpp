@@ -1,3 +1,4 @@
+#include "core/units.hpp"
 #include "sim/sensors/sensors.hpp"
 
 #include <cmath>
@@ -108,7 +109,7 @@ TEST(Sensors, PoseAndEncoderRatesAndQuantisation) {
   EXPECT_EQ(run.all.poses.size(), 201u);       // 100 Hz, t = 0 .. 2 s inclusive
   EXPECT_EQ(run.all.autopilot.size(), 1001u);  // 500 Hz
   EXPECT_EQ(run.all.head_angles.size(), 101u);  // 50 Hz
-  const double res = sp.encoder.resolution_deg * kPi / 180.0;
+  const double res = core::DegToRad(sp.encoder.resolution_deg);
   for (const auto& a : run.all.head_angles) {
     const double steps = a.angle_rad / res;
     EXPECT_NEAR(steps, std::round(steps), 1e-9);
@@ -240,9 +241,9 @@ TEST(Sensors, ImagesCarryTheDriversIntrinsicsTheTruthRendersWithItsOwn) {
     s.Step(0, 0.0, q, {}, &out);
     s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
     ASSERT_EQ(out.depth_images.size(), 1u);
-    const auto K_info = core::CameraIntrinsics::FromFov(80, 60, info_deg * kPi / 180.0);
+    const auto K_info = core::CameraIntrinsics::FromFov(80, 60, core::DegToRad(info_deg));
     EXPECT_EQ(out.depth_images[0].K.fx, K_info.fx);
-    EXPECT_EQ(s.Intrinsics().fx, core::CameraIntrinsics::FromFov(80, 60, 80.0 * kPi / 180.0).fx);
+    EXPECT_EQ(s.Intrinsics().fx, core::CameraIntrinsics::FromFov(80, 60, core::DegToRad(80.0)).fx);
   }
 }
 

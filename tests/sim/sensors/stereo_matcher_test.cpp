@@ -25,7 +25,7 @@ TEST(StereoMatcher, TexturedWallAt3mWithin5Percent) {
   wall.color = {0.7, 0.6, 0.5};
   wall.texture = 3;
   world.objects.push_back(wall);
-  const auto K = core::CameraIntrinsics::FromFov(320, 240, 80.0 * kPi / 180.0);
+  const auto K = core::CameraIntrinsics::FromFov(320, 240, core::DegToRad(80.0));
   StereoParams p;
   p.mode = "sgbm";
   Renderer r(world, K.width, K.height, 1);

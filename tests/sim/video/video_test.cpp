@@ -28,7 +28,7 @@ using ::asaa::core::kPi;
 // a top-down camera 10 m above the origin: world +x right, +y up in the image
 ViewCamera TopDown(int w = 320, int h = 240) {
   return LookAtCamera(Eigen::Vector3d(0.0, 0.0, 10.0), Eigen::Vector3d::Zero(),
-                      Eigen::Vector3d::UnitY(), w, h, 60.0 * kPi / 180.0);
+                      Eigen::Vector3d::UnitY(), w, h, core::DegToRad(60.0));
 }
 
 // the point of the plane z = z_W that pixel (col, row) sees (pixel centre)
@@ -68,7 +68,7 @@ OverlayState RobotAt(const Eigen::Vector3d& p, double head_yaw) {
   s.p_WB = p;
   s.p_WC = p;
   s.head_yaw_W_rad = head_yaw;
-  s.hfov_rad = 80.0 * kPi / 180.0;
+  s.hfov_rad = core::DegToRad(80.0);
   s.fov_length_m = 2.0;
   return s;
 }
