@@ -39,6 +39,16 @@ bool SummaryRow::Missing() const {
   return it != values.end() && it->second == "missing";
 }
 
+std::vector<const SummaryRow*> RowGroup::Ok() const {
+  std::vector<const SummaryRow*> ok;
+  for (const SummaryRow* r : rows) {
+    if (!r->Failed()) ok.push_back(r);
+  }
+  return ok;
+}
+
+int RowGroup::FailedCount() const { return static_cast<int>(rows.size() - Ok().size()); }
+
 std::vector<RowGroup> GroupRows(const std::vector<SummaryRow>& rows) {
   std::vector<RowGroup> groups;
   for (const SummaryRow& r : rows) {

@@ -31,6 +31,9 @@ struct SummaryRow {
 struct RowGroup {
   std::string scenario, variant, paradigm;
   std::vector<const SummaryRow*> rows;  // into the rows given, in their order
+  /// The runs that did not fail.
+  [[nodiscard]] std::vector<const SummaryRow*> Ok() const;
+  [[nodiscard]] int FailedCount() const;
 };
 /// The groups of these rows, in first-appearance order.
 std::vector<RowGroup> GroupRows(const std::vector<SummaryRow>& rows);

@@ -84,21 +84,6 @@ BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& ke
 }
 
 
-std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows) {
-  std::vector<ReportGroup> groups;
-  for (const RowGroup& g : GroupRows(rows)) groups.push_back(ReportGroup{g.scenario, g.variant, g.paradigm, g.rows});
-  return groups;
-}
-
-std::vector<const SummaryRow*> ReportGroup::Ok() const {
-  std::vector<const SummaryRow*> ok;
-  for (const SummaryRow* r : rows) {
-    if (!r->Failed()) ok.push_back(r);
-  }
-  return ok;
-}
-
-int ReportGroup::FailedCount() const { return static_cast<int>(rows.size() - Ok().size()); }
 
 std::string Fixed(double v, int digits) { return FixedImpl(v, digits); }
 
@@ -157,7 +142,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
                            const std::vector<std::string>& figures, const std::vector<std::string>& media,
                            const std::string& wall_clock_csv) {
   std::ostringstream md;
-  const std::vector<ReportGroup> groups = GroupReportRows(rows);
+  const std::vector<ReportGroup> groups = GroupRows(rows);
   int failed = 0, missing = 0;
   for (const SummaryRow& r : rows) failed += r.Failed() ? 1 : 0;
   for (const SummaryRow& r : rows) missing += r.Missing() ? 1 : 0;
@@ -312,7 +297,7 @@ std::string ReportMarkdown(const std::vector<SummaryRow>& rows, const ReportOpti
 
 std::string FigureStatsCsv(const std::vector<SummaryRow>& rows, const BootstrapOptions& options) {
   std::string csv = "scenario,variant,paradigm,metric,label,mean,lo,hi,n\n";
-  for (const ReportGroup& g : GroupReportRows(rows)) {
+  for (const ReportGroup& g : GroupRows(rows)) {
     const auto ok = g.Ok();
     for (const ReportMetric& m : ReportMetrics()) {
       if (!m.paired) continue;
@@ -342,7 +327,7 @@ std::string FindFiguresScript() {
 
 std::string FigureCausesCsv(const std::vector<SummaryRow>& rows) {
   std::string csv = "scenario,variant,paradigm,cause,total,runs\n";
-  for (const ReportGroup& g : GroupReportRows(rows)) {
+  for (const ReportGroup& g : GroupRows(rows)) {
     const int runs = static_cast<int>(g.Ok().size());
     for (const std::string& c : sim::CollisionCauses()) {
       csv += CsvField(g.scenario) + "," + CsvField(g.variant) + "," + g.paradigm + "," + c + "," +
@@ -456,7 +441,7 @@ std::string HoverMarkdown(const std::vector<SummaryRow>& rows) {
   md << "\n|---|---|---|";
   for (std::size_t i = 0; i < HoverColumns().size(); ++i) md << "---:|";
   md << "\n";
-  for (const ReportGroup& g : GroupReportRows(rows)) {
+  for (const ReportGroup& g : GroupRows(rows)) {
     md << "| " << g.scenario << " | " << g.variant << " | " << g.paradigm << " |";
     const auto ok = g.Ok();
     for (const auto& c : HoverColumns()) {
@@ -470,7 +455,7 @@ std::string HoverMarkdown(const std::vector<SummaryRow>& rows) {
 
 std::string HoverCsv(const std::vector<SummaryRow>& rows) {
   std::string csv = "scenario,variant,paradigm,column,mean,runs\n";
-  for (const ReportGroup& g : GroupReportRows(rows)) {
+  for (const ReportGroup& g : GroupRows(rows)) {
     const auto ok = g.Ok();
     for (const auto& c : HoverColumns()) {
       const std::vector<double> v = Column(ok, c.first);
@@ -483,7 +468,7 @@ std::string HoverCsv(const std::vector<SummaryRow>& rows) {
 }
 
 std::vector<ForestRow> SensitivityForest(const std::vector<SummaryRow>& rows, const ReportOptions& options) {
-  const std::vector<ReportGroup> groups = GroupReportRows(rows);
+  const std::vector<ReportGroup> groups = GroupRows(rows);
   std::vector<ForestRow> out;
   for (const ReportGroup& g : groups) {
     if (g.paradigm != "asaa") continue;

@@ -35,21 +35,13 @@ struct ReportMetric {
 /// The metrics of the report, in table order.
 const std::vector<ReportMetric>& ReportMetrics();
 
-/// The runs of one scenario x variant x paradigm, in summary order.
-struct ReportGroup {
-  std::string scenario, variant, paradigm;
-  std::vector<const SummaryRow*> rows;  // all runs
-  /// The runs that did not fail.
-  [[nodiscard]] std::vector<const SummaryRow*> Ok() const;
-  [[nodiscard]] int FailedCount() const;
-};
+/// The runs of one scenario x variant x paradigm, in summary order (the one grouping, summary.hpp).
+using ReportGroup = RowGroup;
 
 /// `base` with a seed of its own for one table cell or claim (FNV-1a of
 /// `key`), so each interval is reproducible whatever else the sweep holds.
 BootstrapOptions CellOptions(const BootstrapOptions& base, const std::string& key);
 
-/// The groups of these rows, in first-appearance order.
-std::vector<ReportGroup> GroupReportRows(const std::vector<SummaryRow>& rows);
 /// The mean of a column over a group's runs that did not fail, with its
 /// bootstrap interval seeded per cell (the numbers of summary.md).
 Interval GroupMean(const ReportGroup& g, const std::string& column, const BootstrapOptions& options);

@@ -174,7 +174,7 @@ void ExperimentSection(const HtmlReportInputs& in, std::ostream& h) {
 }
 
 void HeadlineSection(const HtmlReportInputs& in, const ReportOptions& options, std::ostream& h) {
-  const std::vector<ReportGroup> groups = GroupReportRows(in.rows);
+  const std::vector<ReportGroup> groups = GroupRows(in.rows);
   const BootstrapOptions& bo = options.bootstrap;
   h << "<section id=\"headline\">\n<h2>Results per scenario and paradigm</h2>\n<p class=\"note\">Each cell: the mean "
     << "per run over the runs that did not fail, with its " << Fixed(100.0 * bo.level, 0)
@@ -370,7 +370,7 @@ void RunsSection(const HtmlReportInputs& in, std::ostream& h) {
 }
 
 void AblationSection(const HtmlReportInputs& in, const ReportOptions& options, std::ostream& h) {
-  const std::vector<ReportGroup> groups = GroupReportRows(in.rows);
+  const std::vector<ReportGroup> groups = GroupRows(in.rows);
   std::vector<std::string> variants;
   for (const ReportGroup& g : groups) {
     if (std::find(variants.begin(), variants.end(), g.variant) == variants.end()) variants.push_back(g.variant);
