@@ -4,6 +4,7 @@
 include(${CMAKE_CURRENT_SOURCE_DIR}/experiment/experiment.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/report/report.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/bench/bench.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/python/python.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli.cmake)
 
 # the same arrows between the targets: no library links one above it

@@ -13,6 +13,6 @@ add_executable(asaa
   ${CMAKE_CURRENT_LIST_DIR}/cmd_slurm.cpp)
 target_include_directories(asaa PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(asaa PRIVATE asaa_scenarios asaa_config CLI11::CLI11)
-target_link_libraries(asaa PRIVATE asaa_report asaa_bench asaa_experiment)
+target_link_libraries(asaa PRIVATE asaa_report asaa_bench asaa_experiment asaa_python)
 set_target_properties(asaa PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 asaa_target_defaults(asaa)

@@ -10,9 +10,11 @@
 #include "scenarios/revision.hpp"
 #include "sim/config/yaml_config.hpp"
 #include "tools/cli/commands.hpp"
+#include "tools/python/python_policy.hpp"
 
 
 int main(int argc, char** argv) {
+  asaa::tools::RegisterPythonPolicies();  // path/to/file.py:Class policies
   CLI::App app{"ASAA-Sim: active sensing for agile avoidance, in simulation"};
   app.set_version_flag("--version", std::string("asaa ") + asaa::GitRevision());
   app.require_subcommand(1);

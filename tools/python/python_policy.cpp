@@ -1,0 +1,274 @@
+#include "tools/python/python_policy.hpp"
+
+#include <pybind11/embed.h>
+#include <pybind11/numpy.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <vector>
+
+#include "scenarios/episode.hpp"
+
+namespace py = pybind11;
+
+namespace asaa::tools {
+
+namespace {
+
+// the embedded interpreter, started by the first Python policy and finalised
+// at exit; between calls no thread holds the GIL (each call takes it)
+class Interpreter {
+ public:
+  Interpreter() {
+    py::initialize_interpreter();
+    saved_ = PyEval_SaveThread();
+  }
+  ~Interpreter() {
+    PyEval_RestoreThread(saved_);
+    py::finalize_interpreter();
+  }
+  Interpreter(const Interpreter&) = delete;
+  Interpreter& operator=(const Interpreter&) = delete;
+
+ private:
+  PyThreadState* saved_ = nullptr;
+};
+
+void StartInterpreter() {
+  static std::once_flag once;
+  static std::unique_ptr<Interpreter> interpreter;
+  std::call_once(once, [] { interpreter = std::make_unique<Interpreter>(); });
+}
+
+// the traceback of the Python exception being handled, as Python prints it
+std::string Traceback(const py::error_already_set& e) {
+  try {
+    const py::object format = py::module_::import("traceback").attr("format_exception");
+    std::string text;
+    for (const py::handle line : format(e.type(), e.value(), e.trace())) text += line.cast<std::string>();
+    while (!text.empty() && text.back() == '\n') text.pop_back();
+    return text;
+  } catch (const std::exception&) {
+    return e.what();
+  }
+}
+
+// a module name for the file: asaa_policy_<stem>, letters, digits and '_' only
+std::string ModuleName(const std::string& file) {
+  std::string name = "asaa_policy_" + std::filesystem::path(file).stem().string();
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+  return name;
+}
+
+py::array_t<double> Vector(const Eigen::Vector3d& v) {
+  py::array_t<double> a(3);
+  std::copy(v.data(), v.data() + 3, a.mutable_data());
+  return a;
+}
+
+py::array_t<double> Array(const std::vector<double>& v) {
+  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), a.mutable_data());
+  return a;
+}
+
+// the confirmed tracks as arrays over the k tracks (docs/POLICIES.md)
+py::dict Tracks(const std::vector<core::GazeTrack>& tracks) {
+  const auto k = static_cast<py::ssize_t>(tracks.size());
+  py::array_t<std::int64_t> id(k);
+  py::array_t<double> p_W({k, py::ssize_t{3}}), v_W({k, py::ssize_t{3}}), P_W({k, py::ssize_t{3}, py::ssize_t{3}});
+  py::array_t<double> radius_m(k), height_m(k), last_seen_s(k);
+  auto ids = id.mutable_unchecked<1>();
+  auto p = p_W.mutable_unchecked<2>();
+  auto v = v_W.mutable_unchecked<2>();
+  auto cov = P_W.mutable_unchecked<3>();
+  auto r = radius_m.mutable_unchecked<1>();
+  auto h = height_m.mutable_unchecked<1>();
+  auto seen = last_seen_s.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < k; ++i) {
+    const core::GazeTrack& t = tracks[static_cast<size_t>(i)];
+    ids(i) = t.id;
+    for (py::ssize_t a = 0; a < 3; ++a) {
+      p(i, a) = t.p_W(a);
+      v(i, a) = t.v_W(a);
+      for (py::ssize_t b = 0; b < 3; ++b) cov(i, a, b) = t.P_W(a, b);
+    }
+    r(i) = t.radius_m;
+    h(i) = t.height_m;
+    seen(i) = t.last_seen_s;
+  }
+  py::dict d;
+  d["id"] = id;
+  d["p_W"] = p_W;
+  d["v_W"] = v_W;
+  d["P_W"] = P_W;
+  d["radius_m"] = radius_m;
+  d["height_m"] = height_m;
+  d["last_seen_s"] = last_seen_s;
+  return d;
+}
+
+// the observation as a dict of floats, bools, strings and float64 arrays
+py::dict Observation(const core::GazeObservation& obs) {
+  py::dict d;
+  d["t_s"] = obs.t_s;
+  d["p_W"] = Vector(obs.p_W);
+  d["v_W"] = Vector(obs.v_W);
+  d["body_yaw_W"] = obs.body_yaw_W;
+  d["hinge_rad"] = obs.hinge_rad;
+  d["camera_yaw_W"] = obs.camera_yaw_W;
+  d["has_goal"] = obs.has_goal;
+  d["goal_W"] = Vector(obs.goal_W);
+  d["v_planned_W"] = Vector(obs.v_planned_W);
+  d["has_path"] = obs.has_path;
+  d["chosen_dir_W"] = obs.chosen_dir_W;
+  d["sud_dirs_W"] = Array(obs.sud_dirs_W);
+  d["sud_values"] = Array(obs.sud_values);
+  d["sud_l_min"] = obs.sud_l_min;
+  d["sud_l_max"] = obs.sud_l_max;
+  d["tracks"] = Tracks(obs.tracks);
+  d["hfov_rad"] = obs.hfov_rad;
+  d["rate_max_rad_s"] = obs.rate_max_rad_s;
+  d["actuator"] = core::ToString(obs.actuator);
+  d["last_target_yaw_W"] = obs.last_target_yaw_W;
+  return d;
+}
+
+std::string Seconds(double s) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3g", s);
+  return buf;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
+  return v[mid];
+}
+
+}  // namespace
+
+struct PythonPolicy::Impl {
+  py::object instance;
+  py::object plan;               // instance.plan
+  py::object is_real;            // numbers.Real, to check plan()'s return
+  bool timing = false;           // ASAA_POLICY_TIMING=1: a summary on stderr at the end
+  std::vector<double> call_us;   // plan() alone, per call (us)
+  std::vector<double> total_us;  // the whole Plan: observation, call, check (us)
+};
+
+PythonPolicy::PythonPolicy(const core::GazePolicyContext& context)
+    : name_(context.name), budget_s_(context.budget_s), impl_(std::make_unique<Impl>()) {
+  const std::string who = "gaze policy \"" + name_ + "\": ";
+  const size_t colon = name_.rfind(':');
+  if (!scenarios::IsPythonPolicy(name_)) throw std::runtime_error(who + "expected path/to/file.py:Class");
+  const std::string file = name_.substr(0, colon);
+  const std::string cls = name_.substr(colon + 1);
+  if (!std::filesystem::is_regular_file(file))
+    throw std::runtime_error(who + "cannot open the Python file \"" + file + "\"");
+  const char* timing = std::getenv("ASAA_POLICY_TIMING");
+  impl_->timing = timing != nullptr && std::string(timing) == "1";
+
+  StartInterpreter();
+  py::gil_scoped_acquire gil;  // released last: the Python objects below go first
+  std::string stage = "loading " + file;
+  try {
+    // load the file as a module of its own, then build Class()
+    const py::module_ util = py::module_::import("importlib.util");
+    const std::string module_name = ModuleName(file);
+    const py::object spec = util.attr("spec_from_file_location")(module_name, file);
+    if (spec.is_none()) throw std::runtime_error(who + "cannot load \"" + file + "\" as a Python module");
+    const py::object module = util.attr("module_from_spec")(spec);
+    py::module_::import("sys").attr("modules")[py::str(module_name)] = module;
+    spec.attr("loader").attr("exec_module")(module);
+    if (!py::hasattr(module, cls.c_str())) {
+      std::string names;
+      for (const auto& kv : module.attr("__dict__").cast<py::dict>()) {
+        if (!py::isinstance<py::type>(kv.second)) continue;
+        if (kv.second.attr("__module__").cast<std::string>() != module_name) continue;
+        names += (names.empty() ? "" : ", ") + kv.first.cast<std::string>();
+      }
+      throw std::runtime_error(who + "\"" + file + "\" defines no class \"" + cls + "\" (its classes: " +
+                               (names.empty() ? "none" : names) + ")");
+    }
+    stage = "building " + cls + "()";
+    const py::object instance = module.attr(cls.c_str())();
+    if (!py::hasattr(instance, "plan") || !PyCallable_Check(instance.attr("plan").ptr()))
+      throw std::runtime_error(who + "class \"" + cls + "\" has no method plan(observation)");
+    stage = "importing numpy";
+    py::module_::import("numpy");
+    impl_->instance = instance;
+    impl_->plan = instance.attr("plan");
+    impl_->is_real = py::module_::import("numbers").attr("Real");
+  } catch (const py::error_already_set& e) {
+    throw std::runtime_error(who + stage + " raised:\n" + Traceback(e));
+  }
+}
+
+PythonPolicy::~PythonPolicy() {
+  if (impl_->timing && !impl_->total_us.empty()) {
+    double sum_us = 0.0;
+    for (double us : impl_->total_us) sum_us += us;
+    std::fprintf(stderr,
+                 "gaze policy \"%s\": %zu calls, per call median %.1f us (plan() alone %.1f us), max %.1f us, "
+                 "total %.3f s\n",
+                 name_.c_str(), impl_->total_us.size(), Median(impl_->total_us), Median(impl_->call_us),
+                 *std::max_element(impl_->total_us.begin(), impl_->total_us.end()), sum_us * 1e-6);
+  }
+  py::gil_scoped_acquire gil;
+  impl_.reset();
+}
+
+core::GazeTarget PythonPolicy::Plan(const core::GazeObservation& obs) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = Clock::now();
+  py::gil_scoped_acquire gil;
+  double yaw_W = 0.0;
+  double call_s = 0.0;
+  try {
+    const py::dict observation = Observation(obs);
+    const Clock::time_point t_call = Clock::now();
+    const py::object r = impl_->plan(observation);
+    call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
+    // a real number (int, float, numpy scalar), not a bool, and finite
+    const bool real = !py::isinstance<py::bool_>(r) && PyObject_IsInstance(r.ptr(), impl_->is_real.ptr()) == 1;
+    if (!real)
+      throw std::runtime_error("plan() returned " + py::repr(r).cast<std::string>() + " of type " +
+                               py::str(py::type::handle_of(r).attr("__name__")).cast<std::string>() +
+                               "; expected a real number, the camera axis' target world yaw (rad)");
+    yaw_W = r.cast<double>();
+  } catch (const py::error_already_set& e) {
+    throw std::runtime_error("plan() raised:\n" + Traceback(e));
+  }
+  if (!std::isfinite(yaw_W))
+    throw std::runtime_error("plan() returned " + std::to_string(yaw_W) + "; expected a finite world yaw (rad)");
+  if (call_s > budget_s_)
+    throw std::runtime_error("plan() took " + Seconds(call_s) + " s, over policy.budget_s = " + Seconds(budget_s_) +
+                             " s");
+  if (impl_->timing) {
+    impl_->call_us.push_back(call_s * 1e6);
+    impl_->total_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+  }
+  return core::GazeTarget{yaw_W, std::nullopt};
+}
+
+void RegisterPythonPolicies() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    core::RegisterGazePolicyResolver(
+        [](const std::string& name) { return scenarios::IsPythonPolicy(name); },
+        [](const core::GazePolicyContext& c) { return std::unique_ptr<core::GazePolicy>(new PythonPolicy(c)); });
+  });
+}
+
+}  // namespace asaa::tools
