@@ -45,6 +45,7 @@ add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(scenarios)
 add_subdirectory(tools)
+include(examples/policies/policies.cmake)
 
 if(ASAA_BUILD_TESTS)
   enable_testing()
