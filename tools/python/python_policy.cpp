@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -149,6 +150,14 @@ std::string Seconds(double s) {
   return buf;
 }
 
+// the CPU time of the calling thread (s): a policy's budget is its own work,
+// not the waits of a loaded machine (a wall-clock budget failed runs at random)
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   const size_t mid = v.size() / 2;
@@ -234,11 +243,14 @@ core::GazeTarget PythonPolicy::Plan(const core::GazeObservation& obs) {
   const Clock::time_point t0 = Clock::now();
   py::gil_scoped_acquire gil;
   double yaw_W = 0.0;
-  double call_s = 0.0;
+  double call_s = 0.0;  // plan() alone, wall clock (s)
+  double cpu_s = 0.0;   // plan() alone, this thread's CPU time (s)
   try {
     const py::dict observation = Observation(obs);
     const Clock::time_point t_call = Clock::now();
+    const double cpu0_s = ThreadCpuSeconds();
     const py::object r = impl_->plan(observation);
+    cpu_s = ThreadCpuSeconds() - cpu0_s;
     call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
     // a real number (int, float, numpy scalar), not a bool, and finite
     const bool real = !py::isinstance<py::bool_>(r) && PyObject_IsInstance(r.ptr(), impl_->is_real.ptr()) == 1;
@@ -252,9 +264,9 @@ core::GazeTarget PythonPolicy::Plan(const core::GazeObservation& obs) {
   }
   if (!std::isfinite(yaw_W))
     throw std::runtime_error("plan() returned " + std::to_string(yaw_W) + "; expected a finite world yaw (rad)");
-  if (call_s > budget_s_)
-    throw std::runtime_error("plan() took " + Seconds(call_s) + " s, over policy.budget_s = " + Seconds(budget_s_) +
-                             " s");
+  if (cpu_s > budget_s_)
+    throw std::runtime_error("plan() took " + Seconds(cpu_s) + " s of CPU time, over policy.budget_s = " +
+                             Seconds(budget_s_) + " s");
   if (impl_->timing) {
     impl_->call_us.push_back(call_s * 1e6);
     impl_->total_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());

@@ -16,8 +16,9 @@ namespace asaa::tools {
 /// One Python policy. Every failure throws std::runtime_error with the reason:
 /// building it, a missing file, class or method, or a Python exception (with
 /// its traceback), naming the policy; Plan, a Python exception (with its
-/// traceback), a return that is not a finite real number, or a call slower
-/// than context.budget_s (the pipeline adds the policy's name and the time).
+/// traceback), a return that is not a finite real number, or a call that used
+/// more CPU time than context.budget_s (the pipeline adds the policy's name
+/// and the time).
 class PythonPolicy final : public core::GazePolicy {
  public:
   explicit PythonPolicy(const core::GazePolicyContext& context);
