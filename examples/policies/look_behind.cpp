@@ -2,8 +2,8 @@
 // looks at the nearest confirmed track that is closing in (negative range
 // rate: a pedestrian coming at the robot, from behind as well), else along
 // the planned velocity, else towards the goal, else holds the camera's yaw.
-// Run it: asaa run scenarios/street.yaml --paradigm look_behind
-//           --set policy.name=look_behind --set policy.actuator=servo
+// Run it: asaa run scenarios/street.yaml --paradigm look_behind_cpp
+//           --gaze-policy look_behind --actuator servo
 
 #include <cmath>
 #include <limits>
