@@ -71,6 +71,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/tools/experiment/experiment.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/report/report.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/bench/bench.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/tools/python/python.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm.cmake)
 
