@@ -172,8 +172,9 @@ struct PythonPolicy::Impl {
   py::object plan;               // instance.plan
   py::object is_real;            // numbers.Real, to check plan()'s return
   bool timing = false;           // ASAA_POLICY_TIMING=1: a summary on stderr at the end
-  std::vector<double> call_us;   // plan() alone, per call (us)
-  std::vector<double> total_us;  // the whole Plan: observation, call, check (us)
+  // per call (us): the whole Plan (the observation, the call, the check),
+  // wall clock and this thread's CPU time, and plan() alone, CPU time
+  std::vector<double> total_us, total_cpu_us, call_cpu_us;
 };
 
 PythonPolicy::PythonPolicy(const core::GazePolicyContext& context)
@@ -226,13 +227,14 @@ PythonPolicy::PythonPolicy(const core::GazePolicyContext& context)
 
 PythonPolicy::~PythonPolicy() {
   if (impl_->timing && !impl_->total_us.empty()) {
-    double sum_us = 0.0;
-    for (double us : impl_->total_us) sum_us += us;
+    double cpu_us = 0.0;
+    for (double us : impl_->total_cpu_us) cpu_us += us;
     std::fprintf(stderr,
-                 "gaze policy \"%s\": %zu calls, per call median %.1f us (plan() alone %.1f us), max %.1f us, "
-                 "total %.3f s\n",
-                 name_.c_str(), impl_->total_us.size(), Median(impl_->total_us), Median(impl_->call_us),
-                 *std::max_element(impl_->total_us.begin(), impl_->total_us.end()), sum_us * 1e-6);
+                 "gaze policy \"%s\": %zu calls; per call, CPU: median %.1f us (plan() alone %.1f us); "
+                 "wall clock: median %.1f us, max %.1f us; CPU in all %.3f s\n",
+                 name_.c_str(), impl_->total_us.size(), Median(impl_->total_cpu_us), Median(impl_->call_cpu_us),
+                 Median(impl_->total_us), *std::max_element(impl_->total_us.begin(), impl_->total_us.end()),
+                 cpu_us * 1e-6);
   }
   py::gil_scoped_acquire gil;
   impl_.reset();
@@ -241,17 +243,15 @@ PythonPolicy::~PythonPolicy() {
 core::GazeTarget PythonPolicy::Plan(const core::GazeObservation& obs) {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point t0 = Clock::now();
+  const double cpu_t0_s = ThreadCpuSeconds();
   py::gil_scoped_acquire gil;
   double yaw_W = 0.0;
-  double call_s = 0.0;  // plan() alone, wall clock (s)
-  double cpu_s = 0.0;   // plan() alone, this thread's CPU time (s)
+  double cpu_s = 0.0;  // plan() alone, this thread's CPU time (s)
   try {
     const py::dict observation = Observation(obs);
-    const Clock::time_point t_call = Clock::now();
     const double cpu0_s = ThreadCpuSeconds();
     const py::object r = impl_->plan(observation);
     cpu_s = ThreadCpuSeconds() - cpu0_s;
-    call_s = std::chrono::duration<double>(Clock::now() - t_call).count();
     // a real number (int, float, numpy scalar), not a bool, and finite
     const bool real = !py::isinstance<py::bool_>(r) && PyObject_IsInstance(r.ptr(), impl_->is_real.ptr()) == 1;
     if (!real)
@@ -268,8 +268,9 @@ core::GazeTarget PythonPolicy::Plan(const core::GazeObservation& obs) {
     throw std::runtime_error("plan() took " + Seconds(cpu_s) + " s of CPU time, over policy.budget_s = " +
                              Seconds(budget_s_) + " s");
   if (impl_->timing) {
-    impl_->call_us.push_back(call_s * 1e6);
     impl_->total_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    impl_->total_cpu_us.push_back((ThreadCpuSeconds() - cpu_t0_s) * 1e6);
+    impl_->call_cpu_us.push_back(cpu_s * 1e6);
   }
   return core::GazeTarget{yaw_W, std::nullopt};
 }
