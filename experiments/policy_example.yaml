@@ -1,6 +1,7 @@
 # A gaze policy of your own against asaa and yaw_velocity (README "Your own
 # gaze policy"): examples/policies/look_behind.py on the servo, the street
-# over 5 seeds, 15 runs. `tools/asaa sweep experiments/policy_example.yaml`
+# over 5 seeds, 15 runs (3.5 minutes with --jobs 2 on this project's 2-core
+# machine while it also built). `tools/asaa sweep experiments/policy_example.yaml`
 # then `tools/asaa report results/policy_example`.
 name: policy_example
 description: "A Python gaze policy (look_behind) against asaa and yaw_velocity on the street"
