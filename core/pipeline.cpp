@@ -319,6 +319,7 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   if (gaze_override_yaw_W_) target = GazeTarget{WrapPi(*gaze_override_yaw_W_), std::nullopt};
   gaze_last_planned_ = actuator_->SetTarget(target, body_yaw, angle_.angle_rad);
   debug_.gaze_target_yaw_W = target.yaw_W;
+  last_obs_ = std::move(obs);
   timings_.gaze_us += MicrosSince(t_gaze);
   ++timings_.gaze_n;
 }

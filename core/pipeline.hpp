@@ -176,6 +176,8 @@ class Pipeline {
 
   [[nodiscard]] const std::string& paradigm() const { return params_.paradigm; }
   [[nodiscard]] const GazePolicy& policy() const { return *policy_; }
+  /// What the policy was given at the last gaze update (its `sud` points into this pipeline).
+  [[nodiscard]] const GazeObservation& last_observation() const { return last_obs_; }
   /// What realises the gaze target (the servo or the body yaw).
   [[nodiscard]] const GazeActuator& actuator() const { return *actuator_; }
   [[nodiscard]] const PipelineParams& params() const { return params_; }
@@ -255,6 +257,8 @@ class Pipeline {
   double gaze_last_planned_ = 0.0;   // xi_{t-1} in the actuator's coordinate
   std::optional<double> gaze_override_yaw_W_;  // commanded gaze, world yaw (rad), see SetGazeOverride
   bool actuator_started_ = false;    // the first pose has set the held yaw
+
+  GazeObservation last_obs_;
 
   PipelineDebug debug_;
   ModuleTimings timings_;

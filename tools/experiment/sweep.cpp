@@ -301,6 +301,14 @@ void SweepRuns::WriteFailedMetrics(std::size_t i, const std::string& exit_text, 
   sim::WriteFileAtomic(TmpDir(i) + "/metrics.json", m.ToJson());
 }
 
+namespace {
+bool OwnFailure(const std::string& exit_text, const std::string& tmp) {
+  if (exit_text != "exit status 1" || !fs::exists(tmp + "/metrics.json")) return false;
+  const auto m = sim::ParseFlatJson(sim::ReadTextFile(tmp + "/metrics.json"));
+  return m.count("status") != 0 && m.at("status") == "failed";
+}
+}  // namespace
+
 void SweepRuns::Ended(std::size_t i, const PoolExit& exit) {
   const PlannedRun& r = runs_[i];
   const std::string tmp = TmpDir(i);
@@ -318,6 +326,10 @@ void SweepRuns::Ended(std::size_t i, const PoolExit& exit) {
     const auto m = sim::ParseFlatJson(sim::ReadTextFile(tmp + "/metrics.json"));
     run_status = m.count("status") ? m.at("status") : "?";
     if (m.count("sim_time_s")) progress_[i].sim_s = std::strtod(m.at("sim_time_s").c_str(), nullptr);
+  } else if (OwnFailure(exit_text, tmp)) {
+    // a run that failed by itself (exit 1: a gaze policy that failed, --strict)
+    // wrote its metrics.json with the whole reason: kept
+    run_status = "failed";
   } else {
     WriteFailedMetrics(i, exit_text, reason, exit.wall_s);
     run_status = "failed (" + exit_text + ")";
