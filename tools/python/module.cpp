@@ -12,6 +12,7 @@
 #include "scenarios/episode.hpp"
 #include "tools/experiment/run_output.hpp"
 #include "tools/python/observation.hpp"
+#include "tools/python/python_policy.hpp"
 
 namespace py = pybind11;
 
@@ -83,6 +84,7 @@ class PyEpisode {
 PYBIND11_MODULE(_asaa, m) {
   using asaa::tools::PyEpisode;
   m.doc() = "ASAA-Sim episodes stepped from Python (see the asaa package)";
+  asaa::tools::RegisterPythonPolicies();  // path/to/file.py:Class policies, in this interpreter
   m.def("paradigms", [] { return asaa::core::ParadigmNames(); });
   py::class_<PyEpisode>(m, "Episode")
       .def(py::init<const std::string&, const std::string&, std::uint64_t, const std::vector<std::string>&, double>(),

@@ -16,7 +16,8 @@ asaa_target_defaults(asaa_python)
 # _asaa, in build/python/asaa: importable with PYTHONPATH=build/python. Not in
 # the sanitizer build (an instrumented module needs an instrumented python)
 if(NOT ASAA_SANITIZE)
-  pybind11_add_module(asaa_pymodule MODULE ${CMAKE_CURRENT_LIST_DIR}/module.cpp ${CMAKE_CURRENT_LIST_DIR}/observation.cpp)
+  pybind11_add_module(asaa_pymodule MODULE ${CMAKE_CURRENT_LIST_DIR}/module.cpp ${CMAKE_CURRENT_LIST_DIR}/observation.cpp
+                      ${CMAKE_CURRENT_LIST_DIR}/python_policy.cpp)
   set_target_properties(asaa_pymodule PROPERTIES OUTPUT_NAME _asaa
                         LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/asaa)
   target_include_directories(asaa_pymodule PRIVATE ${PROJECT_SOURCE_DIR})

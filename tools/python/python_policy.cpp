@@ -31,10 +31,13 @@ namespace {
 class Interpreter {
  public:
   Interpreter() {
+    if (Py_IsInitialized()) return;  // inside Python (the asaa package): its interpreter
+    owned_ = true;
     py::initialize_interpreter();
     saved_ = PyEval_SaveThread();
   }
   ~Interpreter() {
+    if (!owned_) return;
     PyEval_RestoreThread(saved_);
     py::finalize_interpreter();
   }
@@ -43,6 +46,7 @@ class Interpreter {
 
  private:
   PyThreadState* saved_ = nullptr;
+  bool owned_ = false;
 };
 
 void StartInterpreter() {

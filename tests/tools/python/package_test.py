@@ -45,6 +45,19 @@ class EpisodeTest(unittest.TestCase):
             self.assertEqual(open(os.path.join(d, "py", "config.yaml")).read(),
                              open(os.path.join(d, "cli", "config.yaml")).read())
 
+    def test_a_python_policy_episode_is_its_cli_run(self):
+        policy = "examples/policies/look_behind.py:LookBehind"
+        ep = asaa.Episode("scenarios/street.yaml", policy, seed=2, actuator="servo", name="look_behind",
+                          duration_s=3.0)
+        while not ep.step(1.0):
+            pass
+        with tempfile.TemporaryDirectory() as d:
+            subprocess.run([ASAA, "run", "scenarios/street.yaml", "--paradigm", "look_behind", "--gaze-policy",
+                            policy, "--actuator", "servo", "--seed", "2", "--duration", "3", "--quiet", "--out", d],
+                           check=True)
+            cli = json.load(open(os.path.join(d, "metrics.json")))
+        self.assertEqual(without_timing(ep.metrics()), without_timing(cli))
+
     def test_the_observation_has_its_documented_names_shapes_and_dtypes(self):
         ep = asaa.Episode("scenarios/street.yaml", "asaa", seed=1, duration_s=3.0)
         ep.step(3.0)
