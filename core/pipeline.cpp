@@ -66,32 +66,18 @@ GazeParts GazePartsOf(const PipelineParams& p) {
   return {p.policy.name, ParseActuator(p.policy.actuator)};
 }
 
-namespace {
-
-// the modules' parameters that come from the one gaze rate limit and the
-// calibration (each is a key of its own nowhere else)
-PipelineParams WithCalibration(PipelineParams p) {
-  p.time_sync.image_delay_s = p.calibration.image_delay_s;
-  p.control.gravity_mps2 = p.calibration.gravity_mps2;
-  p.sud.depth_range_m = p.calibration.depth_range_m;
-  p.lifting.max_depth_m = p.calibration.depth_range_m;
-  return p;
-}
-
-}  // namespace
-
 Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
-    : params_(WithCalibration(params)),
+    : params_(params),
       vehicle_(vehicle),
-      sync_(params_.time_sync),
-      sud_(params_.sud, params_.gaze.cost_form),
+      sync_(params_.time_sync, params_.calibration.image_delay_s),
+      sud_(params_.sud, params_.gaze.cost_form, params_.calibration.depth_range_m),
       policy_(MakeGazePolicy({GazePartsOf(params_).policy, params_.gaze, params_.policy.budget_s})),
       actuator_(MakeGazeActuator(GazePartsOf(params_).actuator, params_.servo, params_.gaze_rate_max_rad_s,
                                  params_.calibration.encoder_step_deg)),
       tracker_(params.tracker),
       map_(params.map),
       planner_(params.planner),
-      controller_(params_.control, vehicle) {}
+      controller_(params_.control, vehicle, params_.calibration.gravity_mps2) {}
 
 RobotSnapshot Pipeline::Snapshot(double t_s) const {
   RobotSnapshot s;
@@ -352,7 +338,7 @@ void Pipeline::LiftAndTrack(const Detections& detections, const StoredImage& mat
   const auto t0 = Clock::now();
   std::vector<LiftedObstacle> lifted;
   for (const BoundingBox& box : detections.boxes) {
-    std::optional<LiftedObstacle> o = LiftDetection(box, match.image, match.T_WC, params_.lifting);
+    std::optional<LiftedObstacle> o = LiftDetection(box, match.image, match.T_WC, params_.lifting, params_.calibration.depth_range_m);
     if (!o) continue;
     o->stamp_s = match.t_capture_s;
     const LiftingParams& lp = params_.lifting;

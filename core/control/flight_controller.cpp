@@ -45,8 +45,8 @@ Eigen::Quaterniond ShortestRotation(const Eigen::Vector3d& a, const Eigen::Vecto
 }  // namespace
 
 FlightController::FlightController(const FlightControllerParams& params,
-                                   const VehicleParams& vehicle)
-    : params_(params), vehicle_(vehicle) {
+                                   const VehicleParams& vehicle, double gravity_mps2)
+    : params_(params), vehicle_(vehicle), gravity_mps2_(gravity_mps2) {
   if (params_.thrust_min_fraction >= params_.thrust_max_fraction)
     throw std::invalid_argument(
         "flight controller: thrust_min_fraction must be below thrust_max_fraction");
@@ -104,7 +104,7 @@ RotorCommand FlightController::Update(double dt_s, const PoseStamped& state,
   const FlightControllerParams& P = params_;
   const double dt = std::max(dt_s, 1e-6);
   const double m = vehicle_.mass_kg;
-  const double g = P.gravity_mps2;
+  const double g = gravity_mps2_;
   const double f_rotor_max = vehicle_.k_thrust * vehicle_.omega_max_rad_s * vehicle_.omega_max_rad_s;
   const double T_min = P.thrust_min_fraction * 4.0 * f_rotor_max;
   const double T_max = P.thrust_max_fraction * 4.0 * f_rotor_max;

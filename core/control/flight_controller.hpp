@@ -46,7 +46,6 @@ struct FlightControllerParams {
   Eigen::Vector3d rate_i_limit_rad_s2{8.0, 8.0, 4.0};  // integrator bound (rad/s^2)
   double rate_d_lpf_hz = 30.0;                // low-pass of the measured angular acceleration (Hz)
   bool gyroscopic_compensation = true;        // add w x (J w) to the torque (-)
-  double gravity_mps2 = kGravity_mps2;        // set by the pipeline from its calibration (m/s^2)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -89,7 +88,9 @@ struct ControllerDebug {
 
 class FlightController {
  public:
-  FlightController(const FlightControllerParams& params, const VehicleParams& vehicle);
+  /// gravity_mps2: the gravity the robot was calibrated with (m/s^2).
+  FlightController(const FlightControllerParams& params, const VehicleParams& vehicle,
+                   double gravity_mps2 = kGravity_mps2);
   /// Clear integrators and filters (after a reset of the vehicle).
   void Reset();
   /// One control step of dt_s (> 0) from the autopilot's state estimate;
@@ -108,6 +109,7 @@ class FlightController {
  private:
   FlightControllerParams params_;
   VehicleParams vehicle_;
+  double gravity_mps2_;  // (m/s^2)
   // state between steps
   Eigen::Vector3d vel_int_ = Eigen::Vector3d::Zero();   // (m/s^2)
   Eigen::Vector3d rate_int_ = Eigen::Vector3d::Zero();  // (rad/s^2)

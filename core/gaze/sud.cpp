@@ -25,14 +25,14 @@ SudMissForm EffectiveMissForm(const SudParams& p, const std::string& cost_form) 
   throw std::invalid_argument("sud.miss_form must be one of \"paper\", \"authors\", got \"" + name + "\"");
 }
 
-Sud::Sud(const SudParams& params, const std::string& cost_form) : params_(params) {
+Sud::Sud(const SudParams& params, const std::string& cost_form, double depth_range_m)
+    : params_(params), depth_range_m_(depth_range_m) {
   if (!(params_.resolution_rad > 0.0) || params_.resolution_rad > kPi)
     throw std::invalid_argument("sud.resolution_rad must be in (0, pi], got " +
                                 std::to_string(params_.resolution_rad));
   if (!(params_.l_min <= params_.l_max))
     throw std::invalid_argument("sud.l_min must not exceed sud.l_max");
-  if (!(params_.depth_range_m > 0.0))
-    throw std::invalid_argument("sud.depth_range_m must be > 0");
+  if (!(depth_range_m_ > 0.0)) throw std::invalid_argument("the SUD's depth range L_h must be > 0");
   hit_rule_ = EffectiveHitRule(params_, cost_form);
   miss_form_ = EffectiveMissForm(params_, cost_form);
   const int n = std::max(1, static_cast<int>(std::lround(2.0 * kPi / params_.resolution_rad)));
@@ -95,7 +95,7 @@ double Sud::Increment(int i, const Eigen::Vector3d& dp_W, double camera_yaw_W, d
   const double l = hit ? params_.l_hit : params_.l_miss;
   // eq:L: horizontal motion towards d_i lowers it, vertical motion lowers all
   const double along = dp_W.x() * cos_[k] + dp_W.y() * sin_[k];
-  return -params_.eps1 * along / params_.depth_range_m - params_.eps2 * std::abs(dp_W.z()) + l;
+  return -params_.eps1 * along / depth_range_m_ - params_.eps2 * std::abs(dp_W.z()) + l;
 }
 
 void Sud::Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_rad, const Eigen::Vector2d& v_W) {
@@ -123,8 +123,8 @@ void Sud::Update(const Eigen::Vector3d& dp_W, double camera_yaw_W, double hfov_r
   }
   // the same arithmetic as Increment(), hoisted out of the loop
   const double vertical = params_.eps2 * std::abs(dp_W.z());
-  const double kx = params_.eps1 * dp_W.x() / params_.depth_range_m;
-  const double ky = params_.eps1 * dp_W.y() / params_.depth_range_m;
+  const double kx = params_.eps1 * dp_W.x() / depth_range_m_;
+  const double ky = params_.eps1 * dp_W.y() / depth_range_m_;
   for (int i = 0; i < n; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const double inc = -(kx * cos_[k] + ky * sin_[k]) - vertical + (hit(i) ? params_.l_hit : params_.l_miss);  // eq:L

@@ -22,8 +22,6 @@ struct SudParams {
   double l_miss = -0.05;              // increment of a direction out of view, eq:hit (-)
   double l_min = 0.0;                 // lower bound, eq:update (-)
   double l_max = 1.0;                 // upper bound, eq:update (-)
-  double depth_range_m = 10.0;        // L_h, valid depth distance of the camera (m); the
-                                      // pipeline sets it from its calibration, not a key of its own
   // which directions get l_hit (eq:hit): "nearest" only the direction nearest
   // the camera axis; "half_fov" every d_i with |d_i - xi_0| <= theta_h / 2, as
   // printed; "authors" the nearest and n neighbours on each side, n = (m - 1) / 2
@@ -79,7 +77,8 @@ enum class SudMissForm { kPaper, kAuthors };
 class Sud {
  public:
   /// cost_form ("paper" or "authors") stands in for the null forms of params.
-  explicit Sud(const SudParams& params, const std::string& cost_form = "paper");
+  /// depth_range_m: L_h, the camera's valid depth distance (m), from the robot's calibration.
+  explicit Sud(const SudParams& params, const std::string& cost_form = "paper", double depth_range_m = 10.0);
 
   /// One calculation period: displacement dp_W (m) since the last update, camera
   /// optical axis yaw in W (rad), horizontal FOV (rad), the robot's horizontal
@@ -109,6 +108,7 @@ class Sud {
 
  private:
   SudParams params_;
+  double depth_range_m_;  // L_h (m)
   double step_ = 0.0;  // 2 pi / N (rad), equals delta when it divides 2 pi
   std::vector<double> values_;  // (N)
   std::vector<double> cos_, sin_;  // (N) unit direction vectors

@@ -8,7 +8,7 @@ namespace asaa::core {
 
 std::optional<LiftedObstacle> LiftDetection(const BoundingBox& box, const DepthImage& depth,
                                             const Eigen::Isometry3d& T_WC,
-                                            const LiftingParams& params) {
+                                            const LiftingParams& params, double max_depth_m) {
   const CameraIntrinsics& K = depth.K;
   if (K.width <= 0 || K.height <= 0 || K.fx <= 0.0 || K.fy <= 0.0) return std::nullopt;
   if (depth.depth_m.size() != static_cast<std::size_t>(K.width) * static_cast<std::size_t>(K.height))
@@ -29,7 +29,7 @@ std::optional<LiftedObstacle> LiftDetection(const BoundingBox& box, const DepthI
       if (u < 0 || v < 0 || u >= K.width || v >= K.height) continue;
       ++window_px;
       const float d = depth.At(u, v);
-      if (std::isfinite(d) && d >= params.min_depth_m && d <= params.max_depth_m) valid.push_back(d);
+      if (std::isfinite(d) && d >= params.min_depth_m && d <= max_depth_m) valid.push_back(d);
     }
   }
   if (window_px == 0 || valid.empty() ||

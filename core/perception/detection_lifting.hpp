@@ -15,8 +15,6 @@ namespace asaa::core {
 struct LiftingParams {
   int window_half_px = 3;           // depth window around the box centre: (2h+1)^2 pixels (px)
   double min_depth_m = 0.2;         // depths below are invalid (m)
-  double max_depth_m = 10.0;        // depths above are invalid: L_h (m), set by the pipeline
-                                    // from its calibration, not a key of its own
   double min_valid_fraction = 0.3;  // of the window's pixels with valid depth, else no result (-)
   // people stand on the floor (z = 0): the cylinder spans [0, top of the box], at
   // least min_person_height_m tall (boxes cut by the image border or occluders
@@ -53,8 +51,9 @@ struct LiftedObstacle {
 /// only yaws). A box cut by the image border gives a truncated cylinder. T_WC: camera link pose (C is FLU, x along the optical axis) at
 /// the image's capture time. nullopt when the window has too little valid depth.
 /// stamp_s of the result is depth.stamp_s; the caller may overwrite it with T'.
+/// max_depth_m: L_h, the calibrated valid depth; deeper pixels are invalid (m).
 std::optional<LiftedObstacle> LiftDetection(const BoundingBox& box, const DepthImage& depth,
                                             const Eigen::Isometry3d& T_WC,
-                                            const LiftingParams& params);
+                                            const LiftingParams& params, double max_depth_m = 10.0);
 
 }  // namespace asaa::core

@@ -16,7 +16,8 @@ const char* ToString(SyncStatus s) {
   return "unknown";
 }
 
-TimeSync::TimeSync(const TimeSyncParams& params) : params_(params) {
+TimeSync::TimeSync(const TimeSyncParams& params, double image_delay_s)
+    : params_(params), image_delay_s_(image_delay_s) {
   if (!(params_.window_s > 0.0)) throw std::invalid_argument("time_sync.window_s must be > 0");
   if (params_.max_samples < 2) throw std::invalid_argument("time_sync.max_samples must be >= 2");
 }
@@ -66,7 +67,7 @@ void TimeSync::AddPose(const PoseStamped& pose) { Push(&poses_, pose, params_); 
 void TimeSync::AddHeadAngle(const HeadAngleStamped& angle) { Push(&angles_, angle, params_); }
 
 SyncedState TimeSync::Query(double image_stamp_s) const {
-  return QueryCorrected(image_stamp_s - params_.image_delay_s);
+  return QueryCorrected(image_stamp_s - image_delay_s_);
 }
 
 SyncedState TimeSync::QueryCorrected(double t) const {

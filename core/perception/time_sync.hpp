@@ -10,8 +10,6 @@
 namespace asaa::core {
 
 struct TimeSyncParams {
-  double image_delay_s = 0.0;     // T_delay, subtracted from the image stamp (s); the pipeline
-                                  // sets it from its calibration, not a key of its own
   bool interpolate = true;        // true: interpolate the two samples around T'; false: nearest
   double window_s = 3.0;          // history kept behind the newest sample (s)
   std::size_t max_samples = 1024; // per queue (-)
@@ -40,7 +38,8 @@ struct SyncedState {
 /// do not pop, so late detections can still ask for old times in the window.
 class TimeSync {
  public:
-  explicit TimeSync(const TimeSyncParams& params);
+  /// image_delay_s: T_delay, subtracted from an image stamp (s), from the robot's calibration.
+  explicit TimeSync(const TimeSyncParams& params, double image_delay_s = 0.0);
   void AddPose(const PoseStamped& pose);
   void AddHeadAngle(const HeadAngleStamped& angle);
   /// State at T' = image_stamp_s - image_delay_s.
@@ -54,6 +53,7 @@ class TimeSync {
 
  private:
   TimeSyncParams params_;
+  double image_delay_s_;  // T_delay (s)
   std::deque<PoseStamped> poses_;        // ascending stamps
   std::deque<HeadAngleStamped> angles_;  // ascending stamps
 };

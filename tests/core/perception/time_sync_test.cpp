@@ -15,8 +15,8 @@ Eigen::Vector3d P(double t) { return {1.0 + 0.8 * t, -2.0 + 0.3 * t, 1.5 - 0.1 *
 double Yaw(double t) { return 0.2 + 0.7 * t; }
 double Head(double t) { return -1.0 + 1.1 * t; }
 
-TimeSync Filled(const TimeSyncParams& p, double t_end) {
-  TimeSync ts(p);
+TimeSync Filled(const TimeSyncParams& p, double t_end, double image_delay_s = 0.0) {
+  TimeSync ts(p, image_delay_s);
   for (int k = 0; k * 0.01 <= t_end + 1e-12; ++k) {
     PoseStamped s;
     s.stamp_s = k * 0.01;  // 100 Hz
@@ -36,8 +36,7 @@ TimeSync Filled(const TimeSyncParams& p, double t_end) {
 
 TEST(TimeSync, InterpolationRecoversLinearMotionExactly) {
   TimeSyncParams p;
-  p.image_delay_s = 0.035;
-  const TimeSync ts = Filled(p, 2.0);
+  const TimeSync ts = Filled(p, 2.0, 0.035);
   for (double T = 1.2; T < 2.0; T += 0.0333) {
     const SyncedState s = ts.Query(T);
     ASSERT_EQ(s.status, SyncStatus::kOk) << ToString(s.status);
