@@ -363,6 +363,17 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
   return out;
 }
 
+LoadedScenario LoadScenarioAs(const std::string& path, const std::string& paradigm,
+                              const std::vector<std::string>& sets) {
+  std::vector<std::string> all = sets;
+  const bool policy_set = std::any_of(all.begin(), all.end(),
+                                      [](const std::string& kv) { return kv.rfind("policy.", 0) == 0; });
+  if (policy_set && !paradigm.empty()) all.insert(all.begin(), "paradigm=" + paradigm);
+  LoadedScenario sc = LoadScenario(path, all);
+  if (!paradigm.empty()) SetParadigm(&sc, paradigm);
+  return sc;
+}
+
 void SetParadigm(LoadedScenario* scenario, const std::string& paradigm, const core::PolicyParams* policy) {
   core::PipelineParams r = scenario->config.robot;
   r.paradigm = paradigm;

@@ -33,6 +33,11 @@ struct LoadedScenario {
 /// config.yaml (the resolved scenario, a `---` line, the resolved world) loads
 /// as well, world included, so it flies the same run again.
 LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets = {});
+/// LoadScenario, then SetParadigm(paradigm) unless it is empty. A run of a
+/// policy of the user's (a set of policy.*) is checked with its own paradigm
+/// name from the start, so the file's built-in paradigm does not refuse it.
+LoadedScenario LoadScenarioAs(const std::string& path, const std::string& paradigm,
+                              const std::vector<std::string>& sets);
 
 /// Flies `paradigm` instead of the file's; the resolved configuration (and so
 /// config.yaml and config_hash) says so. Throws std::invalid_argument on a bad name.

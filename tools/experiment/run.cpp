@@ -112,13 +112,7 @@ std::uint64_t ParseSeed(const std::string& text) {
 }
 
 sim::RunMetrics RunOne(const RunRequest& r, std::ostream& os) {
-  // a run of a policy of the user's is checked with its own paradigm name
-  std::vector<std::string> sets = r.sets;
-  const bool policy_set = std::any_of(sets.begin(), sets.end(),
-                                      [](const std::string& kv) { return kv.rfind("policy.", 0) == 0; });
-  if (policy_set && !r.paradigm.empty()) sets.insert(sets.begin(), "paradigm=" + r.paradigm);
-  scenarios::LoadedScenario sc = scenarios::LoadScenario(r.scenario, sets);
-  if (!r.paradigm.empty()) scenarios::SetParadigm(&sc, r.paradigm);
+  scenarios::LoadedScenario sc = scenarios::LoadScenarioAs(r.scenario, r.paradigm, r.sets);
   // every output place proven writable before the episode flies
   if (!r.out.empty()) ProveWritable((std::filesystem::path(r.out) / "metrics.json").string(), "--out");
   if (!r.trace.empty()) ProveWritable(r.trace, "--trace");

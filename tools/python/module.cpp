@@ -24,7 +24,7 @@ class PyEpisode {
  public:
   PyEpisode(const std::string& scenario, const std::string& paradigm, std::uint64_t seed,
             const std::vector<std::string>& sets, double duration_s)
-      : scenario_(Load(scenario, paradigm, sets)) {
+      : scenario_(scenarios::LoadScenarioAs(scenario, paradigm, sets)) {
     scenarios::EpisodeOptions o;
     o.seed = seed;
     o.duration_s = duration_s;
@@ -67,12 +67,6 @@ class PyEpisode {
   }
 
  private:
-  static scenarios::LoadedScenario Load(const std::string& file, const std::string& paradigm,
-                                        std::vector<std::string> sets) {
-    // a run of a policy of the user's is checked with its own paradigm name
-    sets.insert(sets.begin(), "paradigm=" + paradigm);
-    return scenarios::LoadScenario(file, sets);
-  }
   scenarios::LoadedScenario scenario_;
   std::unique_ptr<scenarios::Episode> episode_;
   std::optional<sim::RunMetrics> metrics_;
