@@ -1,7 +1,6 @@
 #include "core/pipeline.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -10,13 +9,6 @@
 
 namespace asaa::core {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double MicrosSince(Clock::time_point t0) {
-  return std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
-}
-
 
 constexpr std::size_t kMaxStoredImages = 32;
 
@@ -66,18 +58,19 @@ GazeParts GazePartsOf(const PipelineParams& p) {
   return {p.policy.name, ParseActuator(p.policy.actuator)};
 }
 
-Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle)
+Pipeline::Pipeline(const PipelineParams& params, const VehicleParams& vehicle, const RobotCalibration& calibration)
     : params_(params),
       vehicle_(vehicle),
-      sync_(params_.time_sync, params_.calibration.image_delay_s),
-      sud_(params_.sud, params_.gaze.cost_form, params_.calibration.depth_range_m),
+      calibration_(calibration),
+      sync_(params_.time_sync, calibration_.image_delay_s),
+      sud_(params_.sud, params_.gaze.cost_form, calibration_.depth_range_m),
       policy_(MakeGazePolicy({GazePartsOf(params_).policy, params_.gaze, params_.policy.budget_s})),
       actuator_(MakeGazeActuator(GazePartsOf(params_).actuator, params_.servo, params_.gaze_rate_max_rad_s,
-                                 params_.calibration.encoder_step_deg)),
+                                 calibration_.encoder_step_deg)),
       tracker_(params.tracker),
       map_(params.map),
       planner_(params.planner),
-      controller_(params_.control, vehicle, params_.calibration.gravity_mps2) {}
+      controller_(params_.control, vehicle, calibration_.gravity_mps2) {}
 
 RobotSnapshot Pipeline::Snapshot(double t_s) const {
   RobotSnapshot s;
@@ -141,7 +134,7 @@ Eigen::Isometry3d Pipeline::CameraPose(const PoseStamped& pose, double head_angl
 }
 
 SyncStatus Pipeline::SyncFor(double image_stamp_s, PoseStamped* pose, double* head_angle_rad, double* t_capture) {
-  *t_capture = image_stamp_s - params_.calibration.image_delay_s;
+  *t_capture = image_stamp_s - calibration_.image_delay_s;
   if (!params_.use_time_sync) {
     if (!have_pose_ || !have_angle_) return SyncStatus::kEmpty;
     *pose = pose_;
@@ -209,15 +202,15 @@ SyncStatus Pipeline::UseDepth(const DepthImage& image) {
   const Eigen::Isometry3d T_WC = CameraPose(pose, head_angle);
 
   // map: recentre, insert with tracked pedestrians boxed out, distance field
-  const auto t_map = Clock::now();
-  const std::vector<Eigen::AlignedBox3d> exclusion_W =
-      ExclusionBoxes(tracker_.Predictions(t_capture), t_capture, params_.map);
-  map_.Recenter(pose.p_WB);
-  map_.InsertDepth(image, T_WC, exclusion_W);
-  if (map_.LastInsertedEnds() > 0) ++debug_.map_insert_frames;
-  map_.UpdateDistanceField();
-  timings_.map_us += MicrosSince(t_map);
-  ++timings_.map_n;
+  {
+    const ModuleScope timed(timer_, Module::kMap);
+    const std::vector<Eigen::AlignedBox3d> exclusion_W =
+        ExclusionBoxes(tracker_.Predictions(t_capture), t_capture, params_.map);
+    map_.Recenter(pose.p_WB);
+    map_.InsertDepth(image, T_WC, exclusion_W);
+    if (map_.LastInsertedEnds() > 0) ++debug_.map_insert_frames;
+    map_.UpdateDistanceField();
+  }
 
   // kept for lifting late detections; the oldest buffer is reused, not freed
   if (images_.size() >= kMaxStoredImages) {
@@ -241,20 +234,20 @@ SyncStatus Pipeline::UseDepth(const DepthImage& image) {
 void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double synced_angle,
                           double hfov_rad) {
   // SUD: coverage of the frame just seen, displacement since the last update
-  const auto t_sud = Clock::now();
   const double camera_yaw_W = WrapPi(YawOf(synced_pose.q_WB) + synced_angle);
-  if (!sud_initialised_) {
+  {
+    const ModuleScope timed(timer_, Module::kSud);
+    if (!sud_initialised_) {
+      sud_last_p_W_ = synced_pose.p_WB;
+      sud_initialised_ = true;
+    }
+    sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, hfov_rad, pose_.v_WB.head<2>());
     sud_last_p_W_ = synced_pose.p_WB;
-    sud_initialised_ = true;
   }
-  sud_.Update(synced_pose.p_WB - sud_last_p_W_, camera_yaw_W, hfov_rad, pose_.v_WB.head<2>());
-  sud_last_p_W_ = synced_pose.p_WB;
-  timings_.sud_us += MicrosSince(t_sud);
-  ++timings_.sud_n;
   debug_.camera_yaw_W = camera_yaw_W;
 
   // gaze planning from the newest state: what the robot knows, to the policy
-  const auto t_gaze = Clock::now();
+  const ModuleScope timed(timer_, Module::kGaze);
   const double body_yaw = YawOf(pose_.q_WB);
   GazeObservation obs;
   obs.t_s = t_s;
@@ -306,8 +299,6 @@ void Pipeline::UpdateGaze(double t_s, const PoseStamped& synced_pose, double syn
   gaze_last_planned_ = actuator_->SetTarget(target, body_yaw, angle_.angle_rad);
   debug_.gaze_target_yaw_W = target.yaw_W;
   last_obs_ = std::move(obs);
-  timings_.gaze_us += MicrosSince(t_gaze);
-  ++timings_.gaze_n;
 }
 
 void Pipeline::OnDetections(const Detections& detections) {
@@ -335,10 +326,10 @@ void Pipeline::OnDetections(const Detections& detections) {
 }
 
 void Pipeline::LiftAndTrack(const Detections& detections, const StoredImage& match) {
-  const auto t0 = Clock::now();
+  const ModuleScope timed(timer_, Module::kTracker);
   std::vector<LiftedObstacle> lifted;
   for (const BoundingBox& box : detections.boxes) {
-    std::optional<LiftedObstacle> o = LiftDetection(box, match.image, match.T_WC, params_.lifting, params_.calibration.depth_range_m);
+    std::optional<LiftedObstacle> o = LiftDetection(box, match.image, match.T_WC, params_.lifting, calibration_.depth_range_m);
     if (!o) continue;
     o->stamp_s = match.t_capture_s;
     const LiftingParams& lp = params_.lifting;
@@ -351,8 +342,6 @@ void Pipeline::LiftAndTrack(const Detections& detections, const StoredImage& mat
     lifted.push_back(*o);
   }
   tracker_.Update(match.t_capture_s, lifted);
-  timings_.tracker_us += MicrosSince(t0);
-  ++timings_.tracker_n;
 }
 
 void Pipeline::LiftPendingDetections() {
@@ -372,7 +361,7 @@ void Pipeline::LiftPendingDetections() {
 
 void Pipeline::StepPlanner(double t_s) {
   if (!have_pose_ || !has_goal_) return;
-  const auto t0 = Clock::now();
+  const ModuleScope timed(timer_, Module::kPlanner);
   PlannerState s;
   s.p_W = pose_.p_WB;
   s.v_W = pose_.v_WB;
@@ -400,8 +389,6 @@ void Pipeline::StepPlanner(double t_s) {
   debug_.hovering_no_path = !r.has_path;
   debug_.last_plan = std::move(r);
   debug_.last_plan_t_s = t_s;
-  timings_.planner_us += MicrosSince(t0);
-  ++timings_.planner_n;
 }
 
 FlightSetpoint Pipeline::CurrentSetpoint(double t_s) const {
@@ -430,10 +417,10 @@ FlightSetpoint Pipeline::CurrentSetpoint(double t_s) const {
 RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
   if (!have_state_) {
     RotorCommand hover;
-    hover.omega_rad_s.fill(vehicle_.HoverOmega(params_.calibration.gravity_mps2));
+    hover.omega_rad_s.fill(vehicle_.HoverOmega(calibration_.gravity_mps2));
     return hover;
   }
-  const auto t0 = Clock::now();
+  const ModuleScope timed(timer_, Module::kControl, false);  // 250 Hz: the steady clock only
   FlightSetpoint sp = CurrentSetpoint(t_s);
   if (!hover_set_ && !has_plan_) {
     // before the first plan: hold the position first seen
@@ -443,10 +430,7 @@ RotorCommand Pipeline::StepControl(double t_s, double dt_s) {
   }
   actuator_->StepYaw(dt_s, &sp);  // the held yaw, or the gaze target under the rate limit
   debug_.setpoint = sp;
-  const RotorCommand cmd = controller_.Update(dt_s, state_, sp);
-  timings_.control_us += MicrosSince(t0);
-  ++timings_.control_n;
-  return cmd;
+  return controller_.Update(dt_s, state_, sp);
 }
 
 HeadCommand Pipeline::StepServo(double /*t_s*/, double dt_s) {

@@ -21,6 +21,7 @@
 #include "core/gaze/gaze_policy.hpp"
 #include "core/map/local_map.hpp"
 #include "core/messages.hpp"
+#include "core/module_timer.hpp"
 #include "core/obstacle.hpp"
 #include "core/planning/path_planner.hpp"
 #include "core/serialize.hpp"
@@ -91,7 +92,6 @@ struct PipelineParams {
   PlannerParams planner;
   FlightControllerParams control;
   ServoParams servo;
-  RobotCalibration calibration;
   double gaze_rate_max_rad_s = 1.2;  // limit on the gaze rate, servo or body yaw (Sec. IV-A)
   bool use_time_sync = true;         // false: use the newest pose and angle (ablation)
 };
@@ -139,16 +139,14 @@ struct RobotSnapshot {
   double sud_l_min = 0.0, sud_l_max = 1.0;
 };
 
-/// Accumulated compute time per module (wall clock, for reports only).
-struct ModuleTimings {
-  double sud_us = 0.0, gaze_us = 0.0, tracker_us = 0.0, map_us = 0.0, planner_us = 0.0,
-         control_us = 0.0;
-  int sud_n = 0, gaze_n = 0, tracker_n = 0, map_n = 0, planner_n = 0, control_n = 0;
-};
-
 class Pipeline {
  public:
-  Pipeline(const PipelineParams& params, const VehicleParams& vehicle);
+  /// `calibration`: what the robot was told about its hardware (the truth's
+  /// values unless the scenario sets an error).
+  Pipeline(const PipelineParams& params, const VehicleParams& vehicle, const RobotCalibration& calibration = {});
+
+  /// The loop's timer, which the robot's modules mark (none: untimed).
+  void SetTimer(ModuleTimer* timer) { timer_ = timer; }
 
   /// A new goal from the task (mission command).
   void SetGoal(const Eigen::Vector3d& goal_W);
@@ -184,7 +182,6 @@ class Pipeline {
   [[nodiscard]] const PipelineDebug& debug() const { return debug_; }
   /// The published state at t_s (predictions for t_s).
   [[nodiscard]] RobotSnapshot Snapshot(double t_s) const;
-  [[nodiscard]] const ModuleTimings& timings() const { return timings_; }
   [[nodiscard]] const Sud& sud() const { return sud_; }
   [[nodiscard]] const LocalMap& map() const { return map_; }
   [[nodiscard]] const Tracker& tracker() const { return tracker_; }
@@ -208,6 +205,7 @@ class Pipeline {
 
   PipelineParams params_;
   VehicleParams vehicle_;
+  RobotCalibration calibration_;
 
   TimeSync sync_;
   Sud sud_;
@@ -261,7 +259,7 @@ class Pipeline {
   GazeObservation last_obs_;
 
   PipelineDebug debug_;
-  ModuleTimings timings_;
+  ModuleTimer* timer_ = nullptr;  // instrumentation only: reads clocks, changes nothing
 };
 
 }  // namespace asaa::core

@@ -13,9 +13,21 @@
 //
 // The YAML loader, the dumper and `--set` are archives (outside core/); core/
 // only states names, defaults and constraints, so it stays free of I/O.
+//
+// A choice is an enum class with the names of its values, in order, in a
+// function beside it (found by argument-dependent lookup):
+//
+//   enum class RayWalk { kDda, kBresenham };
+//   constexpr std::array<const char*, 2> EnumNames(RayWalk) { return {"dda", "bresenham"}; }
+//
+// The archives read and write the names; any other is refused with
+// "expected one of 'dda', 'bresenham', got ...".
 
+#include <array>
+#include <cstddef>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -24,6 +36,25 @@ namespace asaa {
 /// Every number of a configuration lies in [-kMaxMagnitude, kMaxMagnitude]
 /// unless its Check states a bound of its own: 1000 km, 11 days, any gain.
 inline constexpr double kMaxMagnitude = 1e6;
+
+/// True for an enum E with EnumNames(E) (see the file comment).
+template <class E, class = void>
+struct IsNamedEnum : std::false_type {};
+template <class E>
+struct IsNamedEnum<E, std::void_t<decltype(EnumNames(E{}))>> : std::is_enum<E> {};
+
+/// The name of a choice's value.
+template <class E, std::enable_if_t<IsNamedEnum<E>::value, int> = 0>
+[[nodiscard]] const char* NameOf(E v) {
+  return EnumNames(E{})[static_cast<std::size_t>(v)];
+}
+
+/// The names of a choice's values, in order.
+template <class E>
+[[nodiscard]] std::vector<std::string> NamesOf() {
+  const auto names = EnumNames(E{});
+  return std::vector<std::string>(names.begin(), names.end());
+}
 
 /// Constraint on one field: numeric bounds, allowed strings, required.
 struct Check {

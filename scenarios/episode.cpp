@@ -35,7 +35,7 @@ using ::asaa::core::kPi;
 // horizontal clearance from a point to the footprint of a static object (m)
 double FootprintDistance(const sim::ObjectConfig& o, const Eigen::Vector2d& p) {
   const Eigen::Vector2d c = o.position.head<2>();
-  if (o.type == "cylinder") return (p - c).norm() - o.radius;
+  if (o.type == sim::ObjectType::kCylinder) return (p - c).norm() - o.radius;
   const double yaw = core::DegToRad(o.yaw_deg);
   const Eigen::Vector2d d = Eigen::Rotation2Dd(-yaw) * (p - c);
   const Eigen::Vector2d q = d.cwiseAbs() - 0.5 * o.size.head<2>();
@@ -234,14 +234,15 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
     return std::string(b);
   };
   const core::PipelineParams& r = c.robot;
+  const core::RobotCalibration calibration = RobotCalibrationOf(c);
   CheckGazePolicy(r, fail);
-  const double range = r.calibration.depth_range_m;
+  const double range = calibration.depth_range_m;
   if (r.lifting.min_depth_m >= range)
     fail("lifting.min_depth_m", "expected below the robot's depth range (" + num(range) +
                                     " m: calibration.depth_range_m, null: stereo.max_depth_m), got " +
                                     num(r.lifting.min_depth_m) + ": no detection could be lifted");
   // (a robot that plans unseen space as free may fly blind: an ablation, tests/integration/honesty_test.cpp)
-  if (r.planner.unknown_space == "reject" && c.sensors.stereo.max_depth_m < r.planner.l_vis_m)
+  if (r.planner.unknown_space == core::UnknownSpace::kReject && c.sensors.stereo.max_depth_m < r.planner.l_vis_m)
     fail("stereo.max_depth_m", "expected at least planner.l_vis_m (" + num(r.planner.l_vis_m) + " m), got " +
                                    num(c.sensors.stereo.max_depth_m) +
                                    ": the robot could not see the end points of its own candidates (it plans "
@@ -277,13 +278,13 @@ void CheckCrossFields(const ScenarioConfig& c, const config::YamlTree& tree) {
                                         " pixels (camera.width x camera.height), got " +
                                         std::to_string(c.sensors.detector.min_visible_px));
   // the time sync must reach back to the capture time of an image
-  const double reach = r.calibration.image_delay_s + 2.0 / c.rates.pose_hz + c.sensors.pose.delay_s;
+  const double reach = calibration.image_delay_s + 2.0 / c.rates.pose_hz + c.sensors.pose.delay_s;
   if (r.use_time_sync && r.time_sync.window_s < reach)
     fail("time_sync.window_s", "expected at least " + num(reach) +
                                    " s (calibration.image_delay_s + pose.delay_s + two pose periods), got " +
                                    num(r.time_sync.window_s) + ": no image could be synced");
   const int samples = static_cast<int>(std::ceil(reach * std::max(c.rates.pose_hz, c.rates.encoder_hz))) + 2;
-  if (r.use_time_sync && r.time_sync.max_samples < static_cast<std::size_t>(samples))
+  if (r.use_time_sync && r.time_sync.max_samples < samples)
     fail("time_sync.max_samples", "expected at least " + std::to_string(samples) +
                                       " (the samples of the sync reach, " + num(reach) + " s, at the pose or "
                                       "encoder rate), got " + std::to_string(r.time_sync.max_samples) +
@@ -312,6 +313,21 @@ void ResolveForms(const std::string& path, ScenarioConfig* c) {
 }
 }  // namespace
 
+sim::LoopSetup LoopSetupOf(const LoadedScenario& scenario, std::uint64_t seed) {
+  const ScenarioConfig& cfg = scenario.config;
+  sim::LoopSetup setup;
+  setup.world = scenario.world;
+  setup.rates = cfg.rates;
+  setup.physics = cfg.physics;
+  setup.sensors = cfg.sensors;
+  setup.vehicle = cfg.vehicle;
+  setup.robot = cfg.robot;
+  setup.calibration = RobotCalibrationOf(cfg);
+  setup.camera_info_fov_deg = CameraInfoFovDeg(cfg);
+  setup.seed = seed;
+  return setup;
+}
+
 LoadedScenario LoadScenario(const std::string& path, const std::vector<std::string>& sets) {
   std::vector<std::string> scenario_sets, world_sets;
   for (const std::string& s : sets) {
@@ -333,7 +349,6 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
         std::string(static_cast<size_t>(std::count(head.begin(), head.end(), '\n')) + 1, '\n') +
         text.substr(sep + kWorldSeparator.size());
     out.config = config::LoadYamlString<ScenarioConfig>(head, path, scenario_sets);
-    out.config.Resolve();
     ResolveForms(path, &out.config);
     out.world = config::LoadYamlString<sim::WorldConfig>(world_text, path, world_sets, "world.");
     {
@@ -346,7 +361,6 @@ LoadedScenario LoadScenario(const std::string& path, const std::vector<std::stri
     return out;
   }
   out.config = config::LoadYamlFile<ScenarioConfig>(path, scenario_sets);
-  out.config.Resolve();
   ResolveForms(path, &out.config);
   if (!std::filesystem::exists(out.config.world))
     throw config::ConfigError(WorldKeyPrefix(path) + "world: cannot open file \"" + out.config.world +
@@ -425,19 +439,11 @@ struct Episode::State {
         goal_rng(o.seed * 0xD1B54A32D192ED03ULL + 7) {}
 
   static sim::LoopSetup Setup(const LoadedScenario& scenario, const EpisodeOptions& options) {
-    const ScenarioConfig& cfg = scenario.config;
-    sim::LoopSetup setup;
-    setup.world = scenario.world;
-    setup.rates = cfg.rates;
-    setup.physics = cfg.physics;
-    setup.sensors = cfg.sensors;
-    setup.vehicle = cfg.vehicle;
-    setup.robot = cfg.robot;
+    sim::LoopSetup setup = LoopSetupOf(scenario, options.seed);
     if (!options.paradigm.empty()) setup.robot.paradigm = options.paradigm;
     CheckGazePolicy(setup.robot, [](const std::string& key, const std::string& why) {
       throw std::invalid_argument(key + ": " + why);
     });
-    setup.seed = options.seed;
     return setup;
   }
 
@@ -465,7 +471,7 @@ Episode::Episode(const LoadedScenario& scenario, const EpisodeOptions& options)
   State& e = *s_;
   const ScenarioConfig& cfg = scenario.config;
   const TaskConfig& task = cfg.task;
-  e.m.scenario = task.type;
+  e.m.scenario = NameOf(task.type);
   e.m.paradigm = e.loop.setup().robot.paradigm;
   e.m.seed = options.seed;
   e.m.version = GitRevision();
@@ -477,7 +483,7 @@ Episode::Episode(const LoadedScenario& scenario, const EpisodeOptions& options)
   e.loop.robot().SetGoal(e.ts.goal_W);
   e.end_s = options.duration_s > 0.0 ? std::min(options.duration_s, task.timeout_s) : task.timeout_s;
   e.safe.push_back({0.0, task.start_W, start_yaw});
-  if (options.loop_cpu != nullptr) e.loop.timer().Start();
+  e.loop.timer().Start();  // the bench's split and the metrics' timings_us
 }
 
 Episode::~Episode() = default;
@@ -496,15 +502,15 @@ bool Episode::Step(double seconds) {
   sim::ClosedLoop& loop = e.loop;
   sim::RunMetrics& m = e.m;
   TaskState& ts = e.ts;
-  const double dt = cfg.physics.dt_s;
+  const double dt = loop.schedule().dt_s;
   const double until_s = std::min(e.end_s, loop.Time() + seconds);
-  sim::LoopTimer& timer = loop.timer();
+  core::ModuleTimer& timer = loop.timer();
   while (loop.Time() < until_s - 0.5 * dt) {
     // a stream cut from fault_at_s on: the messages of the step that begins there are lost too
     if (loop.Time() >= cfg.debug.fault_at_s - 0.5 * dt) {
-      if (cfg.debug.fault == "cut_depth") loop.CutStream(sim::ClosedLoop::Stream::kDepth);
-      if (cfg.debug.fault == "cut_pose") loop.CutStream(sim::ClosedLoop::Stream::kPose);
-      if (cfg.debug.fault == "cut_encoder") loop.CutStream(sim::ClosedLoop::Stream::kEncoder);
+      if (cfg.debug.fault == Fault::kCutDepth) loop.CutStream(sim::ClosedLoop::Stream::kDepth);
+      if (cfg.debug.fault == Fault::kCutPose) loop.CutStream(sim::ClosedLoop::Stream::kPose);
+      if (cfg.debug.fault == Fault::kCutEncoder) loop.CutStream(sim::ClosedLoop::Stream::kEncoder);
     }
     try {
       loop.Step();
@@ -516,12 +522,12 @@ bool Episode::Step(double seconds) {
       return true;
     }
     const double t = loop.Time();
-    if (cfg.debug.fault != "none" && t >= cfg.debug.fault_at_s) {
-      if (cfg.debug.fault == "abort") std::abort();
-      if (cfg.debug.fault == "throw") throw std::runtime_error("injected fault (debug.fault=throw)");
+    if (cfg.debug.fault != Fault::kNone && t >= cfg.debug.fault_at_s) {
+      if (cfg.debug.fault == Fault::kAbort) std::abort();
+      if (cfg.debug.fault == Fault::kThrow) throw std::runtime_error("injected fault (debug.fault=throw)");
     }
     sim::QuadState q = loop.world().Quad();
-    if (cfg.debug.fault == "nan" && t >= cfg.debug.fault_at_s) q.p_WB.x() = std::nan("");
+    if (cfg.debug.fault == Fault::kNan && t >= cfg.debug.fault_at_s) q.p_WB.x() = std::nan("");
     ts.collision_now = ts.crash_now = false;
 
     // guard the numbers
@@ -552,18 +558,18 @@ bool Episode::Step(double seconds) {
 
     // safe states to reset to (Bullet distance queries, timed as collisions)
     if (e.safe_tick.At(loop.StepIndex())) {
-      timer.Mark(sim::LoopModule::kOther);
+      timer.Mark(core::Module::kOther);
       if (!loop.world().InContact() && loop.world().ClearanceStatic() > 0.3 &&
           loop.world().ClearancePedestrian() > 0.3) {
         e.safe.push_back({t, q.p_WB, YawOf(q.q_WB)});
         while (e.safe.size() > 64) e.safe.pop_front();
       }
-      timer.Mark(sim::LoopModule::kCollisions);
+      timer.Mark(core::Module::kCollisions);
     }
 
     // task logic
     const double to_goal = (q.p_WB - ts.goal_W).norm();
-    if (task.type == "street") {
+    if (task.type == TaskType::kStreet) {
       if (to_goal < task.goal_tolerance_m) {
         m.goals_reached = 1;
         e.reached = true;
@@ -595,13 +601,14 @@ sim::RunMetrics Episode::Finish() {
   sim::RunMetrics& m = e.m;
   sim::ClosedLoop& loop = e.loop;
   // totals
-  if (e.options.loop_cpu != nullptr) *e.options.loop_cpu = loop.timer().Stop();
+  const core::ModuleCpu cpu = loop.timer().Stop();
+  if (e.options.loop_cpu != nullptr) *e.options.loop_cpu = cpu;
   e.encounters.Finish(&m);
   m.sim_time_s = loop.Time();
   m.goal_changes = e.ts.goal_changes;
   e.meter.Finish(loop, &m);
   e.invariants.Finish(loop, &m);
-  if (m.status == "ok" && task.type == "street" && !e.reached && e.options.duration_s <= 0.0) {
+  if (m.status == "ok" && task.type == TaskType::kStreet && !e.reached && e.options.duration_s <= 0.0) {
     m.status = "timeout";
   }
   m.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - e.wall0).count();

@@ -46,6 +46,11 @@ LoadedScenario LoadScenarioAs(const std::string& path, const std::string& paradi
 void SetParadigm(LoadedScenario* scenario, const std::string& paradigm,
                  const core::PolicyParams* policy = nullptr);
 
+/// The one resolve step: the loop's setup from a loaded scenario (the
+/// robot's calibration from `calibration:`, each null value its truth; the
+/// driver's intrinsics; the modules' keys as loaded).
+sim::LoopSetup LoopSetupOf(const LoadedScenario& scenario, std::uint64_t seed);
+
 /// The task's view of the episode, passed to observers (sim/meters/task_state.hpp).
 using TaskState = sim::TaskState;
 
@@ -58,9 +63,9 @@ struct EpisodeOptions {
   double duration_s = 0.0;      // > 0: stop after this much sim time (smoke tests)
   /// Called after every physics step (videos); may be empty.
   std::function<void(const sim::ClosedLoop&, const TaskState&)> observer;
-  /// When set, the loop's CPU split per module (sim/loop_timer.hpp) over the
+  /// When set, the loop's CPU split per module (core/module_timer.hpp) over the
   /// steps is measured and written here (`asaa bench`); timing changes no result.
-  sim::LoopCpu* loop_cpu = nullptr;
+  core::ModuleCpu* loop_cpu = nullptr;
 };
 
 /// One episode, stepped: the loop, its meters and the task. RunEpisode is

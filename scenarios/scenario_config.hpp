@@ -4,6 +4,7 @@
 // sections sit at the top level so that `--set gaze.lambda3=0` and
 // `--set camera.fov_deg=60` address them directly.
 
+#include <array>
 #include <optional>
 #include <string>
 
@@ -19,9 +20,13 @@
 
 namespace asaa::scenarios {
 
+/// The task: "street" flies to a goal, "arena" chases an escaping one.
+enum class TaskType { kStreet, kArena };
+constexpr std::array<const char*, 2> EnumNames(TaskType) { return {"street", "arena"}; }
+
 /// The task: fly to a goal (street) or chase an escaping goal (arena).
 struct TaskConfig {
-  std::string type = "street";                   // "street" or "arena"
+  TaskType type = TaskType::kStreet;
   Eigen::Vector3d start_W{2.0, 0.0, 1.5};        // start position, hovering (m)
   double start_yaw_deg = 0.0;                    // start heading (deg)
   Eigen::Vector3d goal_W{48.0, 0.0, 1.5};        // street: the goal; arena: the first goal (m)
@@ -39,7 +44,7 @@ struct TaskConfig {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("type", &type, Check().OneOf({"street", "arena"}).Required());
+    a->Visit("type", &type, Check().Required());
     a->Visit("start_W", &start_W, Check().In(-1e4, 1e4));
     a->Visit("start_yaw_deg", &start_yaw_deg, Check().In(-360.0, 360.0));
     a->Visit("goal_W", &goal_W, Check().In(-1e4, 1e4));
@@ -52,21 +57,6 @@ struct TaskConfig {
     a->Visit("goal_margin_m", &goal_margin_m, Check().NonNegative());
     a->Visit("goal_min_radius_m", &goal_min_radius_m, Check().NonNegative());
     a->Visit("safe_state_age_s", &safe_state_age_s, Check().In(0.0, 60.0));
-  }
-};
-
-/// Every rate and delay of the loop, in one place (paper Sec. IV-B and V-B
-/// values as defaults): the rates are the loop's schedule (sim::LoopRates);
-/// ScenarioConfig::Resolve() copies the delays into the sensor parameters.
-struct RatesConfig : sim::LoopRates {
-  double image_delay_s = 0.03;       // capture to driver stamp (s)
-  double detector_latency_s = 0.18;  // capture to detections (s, Sec. V-B)
-
-  template <typename Archive>
-  void Serialize(Archive* a) {
-    sim::LoopRates::Serialize(a);
-    a->Visit("image_delay_s", &image_delay_s, Check().In(0.0, 1.0));
-    a->Visit("detector_latency_s", &detector_latency_s, Check().In(0.0, 5.0));
   }
 };
 
@@ -91,15 +81,20 @@ struct CalibrationConfig {
   }
 };
 
+enum class Fault { kNone, kAbort, kThrow, kNan, kCutDepth, kCutPose, kCutEncoder };
+constexpr std::array<const char*, 7> EnumNames(Fault) {
+  return {"none", "abort", "throw", "nan", "cut_depth", "cut_pose", "cut_encoder"};
+}
+
 /// Fault injection, for testing how sweeps record failed runs.
 struct DebugConfig {
-  std::string fault = "none";  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite),
+  Fault fault = Fault::kNone;  // "none", "abort" (process dies), "throw", "nan" (state goes non-finite),
                                // "cut_depth", "cut_pose", "cut_encoder" (that stream stops reaching the robot)
   double fault_at_s = 0.1;     // sim time of the fault (s)
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("fault", &fault, Check().OneOf({"none", "abort", "throw", "nan", "cut_depth", "cut_pose", "cut_encoder"}));
+    a->Visit("fault", &fault);
     a->Visit("fault_at_s", &fault_at_s, Check().NonNegative());
   }
 };
@@ -109,28 +104,13 @@ struct DebugConfig {
 struct ScenarioConfig {
   std::string world;
   TaskConfig task;
-  RatesConfig rates;
+  sim::LoopRates rates;  // every rate and delay of the loop
   core::PipelineParams robot;
   CalibrationConfig calibration;
   sim::SensorParams sensors;
   sim::PhysicsParams physics;
   core::VehicleParams vehicle;
   DebugConfig debug;
-
-  ScenarioConfig() { Resolve(); }
-
-  /// Sets the physics step from `rates`, copies its delays into the sensor
-  /// parameters, and the calibration (each null value from its truth) into the robot's.
-  void Resolve() {
-    robot.calibration.image_delay_s = calibration.image_delay_s.value_or(rates.image_delay_s);
-    robot.calibration.encoder_step_deg = calibration.encoder_step_deg.value_or(sensors.encoder.resolution_deg);
-    robot.calibration.gravity_mps2 = calibration.gravity_mps2.value_or(physics.gravity_mps2);
-    robot.calibration.depth_range_m = calibration.depth_range_m.value_or(sensors.stereo.max_depth_m);
-    sensors.camera.info_fov_deg = calibration.fov_deg;
-    physics.dt_s = 1.0 / rates.physics_hz;
-    sensors.camera.capture_delay_s = rates.image_delay_s;
-    sensors.detector.latency_s = rates.detector_latency_s;
-  }
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -162,5 +142,20 @@ struct ScenarioConfig {
     a->Visit("debug", &debug);
   }
 };
+
+/// The robot's calibration: each null value of `calibration:` is its truth.
+inline core::RobotCalibration RobotCalibrationOf(const ScenarioConfig& c) {
+  core::RobotCalibration r;
+  r.image_delay_s = c.calibration.image_delay_s.value_or(c.rates.image_delay_s);
+  r.encoder_step_deg = c.calibration.encoder_step_deg.value_or(c.sensors.encoder.resolution_deg);
+  r.gravity_mps2 = c.calibration.gravity_mps2.value_or(c.physics.gravity_mps2);
+  r.depth_range_m = c.calibration.depth_range_m.value_or(c.sensors.stereo.max_depth_m);
+  return r;
+}
+
+/// The horizontal FOV of the intrinsics the camera driver sends (deg).
+inline double CameraInfoFovDeg(const ScenarioConfig& c) {
+  return c.calibration.fov_deg.value_or(c.sensors.camera.fov_deg);
+}
 
 }  // namespace asaa::scenarios

@@ -4,19 +4,21 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/units.hpp"
+
 namespace asaa::sim {
 
 ClosedLoop::ClosedLoop(const LoopSetup& setup) : setup_(setup), schedule_(setup.rates) {
-  if (setup_.physics.dt_s != schedule_.dt_s)
-    throw std::invalid_argument("loop: physics.dt_s must be 1 / rates.physics_hz");
-  world_ = std::make_unique<World>(setup_.world, setup_.physics, setup_.vehicle, setup_.seed);
+  world_ = std::make_unique<World>(setup_.world, setup_.physics, schedule_.dt_s, setup_.vehicle, setup_.seed);
   // the sensors' noise has its own stream, distinct from the pedestrians'
-  sensors_ = std::make_unique<Sensors>(setup_.sensors, setup_.world, setup_.vehicle, schedule_,
+  sensors_ = std::make_unique<Sensors>(setup_.sensors, core::DegToRad(setup_.camera_info_fov_deg), setup_.world,
+                                       setup_.vehicle, schedule_,
                                        setup_.seed * 0x9E3779B97F4A7C15ULL + 17);
   const core::PipelineParams& robot = setup_.robot;
-  robot_ = std::make_unique<core::Pipeline>(robot, setup_.vehicle);
+  robot_ = std::make_unique<core::Pipeline>(robot, setup_.vehicle, setup_.calibration);
   world_->SetHeadLocked(robot_->actuator().HeadLocked());
   world_->SetTimer(&timer_);
+  robot_->SetTimer(&timer_);
   sensors_->SetTimer(&timer_);
   rotors_.omega_rad_s.fill(setup_.vehicle.HoverOmega(setup_.physics.gravity_mps2));
 }
@@ -30,7 +32,7 @@ void ClosedLoop::ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad) {
 
 void ClosedLoop::Step() {
   const double t = world_->Time();
-  const double dt = setup_.physics.dt_s;
+  const double dt = schedule_.dt_s;
 
   // world -> robot: the messages that arrive now (the last step's are consumed)
   sensors_->Recycle(&outbox_);
@@ -41,30 +43,12 @@ void ClosedLoop::Step() {
   for (const auto& m : outbox_.poses) robot_->OnPose(m);
   for (const auto& m : outbox_.autopilot) robot_->OnAutopilotState(m);
   for (const auto& m : outbox_.head_angles) robot_->OnHeadAngle(m);
-  for (const auto& m : outbox_.depth_images) {
-    // the map and the gaze by the robot's own timers, the rest of the call as other
-    timer_.MarkCpu(LoopModule::kOther);
-    const core::ModuleTimings before = robot_->timings();
-    robot_->OnDepth(m);
-    timer_.Mark(LoopModule::kOther);
-    const core::ModuleTimings& after = robot_->timings();
-    timer_.Move(LoopModule::kOther, LoopModule::kMap, after.map_us - before.map_us);
-    timer_.Move(LoopModule::kOther, LoopModule::kGaze,
-                after.sud_us - before.sud_us + after.gaze_us - before.gaze_us);
-    timer_.MarkCpu(LoopModule::kOther);
-  }
-  for (const auto& m : outbox_.detections) {
-    timer_.MarkCpu(LoopModule::kOther);
-    robot_->OnDetections(m);
-    timer_.MarkCpu(LoopModule::kTracker);
-  }
+  // the robot marks its modules on timer_ itself
+  for (const auto& m : outbox_.depth_images) robot_->OnDepth(m);
+  for (const auto& m : outbox_.detections) robot_->OnDetections(m);
 
   // robot periodic work
-  if (schedule_.planner.At(step_)) {
-    timer_.MarkCpu(LoopModule::kOther);
-    robot_->StepPlanner(t);
-    timer_.MarkCpu(LoopModule::kPlanner);
-  }
+  if (schedule_.planner.At(step_)) robot_->StepPlanner(t);
   if (schedule_.control.At(step_))
     rotors_ = robot_->StepControl(t, schedule_.control.StepsToNext(step_) * dt);
   if (schedule_.servo.At(step_)) head_ = robot_->StepServo(t, schedule_.servo.StepsToNext(step_) * dt);

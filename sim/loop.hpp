@@ -14,7 +14,7 @@
 #include "sim/physics/physics_params.hpp"
 #include "sim/schedule.hpp"
 #include "sim/sensors/sensor_params.hpp"
-#include "sim/loop_timer.hpp"
+#include "core/module_timer.hpp"
 #include "sim/sensors/sensors.hpp"
 #include "sim/physics/world.hpp"
 #include "sim/config/world_config.hpp"
@@ -23,18 +23,20 @@ namespace asaa::sim {
 
 struct LoopSetup {
   WorldConfig world;
-  LoopRates rates;  // physics.dt_s must be 1 / rates.physics_hz
+  LoopRates rates;  // the schedule: every rate and delay
   PhysicsParams physics;
   SensorParams sensors;
   core::VehicleParams vehicle;
   core::PipelineParams robot;
+  core::RobotCalibration calibration;  // what the robot was told about its hardware
+  double camera_info_fov_deg = 80.0;   // the intrinsics the camera driver sends (deg)
   std::uint64_t seed = 1;
 };
 
 class ClosedLoop {
  public:
   explicit ClosedLoop(const LoopSetup& setup);
-  // the world and the sensors hold a pointer to timer_: never copied or moved
+  // the world, the sensors and the robot hold a pointer to timer_: never copied or moved
   ClosedLoop(const ClosedLoop&) = delete;
   ClosedLoop& operator=(const ClosedLoop&) = delete;
 
@@ -58,7 +60,8 @@ class ClosedLoop {
   /// The ticks of every channel (sensors, robot, pedestrians).
   const Schedule& schedule() const { return schedule_; }
   /// The CPU split per module of the steps (off until timer().Start()).
-  LoopTimer& timer() { return timer_; }
+  core::ModuleTimer& timer() { return timer_; }
+  const core::ModuleTimer& timer() const { return timer_; }
 
   /// Puts the robot back at a safe hovering state (after a crash).
   void ResetRobot(const Eigen::Vector3d& p_WB, double yaw_rad);
@@ -79,7 +82,7 @@ class ClosedLoop {
   core::HeadCommand head_;
   SensorOutbox outbox_;
   std::vector<CollisionEvent> events_;
-  LoopTimer timer_;  // instrumentation only: reads clocks, changes nothing
+  core::ModuleTimer timer_;  // instrumentation only: reads clocks, changes nothing
 };
 
 }  // namespace asaa::sim

@@ -62,6 +62,8 @@ bool Ticker::Poll(std::int64_t step) {
 
 Schedule::Schedule(const LoopRates& r)
     : dt_s(1.0 / r.physics_hz),
+      image_delay_s(r.image_delay_s),
+      detector_latency_s(r.detector_latency_s),
       camera(r.camera_hz, r.physics_hz, "rates.camera_hz"),
       detector(r.detector_hz, r.physics_hz, "rates.detector_hz"),
       pose(r.pose_hz, r.physics_hz, "rates.pose_hz"),

@@ -15,8 +15,8 @@
 
 namespace asaa::sim {
 
-/// Every rate of the loop (Hz), in one place; scenario files set them in
-/// `rates:` (paper Sec. IV-B and V-B values as defaults).
+/// Every rate (Hz) and delay (s) of the loop, in one place; scenario files
+/// set them in `rates:` (paper Sec. IV-B and V-B values as defaults).
 struct LoopRates {
   double physics_hz = 1000.0;    // fixed physics step
   double camera_hz = 30.0;       // depth frames (Sec. IV-B)
@@ -28,6 +28,8 @@ struct LoopRates {
   double control_hz = 250.0;     // position/attitude/rate cascade
   double servo_hz = 100.0;       // head servo PID
   double pedestrian_hz = 100.0;  // pedestrian (social force) updates
+  double image_delay_s = 0.03;       // capture to driver stamp (s)
+  double detector_latency_s = 0.18;  // capture to detections (s, Sec. V-B)
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -49,6 +51,8 @@ struct LoopRates {
                                   {"servo_hz", servo_hz}, {"pedestrian_hz", pedestrian_hz}}) {
       a->Order(key, hz, "physics_hz", physics_hz, true);
     }
+    a->Visit("image_delay_s", &image_delay_s, Check().In(0.0, 1.0));
+    a->Visit("detector_latency_s", &detector_latency_s, Check().In(0.0, 5.0));
   }
 };
 
@@ -90,6 +94,8 @@ class Ticker {
 struct Schedule {
   explicit Schedule(const LoopRates& rates);
   double dt_s;                                       // one physics step (s)
+  double image_delay_s;                              // capture to driver stamp (s)
+  double detector_latency_s;                         // capture to detections (s)
   Ticker camera, detector, pose, autopilot, encoder;  // the sensors
   Ticker planner, control, servo;                     // the robot
   Ticker pedestrians;                                 // the world

@@ -8,18 +8,11 @@ namespace asaa::core {
 
 GazeActuator::~GazeActuator() = default;
 
-const std::vector<std::string>& ActuatorNames() {
-  static const std::vector<std::string> names{"servo", "body_yaw"};
-  return names;
-}
-
 ActuatorKind ParseActuator(const std::string& name) {
   if (name == "servo") return ActuatorKind::kServo;
   if (name == "body_yaw") return ActuatorKind::kBodyYaw;
   throw std::invalid_argument("unknown gaze actuator \"" + name + "\" (valid: servo, body_yaw)");
 }
-
-const char* ToString(ActuatorKind kind) { return kind == ActuatorKind::kServo ? "servo" : "body_yaw"; }
 
 namespace {
 

@@ -5,6 +5,7 @@
 // plans in; the pipeline holds one, chosen at construction, and never asks
 // which it is.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,12 +19,10 @@
 namespace asaa::core {
 
 enum class ActuatorKind { kServo, kBodyYaw };
+constexpr std::array<const char*, 2> EnumNames(ActuatorKind) { return {"servo", "body_yaw"}; }
 
-/// "servo", "body_yaw"
-[[nodiscard]] const std::vector<std::string>& ActuatorNames();
 /// Throws std::invalid_argument listing the valid names.
 [[nodiscard]] ActuatorKind ParseActuator(const std::string& name);
-[[nodiscard]] const char* ToString(ActuatorKind kind);
 
 /// Where the camera axis should point.
 struct GazeTarget {

@@ -17,31 +17,23 @@ double GazePenalty(double theta_rad, double hfov_rad) {
 }
 
 GazeForms EffectiveGazeForms(const GazeParams& p) {
-  if (p.cost_form != "paper" && p.cost_form != "authors")
-    throw std::invalid_argument("gaze.cost_form must be one of \"paper\", \"authors\", got \"" + p.cost_form + "\"");
-  const bool authors = p.cost_form == "authors";
-  auto pick = [](const std::optional<std::string>& v, const std::string& paper, const std::string& other,
-                 bool dflt, const std::string& key) {
-    if (!v) return dflt;
-    if (*v == paper) return false;
-    if (*v == other) return true;
-    throw std::invalid_argument("gaze." + key + " must be one of \"" + paper + "\", \"" + other + "\", got \"" + *v + "\"");
-  };
+  const bool authors = p.cost_form == GazeForm::kAuthors;
+  const GazeForm form = p.cost_form;
   GazeForms f;
-  f.f1_chosen_primitive = pick(p.f1_target, "goal", "chosen_primitive", authors, "f1_target");
-  f.f2_authors = pick(p.f2_form, "paper", "authors", authors, "f2_form");
-  f.f3_authors = pick(p.f3_form, "paper", "authors", authors, "f3_form");
+  f.f1_chosen_primitive = p.f1_target.value_or(authors ? F1Target::kChosenPrimitive : F1Target::kGoal) ==
+                          F1Target::kChosenPrimitive;
+  f.f2_authors = p.f2_form.value_or(form) == GazeForm::kAuthors;
+  f.f3_authors = p.f3_form.value_or(form) == GazeForm::kAuthors;
   return f;
 }
 
 void ResolveCostForm(GazeParams* gaze, SudParams* sud) {
   const GazeForms f = EffectiveGazeForms(*gaze);
-  gaze->f1_target = f.f1_chosen_primitive ? "chosen_primitive" : "goal";
-  gaze->f2_form = f.f2_authors ? "authors" : "paper";
-  gaze->f3_form = f.f3_authors ? "authors" : "paper";
-  static const char* const kHit[] = {"nearest", "half_fov", "authors"};
-  sud->hit_rule = kHit[static_cast<int>(EffectiveHitRule(*sud, gaze->cost_form))];
-  sud->miss_form = EffectiveMissForm(*sud, gaze->cost_form) == SudMissForm::kAuthors ? "authors" : "paper";
+  gaze->f1_target = f.f1_chosen_primitive ? F1Target::kChosenPrimitive : F1Target::kGoal;
+  gaze->f2_form = f.f2_authors ? GazeForm::kAuthors : GazeForm::kPaper;
+  gaze->f3_form = f.f3_authors ? GazeForm::kAuthors : GazeForm::kPaper;
+  sud->hit_rule = EffectiveHitRule(*sud, gaze->cost_form);
+  sud->miss_form = EffectiveMissForm(*sud, gaze->cost_form);
 }
 
 namespace {

@@ -3,6 +3,7 @@
 // The planner returns a target angle; the rate limit (1.2 rad/s) belongs to
 // whatever realises it (servo or body yaw), not to the planner.
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <optional>
@@ -16,6 +17,10 @@
 #include "core/gaze/sud.hpp"
 
 namespace asaa::core {
+
+/// f1's target (GazeParams::f1_target).
+enum class F1Target { kGoal, kChosenPrimitive };
+constexpr std::array<const char*, 2> EnumNames(F1Target) { return {"goal", "chosen_primitive"}; }
 
 struct GazeParams {
   double lambda1 = 0.2;  // weight of f1, goal direction (-)
@@ -31,19 +36,19 @@ struct GazeParams {
   // the set of forms below and sud.hit_rule / sud.miss_form: "paper" as
   // printed (eq:f1..eq:f3, eq:hit, eq:L), "authors" as the authors' code
   // (local_planning_dynamic.cpp); a per-term key that is set overrides it
-  std::string cost_form = "paper";
+  GazeForm cost_form = GazeForm::kPaper;
   // f1's target: "goal" d_g with G (eq:f1); "chosen_primitive" the chosen
   // primitive's direction, (1 - U) x the squared angle, zero without a path
   // (the authors' theta_h_chosen). null: cost_form's
-  std::optional<std::string> f1_target;
+  std::optional<F1Target> f1_target;
   // f2: "paper" lambda2 v_h^2 (1 - U(d_v)) G (eq:f2); "authors" lambda2 x
   // min(1, max(|v_x|, |v_y|) / v_max) x (1 - U(d_v)) x the squared angle, zero
   // at or below 0.05 m/s (v_max: planner.speed_mps). null: cost_form's
-  std::optional<std::string> f2_form;
+  std::optional<GazeForm> f2_form;
   // f3: "paper" lambda3 beta |v_o| / |p_o| G per obstacle (eq:f3); "authors"
   // -lambda3 / 3 x (3 - |angle| / delta) per obstacle within 3 delta of its
   // bearing, the sum floored at -2 lambda3. null: cost_form's
-  std::optional<std::string> f3_form;
+  std::optional<GazeForm> f3_form;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -57,10 +62,10 @@ struct GazeParams {
     a->Limit("resolution_rad", std::round(2.0 * kPi / resolution_rad), 720.0,
              "gaze directions (2 pi / resolution_rad; 0.5 deg at the finest)");
     a->Visit("hover_speed_mps", &hover_speed_mps, Check().NonNegative());
-    a->Visit("cost_form", &cost_form, Check().OneOf({"paper", "authors"}));
-    a->Visit("f1_target", &f1_target, Check().OneOf({"goal", "chosen_primitive"}));
-    a->Visit("f2_form", &f2_form, Check().OneOf({"paper", "authors"}));
-    a->Visit("f3_form", &f3_form, Check().OneOf({"paper", "authors"}));
+    a->Visit("cost_form", &cost_form);
+    a->Visit("f1_target", &f1_target);
+    a->Visit("f2_form", &f2_form);
+    a->Visit("f3_form", &f3_form);
   }
 };
 
@@ -126,12 +131,11 @@ struct GazeForms {
   bool f2_authors = false;
   bool f3_authors = false;
 };
-/// Throws std::invalid_argument for an unknown name.
 [[nodiscard]] GazeForms EffectiveGazeForms(const GazeParams& p);
 
 /// Writes cost_form's choice into every null form key of gaze (f1_target,
 /// f2_form, f3_form) and sud (hit_rule, miss_form), so that a dump names the
-/// forms in effect; keys already set are kept. Throws std::invalid_argument.
+/// forms in effect; keys already set are kept.
 void ResolveCostForm(GazeParams* gaze, SudParams* sud);
 
 /// The candidate set S of the multi-objective planner in the planner's coordinate.

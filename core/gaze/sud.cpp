@@ -7,25 +7,15 @@
 
 namespace asaa::core {
 
-SudHitRule EffectiveHitRule(const SudParams& p, const std::string& cost_form) {
-  const std::string name = p.hit_rule.value_or(cost_form == "authors" ? "authors" : "nearest");
-  if (cost_form != "paper" && cost_form != "authors")
-    throw std::invalid_argument("gaze.cost_form must be one of \"paper\", \"authors\", got \"" + cost_form + "\"");
-  if (name == "nearest") return SudHitRule::kNearest;
-  if (name == "half_fov") return SudHitRule::kHalfFov;
-  if (name == "authors") return SudHitRule::kAuthors;
-  throw std::invalid_argument("sud.hit_rule must be one of \"nearest\", \"half_fov\", \"authors\", got \"" +
-                              name + "\"");
+SudHitRule EffectiveHitRule(const SudParams& p, GazeForm cost_form) {
+  return p.hit_rule.value_or(cost_form == GazeForm::kAuthors ? SudHitRule::kAuthors : SudHitRule::kNearest);
 }
 
-SudMissForm EffectiveMissForm(const SudParams& p, const std::string& cost_form) {
-  const std::string name = p.miss_form.value_or(cost_form);
-  if (name == "paper") return SudMissForm::kPaper;
-  if (name == "authors") return SudMissForm::kAuthors;
-  throw std::invalid_argument("sud.miss_form must be one of \"paper\", \"authors\", got \"" + name + "\"");
+SudMissForm EffectiveMissForm(const SudParams& p, GazeForm cost_form) {
+  return p.miss_form.value_or(cost_form == GazeForm::kAuthors ? SudMissForm::kAuthors : SudMissForm::kPaper);
 }
 
-Sud::Sud(const SudParams& params, const std::string& cost_form, double depth_range_m)
+Sud::Sud(const SudParams& params, GazeForm cost_form, double depth_range_m)
     : params_(params), depth_range_m_(depth_range_m) {
   if (!(params_.resolution_rad > 0.0) || params_.resolution_rad > kPi)
     throw std::invalid_argument("sud.resolution_rad must be in (0, pi], got " +

@@ -2,6 +2,7 @@
 // Sense update degree (SUD, paper Sec. III-C): per world-frame yaw direction,
 // the log-odds that everything along it was observed lately.
 
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string>
@@ -13,6 +14,17 @@
 #include "core/serialize.hpp"
 
 namespace asaa::core {
+
+/// A form of the gaze cost and the SUD: "paper" as printed, "authors" as the
+/// authors' code (gaze.cost_form, gaze.f2_form, gaze.f3_form).
+enum class GazeForm { kPaper, kAuthors };
+constexpr std::array<const char*, 2> EnumNames(GazeForm) { return {"paper", "authors"}; }
+
+/// Which directions get l_hit, and how the others are lowered (SudParams).
+enum class SudHitRule { kNearest, kHalfFov, kAuthors };
+constexpr std::array<const char*, 3> EnumNames(SudHitRule) { return {"nearest", "half_fov", "authors"}; }
+enum class SudMissForm { kPaper, kAuthors };
+constexpr std::array<const char*, 2> EnumNames(SudMissForm) { return {"paper", "authors"}; }
 
 struct SudParams {
   double resolution_rad = kPi / 8.0;  // delta, spacing of the directions (rad)
@@ -34,12 +46,12 @@ struct SudParams {
   // below 0.38: the camera stares instead of scanning, and at speed settles
   // with d_v just outside the FOV (tests/core/gaze/gaze_planner_test.cpp). "nearest"
   // gives the behaviour the paper describes in Sec. III-B, hence the paper form's.
-  std::optional<std::string> hit_rule;
+  std::optional<SudHitRule> hit_rule;
   // the update of the directions out of view: "paper" eq:L (displacement
   // terms plus l_miss); "authors" no displacement terms, each one lowered by
   // max(authors_miss_min, authors_miss_per_mps x max(|v_x|, |v_y|)) (the
   // authors' addMissOnePiece). null: gaze.cost_form's.
-  std::optional<std::string> miss_form;
+  std::optional<SudMissForm> miss_form;
   double authors_miss_per_mps = 0.05;  // "authors" miss per m/s of the larger horizontal velocity component (s/m)
   double authors_miss_min = 0.03;      // "authors" miss at least (-)
 
@@ -55,22 +67,17 @@ struct SudParams {
     a->Visit("l_min", &l_min, Check());
     a->Visit("l_max", &l_max, Check());
     a->Order("l_min", l_min, "l_max", l_max, true);
-    a->Visit("hit_rule", &hit_rule, Check().OneOf({"nearest", "half_fov", "authors"}));
-    a->Visit("miss_form", &miss_form, Check().OneOf({"paper", "authors"}));
+    a->Visit("hit_rule", &hit_rule);
+    a->Visit("miss_form", &miss_form);
     a->Visit("authors_miss_per_mps", &authors_miss_per_mps, Check().In(0.0, 10.0));
     a->Visit("authors_miss_min", &authors_miss_min, Check().In(0.0, 10.0));
   }
 };
 
-/// Which directions get l_hit, and how the others are lowered (SudParams).
-enum class SudHitRule { kNearest, kHalfFov, kAuthors };
-enum class SudMissForm { kPaper, kAuthors };
-
 /// The hit rule and miss form in effect: each key's value, or when null the
-/// one of the named cost form ("paper" or "authors", gaze.cost_form).
-/// Throws std::invalid_argument for an unknown name.
-[[nodiscard]] SudHitRule EffectiveHitRule(const SudParams& p, const std::string& cost_form);
-[[nodiscard]] SudMissForm EffectiveMissForm(const SudParams& p, const std::string& cost_form);
+/// one of the cost form (gaze.cost_form).
+[[nodiscard]] SudHitRule EffectiveHitRule(const SudParams& p, GazeForm cost_form);
+[[nodiscard]] SudMissForm EffectiveMissForm(const SudParams& p, GazeForm cost_form);
 
 /// The SUD buffer: one value per direction d_i = i * delta (world yaw), i in [0, N),
 /// N = round(2 pi / delta). Values start at zero.
@@ -78,7 +85,7 @@ class Sud {
  public:
   /// cost_form ("paper" or "authors") stands in for the null forms of params.
   /// depth_range_m: L_h, the camera's valid depth distance (m), from the robot's calibration.
-  explicit Sud(const SudParams& params, const std::string& cost_form = "paper", double depth_range_m = 10.0);
+  explicit Sud(const SudParams& params, GazeForm cost_form = GazeForm::kPaper, double depth_range_m = 10.0);
 
   /// One calculation period: displacement dp_W (m) since the last update, camera
   /// optical axis yaw in W (rad), horizontal FOV (rad), the robot's horizontal

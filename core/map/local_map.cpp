@@ -41,8 +41,6 @@ const MapParams& Checked(const MapParams& params) {
                                 std::to_string(params.pixel_stride));
   if (!(params.ray_merge_range_m >= 0.0))
     throw std::invalid_argument("map.ray_merge_range_m: expected a number >= 0");
-  if (params.ray_walk != "dda" && params.ray_walk != "bresenham")
-    throw std::invalid_argument("map.ray_walk: expected one of dda, bresenham, got " + params.ray_walk);
   if (!(params.log_odds_min < params.occupied_threshold && params.occupied_threshold < params.log_odds_max))
     throw std::invalid_argument(
         "map.occupied_threshold: expected a number in (map.log_odds_min, map.log_odds_max)");
@@ -62,7 +60,6 @@ LocalMap::LocalMap(const MapParams& params)
       ends_(params.max_range_m, params.resolution_m) {
   threshold_ = static_cast<float>(params.occupied_threshold);
   free_threshold_ = static_cast<float>(params.free_threshold);
-  ray_walk_ = params.ray_walk == "bresenham" ? RayWalk::kBresenham : RayWalk::kDda;
   log_odds_.assign(win_.Cells(), 0.f);
   rays_.flags.assign(win_.Cells(), 0);
 }
@@ -291,7 +288,7 @@ void LocalMap::CastRays(const Eigen::Vector3d& p_WC) {
   const Eigen::Vector3d s_vox = p_WC * inv_res;
   const double merge_vox = params_.ray_merge_range_m * inv_res;
   ends_.Drain([this, &s_vox, merge_vox](const Eigen::Vector3i& end, bool hit) {
-    CastRay(win_, ray_walk_, s_vox, end, hit, MergeTau(s_vox, end, merge_vox), &rays_);
+    CastRay(win_, params_.ray_walk, s_vox, end, hit, MergeTau(s_vox, end, merge_vox), &rays_);
   });
 }
 

@@ -68,7 +68,7 @@ struct MapParams {
   // step of the axis along which the ray is longest, an integer line from the
   // end voxel to the camera's voxel (the authors' ewok insertFreeBresenham3D;
   // a street frame frees 2% fewer voxels, the map is 10-17% faster; FIDELITY row 36)
-  std::string ray_walk = "dda";
+  RayWalk ray_walk = RayWalk::kDda;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -87,7 +87,7 @@ struct MapParams {
     a->Visit("clear_box_max_age_s", &clear_box_max_age_s, Check().NonNegative());
     a->Visit("pixel_stride", &pixel_stride, Check().In(1, 16));
     a->Visit("ray_merge_range_m", &ray_merge_range_m, Check().NonNegative());
-    a->Visit("ray_walk", &ray_walk, Check().OneOf({"dda", "bresenham"}));
+    a->Visit("ray_walk", &ray_walk);
     a->Order("min_range_m", min_range_m, "max_range_m", max_range_m);
     a->Order("log_odds_min", log_odds_min, "free_threshold", free_threshold);
     a->Order("free_threshold", free_threshold, "occupied_threshold", occupied_threshold, true);
@@ -192,7 +192,6 @@ class LocalMap : public StaticDistance {
   MapParams params_;
   float threshold_ = 0.f;
   float free_threshold_ = -0.4f;
-  RayWalk ray_walk_ = RayWalk::kDda;
 
   // state
   VoxelWindow win_;              // size and origin

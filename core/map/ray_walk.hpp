@@ -6,6 +6,7 @@
 // Bresenham, the authors' ewok insertFreeBresenham3D).
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -17,6 +18,7 @@ namespace asaa::core {
 
 /// Which voxels a ray frees (MapParams::ray_walk).
 enum class RayWalk { kDda, kBresenham };
+constexpr std::array<const char*, 2> EnumNames(RayWalk) { return {"dda", "bresenham"}; }
 
 /// Bits of a voxel's flag in RayFlags.
 constexpr uint8_t kRayFree = 1, kRayHit = 2;

@@ -35,7 +35,7 @@ void Push(std::deque<T>* q, const T& s, const TimeSyncParams& p) {
     q->insert(it, s);
   }
   const double oldest_kept = q->back().stamp_s - p.window_s;
-  while (q->size() > 1 && (q->front().stamp_s < oldest_kept || q->size() > p.max_samples))
+  while (q->size() > 1 && (q->front().stamp_s < oldest_kept || q->size() > static_cast<std::size_t>(p.max_samples)))
     q->pop_front();
 }
 

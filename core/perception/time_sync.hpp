@@ -12,15 +12,13 @@ namespace asaa::core {
 struct TimeSyncParams {
   bool interpolate = true;        // true: interpolate the two samples around T'; false: nearest
   double window_s = 3.0;          // history kept behind the newest sample (s)
-  std::size_t max_samples = 1024; // per queue (-)
+  int max_samples = 1024;          // per queue (-)
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("interpolate", &interpolate);
     a->Visit("window_s", &window_s, Check().Positive());
-    int n = static_cast<int>(max_samples);
-    a->Visit("max_samples", &n, Check().AtLeast(2));
-    max_samples = static_cast<std::size_t>(n < 2 ? 2 : n);
+    a->Visit("max_samples", &max_samples, Check().AtLeast(2));
   }
 };
 

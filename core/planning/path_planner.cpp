@@ -85,9 +85,6 @@ PathPlanner::PathPlanner(const PlannerParams& params) : params_(params) {
     throw std::invalid_argument("planner: z_min_m must be below z_max_m");
   if (params_.f_min_mps2 >= params_.f_max_mps2)
     throw std::invalid_argument("planner: f_min_mps2 must be below f_max_mps2");
-  if (params_.unknown_space != "reject" && params_.unknown_space != "free")
-    throw std::invalid_argument("planner.unknown_space: expected \"reject\" or \"free\", got \"" +
-                                params_.unknown_space + "\"");
   if (params_.num_yaw_samples < 1)
     throw std::invalid_argument("planner: num_yaw_samples must be at least 1");
   if (params_.elevation_offsets_m.empty())
@@ -123,7 +120,7 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
 
   // static obstacles, eq:collision free_discrete; outside the map is unsafe;
   // with the authors' end-point rule the end must be clear of D_min as well
-  const bool end_clear = P.end_point_rule == "authors";
+  const bool end_clear = P.end_point_rule == EndPointRule::kAuthors;
   double d_prev = 0.0;
   for (int k = 0; k <= K; ++k) {
     double d = 0.0;
@@ -134,7 +131,7 @@ int CheckWithCache(const PlannerParams& P, const MotionPrimitive& m, const Stati
   }
 
   // never-seen space is not free, but for the robot's own volume
-  if (P.unknown_space == "reject") {
+  if (P.unknown_space == UnknownSpace::kReject) {
     const Eigen::Vector3d half = 0.5 * P.self_box_m;
     for (int k = 1; k <= K; ++k) {
       if (((s[k] - s[0]).cwiseAbs().array() <= half.array()).all()) continue;

@@ -21,6 +21,12 @@
 
 namespace asaa::core {
 
+/// PlannerParams::end_point_rule and unknown_space (see there).
+enum class EndPointRule { kPaper, kAuthors };
+constexpr std::array<const char*, 2> EnumNames(EndPointRule) { return {"paper", "authors"}; }
+enum class UnknownSpace { kReject, kFree };
+constexpr std::array<const char*, 2> EnumNames(UnknownSpace) { return {"reject", "free"}; }
+
 struct PlannerParams {
   static constexpr double kPi = core::kPi;
   double theta_val_rad = 2.0 / 3.0 * kPi;  // half-angle of eq:smaple region (rad)
@@ -43,11 +49,11 @@ struct PlannerParams {
   // "authors": the end point must also be beyond the static D_min
   // (collision_checking_with_fence), which a robot inside D_min near a wall may
   // not reach with one primitive. The dynamic check has no end-point test in either
-  std::string end_point_rule = "paper";
+  EndPointRule end_point_rule = EndPointRule::kPaper;
   // "reject": every checked sample and the end point must lie in a voxel
   // observed free (the authors' collision_checking_with_fence); "free":
   // never-seen space counts as free (the distance field alone; ablation)
-  std::string unknown_space = "reject";
+  UnknownSpace unknown_space = UnknownSpace::kReject;
   // box centred on the robot at planning time whose samples are exempt from
   // the observed-free rule (not from the distance rule): the robot's own
   // volume, never in view of its camera; the authors free a 0.6 m cube around
@@ -89,8 +95,8 @@ struct PlannerParams {
     a->Visit("min_duration_s", &min_duration_s, Check().Positive());
     a->Visit("end_velocity_toward_goal", &end_velocity_toward_goal, Check());
     a->Visit("d_min_static_m", &d_min_static_m, Check().NonNegative());
-    a->Visit("end_point_rule", &end_point_rule, Check().OneOf({"paper", "authors"}));
-    a->Visit("unknown_space", &unknown_space, Check().OneOf({"reject", "free"}));
+    a->Visit("end_point_rule", &end_point_rule);
+    a->Visit("unknown_space", &unknown_space);
     a->Visit("self_box_m", &self_box_m, Check().In(0.0, 10.0));
     a->Visit("robot_radius_m", &robot_radius_m, Check().In(0.0, 2.0));
     a->Visit("d_min_dynamic", &d_min_dynamic, Check().NonNegative());

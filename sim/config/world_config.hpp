@@ -2,6 +2,7 @@
 // The schema of a world file (worlds/*.yaml): static geometry, pedestrian
 // groups, lighting. Loaded through the project's strict YAML archive.
 
+#include <array>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -18,9 +19,12 @@ namespace asaa::sim {
 inline constexpr double kMaxObjectSize_m = 1000.0;
 inline constexpr int kMaxPedestrians = 1000;
 
+enum class ObjectType { kBox, kCylinder };
+constexpr std::array<const char*, 2> EnumNames(ObjectType) { return {"box", "cylinder"}; }
+
 /// One static primitive. Boxes and cylinders stand on their centre `position`.
 struct ObjectConfig {
-  std::string type = "box";               // "box" or "cylinder"
+  ObjectType type = ObjectType::kBox;
   std::string name;                       // optional label, for messages
   Eigen::Vector3d position{0.0, 0.0, 0.5};  // centre of the primitive in W (m)
   double yaw_deg = 0.0;                   // rotation about z (deg)
@@ -32,7 +36,7 @@ struct ObjectConfig {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("type", &type, Check().OneOf({"box", "cylinder"}).Required());
+    a->Visit("type", &type, Check().Required());
     a->Visit("name", &name);
     a->Visit("position", &position, Check().In(-1e4, 1e4).Required());
     a->Visit("yaw_deg", &yaw_deg, Check().In(-360.0, 360.0));

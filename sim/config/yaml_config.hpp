@@ -221,7 +221,7 @@ std::string Plural() {
     return "integers";
   } else if constexpr (std::is_same_v<T, bool>) {
     return "booleans";
-  } else if constexpr (std::is_same_v<T, std::string>) {
+  } else if constexpr (std::is_same_v<T, std::string> || IsNamedEnum<T>::value) {
     return "strings";
   } else if constexpr (IsFixedVector<T>::value) {
     return "lists of " + std::to_string(T::RowsAtCompileTime) + " numbers";
@@ -316,6 +316,12 @@ class LoadArchive {
       *field = c.ReadBool(check);
     } else if constexpr (std::is_same_v<T, std::string>) {
       *field = c.ReadString(check);
+    } else if constexpr (IsNamedEnum<T>::value) {
+      Check named = check;
+      named.one_of = NamesOf<T>();
+      const std::string name = c.ReadString(named);
+      for (std::size_t i = 0; i < named.one_of.size(); ++i)
+        if (named.one_of[i] == name) *field = static_cast<T>(i);
     } else if constexpr (detail::IsOptional<T>::value) {
       // null: not set (the field's meaning says what stands in)
       if (c.IsNull()) {
@@ -361,7 +367,7 @@ class LoadArchive {
       *field = std::move(out);
     } else {
       static_assert(detail::HasSerialize<T>::value,
-                    "config field type must be double, int, bool, std::string, Eigen "
+                    "config field type must be double, int, bool, std::string, a named enum, Eigen "
                     "vector, std::array, std::vector, std::optional or a struct with Serialize");
       detail::Cursor map = c;
       T out{};
@@ -400,6 +406,8 @@ class DumpArchive {
       e_->Bool(v);
     } else if constexpr (std::is_same_v<T, std::string>) {
       e_->String(v);
+    } else if constexpr (IsNamedEnum<T>::value) {
+      e_->String(NameOf(v));
     } else if constexpr (detail::IsOptional<T>::value) {
       if (v) {
         Write(*v);

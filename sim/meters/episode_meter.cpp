@@ -27,14 +27,14 @@ void EpisodeMeter::Progress(const ClosedLoop& loop, const QuadState& q) {
   if (loop.robot().debug().hovering_no_path) hover_s_ += dt_s_;
 }
 
-void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer* timer) {
+void EpisodeMeter::Sample(const ClosedLoop& loop, const QuadState& q, core::ModuleTimer* timer) {
   // clearances (Bullet distance queries, timed as collisions)
   const std::int64_t k = loop.StepIndex();
   if (clearance_.At(k)) {
-    timer->Mark(LoopModule::kOther);
+    timer->Mark(core::Module::kOther);
     min_static_m_ = std::min(min_static_m_, loop.world().ClearanceStatic());
     min_pedestrian_m_ = std::min(min_pedestrian_m_, loop.world().ClearancePedestrian());
-    timer->Mark(LoopModule::kCollisions);
+    timer->Mark(core::Module::kCollisions);
     SampleNoPath(loop, q, clearance_.StepsToNext(k) * dt_s_);
   }
 
@@ -109,14 +109,11 @@ void EpisodeMeter::Finish(const ClosedLoop& loop, RunMetrics* m) const {
   if (dbg.sync_failures > 0) {
     m->Warn(std::to_string(dbg.sync_failures) + " sensor messages dropped for lack of a synced pose");
   }
-  const core::ModuleTimings& tm = loop.robot().timings();
-  auto mean = [](double sum, int n) { return n > 0 ? sum / n : 0.0; };
-  m->timings_us["sud"] = mean(tm.sud_us, tm.sud_n);
-  m->timings_us["gaze"] = mean(tm.gaze_us, tm.gaze_n);
-  m->timings_us["tracker"] = mean(tm.tracker_us, tm.tracker_n);
-  m->timings_us["map"] = mean(tm.map_us, tm.map_n);
-  m->timings_us["planner"] = mean(tm.planner_us, tm.planner_n);
-  m->timings_us["control"] = mean(tm.control_us, tm.control_n);
+  // the robot's modules, mean CPU per call, from the loop's one timer
+  const core::ModuleCpu cpu = loop.timer().Totals();
+  for (const core::Module mod : {core::Module::kSud, core::Module::kGaze, core::Module::kTracker, core::Module::kMap,
+                                 core::Module::kPlanner, core::Module::kControl})
+    m->timings_us[core::ModuleName(mod)] = cpu.MeanUs(mod);
 }
 
 }  // namespace asaa::sim

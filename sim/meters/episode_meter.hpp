@@ -37,7 +37,7 @@ class EpisodeMeter {
   void OnReset(const Eigen::Vector3d& p_W) { p_prev_W_ = p_W; }
   /// clearances and camera coverage, after a reset (the clearance queries
   /// are timed as collisions on `timer`).
-  void Sample(const ClosedLoop& loop, const QuadState& q, LoopTimer* timer);
+  void Sample(const ClosedLoop& loop, const QuadState& q, core::ModuleTimer* timer);
 
   /// Fills distance_m, min_clearance_*, mean_speed_mps, hover_fraction,
   /// pedestrian_fov_fraction, flight_dir_fov_fraction, depth_frames,

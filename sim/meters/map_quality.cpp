@@ -24,7 +24,7 @@ struct Solid {
 
 Solid SolidOf(const ObjectConfig& o) {
   Solid s;
-  s.box = o.type == "box";
+  s.box = o.type == ObjectType::kBox;
   s.c_W = o.position;
   s.R_OW = Eigen::AngleAxisd(core::DegToRad(o.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix().transpose();
   Eigen::Vector3d extent_W;

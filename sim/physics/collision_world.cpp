@@ -153,7 +153,7 @@ CollisionWorld::CollisionWorld(const WorldConfig& world, const core::VehiclePara
   for (size_t i = 0; i < world.objects.size(); ++i) {
     const ObjectConfig& oc = world.objects[i];
     std::unique_ptr<btCollisionShape> shape;
-    if (oc.type == "box") {
+    if (oc.type == ObjectType::kBox) {
       shape = std::make_unique<btBoxShape>(Bt(0.5 * oc.size));
     } else {
       shape = std::make_unique<btCylinderShapeZ>(

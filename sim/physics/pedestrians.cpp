@@ -21,7 +21,7 @@ Pedestrians::Pedestrians(const WorldConfig& world, const PhysicsParams& physics,
   for (const ObjectConfig& o : world_.objects) {
     Footprint f;
     f.c = o.position.head<2>();
-    if (o.type == "box") {
+    if (o.type == ObjectType::kBox) {
       f.box = true;
       f.half = 0.5 * o.size.head<2>();
       const double yaw = core::DegToRad(o.yaw_deg);
@@ -34,7 +34,7 @@ Pedestrians::Pedestrians(const WorldConfig& world, const PhysicsParams& physics,
       f.bound = o.radius;
     }
     // objects entirely above head height do not block walking
-    const double z_min = o.position.z() - 0.5 * (o.type == "box" ? o.size.z() : o.height);
+    const double z_min = o.position.z() - 0.5 * (o.type == ObjectType::kBox ? o.size.z() : o.height);
     if (z_min < 1.8) footprints_.push_back(f);
   }
   for (size_t g = 0; g < world_.pedestrian_groups.size(); ++g) {

@@ -1,13 +1,17 @@
 #pragma once
-// The physics step dt_s is set from `rates.physics_hz` (scenario files).
 // Parameters of the world's physics: integration step, contact response,
 // crash thresholds and the pedestrians' social force model.
 
+#include <array>
 #include <string>
 
 #include "core/serialize.hpp"
 
 namespace asaa::sim {
+
+/// PhysicsParams::pedestrian_contact (see there).
+enum class PedestrianContact { kPush, kCountOnly };
+constexpr std::array<const char*, 2> EnumNames(PedestrianContact) { return {"push", "count_only"}; }
 
 /// When a contact counts as a crash (a severe collision, paper Sec. V-A).
 struct CrashParams {
@@ -24,7 +28,6 @@ struct CrashParams {
 };
 
 struct PhysicsParams {
-  double dt_s = 0.001;                  // physics step (s)
   double gravity_mps2 = 9.81;           // (m/s^2)
   // penalty contact response on the robot
   double contact_stiffness_Npm = 2000.0;  // normal force per metre of penetration (N/m)
@@ -34,7 +37,7 @@ struct PhysicsParams {
   // a pedestrian's contact: "push" applies the penalty response to the robot;
   // "count_only" detects and counts it (collisions, crashes) without a force,
   // as a kinematic Gazebo actor without a collision plugin would
-  std::string pedestrian_contact = "push";
+  PedestrianContact pedestrian_contact = PedestrianContact::kPush;
   double encounter_gap_s = 1.0;         // out of contact with a thing this long ends the
                                         // encounter: one collision (s)
   double event_window_s = 0.1;          // an event is released this long after its
@@ -62,7 +65,7 @@ struct PhysicsParams {
     a->Visit("contact_damping_Nspm", &contact_damping_Nspm, Check().NonNegative());
     a->Visit("contact_friction", &contact_friction, Check().In(0.0, 5.0));
     a->Visit("contact_hysteresis_s", &contact_hysteresis_s, Check().In(0.0, 5.0));
-    a->Visit("pedestrian_contact", &pedestrian_contact, Check().OneOf({"push", "count_only"}));
+    a->Visit("pedestrian_contact", &pedestrian_contact);
     a->Visit("encounter_gap_s", &encounter_gap_s, Check().In(0.0, 60.0));
     a->Visit("event_window_s", &event_window_s, Check().In(0.0, 5.0));
     a->Visit("rotor_radius_m", &rotor_radius_m, Check().In(0.01, 0.5));

@@ -38,11 +38,12 @@ void SetQuaternion(dBodyID b, const Eigen::Quaterniond& q) {
 
 }  // namespace
 
-Quadrotor::Quadrotor(const core::VehicleParams& vehicle, const PhysicsParams& physics)
+Quadrotor::Quadrotor(const core::VehicleParams& vehicle, const PhysicsParams& physics, double dt_s)
     : vehicle_(vehicle),
       physics_(physics),
-      lag_gain_up_(LagGain(physics.dt_s, vehicle.tau_up_s)),
-      lag_gain_down_(LagGain(physics.dt_s, vehicle.tau_down_s)) {
+      dt_s_(dt_s),
+      lag_gain_up_(LagGain(dt_s, vehicle.tau_up_s)),
+      lag_gain_down_(LagGain(dt_s, vehicle.tau_down_s)) {
   EnsureOdeThread();
   world_ = dWorldCreate();
   threading_ = dThreadingAllocateSelfThreadedImplementation();
@@ -138,7 +139,7 @@ void Quadrotor::ApplyCommands(const core::RotorCommand& rotors, const core::Head
     // first-order motor lag, exact discretisation, separate up/down constants
     const double cmd = std::clamp(rotors.omega_rad_s[i], 0.0, vehicle_.omega_max_rad_s);
     const bool up = cmd > omega_[i];
-    const double gain = dt == physics_.dt_s ? (up ? lag_gain_up_ : lag_gain_down_)
+    const double gain = dt == dt_s_ ? (up ? lag_gain_up_ : lag_gain_down_)
                                             : LagGain(dt, up ? vehicle_.tau_up_s : vehicle_.tau_down_s);
     omega_[i] += (cmd - omega_[i]) * gain;
     omega_[i] = std::clamp(omega_[i], 0.0, vehicle_.omega_max_rad_s);

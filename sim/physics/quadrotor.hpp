@@ -24,7 +24,8 @@ namespace asaa::sim {
 
 class Quadrotor {
  public:
-  Quadrotor(const core::VehicleParams& vehicle, const PhysicsParams& physics);
+  /// dt_s: the physics step (Schedule::dt_s), over which the motor lag gains hold.
+  Quadrotor(const core::VehicleParams& vehicle, const PhysicsParams& physics, double dt_s);
   ~Quadrotor();
   Quadrotor(const Quadrotor&) = delete;
   Quadrotor& operator=(const Quadrotor&) = delete;
@@ -57,7 +58,8 @@ class Quadrotor {
 
   core::VehicleParams vehicle_;
   PhysicsParams physics_;
-  double lag_gain_up_, lag_gain_down_;  // motor lag gains over physics_.dt_s (-)
+  double dt_s_;                         // the physics step (s)
+  double lag_gain_up_, lag_gain_down_;  // motor lag gains over dt_s_ (-)
   dxWorld* world_ = nullptr;
   dxThreadingImplementation* threading_ = nullptr;
   dxBody* body_ = nullptr;

@@ -20,13 +20,14 @@ const char* KindName(ContactKind k) {
 
 }  // namespace
 
-World::World(const WorldConfig& world, const PhysicsParams& physics,
+World::World(const WorldConfig& world, const PhysicsParams& physics, double dt_s,
              const core::VehicleParams& vehicle, std::uint64_t seed)
     : config_(world),
       physics_(physics),
-      push_by_pedestrians_(physics.pedestrian_contact != "count_only"),
+      dt_s_(dt_s),
+      push_by_pedestrians_(physics.pedestrian_contact == PedestrianContact::kPush),
       vehicle_(vehicle),
-      quad_(vehicle, physics),
+      quad_(vehicle, physics, dt_s),
       collision_(world, vehicle, physics),
       peds_(world, physics, seed) {
   collision_.SetPedestrians(peds_.States());
@@ -36,22 +37,22 @@ World::World(const WorldConfig& world, const PhysicsParams& physics,
 World::~World() = default;
 
 void World::StepPedestrians(double dt_s) {
-  if (timer_ != nullptr) timer_->Mark(LoopModule::kOther);  // the caller's work before
+  if (timer_ != nullptr) timer_->Mark(core::Module::kOther);  // the caller's work before
   peds_.Step(dt_s);
-  if (timer_ != nullptr) timer_->Mark(LoopModule::kPedestrians);
+  if (timer_ != nullptr) timer_->Mark(core::Module::kPedestrians);
   collision_.SetPedestrians(peds_.States());
-  if (timer_ != nullptr) timer_->Mark(LoopModule::kCollisions);
+  if (timer_ != nullptr) timer_->Mark(core::Module::kCollisions);
 }
 
 void World::Step(const core::RotorCommand& rotors, const core::HeadCommand& head) {
-  const double dt = physics_.dt_s;
-  if (timer_ != nullptr) timer_->Mark(LoopModule::kOther);  // the caller's work before
+  const double dt = dt_s_;
+  if (timer_ != nullptr) timer_->Mark(core::Module::kOther);  // the caller's work before
   collision_.SetRobotPose(quad_.State().p_WB, quad_.State().q_WB);
   ProcessContacts();
-  if (timer_ != nullptr) timer_->Mark(LoopModule::kCollisions);
+  if (timer_ != nullptr) timer_->Mark(core::Module::kCollisions);
   quad_.ApplyCommands(rotors, head, dt);
   quad_.Integrate(dt);
-  if (timer_ != nullptr) timer_->Mark(LoopModule::kPhysics);
+  if (timer_ != nullptr) timer_->Mark(core::Module::kPhysics);
   t_s_ += dt;
   ++steps_;
 }

@@ -15,7 +15,7 @@
 #include "core/messages.hpp"
 #include "core/vehicle.hpp"
 #include "sim/physics/collision_world.hpp"
-#include "sim/loop_timer.hpp"
+#include "core/module_timer.hpp"
 #include "sim/physics/pedestrians.hpp"
 #include "sim/physics/physics_params.hpp"
 #include "sim/physics/quadrotor.hpp"
@@ -44,7 +44,8 @@ struct CollisionEvent {
 
 class World {
  public:
-  World(const WorldConfig& world, const PhysicsParams& physics, const core::VehicleParams& vehicle,
+  /// dt_s: the physics step (Schedule::dt_s).
+  World(const WorldConfig& world, const PhysicsParams& physics, double dt_s, const core::VehicleParams& vehicle,
         std::uint64_t seed);
   ~World();
   World(const World&) = delete;
@@ -80,7 +81,7 @@ class World {
   /// Yaw paradigms: hinge locked at 0.
   void SetHeadLocked(bool locked);
   /// Step() marks its pedestrians, collisions and physics on `timer` (may be null).
-  void SetTimer(LoopTimer* timer) { timer_ = timer; }
+  void SetTimer(core::ModuleTimer* timer) { timer_ = timer; }
 
   [[nodiscard]] const WorldConfig& Config() const { return config_; }
   [[nodiscard]] const core::VehicleParams& Vehicle() const { return vehicle_; }
@@ -100,7 +101,8 @@ class World {
 
   WorldConfig config_;
   PhysicsParams physics_;
-  bool push_by_pedestrians_ = true;  // physics_.pedestrian_contact == "push"
+  double dt_s_;  // the physics step (s)
+  bool push_by_pedestrians_ = true;  // physics_.pedestrian_contact is kPush
   core::VehicleParams vehicle_;
   Quadrotor quad_;
   CollisionWorld collision_;
@@ -118,7 +120,7 @@ class World {
   std::vector<CollisionEvent> released_;
   mutable std::int64_t clearance_step_static_ = -1, clearance_step_ped_ = -1;
   mutable double clearance_static_ = 0.0, clearance_ped_ = 0.0;
-  LoopTimer* timer_ = nullptr;  // instrumentation only
+  core::ModuleTimer* timer_ = nullptr;  // instrumentation only
 };
 
 }  // namespace asaa::sim

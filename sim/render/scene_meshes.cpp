@@ -136,7 +136,7 @@ void BuildStaticScene(const WorldConfig& world, std::vector<StaticVertex>* out, 
     const int inst = StaticInstance(static_cast<int>(k));
     const double yaw = core::DegToRad(o.yaw_deg);
     const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    if (o.type == "box") {
+    if (o.type == ObjectType::kBox) {
       const Eigen::Vector3d h = 0.5 * o.size;
       auto corner = [&](double sx, double sy, double sz) -> Eigen::Vector3d {
         return o.position + R * Eigen::Vector3d(sx * h.x(), sy * h.y(), sz * h.z());

@@ -1,11 +1,11 @@
 #pragma once
-// The delays (capture_delay_s, latency_s) are not read from these sections,
-// and the rates are the loop's schedule (sim/schedule.hpp): scenario files
-// set both in one place, the `rates` section (scenarios/scenario_config.hpp).
+// The rates and delays are the loop's schedule (sim/schedule.hpp), set in
+// one place, the `rates` section; the intrinsics the driver sends come from
+// the robot's calibration (core::RobotCalibration::fov_deg).
 // Parameters of the simulated sensors: camera, stereo depth model, detector,
 // pose and encoder streams (paper Sec. IV-A, IV-B, V-B).
 
-#include <optional>
+#include <array>
 #include <string>
 
 #include "core/serialize.hpp"
@@ -16,11 +16,6 @@ struct CameraParams {
   int width = 320;                // image width (px)
   int height = 240;               // image height (px)
   double fov_deg = 80.0;          // horizontal field of view (deg)
-  // the FOV of the intrinsics the driver sends with each image (its camera
-  // info, from the robot's calibration file); unset: fov_deg. Not a key: the
-  // scenario sets it from calibration.fov_deg (deg)
-  std::optional<double> info_fov_deg;
-  double capture_delay_s = 0.03;  // driver stamps at arrival = capture + delay (s)
   double near_m = 0.05;           // near clip plane (m)
   double far_m = 30.0;            // far clip plane (m)
   int render_threads = 0;         // llvmpipe worker threads: sets LP_NUM_THREADS if unset, before
@@ -46,10 +41,16 @@ struct CameraParams {
   }
 };
 
+/// How depth images are made: "model" the stereo error model on the rendered
+/// depth, "sgbm" OpenCV's semi-global matcher on a rendered stereo pair,
+/// "ideal" the rendered depth within the range limits.
+enum class StereoMode { kModel, kSgbm, kIdeal };
+constexpr std::array<const char*, 3> EnumNames(StereoMode) { return {"model", "sgbm", "ideal"}; }
+
 /// Stereo depth: disparity noise and quantisation, range limits, and the
 /// rotation motion-blur error of Sec. IV-A (eq:relative velocity).
 struct StereoParams {
-  std::string mode = "model";        // "model" | "sgbm" | "ideal"
+  StereoMode mode = StereoMode::kModel;
   double baseline_m = 0.11;          // stereo baseline (m)
   double disparity_sigma_px = 0.08;  // sub-pixel matching noise (px)
   double disparity_quant_px = 0.0625;  // disparity quantisation step, 0: none (px)
@@ -73,7 +74,7 @@ struct StereoParams {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("mode", &mode, Check().OneOf({"model", "sgbm", "ideal"}));
+    a->Visit("mode", &mode);
     a->Visit("baseline_m", &baseline_m, Check().In(0.01, 2.0));
     a->Visit("disparity_sigma_px", &disparity_sigma_px, Check().In(0.0, 10.0));
     a->Visit("disparity_quant_px", &disparity_quant_px, Check().In(0.0, 4.0));
@@ -95,7 +96,6 @@ struct StereoParams {
 /// Detector standing in for YOLO (docs/ARCHITECTURE.md "One depth frame").
 struct DetectorParams {
   bool enabled = true;
-  double latency_s = 0.18;          // capture to delivery (s), Sec. V-B
   int min_visible_px = 40;          // fewer visible pixels: no box (px)
   double jitter_px = 2.0;           // std of each box edge (px)
   double miss_prob_near = 0.02;     // miss probability at 0 m (-)

@@ -40,19 +40,21 @@ Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleP
   return T_WH * Eigen::Translation3d(vehicle.p_HC);
 }
 
-Sensors::Sensors(const SensorParams& params, const WorldConfig& world,
+Sensors::Sensors(const SensorParams& params, double info_fov_rad, const WorldConfig& world,
                  const core::VehicleParams& vehicle, const Schedule& schedule, std::uint64_t seed)
     : p_(params),
       vehicle_(vehicle),
       K_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
                                          core::DegToRad(params.camera.fov_deg))),
       K_info_(core::CameraIntrinsics::FromFov(params.camera.width, params.camera.height,
-                                              core::DegToRad(params.camera.info_fov_deg.value_or(params.camera.fov_deg)))),
+                                              info_fov_rad)),
       renderer_(std::make_unique<Renderer>(world, params.camera.width, params.camera.height,
                                            params.camera.render_threads, params.camera.near_m,
                                            params.camera.far_m)),
       depth_model_(params.stereo, K_),
       detector_(params.detector, K_),
+      image_delay_s_(schedule.image_delay_s),
+      detector_latency_s_(schedule.detector_latency_s),
       rng_depth_(SubRng(seed, 1)),
       rng_detect_(SubRng(seed, 2)),
       rng_pose_(SubRng(seed, 3)),
@@ -61,10 +63,7 @@ Sensors::Sensors(const SensorParams& params, const WorldConfig& world,
       pose_(schedule.pose),
       autopilot_(schedule.autopilot),
       encoder_(schedule.encoder) {
-  if (p_.stereo.mode != "model" && p_.stereo.mode != "sgbm" && p_.stereo.mode != "ideal")
-    throw std::invalid_argument("sensors: stereo.mode must be one of model, sgbm, ideal; got '" +
-                                p_.stereo.mode + "'");
-  if (p_.stereo.mode == "sgbm") matcher_ = std::make_unique<StereoMatcher>(p_.stereo, K_);
+  if (p_.stereo.mode == StereoMode::kSgbm) matcher_ = std::make_unique<StereoMatcher>(p_.stereo, K_);
 }
 
 Sensors::~Sensors() = default;
@@ -95,10 +94,10 @@ core::PoseStamped Sensors::NoisyPose(double t, const QuadState& quad, std::mt199
 }
 
 void Sensors::Capture(std::int64_t step, double t, const QuadState& quad, const std::vector<PedestrianState>& peds) {
-  auto mark = [this](LoopModule m, bool cpu) {
+  auto mark = [this](core::Module m, bool cpu) {
     if (timer_ != nullptr) cpu ? timer_->MarkCpu(m) : timer_->Mark(m);
   };
-  mark(LoopModule::kOther, true);  // the work before the capture
+  mark(core::Module::kOther, true);  // the work before the capture
   const Eigen::Isometry3d T_WC = CameraPoseFromQuad(quad, vehicle_);
   renderer_->SetPedestrians(peds);
   // the instance ids are rendered only for the captures the detector sees
@@ -109,19 +108,19 @@ void Sensors::Capture(std::int64_t step, double t, const QuadState& quad, const 
   } else {
     renderer_->RenderDepth(T_WC, K_, &frame_, cull_m);
   }
-  mark(LoopModule::kRender, true);
+  mark(core::Module::kRender, true);
   last_capture_s_ = t;
   core::DepthImage img;
-  img.stamp_s = t + p_.camera.capture_delay_s;
+  img.stamp_s = t + image_delay_s_;
   img.K = K_info_;  // the driver's camera info
   if (!spare_depth_.empty()) {  // a buffer of an image already delivered and consumed
     img.depth_m = std::move(spare_depth_.back());
     spare_depth_.pop_back();
   }
-  const std::string& mode = p_.stereo.mode;
-  if (mode == "model") {
+  const StereoMode mode = p_.stereo.mode;
+  if (mode == StereoMode::kModel) {
     depth_model_.Apply(frame_, quad.w_WH.z(), &rng_depth_, &img.depth_m);
-  } else if (mode == "ideal") {
+  } else if (mode == StereoMode::kIdeal) {
     img.depth_m.assign(frame_.depth_m.begin(), frame_.depth_m.end());
     for (float& z : img.depth_m) {
       if (z < p_.stereo.min_depth_m || z > p_.stereo.max_depth_m) z = 0.0f;
@@ -129,15 +128,15 @@ void Sensors::Capture(std::int64_t step, double t, const QuadState& quad, const 
   } else {
     renderer_->RenderColor(T_WC, K_, &left_);
     renderer_->RenderColor(RightCameraPose(T_WC, p_.stereo.baseline_m), K_, &right_);
-    mark(LoopModule::kRender, false);
+    mark(core::Module::kRender, false);
     matcher_->Compute(left_, right_, &img.depth_m);
   }
-  mark(LoopModule::kNoise, true);
+  mark(core::Module::kNoise, true);
   pending_depth_.push_back(std::move(img));
   if (detect) {
     core::Detections d;
-    d.image_stamp_s = t + p_.camera.capture_delay_s;
-    d.arrival_s = t + p_.detector.latency_s;
+    d.image_stamp_s = t + image_delay_s_;
+    d.arrival_s = t + detector_latency_s_;
     d.boxes = detector_.Detect(frame_, &rng_detect_, &peds, [&]() -> const DepthIdFrame& {
       renderer_->RenderDepthId(T_WC, K_, &full_frame_);
       return full_frame_;

@@ -15,7 +15,7 @@
 #include "core/vehicle.hpp"
 #include "sim/sensors/depth_model.hpp"
 #include "sim/sensors/detector_model.hpp"
-#include "sim/loop_timer.hpp"
+#include "core/module_timer.hpp"
 #include "sim/render/renderer.hpp"
 #include "sim/schedule.hpp"
 #include "sim/sensors/sensor_params.hpp"
@@ -47,8 +47,10 @@ Eigen::Isometry3d CameraPoseFromQuad(const QuadState& quad, const core::VehicleP
 class Sensors {
  public:
   /// The sensors tick on the schedule's camera, detector, pose, autopilot and
-  /// encoder channels.
-  Sensors(const SensorParams& params, const WorldConfig& world,
+  /// encoder channels, with its delays; each image carries the intrinsics
+  /// of a horizontal FOV of info_fov_rad (the driver's camera info, from the
+  /// robot's calibration file).
+  Sensors(const SensorParams& params, double info_fov_rad, const WorldConfig& world,
           const core::VehicleParams& vehicle, const Schedule& schedule, std::uint64_t seed);
   ~Sensors();
   Sensors(const Sensors&) = delete;
@@ -57,8 +59,8 @@ class Sensors {
   /// Called every physics step (its index `step`, its time t_s). Renders only
   /// on camera ticks (instance ids only on the first camera tick at or after
   /// each detector tick); appends
-  /// depth at capture + capture_delay_s (stamped then, as a driver does),
-  /// detections at capture + latency_s (for captures at the detector's
+  /// depth at capture + rates.image_delay_s (stamped then, as a driver does),
+  /// detections at capture + rates.detector_latency_s (for captures at the detector's
   /// rate, empty lists included), pose, autopilot and encoder at their rates.
   void Step(std::int64_t step, double t_s, const QuadState& quad, const std::vector<PedestrianState>& peds,
             SensorOutbox* out);
@@ -78,7 +80,7 @@ class Sensors {
   const SensorParams& Params() const { return p_; }
   Renderer& GetRenderer() { return *renderer_; }
   /// Captures mark their rendering and depth noise on `timer` (may be null).
-  void SetTimer(LoopTimer* timer) { timer_ = timer; }
+  void SetTimer(core::ModuleTimer* timer) { timer_ = timer; }
 
  private:
   void Capture(std::int64_t step, double t, const QuadState& quad, const std::vector<PedestrianState>& peds);
@@ -92,6 +94,7 @@ class Sensors {
   DepthModel depth_model_;
   std::unique_ptr<StereoMatcher> matcher_;
   DetectorModel detector_;
+  double image_delay_s_, detector_latency_s_;  // the schedule's delays (s)
   std::mt19937_64 rng_depth_, rng_detect_, rng_pose_;
   std::deque<std::pair<double, QuadState>> past_;  // (time, state) of the last pose.delay_s
   Ticker cam_, det_, pose_, autopilot_, encoder_;
@@ -102,7 +105,7 @@ class Sensors {
   std::deque<core::DepthImage> pending_depth_;
   std::vector<std::vector<float>> spare_depth_;  // buffers back from Recycle
   std::deque<core::Detections> pending_det_;
-  LoopTimer* timer_ = nullptr;  // instrumentation only
+  core::ModuleTimer* timer_ = nullptr;  // instrumentation only
 };
 
 }  // namespace asaa::sim

@@ -152,7 +152,7 @@ void BM_StreetFramesInsertAndEdf(benchmark::State& state) {
   if (state.range(0) == 0)
     for (Frame& f : frames) f.exclusion_W.clear();
   core::MapParams params;
-  if (state.range(1) == 1) params.ray_walk = "bresenham";
+  if (state.range(1) == 1) params.ray_walk = asaa::core::RayWalk::kBresenham;
   const core::LocalMap map = TimeFrames(state, frames, Insert, params);
   size_t boxes = 0;
   for (const Frame& f : frames) boxes += f.exclusion_W.size();

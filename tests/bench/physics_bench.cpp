@@ -15,7 +15,7 @@ asaa::sim::WorldConfig Street() {
 void BM_StreetPhysicsStep(benchmark::State& state) {
   asaa::sim::PhysicsParams physics;
   asaa::core::VehicleParams vehicle;
-  asaa::sim::World world(Street(), physics, vehicle, 1);
+  asaa::sim::World world(Street(), physics, 1e-3, vehicle, 1);
   world.ResetQuad(Eigen::Vector3d(20.0, 0.0, 1.5), 0.0);
   asaa::core::RotorCommand hover;
   hover.omega_rad_s.fill(vehicle.HoverOmega(physics.gravity_mps2));
@@ -30,7 +30,7 @@ BENCHMARK(BM_StreetPhysicsStep);
 void BM_StreetClearances(benchmark::State& state) {
   asaa::sim::PhysicsParams physics;
   asaa::core::VehicleParams vehicle;
-  asaa::sim::World world(Street(), physics, vehicle, 1);
+  asaa::sim::World world(Street(), physics, 1e-3, vehicle, 1);
   world.ResetQuad(Eigen::Vector3d(20.0, 0.0, 1.5), 0.0);
   asaa::core::RotorCommand hover;
   hover.omega_rad_s.fill(vehicle.HoverOmega(physics.gravity_mps2));

@@ -31,7 +31,7 @@ WorldConfig Street() {
   for (int side = -1; side <= 1; side += 2) {
     for (int i = 0; i < 5; ++i) {
       ObjectConfig b;
-      b.type = "box";
+      b.type = asaa::sim::ObjectType::kBox;
       const double hgt = heights[(i + (side > 0 ? 2 : 0)) % 5];
       b.position = {5.0 + 10.0 * i, side * 4.25, 0.5 * hgt};
       b.size = {10.0, 0.5, hgt};
@@ -42,7 +42,7 @@ WorldConfig Street() {
   for (int i = 0; i < 6; ++i) {
     for (int side = -1; side <= 1; side += 2) {
       ObjectConfig c;
-      c.type = "cylinder";
+      c.type = asaa::sim::ObjectType::kCylinder;
       c.position = {6.0 + 8.0 * i, side * 3.4, 1.75};
       c.radius = 0.06;
       c.height = 3.5;
@@ -52,7 +52,7 @@ WorldConfig Street() {
   const double bench_x[4] = {10, 26, 34, 42}, bench_y[4] = {-3.45, 3.45, -3.45, 3.45};
   for (int i = 0; i < 4; ++i) {
     ObjectConfig b;
-    b.type = "box";
+    b.type = asaa::sim::ObjectType::kBox;
     b.position = {bench_x[i], bench_y[i], 0.225};
     b.size = {1.6, 0.5, 0.45};
     b.texture = 6;
@@ -61,7 +61,7 @@ WorldConfig Street() {
   const double tree_x[5] = {9, 18, 27, 36, 44}, tree_y[5] = {3, -3, -3, 3, -3};
   for (int i = 0; i < 5; ++i) {
     ObjectConfig t;
-    t.type = "cylinder";
+    t.type = asaa::sim::ObjectType::kCylinder;
     t.position = {tree_x[i], tree_y[i], 1.25};
     t.radius = 0.15;
     t.height = 2.5;
@@ -76,7 +76,7 @@ WorldConfig Street() {
   const double pl_x[3] = {16, 31, 40}, pl_y[3] = {0.4, -0.5, 1.0};
   for (int i = 0; i < 3; ++i) {
     ObjectConfig p;
-    p.type = "cylinder";
+    p.type = asaa::sim::ObjectType::kCylinder;
     p.position = {pl_x[i], pl_y[i], 0.4};
     p.radius = 0.45;
     p.height = 0.8;
@@ -153,7 +153,7 @@ void BM_StereoSgbm(benchmark::State& state) {
   Renderer r(world, w, h, 1);
   const auto K = asaa::core::CameraIntrinsics::FromFov(w, h, asaa::core::DegToRad(80.0));
   StereoParams sp;
-  sp.mode = "sgbm";
+  sp.mode = asaa::sim::StereoMode::kSgbm;
   StereoMatcher m(sp, K);
   std::vector<uint8_t> left, right;
   std::vector<float> depth;

@@ -99,7 +99,7 @@ TEST(ClosedLoop, ARobotStartedInsideDminLeavesIt) {
                                {"world.pedestrian_groups=[]", "task.start_W=[1.0, -1.6, 1.2]",
                                 "task.start_yaw_deg=0", "task.goal_W=[2.3, -2.0, 1.2]",
                                 "task.goal_changes=1", "task.timeout_s=60"});
-  ASSERT_EQ(sc.config.robot.planner.end_point_rule, "paper");
+  ASSERT_EQ(sc.config.robot.planner.end_point_rule, core::EndPointRule::kPaper);
   const double d_min = sc.config.robot.planner.d_min_static_m;
   for (const std::string& p : Paradigms()) {
     double first = -1.0, latest_inside_s = 0.0;

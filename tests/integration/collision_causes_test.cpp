@@ -24,7 +24,7 @@ struct Pose {
 
 sim::ObjectConfig Box(const std::string& name, const Eigen::Vector3d& centre, const Eigen::Vector3d& size) {
   sim::ObjectConfig o;
-  o.type = "box";
+  o.type = sim::ObjectType::kBox;
   o.name = name;
   o.position = centre;
   o.size = size;
@@ -33,15 +33,9 @@ sim::ObjectConfig Box(const std::string& name, const Eigen::Vector3d& centre, co
 
 sim::LoopSetup MakeSetup(const sim::WorldConfig& world) {
   const scenarios::LoadedScenario sc = scenarios::LoadScenario("scenarios/street.yaml");
-  sim::LoopSetup s;
+  sim::LoopSetup s = scenarios::LoopSetupOf(sc, 2);
   s.world = world;
-  s.rates = sc.config.rates;
-  s.physics = sc.config.physics;
-  s.sensors = sc.config.sensors;
-  s.vehicle = sc.config.vehicle;
-  s.robot = sc.config.robot;
   s.robot.paradigm = "yaw_velocity";  // head locked: the camera looks along the body's x
-  s.seed = 2;
   return s;
 }
 
@@ -76,7 +70,7 @@ sim::RunMetrics Fly(const sim::LoopSetup& setup, double duration_s, const std::f
 
 // how far the robot moves from p0 along dir until its shape first touches static geometry (m)
 double TouchDistance(const sim::LoopSetup& setup, const Eigen::Vector3d& p0, const Eigen::Vector3d& dir) {
-  sim::World w(setup.world, setup.physics, setup.vehicle, 1);
+  sim::World w(setup.world, setup.physics, 1.0 / setup.rates.physics_hz, setup.vehicle, 1);
   for (double s = 0.0; s < 5.0; s += 0.001) {
     w.ResetQuad(p0 + s * dir, 0.0);
     if (w.ClearanceStatic() <= 0.0) return s;

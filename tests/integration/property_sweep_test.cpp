@@ -53,6 +53,16 @@ class SchemaArchive {
       if (!check.one_of.empty()) out_->push_back({path, Key::kEnum, check});
     } else if constexpr (std::is_same_v<T, std::optional<std::string>>) {
       if (!check.one_of.empty()) out_->push_back({path, Key::kEnum, check});
+    } else if constexpr (IsNamedEnum<T>::value) {
+      Check named = check;
+      named.one_of = NamesOf<T>();
+      out_->push_back({path, Key::kEnum, named});
+    } else if constexpr (config::detail::IsOptional<T>::value && !std::is_same_v<T, std::optional<double>>) {
+      if constexpr (IsNamedEnum<typename T::value_type>::value) {
+        Check named = check;
+        named.one_of = NamesOf<typename T::value_type>();
+        out_->push_back({path, Key::kEnum, named});
+      }
     } else if constexpr (std::is_same_v<T, std::optional<double>>) {
       out_->push_back({path, Key::kDouble, check});
     } else if constexpr (config::detail::HasSerialize<T>::value) {

@@ -57,7 +57,7 @@ Flight Fly(const std::string& paradigm) {
     f.peak_rate_rad_s = std::max(f.peak_rate_rad_s, std::abs(quad.w_WH.z()));
 
     // the map against the truth every sample period, past the first one
-    const double dt = loop.setup().physics.dt_s;
+    const double dt = loop.schedule().dt_s;
     const long every = std::lround(kSampleEveryS / dt);
     if (loop.StepIndex() % every != 0 || loop.StepIndex() == 0) return;
     const Eigen::Isometry3d T_WC = sim::CameraPoseFromQuad(quad, loop.setup().vehicle);

@@ -83,7 +83,7 @@ TEST(Episode, NoValueIsNullInJsonAndEmptyInCsv) {
 // distance from a ground point to a primitive's footprint (m)
 double FootprintGap(const sim::ObjectConfig& o, const Eigen::Vector2d& g) {
   const Eigen::Vector2d d = g - o.position.head<2>();
-  if (o.type == "cylinder") return d.norm() - o.radius;
+  if (o.type == sim::ObjectType::kCylinder) return d.norm() - o.radius;
   const double yaw = core::DegToRad(o.yaw_deg);
   const Eigen::Vector2d local(std::cos(yaw) * d.x() + std::sin(yaw) * d.y(),
                               -std::sin(yaw) * d.x() + std::cos(yaw) * d.y());
@@ -115,7 +115,7 @@ TEST(Episode, EscapeGoalsLieAcrossTheArenaAndClearOfObjects) {
   // an arena with no free place left: the goal mirrors the robot through the centre
   sim::WorldConfig full = sc.world;
   sim::ObjectConfig slab;
-  slab.type = "box";
+  slab.type = sim::ObjectType::kBox;
   slab.position = Eigen::Vector3d(c.x(), c.y(), 0.05);
   slab.size = Eigen::Vector3d(4.0 * task.arena_half_size_m, 4.0 * task.arena_half_size_m, 0.1);
   full.objects.push_back(slab);

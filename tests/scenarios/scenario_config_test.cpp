@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "core/pipeline.hpp"
 #include "scenarios/episode.hpp"
 #include "sim/config/yaml_config.hpp"
+#include "tests/testing/schema_layout.hpp"
 
 namespace asaa::scenarios {
 namespace {
@@ -21,7 +23,7 @@ using ::testing::HasSubstr;
 
 TEST(ScenarioConfig, TheCalibrationEqualsTheTruthAndFollowsItUnderSet) {
   const LoadedScenario plain = LoadScenario("scenarios/street.yaml");
-  const core::RobotCalibration& c0 = plain.config.robot.calibration;
+  const core::RobotCalibration c0 = RobotCalibrationOf(plain.config);
   EXPECT_EQ(c0.image_delay_s, plain.config.rates.image_delay_s);
   EXPECT_EQ(c0.encoder_step_deg, plain.config.sensors.encoder.resolution_deg);
   EXPECT_EQ(c0.gravity_mps2, plain.config.physics.gravity_mps2);
@@ -30,20 +32,18 @@ TEST(ScenarioConfig, TheCalibrationEqualsTheTruthAndFollowsItUnderSet) {
   const LoadedScenario moved = LoadScenario(
       "scenarios/street.yaml", {"rates.image_delay_s=0.05", "encoder.resolution_deg=0.5", "physics.gravity_mps2=3.7",
                                 "stereo.max_depth_m=6"});
-  const core::RobotCalibration& c1 = moved.config.robot.calibration;
+  const core::RobotCalibration c1 = RobotCalibrationOf(moved.config);
   EXPECT_EQ(c1.image_delay_s, 0.05);
-  EXPECT_EQ(moved.config.sensors.camera.capture_delay_s, 0.05);
   EXPECT_EQ(c1.encoder_step_deg, 0.5);
   EXPECT_EQ(c1.gravity_mps2, 3.7);
   EXPECT_EQ(c1.depth_range_m, 6.0);
   // the intrinsics the driver reports follow the camera unless calibrated
-  EXPECT_FALSE(plain.config.sensors.camera.info_fov_deg.has_value());
+  EXPECT_EQ(CameraInfoFovDeg(plain.config), plain.config.sensors.camera.fov_deg);
 }
 
 TEST(ScenarioConfig, AMiscalibratedFovReachesTheRobotWithTheImages) {
   const LoadedScenario sc = LoadScenario("scenarios/street.yaml", {"calibration.fov_deg=70", "camera.fov_deg=80"});
-  ASSERT_TRUE(sc.config.sensors.camera.info_fov_deg.has_value());
-  EXPECT_EQ(*sc.config.sensors.camera.info_fov_deg, 70.0);
+  EXPECT_EQ(LoopSetupOf(sc, 1).camera_info_fov_deg, 70.0);
   EXPECT_EQ(sc.config.sensors.camera.fov_deg, 80.0);  // the truth renders at 80 deg
 }
 
@@ -60,9 +60,9 @@ TEST(ScenarioConfig, ASetCalibrationIsAnErrorAgainstTheTruth) {
   const LoadedScenario sc = LoadScenario(
       "scenarios/street.yaml", {"calibration.image_delay_s=0.02", "rates.image_delay_s=0.05",
                                 "calibration.gravity_mps2=9.7"});
-  EXPECT_EQ(sc.config.robot.calibration.image_delay_s, 0.02);
-  EXPECT_EQ(sc.config.sensors.camera.capture_delay_s, 0.05);
-  EXPECT_EQ(sc.config.robot.calibration.gravity_mps2, 9.7);
+  EXPECT_EQ(RobotCalibrationOf(sc.config).image_delay_s, 0.02);
+  EXPECT_EQ(LoopSetupOf(sc, 1).rates.image_delay_s, 0.05);  // the driver stamps with the truth
+  EXPECT_EQ(RobotCalibrationOf(sc.config).gravity_mps2, 9.7);
   EXPECT_EQ(sc.config.physics.gravity_mps2, 9.81);
   // what was set is dumped, the rest stays null and loads back the same
   EXPECT_THAT(sc.resolved_yaml, HasSubstr("calibration:\n  image_delay_s: 0.02\n  encoder_step_deg: ~\n  gravity_mps2: 9.7\n  depth_range_m: ~\n"));
@@ -139,6 +139,43 @@ std::set<std::string> KeyPaths(const std::string& dump) {
     out.insert(path);
   }
   return out;
+}
+
+// every parameter has one writer, the loader: no struct of the schema holds
+// a field that is not a key (tests/testing/schema_layout.hpp)
+TEST(ScenarioConfig, NoParameterStructHoldsAFieldOutsideTheSchema) {
+  ScenarioConfig scenario;
+  EXPECT_THAT(asaa::testing::SchemaHoles(&scenario), ::testing::IsEmpty());
+  sim::WorldConfig world;
+  EXPECT_THAT(asaa::testing::SchemaHoles(&world), ::testing::IsEmpty());
+}
+
+struct HiddenMiddle {
+  double a = 0.0;
+  double resolved = 0.0;  // not a key
+  int b = 0;
+  template <class A>
+  void Serialize(A* ar) {
+    ar->Visit("a", &a);
+    ar->Visit("b", &b);
+  }
+};
+struct HiddenTail {
+  HiddenMiddle inner;
+  std::string name;
+  std::optional<double> resolved;  // not a key
+  template <class A>
+  void Serialize(A* ar) {
+    ar->Visit("inner", &inner);
+    ar->Visit("name", &name);
+  }
+};
+
+TEST(ScenarioConfig, TheSchemaCheckFindsAFieldThatIsNotAKey) {
+  HiddenTail probe;
+  EXPECT_THAT(asaa::testing::SchemaHoles(&probe),
+              ::testing::ElementsAre("inner: 8 bytes between inner.a and inner.b belong to no key",
+                                     "(top level): 16 bytes after name belong to no key"));
 }
 
 // the parameters that had two keys have one: the retired keys are gone

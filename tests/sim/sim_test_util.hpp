@@ -101,7 +101,7 @@ inline Hit CastWorld(const WorldConfig& w, const std::vector<PedestrianState>& p
     M.translation() = ob.position;
     M.linear() = Eigen::AngleAxisd(core::DegToRad(ob.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
     double t = kInf;
-    if (ob.type == "box") {
+    if (ob.type == ObjectType::kBox) {
       M.linear() = M.linear() * (0.5 * ob.size).asDiagonal();
       const Eigen::Affine3d Mi = M.inverse();
       t = UnitBox(Mi * o, Mi.linear() * d);
@@ -158,13 +158,13 @@ inline WorldConfig TestWorld() {
   w.bounds.min = {-40, -40};
   w.bounds.max = {40, 40};
   ObjectConfig box;
-  box.type = "box";
+  box.type = ObjectType::kBox;
   box.position = {6.0, 2.0, 1.0};
   box.size = {1.0, 2.0, 2.0};
   box.yaw_deg = 30.0;
   w.objects.push_back(box);
   ObjectConfig cyl;
-  cyl.type = "cylinder";
+  cyl.type = ObjectType::kCylinder;
   cyl.position = {-3.0, 7.0, 1.5};
   cyl.radius = 0.6;
   cyl.height = 3.0;
@@ -188,7 +188,7 @@ inline WorldConfig DeepWorld() {
   WorldConfig w = TestWorld();
   for (int i = 0; i < 7; ++i) {
     ObjectConfig b;
-    b.type = "box";
+    b.type = ObjectType::kBox;
     b.position = {12.0 + 3.0 * i, (i % 2 ? 1.0 : -1.0) * (1.0 + 0.3 * i), 1.0};
     b.size = {0.8, 1.5, 2.0};
     w.objects.push_back(b);

@@ -220,7 +220,7 @@ void ClosedLoop(const scenarios::LoadedScenario& sc, double loop_seconds, BenchR
   eo.duration_s = loop_seconds;
   struct Run {
     double rtf, sim_s;
-    sim::LoopCpu cpu;
+    core::ModuleCpu cpu;
   };
   std::vector<Run> runs;
   for (int r = 0; r < 3; ++r) {
@@ -241,13 +241,13 @@ void ClosedLoop(const scenarios::LoadedScenario& sc, double loop_seconds, BenchR
 }
 
 // "module  CPU ms per sim s  share" rows of one closed-loop split
-std::string SplitTable(const sim::LoopCpu& c, double sim_s) {
+std::string SplitTable(const core::ModuleCpu& c, double sim_s) {
   std::string out;
   char line[160];
-  for (int i = 0; i < sim::kLoopModules; ++i) {
+  for (int i = 0; i < core::kModules; ++i) {
     const double s = c.module_cpu_s[static_cast<size_t>(i)];
     std::snprintf(line, sizeof(line), "  %-12s %9.2f ms  %5.1f%%\n",
-                  sim::LoopModuleName(static_cast<sim::LoopModule>(i)), 1e3 * s / sim_s,
+                  core::ModuleName(static_cast<core::Module>(i)), 1e3 * s / sim_s,
                   c.cpu_s > 0 ? 100.0 * s / c.cpu_s : 0.0);
     out += line;
   }
@@ -306,10 +306,10 @@ double LoadAverage() {
   return l;
 }
 
-std::string LoopSplitJson(const sim::LoopCpu& c, double sim_s) {
+std::string LoopSplitJson(const core::ModuleCpu& c, double sim_s) {
   sim::JsonObject o;
-  for (int i = 0; i < sim::kLoopModules; ++i) {
-    o.Number(sim::LoopModuleName(static_cast<sim::LoopModule>(i)), 1e3 * c.module_cpu_s[static_cast<size_t>(i)] / sim_s);
+  for (int i = 0; i < core::kModules; ++i) {
+    o.Number(core::ModuleName(static_cast<core::Module>(i)), 1e3 * c.module_cpu_s[static_cast<size_t>(i)] / sim_s);
   }
   return o.Number("total", 1e3 * c.cpu_s / sim_s).Inline();
 }

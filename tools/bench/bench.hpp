@@ -2,12 +2,12 @@
 // `asaa bench`: the paper's Table Tabel:TimeConsumption (Intel Atom x7)
 // beside our timings for the same work, plus render-only frames/s, the
 // closed-loop real-time factor on the street with `asaa` and that loop's CPU
-// split per module (sim/loop_timer.hpp), all on the thread's CPU time.
+// split per module (core/module_timer.hpp), all on the thread's CPU time.
 
 #include <iosfwd>
 #include <string>
 
-#include "sim/loop_timer.hpp"
+#include "core/module_timer.hpp"
 
 namespace asaa::tools {
 
@@ -26,7 +26,7 @@ struct BenchResult {
   double render_bound_ratio = 0;  // the loop's CPU real-time factor over the render-only one
   double cpu_real_time_factor = 0;  // sim time / the loop thread's CPU time
   double camera_hz = 30;
-  sim::LoopCpu loop_cpu;  // the CPU split of the closed-loop run of median speed
+  core::ModuleCpu loop_cpu;  // the CPU split of the closed-loop run of median speed
   double loop_sim_s = 0;  // its sim time (s)
 };
 
@@ -42,6 +42,6 @@ void Bench(const BenchRequest& request, std::ostream& os);
 double LoadAverage();
 
 /// {"map": ms, ..., "total": ms}: a closed loop's CPU ms per simulated second.
-std::string LoopSplitJson(const sim::LoopCpu& c, double sim_s);
+std::string LoopSplitJson(const core::ModuleCpu& c, double sim_s);
 
 }  // namespace asaa::tools

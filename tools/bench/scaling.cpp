@@ -48,8 +48,8 @@ int ParseInt(const std::string& flag, const std::string& text) {
 std::string ScalingTable(const std::vector<ScalingPoint>& points) {
   std::string out = "axis         value      total";
   char cell[64];
-  for (int i = 0; i < sim::kLoopModules; ++i) {
-    std::snprintf(cell, sizeof(cell), " %11s", sim::LoopModuleName(static_cast<sim::LoopModule>(i)));
+  for (int i = 0; i < core::kModules; ++i) {
+    std::snprintf(cell, sizeof(cell), " %11s", core::ModuleName(static_cast<core::Module>(i)));
     out += cell;
   }
   out += "\n";
@@ -67,8 +67,8 @@ std::string ScalingTable(const std::vector<ScalingPoint>& points) {
 
 std::string ScalingJson(const ScalingRequest& r, const std::vector<ScalingPoint>& points, double load) {
   std::vector<std::string> modules, rows;
-  for (int i = 0; i < sim::kLoopModules; ++i)
-    modules.push_back(sim::JsonQuote(sim::LoopModuleName(static_cast<sim::LoopModule>(i))));
+  for (int i = 0; i < core::kModules; ++i)
+    modules.push_back(sim::JsonQuote(core::ModuleName(static_cast<core::Module>(i))));
   for (const ScalingPoint& p : points) {
     rows.push_back(sim::JsonObject()
                        .String("axis", p.axis)
@@ -176,9 +176,9 @@ void RunScaling(const ScalingRequest& r, std::vector<ScalingPoint>* points, std:
     eo.paradigm = "asaa";
     eo.seed = 1;
     eo.duration_s = r.seconds;
-    std::vector<std::pair<sim::LoopCpu, double>> reps;
+    std::vector<std::pair<core::ModuleCpu, double>> reps;
     for (int i = 0; i < r.reps; ++i) {
-      sim::LoopCpu cpu;
+      core::ModuleCpu cpu;
       eo.loop_cpu = &cpu;
       const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
       reps.emplace_back(cpu, m.sim_time_s);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "sim/config/world_config.hpp"
-#include "sim/loop_timer.hpp"
+#include "core/module_timer.hpp"
 #include "tools/experiment/option_error.hpp"
 
 namespace asaa::tools {
@@ -33,7 +33,7 @@ struct ScalingPoint {
   std::vector<std::string> sets;
   int pedestrians = 0, width = 0, height = 0, map_voxels = 0;  // what the run flew
   double sim_s = 0.0;
-  sim::LoopCpu cpu;  // of the repetition with the median CPU time
+  core::ModuleCpu cpu;  // of the repetition with the median CPU time
 };
 
 /// The points of the three axes, each against the scenario's defaults

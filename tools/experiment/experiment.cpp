@@ -197,11 +197,12 @@ std::set<std::string> CheckScenarios(const config::YamlTree& tree, const Experim
 }
 
 void CheckParadigms(const config::YamlTree& tree, const ExperimentConfig& e) {
-  if (e.paradigms.empty()) FailAt(tree, "paradigms", "expected at least one paradigm");
+  const std::vector<std::string> paradigms = e.ParadigmNames();
+  if (paradigms.empty()) FailAt(tree, "paradigms", "expected at least one paradigm");
   std::set<std::string> seen;
-  for (std::size_t i = 0; i < e.paradigms.size(); ++i) {
-    if (!seen.insert(e.paradigms[i]).second) {
-      FailAt(tree, "paradigms[" + std::to_string(i) + "]", "\"" + e.paradigms[i] + "\" listed twice");
+  for (std::size_t i = 0; i < paradigms.size(); ++i) {
+    if (!seen.insert(paradigms[i]).second) {
+      FailAt(tree, "paradigms[" + std::to_string(i) + "]", "\"" + paradigms[i] + "\" listed twice");
     }
   }
 }
@@ -228,9 +229,10 @@ void CheckVariants(const config::YamlTree& tree, const ExperimentConfig& e) {
     CheckSets(tree, at + ".sets", e.variants[i].sets);
     const ExperimentVariant& v = e.variants[i];
     std::set<std::string> runs;
+    const std::vector<std::string> paradigms = e.ParadigmNames();
     for (std::size_t j = 0; j < v.paradigms.size(); ++j) {
       const std::string pj = at + ".paradigms[" + std::to_string(j) + "]";
-      if (std::find(e.paradigms.begin(), e.paradigms.end(), v.paradigms[j]) == e.paradigms.end())
+      if (std::find(paradigms.begin(), paradigms.end(), v.paradigms[j]) == paradigms.end())
         FailAt(tree, pj, "\"" + v.paradigms[j] + "\" is not among the experiment's paradigms");
       if (!runs.insert(v.paradigms[j]).second) FailAt(tree, pj, "\"" + v.paradigms[j] + "\" listed twice");
     }
@@ -244,7 +246,7 @@ void CheckVariants(const config::YamlTree& tree, const ExperimentConfig& e) {
     const ExperimentVariant& from = e.variants[k];
     if (!from.share_from.empty())
       FailAt(tree, at + ".share_from", "variant \"" + from.name + "\" shares runs itself; name the one it shares from");
-    for (const std::string& p : e.paradigms) {
+    for (const std::string& p : e.ParadigmNames()) {
       const bool from_runs = from.paradigms.empty() ||
                              std::find(from.paradigms.begin(), from.paradigms.end(), p) != from.paradigms.end();
       if (runs.count(p) == 0 && !from_runs)
@@ -272,8 +274,8 @@ void CheckMedia(const config::YamlTree& tree, const ExperimentConfig& e, const s
     if (!v.scenario.empty() && scenario_names.count(v.scenario) == 0) {
       FailAt(tree, at + ".scenario", "no scenario named \"" + v.scenario + "\"");
     }
-    if (!v.paradigm.empty() &&
-        std::find(e.paradigms.begin(), e.paradigms.end(), v.paradigm) == e.paradigms.end()) {
+    const std::vector<std::string> paradigms = e.ParadigmNames();
+    if (!v.paradigm.empty() && std::find(paradigms.begin(), paradigms.end(), v.paradigm) == paradigms.end()) {
       FailAt(tree, at + ".paradigm", "\"" + v.paradigm + "\" is not among the experiment's paradigms");
     }
   }
@@ -286,8 +288,6 @@ ExperimentConfig LoadExperiment(const std::string& path, const std::vector<std::
   tree.ApplySets(sets);
   ExperimentConfig e;
   config::LoadYamlNode(tree, "", &e);
-  e.paradigms.clear();
-  for (const ParadigmEntry& p : e.paradigm_entries) e.paradigms.push_back(p.name);
   // what spans fields, in file order
   CheckName(tree, "name", e.name, false);
   const std::set<std::string> scenario_names = CheckScenarios(tree, e);
@@ -374,14 +374,14 @@ scenarios::LoadedScenario LoadPlannedScenario(const std::string& experiment_path
 // the runs of one loaded scenario x variant: paradigms x seeds
 void AppendRuns(const ExperimentConfig& e, const ExperimentScenario& s, const VariantWithOrigin& v,
                 const Overrides& o, const scenarios::LoadedScenario& loaded, std::vector<PlannedRun>* runs) {
-  for (const std::string& p : e.paradigms) {
+  for (const std::string& p : e.ParadigmNames()) {
     const std::vector<std::string>& own = v.variant.paradigms;
     if (!own.empty() && std::find(own.begin(), own.end(), p) == own.end()) continue;
     for (int seed : s.seeds.values) {
       PlannedRun r;
       r.scenario = ScenarioName(s);
       r.scenario_file = s.file;
-      r.scenario_type = loaded.config.task.type;
+      r.scenario_type = NameOf(loaded.config.task.type);
       r.variant = v.variant.name;
       r.paradigm = p;
       r.seed = seed;

@@ -160,8 +160,6 @@ struct ExperimentConfig {
   std::string name;         // experiment name ([A-Za-z0-9_.-]); default output results/<name>
   std::string description;  // free text
   std::vector<ExperimentScenario> scenarios;
-  // the paradigms' names (from paradigm_entries, LoadExperiment), in order
-  std::vector<std::string> paradigms = {"asaa", "rotating_velocity", "yaw_planned", "yaw_velocity"};
   std::vector<ParadigmEntry> paradigm_entries = {{"asaa", "", ""}, {"rotating_velocity", "", ""},
                                                  {"yaw_planned", "", ""}, {"yaw_velocity", "", ""}};
   std::vector<std::string> sets;            // overrides applied to every run
@@ -171,6 +169,12 @@ struct ExperimentConfig {
   std::vector<VideoSelector> video;         // runs that record video.mp4
   ClipOptions clips;                        // collision clips of every run
   RegressTolerance regress;
+  /// The paradigms' names, in order.
+  [[nodiscard]] std::vector<std::string> ParadigmNames() const {
+    std::vector<std::string> names;
+    for (const ParadigmEntry& p : paradigm_entries) names.push_back(p.name);
+    return names;
+  }
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("name", &name, Check().Required());

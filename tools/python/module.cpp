@@ -49,7 +49,7 @@ class PyEpisode {
     d["goal_W"] = std::vector<double>{ts.goal_W.x(), ts.goal_W.y(), ts.goal_W.z()};
     d["goal_changes"] = ts.goal_changes;
     // the street's one goal counts once it is reached; each arena capture counts
-    const bool street = scenario_.config.task.type == "street";
+    const bool street = scenario_.config.task.type == scenarios::TaskType::kStreet;
     d["goals_reached"] = street ? (ts.done ? 1 : 0) : ts.goal_changes;
     d["collisions"] = static_cast<int>(ts.encounter_t_s.size());
     d["done"] = ts.done;

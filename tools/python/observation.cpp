@@ -80,7 +80,7 @@ py::dict ObservationDict(const core::GazeObservation& obs) {
   d["tracks"] = Tracks(obs.tracks);
   d["hfov_rad"] = obs.hfov_rad;
   d["rate_max_rad_s"] = obs.rate_max_rad_s;
-  d["actuator"] = core::ToString(obs.actuator);
+  d["actuator"] = NameOf(obs.actuator);
   d["last_target_yaw_W"] = obs.last_target_yaw_W;
   return d;
 }

@@ -123,28 +123,21 @@ TEST(GazeForms, CostFormSetsTheThreeTermsAndEachKeyOverridesIt) {
   GazeParams p;
   GazeForms f = EffectiveGazeForms(p);
   EXPECT_FALSE(f.f1_chosen_primitive || f.f2_authors || f.f3_authors);
-  p.cost_form = "authors";
+  p.cost_form = GazeForm::kAuthors;
   f = EffectiveGazeForms(p);
   EXPECT_TRUE(f.f1_chosen_primitive && f.f2_authors && f.f3_authors);
-  p.f2_form = "paper";
+  p.f2_form = GazeForm::kPaper;
   f = EffectiveGazeForms(p);
   EXPECT_TRUE(f.f1_chosen_primitive && !f.f2_authors && f.f3_authors);
   p = GazeParams{};
-  p.f3_form = "authors";
+  p.f3_form = GazeForm::kAuthors;
   f = EffectiveGazeForms(p);
   EXPECT_TRUE(!f.f1_chosen_primitive && !f.f2_authors && f.f3_authors);
-  p.f1_target = "primitive";
-  try {
-    (void)EffectiveGazeForms(p);
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "gaze.f1_target must be one of \"goal\", \"chosen_primitive\", got \"primitive\"");
-  }
 }
 
 TEST(GazeForms, AuthorsF1TargetsTheChosenPrimitiveWithAPlainSquaredAngle) {
   GazeParams p;
-  p.f1_target = "chosen_primitive";
+  p.f1_target = F1Target::kChosenPrimitive;
   Sud sud(SudParams{});
   GazeInput in = FreeInput(sud);
   in.has_goal = true;
@@ -160,14 +153,14 @@ TEST(GazeForms, AuthorsF1TargetsTheChosenPrimitiveWithAPlainSquaredAngle) {
   in.has_path = false;
   EXPECT_EQ(GazeCosts(p, in, 0.3).f1, 0.0);
   // the paper's f1 on the same input: G toward the goal, zero inside the FOV
-  p.f1_target = "goal";
+  p.f1_target = F1Target::kGoal;
   EXPECT_EQ(GazeCosts(p, in, 2.3).f1, 0.0);
   EXPECT_NEAR(GazeCosts(p, in, 0.0).f1, 4.0 - 0.25 * kFov * kFov, 1e-12);
 }
 
 TEST(GazeForms, AuthorsF2IsLinearInTheLargerSpeedComponentWithoutDeadZone) {
   GazeParams p;
-  p.f2_form = "authors";
+  p.f2_form = GazeForm::kAuthors;
   Sud sud(SudParams{});
   GazeInput in = FreeInput(sud);
   in.v_max_mps = 1.5;
@@ -182,7 +175,7 @@ TEST(GazeForms, AuthorsF2IsLinearInTheLargerSpeedComponentWithoutDeadZone) {
   in.v_W = Eigen::Vector2d(0.05, -0.04);
   EXPECT_EQ(GazeCosts(p, in, 2.0).f2, 0.0);
   // the paper's f2 at the example: 45 deg off at 1.5 m/s is G(pi/4) v^2
-  p.f2_form = "paper";
+  p.f2_form = GazeForm::kPaper;
   in.v_W = Eigen::Vector2d(1.5, 0.0);
   EXPECT_NEAR(GazeCosts(p, in, kPi / 4).f2, 2.25 * (kPi * kPi / 16 - 0.25 * kFov * kFov), 1e-12);
   EXPECT_NEAR(kPi * kPi / 16 - 0.25 * kFov * kFov, 0.1295, 1e-4);  // G(45 deg) = 0.130 rad^2
@@ -190,7 +183,7 @@ TEST(GazeForms, AuthorsF2IsLinearInTheLargerSpeedComponentWithoutDeadZone) {
 
 TEST(GazeForms, AuthorsF3IsATriangularBonusFlooredAtTwice) {
   GazeParams p;
-  p.f3_form = "authors";
+  p.f3_form = GazeForm::kAuthors;
   Sud sud(SudParams{});
   GazeInput in = FreeInput(sud);
   const double d = kPi / 8;
@@ -234,7 +227,7 @@ TEST(GazeForms, PersonAbeamPullsThePrintedFormAwayAndNotTheAuthors) {
   GazeParams p;
   const GazeResult paper = MakeGazePlanner("multi_objective", p)->Plan(in);
   EXPECT_NEAR(paper.yaw_W, kPi / 4, 1e-12);
-  p.cost_form = "authors";
+  p.cost_form = GazeForm::kAuthors;
   const GazeResult authors = MakeGazePlanner("multi_objective", p)->Plan(in);
   EXPECT_NEAR(authors.yaw_W, 0.0, 1e-12);
   auto total = [&](double xi) {
@@ -404,7 +397,7 @@ TEST(GazeClosedLoop, HoveringScansAllDirectionsWithin20s) {
 // defaults to "nearest".
 TEST(GazeClosedLoop, HalfFovHitRuleStaresWithTheTableCoefficients) {
   SudParams half_fov;
-  half_fov.hit_rule = "half_fov";
+  half_fov.hit_rule = SudHitRule::kHalfFov;
   const LoopLog log = RunLoop("multi_objective", Domain("limited"), half_fov, World{}, 20.0);
   EXPECT_EQ(Covered(log), 3);
   // and at 1.5 m/s with the goal to the side it settles with d_v outside the FOV

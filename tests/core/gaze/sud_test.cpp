@@ -59,7 +59,7 @@ TEST(Sud, IncrementsMatchHandComputation) {
 
 SudParams HalfFov() {
   SudParams p;
-  p.hit_rule = "half_fov";
+  p.hit_rule = SudHitRule::kHalfFov;
   return p;
 }
 
@@ -128,7 +128,7 @@ TEST(Sud, BoundsHoldOverRandomUpdates) {
 // m = floor(theta_h / delta) made odd
 TEST(Sud, AuthorsHitRuleCountsNeighboursFromTheFov) {
   SudParams p;
-  p.hit_rule = "authors";
+  p.hit_rule = SudHitRule::kAuthors;
   const double d = kPi / 8;
   auto hits = [&](double fov_deg) {
     Sud s(p);
@@ -150,7 +150,7 @@ TEST(Sud, AuthorsHitRuleCountsNeighboursFromTheFov) {
 
 TEST(Sud, AuthorsMissIsScaledBySpeedWithoutDisplacementTerms) {
   SudParams p;
-  p.miss_form = "authors";
+  p.miss_form = SudMissForm::kAuthors;
   p.l_min = -10.0;  // no clamping below
   Sud s(p);
   for (int i = 0; i < s.Size(); ++i) s.Update(Eigen::Vector3d::Zero(), i * kPi / 8, 0.1);  // all hit once
@@ -163,13 +163,13 @@ TEST(Sud, AuthorsMissIsScaledBySpeedWithoutDisplacementTerms) {
   EXPECT_NEAR(s.Increment(5, Eigen::Vector3d(3.0, 0.0, 1.0), 0.0, 0.1, Eigen::Vector2d(0.2, 0.1)), -0.03, 1e-12);
   // the cost form stands in for both null keys; a key overrides it
   SudParams q;
-  EXPECT_EQ(EffectiveHitRule(q, "paper"), SudHitRule::kNearest);
-  EXPECT_EQ(EffectiveHitRule(q, "authors"), SudHitRule::kAuthors);
-  EXPECT_EQ(EffectiveMissForm(q, "authors"), SudMissForm::kAuthors);
-  q.hit_rule = "half_fov";
-  q.miss_form = "paper";
-  EXPECT_EQ(EffectiveHitRule(q, "authors"), SudHitRule::kHalfFov);
-  EXPECT_EQ(EffectiveMissForm(q, "authors"), SudMissForm::kPaper);
+  EXPECT_EQ(EffectiveHitRule(q, GazeForm::kPaper), SudHitRule::kNearest);
+  EXPECT_EQ(EffectiveHitRule(q, GazeForm::kAuthors), SudHitRule::kAuthors);
+  EXPECT_EQ(EffectiveMissForm(q, GazeForm::kAuthors), SudMissForm::kAuthors);
+  q.hit_rule = SudHitRule::kHalfFov;
+  q.miss_form = SudMissForm::kPaper;
+  EXPECT_EQ(EffectiveHitRule(q, GazeForm::kAuthors), SudHitRule::kHalfFov);
+  EXPECT_EQ(EffectiveMissForm(q, GazeForm::kAuthors), SudMissForm::kPaper);
 }
 
 TEST(Sud, RejectsBadParameters) {
@@ -179,14 +179,6 @@ TEST(Sud, RejectsBadParameters) {
   p = SudParams{};
   p.l_min = 2.0;
   EXPECT_THROW(Sud{p}, std::invalid_argument);
-  p = SudParams{};
-  p.hit_rule = "all";
-  try {
-    Sud s{p};
-    FAIL() << "no throw";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"nearest\", \"half_fov\", \"authors\""), std::string::npos) << e.what();
-  }
 }
 
 }  // namespace

@@ -247,7 +247,7 @@ TEST(LocalMapTest, BresenhamRayFreesTheIntegerLineToTheCameraVoxel) {
   MapParams p = OneHit();
   p.size_log2 = 5;
   p.ray_merge_range_m = 0.0;
-  p.ray_walk = "bresenham";
+  p.ray_walk = RayWalk::kBresenham;
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0), depth(0.3, 1.7);
   int longest = 0;
@@ -284,9 +284,9 @@ TEST(LocalMapTest, BresenhamAndDdaWalksGiveTheSameHitsAndNearlyTheSameFreeSpace)
   MapParams p = OneHit();
   p.pixel_stride = 1;
   p.ray_merge_range_m = 0.0;
-  p.ray_walk = "dda";
+  p.ray_walk = RayWalk::kDda;
   LocalMap dda(p);
-  p.ray_walk = "bresenham";
+  p.ray_walk = RayWalk::kBresenham;
   LocalMap bres(p);
   const Eigen::Isometry3d T_WC = FlightPose(20);
   const DepthImage img = RenderScene(T_WC);
@@ -863,14 +863,6 @@ TEST(LocalMapTest, BadParametersThrow) {
   p = MapParams();
   p.ray_merge_range_m = -1.0;
   EXPECT_THROW(LocalMap{p}, std::invalid_argument);
-  p = MapParams();
-  p.ray_walk = "voxblox";
-  try {
-    LocalMap{p};
-    FAIL() << "expected std::invalid_argument";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "map.ray_walk: expected one of dda, bresenham, got voxblox");
-  }
   LocalMap map{MapParams()};
   DepthImage bad;
   bad.K = CameraIntrinsics::FromFov(10, 10, 1.0);

@@ -378,7 +378,7 @@ TEST(PathPlanner, APrimitiveIntoNeverSeenSpaceIsRejectedWithRejectAndAcceptedWit
   world.AddUnseen(Eigen::Vector3d(0.6, -0.4, 0.0), Eigen::Vector3d(3.0, 0.4, 4.0));  // ahead, never seen
   const Eigen::Vector3d p(0, 0, 1.5), goal(10, 0, 1.5);
   PlannerParams P;
-  ASSERT_EQ(P.unknown_space, "reject");
+  ASSERT_EQ(P.unknown_space, UnknownSpace::kReject);
   PathPlanner reject(P);
   const PlanResult r = reject.Plan(0.0, Hover(p), goal, world, {});
   EXPECT_EQ(r.candidates[0].reason, kPlanUnseen);
@@ -386,7 +386,7 @@ TEST(PathPlanner, APrimitiveIntoNeverSeenSpaceIsRejectedWithRejectAndAcceptedWit
   EXPECT_GT(r.chosen, 0);
   const MotionPrimitive straight = Straight(p, p + Eigen::Vector3d(1.5, 0, 0), 2.0);
   EXPECT_EQ(reject.CheckPrimitive(0.0, straight, world, {}), kPlanUnseen);
-  P.unknown_space = "free";
+  P.unknown_space = UnknownSpace::kFree;
   PathPlanner free_planner(P);
   const PlanResult f = free_planner.Plan(0.0, Hover(p), goal, world, {});
   ASSERT_TRUE(f.has_path);
@@ -425,11 +425,11 @@ TEST(PathPlanner, AnEndPointInsideDminPassesByThePapersRuleAndFailsByTheAuthors)
   }
   PlannerParams P;
   ASSERT_LT(prev, P.d_min_static_m);
-  EXPECT_EQ(P.end_point_rule, "paper");
+  EXPECT_EQ(P.end_point_rule, EndPointRule::kPaper);
   // eq:collision free_discrete: every sample, the end included, is above D_min or not closer
   EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanOk);
   // the authors' collision_checking_with_fence tests the end point first
-  P.end_point_rule = "authors";
+  P.end_point_rule = EndPointRule::kAuthors;
   EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {}), kPlanStatic);
   // ending clear of D_min, the same start passes by either rule
   const MotionPrimitive out = Straight(p, p + Eigen::Vector3d(1.2, 0.5, 0), 2.0);
@@ -463,7 +463,7 @@ TEST(PathPlanner, ARobotInACorridorNarrowerThanTwiceDminLeavesItOnlyByThePapersR
   }
   EXPECT_GT(r.candidates[r.chosen].end_W.x(), 0.5);
   // the authors' end-point rule rejects every candidate whose end is still in the corridor
-  P.end_point_rule = "authors";
+  P.end_point_rule = EndPointRule::kAuthors;
   P.fallback_lengths_m = {0.3};  // only short hops, all ending inside
   P.l_vis_m = 0.6;
   PathPlanner authors(P);
@@ -489,9 +489,9 @@ TEST(PathPlanner, ADynamicEndPointInsideTheThresholdPassesWhenItGrows) {
   }
   ASSERT_LT(prev, P.d_min_dynamic);
   // neither the paper nor the authors' dynamic check has an end-point test
-  for (const char* rule : {"paper", "authors"}) {
+  for (const EndPointRule rule : {EndPointRule::kPaper, EndPointRule::kAuthors}) {
     P.end_point_rule = rule;
-    EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {o}), kPlanOk) << rule;
+    EXPECT_EQ(PathPlanner(P).CheckPrimitive(0.0, m, world, {o}), kPlanOk) << NameOf(rule);
   }
   // getting closer inside the threshold fails
   const MotionPrimitive in = Straight(p, p + Eigen::Vector3d(0, -0.05, 0), 2.0);

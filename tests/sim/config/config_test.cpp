@@ -503,7 +503,7 @@ TEST(ConfigDump, RoundTripWorldConfig) {
   box.position = Eigen::Vector3d(1.0, 2.0, 0.75);
   box.yaw_deg = 33.3;
   sim::ObjectConfig cyl;
-  cyl.type = "cylinder";
+  cyl.type = sim::ObjectType::kCylinder;
   cyl.name = "pole";
   cyl.radius = 0.15;
   cyl.texture = 3;
@@ -518,7 +518,7 @@ TEST(ConfigDump, RoundTripWorldConfig) {
   const sim::WorldConfig back = LoadYamlString<sim::WorldConfig>(DumpYaml(w), "dump.yaml");
   ASSERT_EQ(back.objects.size(), 2u);
   EXPECT_EQ(back.objects[0].yaw_deg, 33.3);
-  EXPECT_EQ(back.objects[1].type, "cylinder");
+  EXPECT_EQ(back.objects[1].type, sim::ObjectType::kCylinder);
   EXPECT_EQ(back.objects[1].texture, 3);
   ASSERT_EQ(back.pedestrian_groups.size(), 1u);
   EXPECT_EQ(back.pedestrian_groups[0].waypoints[1], Eigen::Vector2d(1.0, -1.0));

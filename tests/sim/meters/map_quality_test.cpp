@@ -21,7 +21,7 @@ constexpr double kRes = 0.12;
 
 ObjectConfig Box(const Eigen::Vector3d& c, const Eigen::Vector3d& size, double yaw_deg = 0.0) {
   ObjectConfig o;
-  o.type = "box";
+  o.type = ObjectType::kBox;
   o.position = c;
   o.size = size;
   o.yaw_deg = yaw_deg;
@@ -30,7 +30,7 @@ ObjectConfig Box(const Eigen::Vector3d& c, const Eigen::Vector3d& size, double y
 
 ObjectConfig Cylinder(const Eigen::Vector3d& c, double radius, double height) {
   ObjectConfig o;
-  o.type = "cylinder";
+  o.type = ObjectType::kCylinder;
   o.position = c;
   o.radius = radius;
   o.height = height;

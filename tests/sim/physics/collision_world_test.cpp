@@ -15,12 +15,12 @@ WorldConfig OneBox() {
   w.bounds.min = {-10, -10};
   w.bounds.max = {10, 10};
   ObjectConfig box;
-  box.type = "box";
+  box.type = ObjectType::kBox;
   box.position = {3.0, 0.0, 1.0};  // faces at x = 2.5 and 3.5
   box.size = {1.0, 4.0, 2.0};
   w.objects.push_back(box);
   ObjectConfig pole;
-  pole.type = "cylinder";
+  pole.type = ObjectType::kCylinder;
   pole.position = {0.0, 5.0, 1.5};
   pole.radius = 0.1;
   pole.height = 3.0;

@@ -24,7 +24,7 @@ constexpr double kDt = 0.01;  // 100 Hz, the default pedestrian rate
 // distance from p to the footprint of a static object
 double FootprintDistance(const ObjectConfig& o, const Eigen::Vector2d& p) {
   const Eigen::Vector2d d = p - o.position.head<2>();
-  if (o.type == "cylinder") return std::max(0.0, d.norm() - o.radius);
+  if (o.type == ObjectType::kCylinder) return std::max(0.0, d.norm() - o.radius);
   const double yaw = core::DegToRad(o.yaw_deg);
   const double lx = std::cos(yaw) * d.x() + std::sin(yaw) * d.y();
   const double ly = -std::sin(yaw) * d.x() + std::cos(yaw) * d.y();
@@ -67,7 +67,7 @@ TEST(Pedestrians, DenseStreetFor120s) {
         min_ratio = std::min(min_ratio, (s[i].p_W - s[j].p_W).norm() / (s[i].radius_m + s[j].radius_m));
       }
       for (const ObjectConfig& o : world.objects) {
-        const double z_min = o.position.z() - 0.5 * (o.type == "box" ? o.size.z() : o.height);
+        const double z_min = o.position.z() - 0.5 * (o.type == ObjectType::kBox ? o.size.z() : o.height);
         if (z_min < 1.8) min_wall = std::min(min_wall, FootprintDistance(o, s[i].p_W) / s[i].radius_m);
       }
     }

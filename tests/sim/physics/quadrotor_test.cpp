@@ -9,6 +9,8 @@
 namespace asaa::sim {
 namespace {
 
+constexpr double kDt = 1e-3;  // the loop's default physics step (s)
+
 using ::asaa::core::kPi;
 
 core::RotorCommand All(double w) {
@@ -26,9 +28,9 @@ TEST(Quadrotor, HoverSpeedHoldsAltitude) {
   // an altitude-hold loop finds the rotor speed that holds altitude, with ODE in the loop
   core::VehicleParams vehicle;
   PhysicsParams physics;
-  Quadrotor quad(vehicle, physics);
+  Quadrotor quad(vehicle, physics, kDt);
   quad.Reset(Eigen::Vector3d(0, 0, 2), 0.0);
-  const double dt = physics.dt_s;
+  const double dt = kDt;
   double w = 0.0;
   double integral = 0.0;
   double w_avg = 0.0;
@@ -62,9 +64,9 @@ TEST(Quadrotor, HoverSpeedHoldsAltitude) {
 TEST(Quadrotor, ThrustStepFollowsMotorTimeConstants) {
   core::VehicleParams vehicle;
   PhysicsParams physics;
-  Quadrotor quad(vehicle, physics);
+  Quadrotor quad(vehicle, physics, kDt);
   quad.Reset(Eigen::Vector3d(0, 0, 50), 0.0);
-  const double dt = physics.dt_s;
+  const double dt = kDt;
   const double w0 = quad.State().rotor_omega_rad_s[0];
   const double w1 = 800.0;
   // spin up: after tau_up, 1 - 1/e of the step
@@ -102,14 +104,14 @@ TEST(Quadrotor, RotorDragTorqueYawsTheBody) {
   // CCW rotors (dir +1) faster: the body yaws clockwise (negative)
   core::VehicleParams vehicle;
   PhysicsParams physics;
-  Quadrotor quad(vehicle, physics);
+  Quadrotor quad(vehicle, physics, kDt);
   quad.Reset(Eigen::Vector3d(0, 0, 50), 0.0);
   const double h = vehicle.HoverOmega();
   core::RotorCommand c;
   for (int i = 0; i < 4; ++i) c.omega_rad_s[i] = vehicle.rotor_dir[i] > 0 ? h * 1.05 : h * 0.95;
   for (int k = 0; k < 200; ++k) {
-    quad.ApplyCommands(c, core::HeadCommand{}, physics.dt_s);
-    quad.Integrate(physics.dt_s);
+    quad.ApplyCommands(c, core::HeadCommand{}, kDt);
+    quad.Integrate(kDt);
   }
   EXPECT_LT(quad.State().w_B.z(), -0.01);
   // (the iris arms are not symmetric in y, so a little roll appears too)
@@ -119,9 +121,9 @@ TEST(Quadrotor, RotorDragTorqueYawsTheBody) {
 TEST(Quadrotor, HeadReactionMatchesEqMoment) {
   core::VehicleParams vehicle;
   PhysicsParams physics;
-  Quadrotor quad(vehicle, physics);
+  Quadrotor quad(vehicle, physics, kDt);
   quad.Reset(Eigen::Vector3d(0, 0, 50), 0.0);
-  const double dt = physics.dt_s;
+  const double dt = kDt;
   const double w = vehicle.HoverOmega(physics.gravity_mps2);
   const double izz_b = vehicle.inertia_kgm2.z();
   const double izz_h = vehicle.HeadIzz();
@@ -163,15 +165,15 @@ TEST(Quadrotor, HeadReactionMatchesEqMoment) {
 TEST(Quadrotor, LockedHeadStaysAtZero) {
   core::VehicleParams vehicle;
   PhysicsParams physics;
-  Quadrotor quad(vehicle, physics);
+  Quadrotor quad(vehicle, physics, kDt);
   quad.Reset(Eigen::Vector3d(0, 0, 50), 0.0);
   quad.SetHeadLocked(true);
   core::RotorCommand c = All(vehicle.HoverOmega());
   c.omega_rad_s[0] *= 1.05;
   c.omega_rad_s[1] *= 1.05;
   for (int k = 0; k < 1000; ++k) {
-    quad.ApplyCommands(c, core::HeadCommand{1.0}, physics.dt_s);
-    quad.Integrate(physics.dt_s);
+    quad.ApplyCommands(c, core::HeadCommand{1.0}, kDt);
+    quad.Integrate(kDt);
   }
   EXPECT_NEAR(quad.State().head_angle_rad, 0.0, 1e-3);
   EXPECT_GT(std::abs((quad.State().q_WB * quad.State().w_B).z()), 0.1);

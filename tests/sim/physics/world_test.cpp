@@ -58,18 +58,14 @@ WorldConfig WallWorld() {
   w.bounds.min = {-10, -10};
   w.bounds.max = {10, 10};
   ObjectConfig box;
-  box.type = "box";
+  box.type = ObjectType::kBox;
   box.position = {1.5, 0.0, 1.5};  // face at x = 1.0
   box.size = {1.0, 6.0, 3.0};
   w.objects.push_back(box);
   return w;
 }
 
-PhysicsParams AtRate(double hz) {
-  PhysicsParams p;
-  p.dt_s = 1.0 / hz;
-  return p;
-}
+constexpr double kDt = 1e-3;  // the loop's default physics step (s)
 
 // step k of a 1 kHz loop as ClosedLoop takes it: the pedestrians on their
 // 100 Hz ticks (catching up on the 10 steps before), then the physics step
@@ -89,13 +85,13 @@ struct FlyResult {
   double max_tilt = 0.0;
 };
 
-FlyResult FlyInto(const PhysicsParams& physics, double speed, double seconds) {
+FlyResult FlyInto(const PhysicsParams& physics, double dt_s, double speed, double seconds) {
   core::VehicleParams vehicle;
-  World world(WallWorld(), physics, vehicle, 1);
+  World world(WallWorld(), physics, dt_s, vehicle, 1);
   world.ResetQuad(Eigen::Vector3d(0.5, 0.0, 1.5), 0.0, Eigen::Vector3d(speed, 0, 0));
   LevelHold ctrl(vehicle, 1.5);
   FlyResult r;
-  const int n = static_cast<int>(std::lround(seconds / physics.dt_s));
+  const int n = static_cast<int>(std::lround(seconds / dt_s));
   for (int k = 0; k < n; ++k) {
     world.Step(ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{});
     for (const auto& e : world.TakeNewEvents()) r.events.push_back(e);
@@ -109,8 +105,8 @@ FlyResult FlyInto(const PhysicsParams& physics, double speed, double seconds) {
 class WorldAtRate : public ::testing::TestWithParam<double> {};
 
 TEST_P(WorldAtRate, BrushIsOneCollisionNotACrashAndTheRobotRecovers) {
-  const PhysicsParams physics = AtRate(GetParam());
-  const FlyResult r = FlyInto(physics, 0.3, 4.0);
+  const PhysicsParams physics;
+  const FlyResult r = FlyInto(physics, 1.0 / GetParam(), 0.3, 4.0);
   ASSERT_EQ(r.events.size(), 1u);
   const CollisionEvent& e = r.events[0];
   EXPECT_EQ(e.kind, "static");
@@ -129,8 +125,8 @@ TEST_P(WorldAtRate, BrushIsOneCollisionNotACrashAndTheRobotRecovers) {
 }
 
 TEST_P(WorldAtRate, ImpactAt3mpsIsACrash) {
-  const PhysicsParams physics = AtRate(GetParam());
-  const FlyResult r = FlyInto(physics, 3.0, 1.0);
+  const PhysicsParams physics;
+  const FlyResult r = FlyInto(physics, 1.0 / GetParam(), 3.0, 1.0);
   ASSERT_FALSE(r.events.empty());
   EXPECT_EQ(r.events[0].kind, "static");
   EXPECT_TRUE(r.events[0].severe);
@@ -138,15 +134,16 @@ TEST_P(WorldAtRate, ImpactAt3mpsIsACrash) {
 }
 
 TEST_P(WorldAtRate, GroundHitsAtSpeedAreCrashesSoftLandingsAreNot) {
-  const PhysicsParams physics = AtRate(GetParam());
+  const PhysicsParams physics;
+  const double dt_s = 1.0 / GetParam();
   core::VehicleParams vehicle;
   for (const double v : {0.4, 3.0}) {
-    World world(WallWorld(), physics, vehicle, 1);
+    World world(WallWorld(), physics, dt_s, vehicle, 1);
     world.ResetQuad(Eigen::Vector3d(-2.0, 0.0, 0.3), 0.0, Eigen::Vector3d(0, 0, -v));
     core::RotorCommand hover;
     hover.omega_rad_s.fill(vehicle.HoverOmega(physics.gravity_mps2));
     std::vector<CollisionEvent> events;
-    const int n = static_cast<int>(std::lround(1.0 / physics.dt_s));
+    const int n = static_cast<int>(std::lround(1.0 / dt_s));
     for (int k = 0; k < n; ++k) {
       world.Step(hover, core::HeadCommand{});
       for (const auto& e : world.TakeNewEvents()) events.push_back(e);
@@ -162,14 +159,15 @@ INSTANTIATE_TEST_SUITE_P(Rates, WorldAtRate, ::testing::Values(500.0, 1000.0, 20
 TEST(World, EpisodeCountDoesNotDependOnThePhysicsRate) {
   // a brush, a pause, a second brush: two episodes at every rate
   for (const double hz : {500.0, 2000.0}) {
-    const PhysicsParams physics = AtRate(hz);
+    const PhysicsParams physics;
+    const double dt_s = 1.0 / hz;
     core::VehicleParams vehicle;
-    World world(WallWorld(), physics, vehicle, 1);
+    World world(WallWorld(), physics, dt_s, vehicle, 1);
     LevelHold ctrl(vehicle, 1.5);
     int events = 0;
     for (int pass = 0; pass < 2; ++pass) {
       world.ResetQuad(Eigen::Vector3d(0.6, 0.0, 1.5), 0.0, Eigen::Vector3d(0.25, 0, 0));
-      const int n = static_cast<int>(std::lround(2.0 / physics.dt_s));
+      const int n = static_cast<int>(std::lround(2.0 / dt_s));
       for (int k = 0; k < n; ++k) {
         world.Step(ctrl(world.Quad(), physics.gravity_mps2), core::HeadCommand{});
         events += static_cast<int>(world.TakeNewEvents().size());
@@ -202,7 +200,7 @@ TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
   const WorldConfig w = CrossingWorld();
   PhysicsParams physics;
   core::VehicleParams vehicle;
-  World world(w, physics, vehicle, 3);
+  World world(w, physics, kDt, vehicle, 3);
   ASSERT_EQ(world.Pedestrians().size(), 1u);
   const double y0 = world.Pedestrians()[0].p_W.y();
   const int ped_id = world.Pedestrians()[0].id;
@@ -228,10 +226,11 @@ TEST(World, APedestrianWalkingIntoTheRobotIsAPedestrianCollision) {
 TEST(World, ACountOnlyPedestrianContactIsCountedAndDoesNotPush) {
   const WorldConfig w = CrossingWorld();
   core::VehicleParams vehicle;
-  for (const std::string mode : {"push", "count_only"}) {
+  for (const PedestrianContact mode : {PedestrianContact::kPush, PedestrianContact::kCountOnly}) {
+    const std::string name = NameOf(mode);
     PhysicsParams physics;
     physics.pedestrian_contact = mode;
-    World world(w, physics, vehicle, 3);
+    World world(w, physics, kDt, vehicle, 3);
     const double y0 = world.Pedestrians()[0].p_W.y();
     world.ResetQuad(Eigen::Vector3d(1.0, y0, 1.2), 0.0);
     LevelHold ctrl(vehicle, 1.2);
@@ -242,11 +241,11 @@ TEST(World, ACountOnlyPedestrianContactIsCountedAndDoesNotPush) {
       events += static_cast<int>(world.TakeNewEvents().size());
       moved = std::max(moved, (world.Quad().p_WB.head<2>() - Eigen::Vector2d(1.0, y0)).norm());
     }
-    EXPECT_GE(events, 1) << mode;
-    if (mode == "push") {
-      EXPECT_GT(moved, 0.2) << mode;
+    EXPECT_GE(events, 1) << name;
+    if (mode == PedestrianContact::kPush) {
+      EXPECT_GT(moved, 0.2) << name;
     } else {
-      EXPECT_LT(moved, 0.01) << mode;
+      EXPECT_LT(moved, 0.01) << name;
     }
   }
 }
@@ -262,7 +261,7 @@ std::vector<double> Trace(std::uint64_t seed) {
   w.pedestrian_groups.push_back(g);
   PhysicsParams physics;
   core::VehicleParams vehicle;
-  World world(w, physics, vehicle, seed);
+  World world(w, physics, kDt, vehicle, seed);
   world.ResetQuad(Eigen::Vector3d(0.3, 0, 1.5), 0.0, Eigen::Vector3d(0.5, 0.1, 0));
   LevelHold ctrl(vehicle, 1.5);
   std::vector<double> out;
@@ -289,7 +288,7 @@ TEST(World, SeveralWorldsInOneProcessAndThreadsAreDeterministic) {
 TEST(World, TippingOverOnTheGroundEscalatesToACrash) {
   PhysicsParams physics;
   core::VehicleParams vehicle;
-  World world(WallWorld(), physics, vehicle, 1);
+  World world(WallWorld(), physics, kDt, vehicle, 1);
   world.ResetQuad(Eigen::Vector3d(-3.0, 0.0, 0.1), 0.0, Eigen::Vector3d(0, 0, -0.3));
   std::vector<CollisionEvent> events;
   core::RotorCommand off;
@@ -320,8 +319,8 @@ TEST(World, TheCrowdDoesNotDependOnTheRobot) {
   const auto street = config::LoadYamlFile<WorldConfig>(std::string(ASAA_SOURCE_DIR) + "/worlds/street.yaml");
   PhysicsParams physics;
   core::VehicleParams vehicle;
-  World a(street, physics, vehicle, 9);
-  World b(street, physics, vehicle, 9);
+  World a(street, physics, kDt, vehicle, 9);
+  World b(street, physics, kDt, vehicle, 9);
   a.ResetQuad(Eigen::Vector3d(2.0, 0.0, 1.2), 0.0);
   b.ResetQuad(Eigen::Vector3d(10.0, 0.0, 1.0), 0.0, Eigen::Vector3d(2.0, 0.0, 0.0));
   LevelHold ctrl_a(vehicle, 1.2), ctrl_b(vehicle, 1.0);
@@ -348,7 +347,7 @@ TEST(WorldFiles, BothWorldsLoad) {
     EXPECT_FALSE(w.objects.empty()) << f;
     EXPECT_FALSE(w.pedestrian_groups.empty()) << f;
     PhysicsParams physics;
-    World world(w, physics, core::VehicleParams{}, 1);
+    World world(w, physics, kDt, core::VehicleParams{}, 1);
     EXPECT_GT(world.Pedestrians().size(), 0u) << f;
   }
 }

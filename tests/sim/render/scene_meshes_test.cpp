@@ -41,7 +41,7 @@ WorldConfig ObjectsOnly(const std::vector<ObjectConfig>& objects) {
 
 ObjectConfig Box(const Eigen::Vector3d& position, const Eigen::Vector3d& size, double yaw_deg) {
   ObjectConfig o;
-  o.type = "box";
+  o.type = ObjectType::kBox;
   o.position = position;
   o.size = size;
   o.yaw_deg = yaw_deg;
@@ -50,7 +50,7 @@ ObjectConfig Box(const Eigen::Vector3d& position, const Eigen::Vector3d& size, d
 
 ObjectConfig Cylinder(const Eigen::Vector3d& position, double radius, double height, double yaw_deg) {
   ObjectConfig o;
-  o.type = "cylinder";
+  o.type = ObjectType::kCylinder;
   o.position = position;
   o.radius = radius;
   o.height = height;

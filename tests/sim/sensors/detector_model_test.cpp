@@ -112,7 +112,7 @@ TEST(DetectorModel, OcclusionRaisesMisses) {
   // a pedestrian half behind a wall is missed more often than one in the open
   WorldConfig world = Empty();
   ObjectConfig wall;
-  wall.type = "box";
+  wall.type = ObjectType::kBox;
   wall.position = {4.0, 0.0, 0.5};
   wall.size = {0.2, 3.0, 1.0};
   world.objects.push_back(wall);

@@ -40,7 +40,7 @@ struct SimRun {
 SimRun Simulate(const SensorParams& sp, std::uint64_t seed, double T = 2.0) {
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, kSchedule, seed);
+  Sensors s(sp, core::DegToRad(sp.camera.fov_deg), world, vp, kSchedule, seed);
   SimRun run;
   SensorOutbox out;
   auto peds = Crowd();
@@ -80,7 +80,7 @@ TEST(Sensors, ImageStampMinusCaptureIsTheConfiguredDelay) {
   // every capture but the last few (still in flight) is delivered, in order
   ASSERT_GE(run.all.depth_images.size(), run.captures.size() - 1);
   for (size_t i = 0; i < run.all.depth_images.size(); ++i) {
-    EXPECT_NEAR(run.all.depth_images[i].stamp_s - run.captures[i], sp.camera.capture_delay_s, 1e-12);
+    EXPECT_NEAR(run.all.depth_images[i].stamp_s - run.captures[i], kSchedule.image_delay_s, 1e-12);
     EXPECT_EQ(run.all.depth_images[i].K.width, 80);
     EXPECT_EQ(run.all.depth_images[i].depth_m.size(), 80u * 60u);
   }
@@ -95,8 +95,8 @@ TEST(Sensors, DetectionLatencyIsExactlyTheConfiguredOne) {
   ASSERT_GE(run.all.detections.size(), 26u);
   ASSERT_LE(run.all.detections.size(), 28u);
   for (const auto& d : run.all.detections) {
-    const double capture = d.image_stamp_s - sp.camera.capture_delay_s;
-    EXPECT_NEAR(d.arrival_s - capture, sp.detector.latency_s, 1e-12);
+    const double capture = d.image_stamp_s - kSchedule.image_delay_s;
+    EXPECT_NEAR(d.arrival_s - capture, kSchedule.detector_latency_s, 1e-12);
   }
   int with_boxes = 0;
   for (const auto& d : run.all.detections) with_boxes += d.boxes.empty() ? 0 : 1;
@@ -137,7 +137,7 @@ TEST(Sensors, RecyclingTheOutboxChangesNoMessage) {
   const SensorParams sp = SmallParams();
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors a(sp, world, vp, kSchedule, 4), b(sp, world, vp, kSchedule, 4);
+  Sensors a(sp, core::DegToRad(sp.camera.fov_deg), world, vp, kSchedule, 4), b(sp, core::DegToRad(sp.camera.fov_deg), world, vp, kSchedule, 4);
   SensorOutbox out_a, out_b;
   const auto peds = Crowd();
   int images = 0;
@@ -173,7 +173,7 @@ TEST(Sensors, RangeCullingChangesNoImageNorBox) {
   off.camera.range_cull = false;
   const WorldConfig world = testing::DeepWorld();
   const core::VehicleParams vp;
-  Sensors a(on, world, vp, kSchedule, 5), b(off, world, vp, kSchedule, 5);
+  Sensors a(on, core::DegToRad(on.camera.fov_deg), world, vp, kSchedule, 5), b(off, core::DegToRad(off.camera.fov_deg), world, vp, kSchedule, 5);
   SensorOutbox out_a, out_b;
   int images = 0, boxes = 0, truth_differs = 0, images_differ = 0, detections = 0, detections_differ = 0;
   for (int k = 0; k <= 2000; ++k) {
@@ -208,14 +208,14 @@ TEST(Sensors, RangeCullingChangesNoImageNorBox) {
 
 TEST(Sensors, IdealModeReturnsTruthWithinRange) {
   SensorParams sp = SmallParams();
-  sp.stereo.mode = "ideal";
+  sp.stereo.mode = StereoMode::kIdeal;
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, kSchedule, 1);
+  Sensors s(sp, core::DegToRad(sp.camera.fov_deg), world, vp, kSchedule, 1);
   SensorOutbox out;
   const QuadState q = testing::QuadAt({0, 0, 1.2}, 0.4, 0.3, vp);
   s.Step(0, 0.0, q, {}, &out);
-  s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
+  s.Step(std::lround(kSchedule.image_delay_s * 1000.0), kSchedule.image_delay_s, q, {}, &out);
   ASSERT_EQ(out.depth_images.size(), 1u);
   const auto& truth = s.LastFrame().depth_m;
   const auto& d = out.depth_images[0].depth_m;
@@ -232,25 +232,18 @@ TEST(Sensors, IdealModeReturnsTruthWithinRange) {
 
 TEST(Sensors, ImagesCarryTheDriversIntrinsicsTheTruthRendersWithItsOwn) {
   SensorParams sp = SmallParams();
-  sp.stereo.mode = "ideal";
+  sp.stereo.mode = StereoMode::kIdeal;
   const QuadState q = testing::QuadAt({0, 0, 1.2}, 0.0, 0.0, core::VehicleParams{});
   for (const double info_deg : {80.0, 70.0}) {
-    sp.camera.info_fov_deg = info_deg;
-    Sensors s(sp, testing::TestWorld(), core::VehicleParams{}, kSchedule, 1);
+    Sensors s(sp, core::DegToRad(info_deg), testing::TestWorld(), core::VehicleParams{}, kSchedule, 1);
     SensorOutbox out;
     s.Step(0, 0.0, q, {}, &out);
-    s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
+    s.Step(std::lround(kSchedule.image_delay_s * 1000.0), kSchedule.image_delay_s, q, {}, &out);
     ASSERT_EQ(out.depth_images.size(), 1u);
     const auto K_info = core::CameraIntrinsics::FromFov(80, 60, core::DegToRad(info_deg));
     EXPECT_EQ(out.depth_images[0].K.fx, K_info.fx);
     EXPECT_EQ(s.Intrinsics().fx, core::CameraIntrinsics::FromFov(80, 60, core::DegToRad(80.0)).fx);
   }
-}
-
-TEST(Sensors, RejectsAnUnknownStereoMode) {
-  SensorParams sp = SmallParams();
-  sp.stereo.mode = "lidar";
-  EXPECT_THROW(Sensors(sp, testing::TestWorld(), core::VehicleParams{}, kSchedule, 1), std::invalid_argument);
 }
 
 }  // namespace
@@ -261,20 +254,20 @@ namespace {
 
 TEST(Sensors, SgbmModeDeliversMatchedDepth) {
   SensorParams sp;
-  sp.stereo.mode = "sgbm";  // 320 x 240
+  sp.stereo.mode = StereoMode::kSgbm;  // 320 x 240
   WorldConfig world = testing::TestWorld();
   ObjectConfig wall;
-  wall.type = "box";
+  wall.type = ObjectType::kBox;
   wall.position = {3.1, 0.0, 2.0};
   wall.size = {0.2, 10.0, 4.0};
   wall.texture = 2;
   world.objects.push_back(wall);
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, kSchedule, 1);
+  Sensors s(sp, core::DegToRad(sp.camera.fov_deg), world, vp, kSchedule, 1);
   SensorOutbox out;
   const QuadState q = testing::QuadAt({0, 0, 1.5}, 0.0, 0.0, vp);
   s.Step(0, 0.0, q, {}, &out);
-  s.Step(std::lround(sp.camera.capture_delay_s * 1000.0), sp.camera.capture_delay_s, q, {}, &out);
+  s.Step(std::lround(kSchedule.image_delay_s * 1000.0), kSchedule.image_delay_s, q, {}, &out);
   ASSERT_EQ(out.depth_images.size(), 1u);
   const auto& d = out.depth_images[0].depth_m;
   const auto& truth = s.LastFrame().depth_m;
@@ -301,7 +294,7 @@ TEST(Sensors, ThePoseStreamsDelayAndNoiseAreTheConfiguredOnes) {
   sp.pose.attitude_sigma_rad = 0.02;
   const WorldConfig world = testing::TestWorld();
   const core::VehicleParams vp;
-  Sensors s(sp, world, vp, kSchedule, 4);
+  Sensors s(sp, core::DegToRad(sp.camera.fov_deg), world, vp, kSchedule, 4);
   SensorOutbox out;
   double sum2_v = 0.0, sum2_tilt = 0.0;
   int n = 0;

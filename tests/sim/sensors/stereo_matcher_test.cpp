@@ -19,7 +19,7 @@ TEST(StereoMatcher, TexturedWallAt3mWithin5Percent) {
   world.bounds.min = {-20, -20};
   world.bounds.max = {20, 20};
   ObjectConfig wall;
-  wall.type = "box";
+  wall.type = ObjectType::kBox;
   wall.position = {3.0 + 0.1, 0.0, 2.0};  // front face at x = 3 m
   wall.size = {0.2, 12.0, 4.0};
   wall.color = {0.7, 0.6, 0.5};
@@ -27,7 +27,7 @@ TEST(StereoMatcher, TexturedWallAt3mWithin5Percent) {
   world.objects.push_back(wall);
   const auto K = core::CameraIntrinsics::FromFov(320, 240, core::DegToRad(80.0));
   StereoParams p;
-  p.mode = "sgbm";
+  p.mode = StereoMode::kSgbm;
   Renderer r(world, K.width, K.height, 1);
   StereoMatcher m(p, K);
   Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();

@@ -15,8 +15,8 @@ import subprocess
 import sys
 import tempfile
 
-MODULES = ["map", "render", "noise", "tracker", "gaze", "planner", "physics", "collisions",
-           "pedestrians", "other"]
+MODULES = ["map", "render", "noise", "tracker", "sud", "gaze", "planner", "control", "physics",
+           "collisions", "pedestrians", "other"]
 REQUEST = {"pedestrians": ["0", "10"], "image": ["160x120", "96x72"], "map": ["32"]}
 
 

@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "tests/testing/schema_layout.hpp"
 #include "tests/testing/scratch_dir.hpp"
 
 #include "sim/config/yaml_config.hpp"
@@ -52,6 +53,12 @@ grid:
   - key: camera.fov_deg
     values: [60, 80]
 )";
+
+// every key has one writer, the loader (tests/testing/schema_layout.hpp)
+TEST(Experiment, NoStructOfTheExperimentSchemaHoldsAFieldOutsideIt) {
+  ExperimentConfig e;
+  EXPECT_THAT(asaa::testing::SchemaHoles(&e), ::testing::IsEmpty());
+}
 
 TEST(Experiment, LoadsAndPlansInOrder) {
   const std::string path = TempFile("good.yaml", kGood);

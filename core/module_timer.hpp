@@ -1,6 +1,7 @@
 #pragma once
-// sim::LoopTimer: the closed loop's CPU split per module, from its own
-// timers (`asaa bench`). Marks at the boundaries between pieces of work give
+// core::ModuleTimer: the one timer of the closed loop, its CPU split per
+// module (`asaa bench`) and the mean CPU per call of the robot's modules
+// (metrics.json timings_us), marked by the world, the sensors and the robot. Marks at the boundaries between pieces of work give
 // the steady-clock time since the previous mark to one module, so the
 // modules partition the timed span exactly. The thread's CPU time (a system
 // call, ~1 us) is read only at the coarse boundaries (MarkCpu: around
@@ -13,45 +14,51 @@
 // Reads clocks only: no simulated number depends on it. Off (every call
 // returns at once) until Start().
 
-#include <time.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>  // clock_gettime (POSIX, declared by the C library's time.h)
 #include <cstdint>
 
-namespace asaa::sim {
+namespace asaa::core {
 
-enum class LoopModule {
+enum class Module {
   kMap,          // robot: recentre, insert the depth image, distance field
   kRender,       // OSMesa depth (and instance id) pass and its read-back
   kNoise,        // the stereo depth model (or the ideal/sgbm modes)
   kTracker,      // robot: lifting detections and the tracker update
-  kGaze,         // robot: SUD update and gaze planning
+  kSud,          // robot: the SUD update
+  kGaze,         // robot: gaze planning (the policy) and its actuator target
   kPlanner,      // robot: motion primitives and their checks
+  kControl,      // robot: the flight controller
   kPhysics,      // ODE: rotor lag and forces, integration
   kCollisions,   // Bullet: poses, contacts, clearances; the encounter meter
   kPedestrians,  // the social-force crowd
-  kOther,        // everything else: control, servo, other sensors, the task, the detector
+  kOther,        // everything else: servo, other sensors, the task, the detector
 };
-inline constexpr int kLoopModules = 10;
+inline constexpr int kModules = 12;
 
-/// The module's name in `asaa bench` tables and JSON.
-inline const char* LoopModuleName(LoopModule m) {
-  static const char* const kNames[kLoopModules] = {"map",     "render",  "noise",      "tracker",
-                                                   "gaze",    "planner", "physics",    "collisions",
-                                                   "pedestrians", "other"};
+/// The module's name in `asaa bench` tables and JSON and in timings_us.
+inline const char* ModuleName(Module m) {
+  static const char* const kNames[kModules] = {"map",     "render",  "noise",   "tracker",    "sud",         "gaze",
+                                               "planner", "control", "physics", "collisions", "pedestrians", "other"};
   return kNames[static_cast<int>(m)];
 }
 
 /// The split of one timed span.
-struct LoopCpu {
+struct ModuleCpu {
   double cpu_s = 0.0;   // the thread's CPU time over the span (s)
   double wall_s = 0.0;  // the span's steady-clock time (s)
-  std::array<double, kLoopModules> module_cpu_s{};  // each module's share of cpu_s (s); sums to cpu_s
+  std::array<double, kModules> module_cpu_s{};  // each module's share of cpu_s (s); sums to cpu_s
+  std::array<std::int64_t, kModules> calls{};   // the marks that ended a piece of the module's work
+  /// Mean CPU per call of m (us), 0 without a call.
+  [[nodiscard]] double MeanUs(Module m) const {
+    const auto i = static_cast<std::size_t>(m);
+    return calls[i] > 0 ? 1e6 * module_cpu_s[i] / static_cast<double>(calls[i]) : 0.0;
+  }
 };
 
-class LoopTimer {
+class ModuleTimer {
  public:
   using Clock = std::chrono::steady_clock;
 
@@ -59,20 +66,22 @@ class LoopTimer {
   void Start() {
     on_ = true;
     cpu_s_.fill(0.0);
+    calls_.fill(0);
     stretch_ns_.fill(0);
     cpu0_s_ = cpu_last_s_ = ThreadCpuSeconds();
     last_ = t0_ = Clock::now();
   }
   /// The time since the last mark (or Start) was m's work.
-  void Mark(LoopModule m) {
+  void Mark(Module m) {
     if (!on_) return;
+    ++calls_[static_cast<size_t>(m)];
     const Clock::time_point now = Clock::now();
     stretch_ns_[static_cast<size_t>(m)] += std::chrono::duration_cast<std::chrono::nanoseconds>(now - last_).count();
     last_ = now;
   }
   /// The same, and the CPU time since the last CPU read is shared out over
   /// the stretch's marks (call it at the ends of coarse work).
-  void MarkCpu(LoopModule m) {
+  void MarkCpu(Module m) {
     if (!on_) return;
     Mark(m);
     const double cpu = ThreadCpuSeconds();
@@ -86,25 +95,20 @@ class LoopTimer {
     if (total == 0) cpu_s_[static_cast<size_t>(m)] += d;
     cpu_last_s_ = cpu;
   }
-  /// Moves `us` of the open stretch's time marked as `from` to `to` (a
-  /// nested steady-clock timer's reading, e.g. core::ModuleTimings), at most
-  /// all of it; call it before MarkCpu closes the stretch.
-  void Move(LoopModule from, LoopModule to, double us) {
-    if (!on_ || !(us > 0.0)) return;
-    std::int64_t& a = stretch_ns_[static_cast<size_t>(from)];
-    const std::int64_t ns = std::min<std::int64_t>(a, static_cast<std::int64_t>(us * 1e3));
-    a -= ns;
-    stretch_ns_[static_cast<size_t>(to)] += ns;
-  }
   /// Ends the span (the time since the last mark goes to other).
-  LoopCpu Stop() {
-    LoopCpu r;
-    if (!on_) return r;
-    MarkCpu(LoopModule::kOther);
+  ModuleCpu Stop() {
+    if (!on_) return ModuleCpu{};
+    MarkCpu(Module::kOther);
     on_ = false;
+    return Totals();
+  }
+  /// The split of the stretches closed so far (the span so far, to the last MarkCpu).
+  [[nodiscard]] ModuleCpu Totals() const {
+    ModuleCpu r;
     r.cpu_s = cpu_last_s_ - cpu0_s_;
     r.wall_s = std::chrono::duration<double>(last_ - t0_).count();
     r.module_cpu_s = cpu_s_;
+    r.calls = calls_;
     return r;
   }
   [[nodiscard]] bool On() const { return on_; }
@@ -117,10 +121,30 @@ class LoopTimer {
   }
 
   bool on_ = false;
-  std::array<double, kLoopModules> cpu_s_{};             // per module, stretches closed so far (s)
-  std::array<std::int64_t, kLoopModules> stretch_ns_{};  // per module, the open stretch (steady-clock ns)
+  std::array<double, kModules> cpu_s_{};             // per module, stretches closed so far (s)
+  std::array<std::int64_t, kModules> stretch_ns_{};  // per module, the open stretch (steady-clock ns)
+  std::array<std::int64_t, kModules> calls_{};       // per module, marks since Start
   Clock::time_point t0_, last_;
   double cpu0_s_ = 0.0, cpu_last_s_ = 0.0;
 };
 
-}  // namespace asaa::sim
+/// Marks the work before it as kOther and its own as `m` on a timer (none:
+/// nothing): `cpu` reads the thread's CPU time at both ends (coarse work).
+class ModuleScope {
+ public:
+  ModuleScope(ModuleTimer* timer, Module m, bool cpu = true) : timer_(timer), m_(m), cpu_(cpu) {
+    if (timer_ != nullptr) cpu_ ? timer_->MarkCpu(Module::kOther) : timer_->Mark(Module::kOther);
+  }
+  ~ModuleScope() {
+    if (timer_ != nullptr) cpu_ ? timer_->MarkCpu(m_) : timer_->Mark(m_);
+  }
+  ModuleScope(const ModuleScope&) = delete;
+  ModuleScope& operator=(const ModuleScope&) = delete;
+
+ private:
+  ModuleTimer* timer_;
+  Module m_;
+  bool cpu_;
+};
+
+}  // namespace asaa::core
