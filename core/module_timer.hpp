@@ -22,6 +22,14 @@
 
 namespace asaa::core {
 
+/// The calling thread's CPU time (s): on a shared machine wall times grow
+/// with the load, CPU times much less.
+inline double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
 enum class Module {
   kMap,          // robot: recentre, insert the depth image, distance field
   kRender,       // OSMesa depth (and instance id) pass and its read-back
@@ -114,12 +122,6 @@ class ModuleTimer {
   [[nodiscard]] bool On() const { return on_; }
 
  private:
-  static double ThreadCpuSeconds() {
-    timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-  }
-
   bool on_ = false;
   std::array<double, kModules> cpu_s_{};             // per module, stretches closed so far (s)
   std::array<std::int64_t, kModules> stretch_ns_{};  // per module, the open stretch (steady-clock ns)

@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include <time.h>
-
 #include "core/gaze/gaze_planner.hpp"
 #include "core/gaze/sud.hpp"
 #include "core/map/local_map.hpp"
@@ -27,13 +25,7 @@
 namespace asaa::tools {
 namespace {
 
-// the calling thread's CPU time (s): on a shared machine, wall times grow
-// with the load, CPU times much less
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using core::ThreadCpuSeconds;
 
 // median over `reps` repetitions of the mean CPU time of `inner` calls (us)
 template <class F>
@@ -178,9 +170,11 @@ double PlannerMillis(const core::PipelineParams& rp, BenchRandom& u) {
   return 1e-3 * MedianMicros(9, 20, [&](int) { (void)planner.Plan(0.0, s, goal, map, peds); });
 }
 
-// render only: what the loop renders, the street with its crowd (seed 1)
-// walking, depth and instance id at the detector's rate, depth alone at the
-// other captures; the camera flies down the street at 1 m/s (frames/s)
+// render only: what the loop renders, the scenario's world with its crowd
+// (seed 1) walking, depth and instance id at the detector's rate, depth
+// alone at the other captures; the camera flies from the task's start toward
+// its goal at 1 m/s (stopping there), its yaw sweeping 45 degrees either side
+// as a gaze does (frames per CPU second)
 double RenderFps(const scenarios::LoadedScenario& sc, const core::CameraIntrinsics& K, sim::Renderer& renderer,
                  double camera_hz) {
   const double dt = 1.0 / camera_hz;
@@ -193,12 +187,17 @@ double RenderFps(const scenarios::LoadedScenario& sc, const core::CameraIntrinsi
     snapshots.push_back(crowd.States());
     for (double t = 0.0; t < dt; t += ped_dt) crowd.Step(ped_dt);
   }
+  const scenarios::TaskConfig& task = sc.config.task;
+  const Eigen::Vector3d to_goal = task.goal_W - task.start_W;
+  const double heading = std::atan2(to_goal.y(), to_goal.x());
   sim::DepthIdFrame f;
   int k = 0;
   const double us = MedianMicros(5, 100, [&](int) {
     const int i = k++ % 300;
     renderer.SetPedestrians(snapshots[i]);
-    const Eigen::Isometry3d T_WC = CameraAt(Eigen::Vector3d(5.0 + dt * i, 0.0, 1.5), 0.0);
+    const double t = dt * i;
+    const Eigen::Vector3d p_W = task.start_W + to_goal.normalized() * std::min(t, to_goal.norm());
+    const Eigen::Isometry3d T_WC = CameraAt(p_W, heading + 0.25 * core::kPi * std::sin(0.5 * t));
     const bool detect = i % id_every == 0;
     const double cull_m = sim::CaptureCullDepth(sc.config.sensors, detect, renderer.PedestrianBoundRadius());
     if (detect) {
@@ -210,34 +209,105 @@ double RenderFps(const scenarios::LoadedScenario& sc, const core::CameraIntrinsi
   return 1e6 / us;
 }
 
-// the closed loop: the street with asaa, the same episode three times, the
-// median real-time factor (a shared machine's speed drifts between runs);
-// sets the loop's figures of *b (after render_fps)
-void ClosedLoop(const scenarios::LoadedScenario& sc, double loop_seconds, BenchResult* b) {
+// one closed loop (asaa, seed 1) of a scenario
+struct LoopRun {
+  double rtf = 0, sim_s = 0;
+  core::ModuleCpu cpu;
+  [[nodiscard]] double CpuPerSimS() const { return sim_s > 0 ? cpu.cpu_s / sim_s : 0.0; }
+};
+
+// the same episode three times, the run of median `key` (a shared machine's
+// speed drifts between runs)
+template <class Key>
+LoopRun MedianLoop(const scenarios::LoadedScenario& sc, double seconds, Key key) {
   scenarios::EpisodeOptions eo;
   eo.paradigm = "asaa";
   eo.seed = 1;
-  eo.duration_s = loop_seconds;
-  struct Run {
-    double rtf, sim_s;
-    core::ModuleCpu cpu;
-  };
-  std::vector<Run> runs;
+  eo.duration_s = seconds;
+  std::vector<LoopRun> runs;
   for (int r = 0; r < 3; ++r) {
-    Run run{};
+    LoopRun run;
     eo.loop_cpu = &run.cpu;
     const sim::RunMetrics m = scenarios::RunEpisode(sc, eo);
     run.rtf = m.real_time_factor;
     run.sim_s = m.sim_time_s;
     runs.push_back(run);
   }
-  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& c) { return a.rtf < c.rtf; });
-  b->real_time_factor = runs[1].rtf;
-  b->loop_cpu = runs[1].cpu;
-  b->loop_sim_s = runs[1].sim_s;
+  std::sort(runs.begin(), runs.end(), [&](const LoopRun& a, const LoopRun& c) { return key(a) < key(c); });
+  return runs[1];
+}
+
+// the closed loop of the module table's scenario, by the median real-time
+// factor; sets the loop's figures of *b (after render_fps)
+void ClosedLoop(const scenarios::LoadedScenario& sc, double loop_seconds, BenchResult* b) {
+  const LoopRun run = MedianLoop(sc, loop_seconds, [](const LoopRun& r) { return r.rtf; });
+  b->real_time_factor = run.rtf;
+  b->loop_cpu = run.cpu;
+  b->loop_sim_s = run.sim_s;
   // both on CPU time: the render-only frames against the loop's
   b->cpu_real_time_factor = b->loop_cpu.cpu_s > 0 ? b->loop_sim_s / b->loop_cpu.cpu_s : 0.0;
   b->render_bound_ratio = b->cpu_real_time_factor / (b->render_fps / b->camera_hz);
+}
+
+// the figure that matters: each scenario's loop for each map.free_space, by
+// the median CPU per simulated second, beside its render-only bound
+std::vector<LoopFigure> Loops(const BenchRequest& request) {
+  std::vector<LoopFigure> out;
+  for (const std::string& path : request.loop_scenarios) {
+    double render_cpu_per_sim_s = 0.0;
+    for (const std::string& free_space : request.free_spaces) {
+      const scenarios::LoadedScenario sc = scenarios::LoadScenario(path, {"map.free_space=" + free_space});
+      if (render_cpu_per_sim_s == 0.0) {
+        const sim::CameraParams& cam = sc.config.sensors.camera;
+        const core::CameraIntrinsics K =
+            core::CameraIntrinsics::FromFov(cam.width, cam.height, core::DegToRad(cam.fov_deg));
+        sim::Renderer renderer(sc.world, cam.width, cam.height, cam.render_threads, cam.near_m, cam.far_m);
+        render_cpu_per_sim_s = sc.config.rates.camera_hz / RenderFps(sc, K, renderer, sc.config.rates.camera_hz);
+      }
+      const LoopRun run = MedianLoop(sc, request.seconds, [](const LoopRun& r) { return r.CpuPerSimS(); });
+      LoopFigure f;
+      f.scenario = path;
+      f.free_space = free_space;
+      f.cpu_per_sim_s = run.CpuPerSimS();
+      f.render_cpu_per_sim_s = render_cpu_per_sim_s;
+      f.map_ms_per_frame = 1e-3 * run.cpu.MeanUs(core::Module::kMap);
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
+std::string LoopsTable(const std::vector<LoopFigure>& loops, double seconds) {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "the loops' CPU per simulated second (asaa, seed 1, %.0f s, median of 3; load average %.2f)\n"
+                "%-24s %-11s %13s %13s %14s %13s\n",
+                seconds, LoadAverage(), "scenario", "free_space", "loop CPU s/s", "render-only", "loop at bound",
+                "map ms/frame");
+  std::string out = line;
+  for (const LoopFigure& f : loops) {
+    std::snprintf(line, sizeof(line), "%-24s %-11s %13.4f %13.4f %13.0f%% %13.3f\n", f.scenario.c_str(),
+                  f.free_space.c_str(), f.cpu_per_sim_s, f.render_cpu_per_sim_s, 100.0 * f.BoundShare(),
+                  f.map_ms_per_frame);
+    out += line;
+  }
+  return out;
+}
+
+std::string LoopsJson(const std::vector<LoopFigure>& loops) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < loops.size(); ++i) {
+    const LoopFigure& f = loops[i];
+    out += (i ? ", " : "") + sim::JsonObject()
+                                 .String("scenario", f.scenario)
+                                 .String("free_space", f.free_space)
+                                 .Number("cpu_s_per_sim_s", f.cpu_per_sim_s)
+                                 .Number("render_only_cpu_s_per_sim_s", f.render_cpu_per_sim_s)
+                                 .Number("bound_share", f.BoundShare())
+                                 .Number("map_ms_per_frame", f.map_ms_per_frame)
+                                 .Inline();
+  }
+  return out + "]";
 }
 
 // "module  CPU ms per sim s  share" rows of one closed-loop split
@@ -292,6 +362,7 @@ std::string BenchJson(const BenchResult& b) {
       .Number("cpu_real_time_factor", b.cpu_real_time_factor)
       .Number("render_bound_ratio", b.render_bound_ratio)
       .Raw("loop_cpu_ms_per_s", LoopSplitJson(b.loop_cpu, b.loop_sim_s))
+      .Raw("loops", LoopsJson(b.loops))
       .Lines();
 }
 
@@ -314,9 +385,9 @@ std::string LoopSplitJson(const core::ModuleCpu& c, double sim_s) {
   return o.Number("total", 1e3 * c.cpu_s / sim_s).Inline();
 }
 
-BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
+BenchResult RunBench(const BenchRequest& request) {
   BenchResult b;
-  const scenarios::LoadedScenario sc = scenarios::LoadScenario(scenario_path);
+  const scenarios::LoadedScenario sc = scenarios::LoadScenario(request.scenario);
   const core::PipelineParams& rp = sc.config.robot;
   const sim::CameraParams& cam = sc.config.sensors.camera;
   b.camera_hz = sc.config.rates.camera_hz;
@@ -333,13 +404,15 @@ BenchResult RunBench(const std::string& scenario_path, double loop_seconds) {
   b.planner_ms = PlannerMillis(rp, u);
   // the renderer alone, then the whole loop
   b.render_fps = RenderFps(sc, K, renderer, b.camera_hz);
-  ClosedLoop(sc, loop_seconds, &b);
+  ClosedLoop(sc, request.seconds, &b);
+  b.loops = Loops(request);
   return b;
 }
 
 void Bench(const BenchRequest& request, std::ostream& os) {
-  const BenchResult b = RunBench(request.scenario, request.seconds);
+  const BenchResult b = RunBench(request);
   PrintBench(b, os);
+  os << LoopsTable(b.loops, request.seconds);
   if (!request.json.empty()) sim::WriteFileAtomic(request.json, BenchJson(b));
 }
 

@@ -6,6 +6,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 #include "core/module_timer.hpp"
 
@@ -16,6 +17,22 @@ struct BenchRequest {
   std::string scenario = "scenarios/street.yaml";  // the render and closed-loop figures' scenario
   double seconds = 20.0;  // sim time of each of the three closed-loop runs (s)
   std::string json;       // also write the figures here; empty: no file
+  // the loops of the figure that matters: each scenario with each map.free_space
+  std::vector<std::string> loop_scenarios = {"scenarios/street.yaml", "scenarios/arena.yaml"};
+  std::vector<std::string> free_spaces = {"rays", "projective"};
+};
+
+/// One loop of the figure that matters: a scenario's closed loop (asaa,
+/// seed 1) with one map.free_space, beside the render-only bound of the
+/// same scenario measured in the same run.
+struct LoopFigure {
+  std::string scenario;            // the scenario file
+  std::string free_space;          // map.free_space
+  double cpu_per_sim_s = 0;        // the loop thread's CPU s per simulated s (median of 3 runs)
+  double render_cpu_per_sim_s = 0;  // rendering alone: a simulated second's captures, CPU s
+  double map_ms_per_frame = 0;     // the map's CPU per depth frame in the median run (ms)
+  /// The loop's speed as a share of the render-only bound's.
+  [[nodiscard]] double BoundShare() const { return cpu_per_sim_s > 0 ? render_cpu_per_sim_s / cpu_per_sim_s : 0; }
 };
 
 /// The figures of one `asaa bench`.
@@ -28,11 +45,12 @@ struct BenchResult {
   double camera_hz = 30;
   core::ModuleCpu loop_cpu;  // the CPU split of the closed-loop run of median speed
   double loop_sim_s = 0;  // its sim time (s)
+  std::vector<LoopFigure> loops;  // BenchRequest::loop_scenarios x free_spaces
 };
 
 /// Times each module on the scenario's parameters, then the closed loop
-/// (`loop_seconds` of sim time, three times).
-BenchResult RunBench(const std::string& scenario_path, double loop_seconds);
+/// (`seconds` of sim time, three times), then the loops of the request.
+BenchResult RunBench(const BenchRequest& request);
 
 /// `asaa bench`: RunBench, its table beside the paper's and the loop's CPU
 /// split on `os`, and the figures in request.json when given.

@@ -1,7 +1,9 @@
 // `asaa bench [--json FILE]`: the paper's Table Tabel:TimeConsumption (Intel
 // Atom x7) beside our timings for the same work, plus render-only frames/s,
 // the closed-loop real-time factor on the street with `asaa` and that loop's
-// CPU split per module (Bench in tools/bench/bench.hpp).
+// CPU split per module, then the street and arena loops' CPU per simulated
+// second for each map.free_space beside their render-only bound (Bench in
+// tools/bench/bench.hpp).
 // `asaa bench --scaling [--json FILE] [--plot PNG]`: how the loop's CPU per
 // simulated second, per module, grows with the pedestrians, the image size
 // and the map size, one short episode per point (RunScalingStudy in
@@ -31,6 +33,8 @@ void AddBenchCommand(CLI::App& app) {
   cmd->add_option("--json", opt->bench.json, "Also write the figures to this JSON file");
   cmd->add_option("--scenario", opt->bench.scenario, "Scenario for the render, closed-loop and scaling figures")->default_val(opt->bench.scenario);
   cmd->add_option("--seconds", opt->bench.seconds, "Sim time of each of the three closed-loop runs (s)")->default_val(20.0)->check(CLI::PositiveNumber);
+  cmd->add_option("--loops", opt->bench.loop_scenarios, "Scenarios of the loops' CPU per simulated second")->default_val(opt->bench.loop_scenarios);
+  cmd->add_option("--free-space", opt->bench.free_spaces, "map.free_space values each loop runs with")->default_val(opt->bench.free_spaces);
   cmd->add_flag("--scaling", opt->scaling, "Instead: the loop's CPU per sim second, per module, against pedestrians, image size and map size");
   cmd->add_option("--scaling-seconds", opt->sc.seconds, "--scaling: sim time of each episode (s)")->default_val(3.0)->check(CLI::PositiveNumber);
   cmd->add_option("--reps", opt->sc.reps, "--scaling: episodes per point (the median by CPU time is kept)")->default_val(3)->check(CLI::Range(1, 99));

@@ -18,6 +18,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/module_timer.hpp"
 #include "scenarios/episode.hpp"
 
 namespace py = pybind11;
@@ -83,13 +84,9 @@ std::string Seconds(double s) {
   return buf;
 }
 
-// the CPU time of the calling thread (s): a policy's budget is its own work,
-// not the waits of a loaded machine (a wall-clock budget failed runs at random)
-double ThreadCpuSeconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+// a policy's budget is its own work on the thread's CPU clock, not the
+// waits of a loaded machine (a wall-clock budget failed runs at random)
+using core::ThreadCpuSeconds;
 
 double Median(std::vector<double> v) {
   if (v.empty()) return 0.0;
