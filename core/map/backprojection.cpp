@@ -174,6 +174,24 @@ struct BackProjection::RowKeyer {
     const uint64_t key = PackEndKey(idx) | (hit ? kEndHitBit : 0);
     return keep ? key : kNoEndKey;
   }
+
+  // the depth (m) up to which pixel u's ray frees space (see RowFreeDepths),
+  // with the tests of Key: the point only for a hit in the exclusion
+  // rectangles' columns
+  [[nodiscard]] float FreeDepth(int u, double hit_margin_m) const {
+    const double dep = depth[u];
+    if (!(dep > 0.0 && dep < std::numeric_limits<double>::infinity())) return 0.f;
+    const double r2 = dep * dep * (q + col_a2[u]);
+    if (r2 < min_r2) return 0.f;
+    if (!(r2 <= max_r2)) return static_cast<float>(far[u]);
+    if (u >= u_lo && u <= u_hi) {
+      const Eigen::Vector3d p_W(p_WC.x() + dep * (dir.x() + col_x[u]), p_WC.y() + dep * (dir.y() + col_y[u]),
+                                p_WC.z() + dep * (dir.z() + col_z[u]));
+      for (const BoxRect* const* r = rects; r != rects_end; ++r)
+        if (u >= (*r)->u0 && u <= (*r)->u1 && (*r)->box->contains(p_W)) return 0.f;
+    }
+    return static_cast<float>(std::max(0.0, dep - hit_margin_m));
+  }
 };
 
 // the terms of row v: its direction, far scales and exclusion rectangles
@@ -242,6 +260,12 @@ int BackProjection::BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi
   }
   for (int j = 0; j < n; ++j) mid[j] = row.Key(cols[j]);
   return n;
+}
+
+void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth_m) {
+  const int w_px = depth_->K.width;
+  const RowKeyer row = Row(v);
+  for (int u = 0; u < w_px; ++u) free_depth_m[u] = row.FreeDepth(u, hit_margin_m);
 }
 
 }  // namespace asaa::core

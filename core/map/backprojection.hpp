@@ -37,6 +37,12 @@ class BackProjection {
   /// each): the columns where those differ back-projected into mid, in
   /// column order (the others share the grid rows' keys); returns their count.
   [[nodiscard]] int BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi, uint64_t* mid);
+  /// How far along the optical axis the ray of each pixel of row v frees
+  /// space (width values, m): a hit's depth less hit_margin_m (at least 0),
+  /// a ray beyond max range the depth of its point at max range (no margin:
+  /// free space only), 0 for a pixel without a ray (no depth, closer than
+  /// min range, or a hit inside an exclusion box), as GridRowKeys drops them.
+  void RowFreeDepths(int v, double hit_margin_m, float* free_depth_m);
 
  private:
   // an exclusion box and the pixel rectangle (inclusive) its hit points can lie in

@@ -43,6 +43,8 @@ const MapParams& Checked(const MapParams& params) {
     throw std::invalid_argument("map.ray_merge_range_m: expected a number >= 0");
   if (params.ray_walk != "dda" && params.ray_walk != "bresenham")
     throw std::invalid_argument("map.ray_walk: expected one of dda, bresenham, got " + params.ray_walk);
+  if (params.free_space != "rays" && params.free_space != "projective")
+    throw std::invalid_argument("map.free_space: expected one of rays, projective, got " + params.free_space);
   if (!(params.log_odds_min < params.occupied_threshold && params.occupied_threshold < params.log_odds_max))
     throw std::invalid_argument(
         "map.occupied_threshold: expected a number in (map.log_odds_min, map.log_odds_max)");
@@ -59,10 +61,12 @@ LocalMap::LocalMap(const MapParams& params)
       win_(params.size_log2),
       field_(params.size_log2, params.truncation_m / params.resolution_m),
       projection_(params.min_range_m, params.max_range_m, params.resolution_m, params.pixel_stride),
-      ends_(params.max_range_m, params.resolution_m) {
+      ends_(params.max_range_m, params.resolution_m),
+      projective_free_(params.max_range_m, params.resolution_m, params.pixel_stride) {
   threshold_ = static_cast<float>(params.occupied_threshold);
   free_threshold_ = static_cast<float>(params.free_threshold);
   ray_walk_ = params.ray_walk == "bresenham" ? RayWalk::kBresenham : RayWalk::kDda;
+  projective_free_space_ = params.free_space == "projective";
   log_odds_.assign(win_.Cells(), 0.f);
   rays_.flags.assign(win_.Cells(), 0);
 }
@@ -245,8 +249,15 @@ void LocalMap::InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_W
   projection_.BeginFrame(depth, T_WC, exclusion_W);
   CollectEndVoxels(depth, T_WC);
   last_inserted_ends_ = ends_.Size();  // the cube's and the hash's
-  // end voxels -> rays -> log-odds
-  CastRays(T_WC.translation());
+  if (projective_free_space_) {
+    // end voxels -> hits, the window's voxels in view -> misses -> log-odds
+    FlagHits();
+    projective_free_.FlagFree(K, T_WC, win_, &projection_, &rays_);
+    last_projected_voxels_ = projective_free_.LastTested();
+  } else {
+    // end voxels -> rays -> log-odds
+    CastRays(T_WC.translation());
+  }
   ApplyFlags();
   ClearBoxes(exclusion_W);
 }
@@ -292,6 +303,20 @@ void LocalMap::CastRays(const Eigen::Vector3d& p_WC) {
   const double merge_vox = params_.ray_merge_range_m * inv_res;
   ends_.Drain([this, &s_vox, merge_vox](const Eigen::Vector3i& end, bool hit) {
     CastRay(win_, ray_walk_, s_vox, end, hit, MergeTau(s_vox, end, merge_vox), &rays_);
+  });
+}
+
+// the hit end voxels inside the window flagged kRayHit (free-only ends flag
+// nothing: their free space is projective_free_'s); the set drained
+void LocalMap::FlagHits() {
+  rays_.lo = Eigen::Vector3i::Constant(win_.n);
+  rays_.hi = Eigen::Vector3i::Constant(-1);
+  ends_.Drain([this](const Eigen::Vector3i& end, bool hit) {
+    if (!hit || !win_.ContainsIndex(end)) return;
+    const Eigen::Vector3i r = end - win_.origin;
+    rays_.flags[win_.Relative(end)] |= kRayHit;
+    rays_.lo = rays_.lo.cwiseMin(r);
+    rays_.hi = rays_.hi.cwiseMax(r);
   });
 }
 

@@ -16,6 +16,7 @@
 #include "core/map/backprojection.hpp"
 #include "core/map/distance_field.hpp"
 #include "core/map/end_voxels.hpp"
+#include "core/map/projective_free.hpp"
 #include "core/map/ray_walk.hpp"
 #include "core/messages.hpp"
 #include "core/obstacle.hpp"
@@ -69,6 +70,14 @@ struct MapParams {
   // end voxel to the camera's voxel (the authors' ewok insertFreeBresenham3D;
   // a street frame frees 2% fewer voxels, the map is 10-17% faster; FIDELITY row 36)
   std::string ray_walk = "dda";
+  // How a frame's free space is found: "rays", a ray walked from each end
+  // voxel to the camera (ray_walk, ray_merge_range_m); "projective", no rays:
+  // every voxel of the window inside the view frustum and within max_range_m
+  // is projected into the image once and freed when its centre's optical
+  // depth lies before every surface of its pixel_stride block by half a
+  // voxel diagonal (the end voxels and their hits as with rays;
+  // core/map/projective_free.hpp)
+  std::string free_space = "rays";
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -88,6 +97,7 @@ struct MapParams {
     a->Visit("pixel_stride", &pixel_stride, Check().In(1, 16));
     a->Visit("ray_merge_range_m", &ray_merge_range_m, Check().NonNegative());
     a->Visit("ray_walk", &ray_walk, Check().OneOf({"dda", "bresenham"}));
+    a->Visit("free_space", &free_space, Check().OneOf({"rays", "projective"}));
     a->Order("min_range_m", min_range_m, "max_range_m", max_range_m);
     a->Order("log_odds_min", log_odds_min, "free_threshold", free_threshold);
     a->Order("free_threshold", free_threshold, "occupied_threshold", occupied_threshold, true);
@@ -122,11 +132,15 @@ class LocalMap : public StaticDistance {
   /// crosses gets one miss per frame, the end voxel one hit instead (a hit
   /// wins); rays beyond max_range mark free space only; points inside any
   /// exclusion box are dropped and the voxels inside the boxes are set free
-  /// (Sec. III-E). Deterministic: the same calls give a bit-identical map.
+  /// (Sec. III-E). With free_space "projective" the misses are those of
+  /// ProjectiveFree instead of the rays'. Deterministic: the same calls give
+  /// a bit-identical map.
   void InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
                    const std::vector<Eigen::AlignedBox3d>& exclusion_W);
   /// End voxels (hits and free-only, in the cube and in the hash) the last InsertDepth cast rays to.
   [[nodiscard]] std::size_t LastInsertedEnds() const { return last_inserted_ends_; }
+  /// Voxels the last InsertDepth projected (free_space "projective"; 0 with rays).
+  [[nodiscard]] std::size_t LastProjectedVoxels() const { return last_projected_voxels_; }
 
   /// Bring the distance field up to date with the occupancy changes since the
   /// last call (see the file comment).
@@ -185,6 +199,7 @@ class LocalMap : public StaticDistance {
   void ClearSlab(int axis, int lo, int hi);
   void CollectEndVoxels(const DepthImage& depth, const Eigen::Isometry3d& T_WC);
   void CastRays(const Eigen::Vector3d& p_WC);
+  void FlagHits();
   void ApplyFlags();
   void ClearBoxes(const std::vector<Eigen::AlignedBox3d>& exclusion_W);
 
@@ -193,6 +208,7 @@ class LocalMap : public StaticDistance {
   float threshold_ = 0.f;
   float free_threshold_ = -0.4f;
   RayWalk ray_walk_ = RayWalk::kDda;
+  bool projective_free_space_ = false;  // free_space "projective"
 
   // state
   VoxelWindow win_;              // size and origin
@@ -204,7 +220,9 @@ class LocalMap : public StaticDistance {
   std::vector<uint64_t> key_rows_;  // (3 x width) end voxel keys of two grid rows and one between
   EndVoxelSet ends_;                // a frame's end voxels, each once
   RayFlags rays_;                   // the voxels a frame's rays crossed and ended in
+  ProjectiveFree projective_free_;  // free space without rays (free_space "projective")
   std::size_t last_inserted_ends_ = 0;
+  std::size_t last_projected_voxels_ = 0;
 };
 
 /// Boxes of size params.clear_box_m centred on each tracked obstacle's
