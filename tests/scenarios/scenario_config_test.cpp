@@ -56,6 +56,19 @@ TEST(ScenarioConfig, ARateAboveThePhysicsRateIsRefusedAtItsKey) {
   }
 }
 
+TEST(ScenarioConfig, TheMapsFreeSpaceRuleIsOneOfItsNames) {
+  EXPECT_EQ(LoadScenario("scenarios/street.yaml").config.robot.map.free_space, "rays");
+  EXPECT_EQ(LoadScenario("scenarios/street.yaml", {"map.free_space=projective"}).config.robot.map.free_space,
+            "projective");
+  try {
+    LoadScenario("scenarios/street.yaml", {"map.free_space=cones"});
+    FAIL() << "an unknown free-space rule was taken";
+  } catch (const config::ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set map.free_space=cones: map.free_space: expected one of \"rays\", "
+                                    "\"projective\", got \"cones\""));
+  }
+}
+
 TEST(ScenarioConfig, ASetCalibrationIsAnErrorAgainstTheTruth) {
   const LoadedScenario sc = LoadScenario(
       "scenarios/street.yaml", {"calibration.image_delay_s=0.02", "rates.image_delay_s=0.05",
