@@ -16,3 +16,5 @@ if(TARGET property_sweep_test)
   target_compile_definitions(property_sweep_test PRIVATE ASAA_BINARY="$<TARGET_FILE:asaa>")
   add_dependencies(property_sweep_test asaa)
 endif()
+asaa_test(free_space_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/free_space_test.cpp
+  LIBS asaa_scenarios TIMEOUT 600 LABELS integration UNSANITIZED)
