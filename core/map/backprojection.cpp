@@ -174,24 +174,6 @@ struct BackProjection::RowKeyer {
     const uint64_t key = PackEndKey(idx) | (hit ? kEndHitBit : 0);
     return keep ? key : kNoEndKey;
   }
-
-  // the depth (m) up to which pixel u's ray frees space (see RowFreeDepths),
-  // with the tests of Key: the point only for a hit in the exclusion
-  // rectangles' columns
-  [[nodiscard]] float FreeDepth(int u, double hit_margin_m) const {
-    const double dep = depth[u];
-    if (!(dep > 0.0 && dep < std::numeric_limits<double>::infinity())) return 0.f;
-    const double r2 = dep * dep * (q + col_a2[u]);
-    if (r2 < min_r2) return 0.f;
-    if (!(r2 <= max_r2)) return static_cast<float>(far[u]);
-    if (u >= u_lo && u <= u_hi) {
-      const Eigen::Vector3d p_W(p_WC.x() + dep * (dir.x() + col_x[u]), p_WC.y() + dep * (dir.y() + col_y[u]),
-                                p_WC.z() + dep * (dir.z() + col_z[u]));
-      for (const BoxRect* const* r = rects; r != rects_end; ++r)
-        if (u >= (*r)->u0 && u <= (*r)->u1 && (*r)->box->contains(p_W)) return 0.f;
-    }
-    return static_cast<float>(std::max(0.0, dep - hit_margin_m));
-  }
 };
 
 // the terms of row v: its direction, far scales and exclusion rectangles
@@ -262,10 +244,40 @@ int BackProjection::BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi
   return n;
 }
 
+// the row's free depths without branches on the depth (noise and dropouts
+// make them unpredictable), then the hits inside an exclusion box zeroed
+// (the points of Key: the same tests in the same arithmetic)
 void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth_m) {
   const int w_px = depth_->K.width;
   const RowKeyer row = Row(v);
-  for (int u = 0; u < w_px; ++u) free_depth_m[u] = row.FreeDepth(u, hit_margin_m);
+  const double inf = std::numeric_limits<double>::infinity();
+  const float* depth = row.depth;
+  const double* col_a2 = row.col_a2;
+  const double* far = row.far;
+  const double q = row.q, min_r2 = row.min_r2, max_r2 = row.max_r2;
+  for (int u = 0; u < w_px; ++u) {
+    const double dep_in = depth[u];
+    const bool valid = (dep_in > 0.0) & (dep_in < inf);
+    const double dep = valid ? dep_in : 0.0;
+    const double r2 = dep * dep * (q + col_a2[u]);
+    const double before = dep - hit_margin_m;
+    const double hit = before > 0.0 ? before : 0.0;
+    const double f = r2 <= max_r2 ? hit : far[u];
+    free_depth_m[u] = valid & (r2 >= min_r2) ? static_cast<float>(f) : 0.f;
+  }
+  // a hit inside an exclusion box has no ray: each box's rectangle alone
+  for (const BoxRect* const* r = row.rects; r != row.rects_end; ++r) {
+    const Eigen::AlignedBox3d& box = *(*r)->box;
+    for (int u = (*r)->u0; u <= (*r)->u1; ++u) {
+      if (free_depth_m[u] == 0.f) continue;
+      const double dep = depth[u];
+      if (!(dep * dep * (q + col_a2[u]) <= max_r2)) continue;
+      const Eigen::Vector3d p_W(row.p_WC.x() + dep * (row.dir.x() + row.col_x[u]),
+                                row.p_WC.y() + dep * (row.dir.y() + row.col_y[u]),
+                                row.p_WC.z() + dep * (row.dir.z() + row.col_z[u]));
+      if (box.contains(p_W)) free_depth_m[u] = 0.f;
+    }
+  }
 }
 
 }  // namespace asaa::core

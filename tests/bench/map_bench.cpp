@@ -78,6 +78,23 @@ void BM_InsertFrameOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_InsertFrameOnly)->Unit(benchmark::kMillisecond);
 
+// InsertDepth alone by free-space rule: map.free_space rays (projective:0,
+// the default) or projective (projective:1); counter projected_voxels
+void BM_InsertFrameFreeSpace(benchmark::State& state) {
+  const DepthImage img = SyntheticFrame();
+  MapParams params;
+  params.free_space = state.range(0) == 1 ? "projective" : "rays";
+  LocalMap map{params};
+  map.Recenter({0.0, 0.0, 0.0});
+  for (auto _ : state) {
+    map.InsertDepth(img, Eigen::Isometry3d::Identity(), {});
+    benchmark::ClobberMemory();
+  }
+  state.counters["projected_voxels"] = static_cast<double>(map.LastProjectedVoxels());
+  state.counters["end_voxels"] = static_cast<double>(map.LastInsertedEnds());
+}
+BENCHMARK(BM_InsertFrameFreeSpace)->ArgName("projective")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 // full EDF recompute over the 64^3 map holding the frame
 void BM_EdfFullRecompute(benchmark::State& state) {
   const DepthImage img = SyntheticFrame();

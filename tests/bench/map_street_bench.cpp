@@ -177,6 +177,33 @@ void BM_StreetFramesInsertOnly(benchmark::State& state) {
 }
 BENCHMARK(BM_StreetFramesInsertOnly)->Unit(benchmark::kMillisecond)->ComputeStatistics("min", Min);
 
+// InsertDepth alone on the same frames by free-space rule: map.free_space
+// rays (projective:0, the default) or projective (projective:1); counters:
+// voxels projected per frame, a checksum of the final map
+void BM_StreetFramesInsertFreeSpace(benchmark::State& state) {
+  const std::vector<Frame>& frames = StreetFrames();
+  core::MapParams params;
+  params.free_space = state.range(0) == 1 ? "projective" : "rays";
+  double projected = 0.0;
+  const core::LocalMap map = TimeFrames(
+      state, frames,
+      [&projected](const Frame& f, core::LocalMap* m) {
+        m->Recenter(f.T_WC.translation());
+        m->InsertDepth(f.depth, f.T_WC, f.exclusion_W);
+        projected += static_cast<double>(m->LastProjectedVoxels());
+      },
+      params);
+  state.counters["projected_voxels_per_frame"] =
+      benchmark::Counter(projected / kTimedFrames, benchmark::Counter::kAvgIterations);
+  state.counters["checksum"] = Checksum(map);
+}
+BENCHMARK(BM_StreetFramesInsertFreeSpace)
+    ->ArgName("projective")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", Min);
+
 // UpdateDistanceField alone on the same frames (Recenter and InsertDepth of
 // each frame untimed): the field's share of a frame
 void BM_StreetFramesFieldOnly(benchmark::State& state) {
