@@ -94,7 +94,8 @@ void BackProjection::PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry
         d2 += g * g;
       }
       if (d2 > reach2) continue;
-      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1};
+      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1, std::numeric_limits<double>::infinity(),
+                -std::numeric_limits<double>::infinity()};
       double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
       bool front = finite_k;
       bool behind = true;
@@ -103,6 +104,8 @@ void BackProjection::PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry
                                      c & 4 ? box.max().z() : box.min().z());
         const Eigen::Vector3d p_C = R_WC.transpose() * (corner - p_WC);
         behind = behind && p_C.x() < -1e-6;
+        r.x_lo = std::min(r.x_lo, p_C.x());
+        r.x_hi = std::max(r.x_hi, p_C.x());
         if (!(p_C.x() >= kFront && p_C.allFinite())) {
           front = false;
           continue;
@@ -265,12 +268,15 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
     const double f = r2 <= max_r2 ? hit : far[u];
     free_depth_m[u] = valid & (r2 >= min_r2) ? static_cast<float>(f) : 0.f;
   }
-  // a hit inside an exclusion box has no ray: each box's rectangle alone
+  // a hit inside an exclusion box has no ray: each box's rectangle alone,
+  // the point tested only at a depth within the box's (its corners' x_C
+  // bound it, widened by 1 mm for the point's rounding)
   for (const BoxRect* const* r = row.rects; r != row.rects_end; ++r) {
     const Eigen::AlignedBox3d& box = *(*r)->box;
+    const double x_lo = (*r)->x_lo - 1e-3, x_hi = (*r)->x_hi + 1e-3;
     for (int u = (*r)->u0; u <= (*r)->u1; ++u) {
-      if (free_depth_m[u] == 0.f) continue;
       const double dep = depth[u];
+      if (!(dep >= x_lo && dep <= x_hi) || free_depth_m[u] == 0.f) continue;
       if (!(dep * dep * (q + col_a2[u]) <= max_r2)) continue;
       const Eigen::Vector3d p_W(row.p_WC.x() + dep * (row.dir.x() + row.col_x[u]),
                                 row.p_WC.y() + dep * (row.dir.y() + row.col_y[u]),

@@ -45,10 +45,12 @@ class BackProjection {
   void RowFreeDepths(int v, double hit_margin_m, float* free_depth_m);
 
  private:
-  // an exclusion box and the pixel rectangle (inclusive) its hit points can lie in
+  // an exclusion box, the pixel rectangle (inclusive) its hit points can lie
+  // in and the range of their depths x_C (m)
   struct BoxRect {
     const Eigen::AlignedBox3d* box;
     int u0, u1, v0, v1;
+    double x_lo, x_hi;
   };
   void PrepareColumns(const CameraIntrinsics& K, const Eigen::Matrix3d& R_WC);
   void PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry3d& T_WC,

@@ -176,5 +176,22 @@ TEST(FreeSpace, ProjectiveAgreesWithRaysOnRealStreetFrames) {
   EXPECT_GE(static_cast<double>(last.occ_both), 0.99 * last.occ_rays);
 }
 
+// the robot flies the street with projective free space (set like any key)
+TEST(FreeSpace, TheStreetFliesWithProjectiveFreeSpace) {
+  const auto sc = scenarios::LoadScenario("scenarios/street.yaml", {"map.free_space=projective"});
+  ASSERT_EQ(sc.config.robot.map.free_space, "projective");
+  scenarios::EpisodeOptions o;
+  o.seed = 1;
+  o.duration_s = kFlightS;
+  std::size_t projected = 0;
+  o.observer = [&](const sim::ClosedLoop& loop, const scenarios::TaskState&) {
+    projected = std::max(projected, loop.robot().map().LastProjectedVoxels());
+  };
+  const sim::RunMetrics m = scenarios::RunEpisode(sc, o);
+  EXPECT_EQ(m.status, "ok") << m.failure_reason;
+  EXPECT_EQ(m.collisions + m.crashes, 0);
+  EXPECT_GT(projected, 10000u);
+}
+
 }  // namespace
 }  // namespace asaa
