@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/map/end_voxels.hpp"
 #include "core/map/voxel_window.hpp"
 
@@ -248,7 +252,7 @@ int BackProjection::BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi
 }
 
 // the row's free depths without branches on the depth (noise and dropouts
-// make them unpredictable), then the hits inside an exclusion box zeroed
+// make them unpredictable; two pixels a step with SSE2), then the hits inside an exclusion box zeroed
 // (the points of Key: the same tests in the same arithmetic)
 void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth_m) {
   const int w_px = depth_->K.width;
@@ -258,15 +262,35 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
   const double* col_a2 = row.col_a2;
   const double* far = row.far;
   const double q = row.q, min_r2 = row.min_r2, max_r2 = row.max_r2;
-  for (int u = 0; u < w_px; ++u) {
-    const double dep_in = depth[u];
-    const bool valid = (dep_in > 0.0) & (dep_in < inf);
-    const double dep = valid ? dep_in : 0.0;
-    const double r2 = dep * dep * (q + col_a2[u]);
-    const double before = dep - hit_margin_m;
-    const double hit = before > 0.0 ? before : 0.0;
-    const double f = r2 <= max_r2 ? hit : far[u];
-    free_depth_m[u] = valid & (r2 >= min_r2) ? static_cast<float>(f) : 0.f;
+  {
+    int u = 0;
+#if defined(__SSE2__)
+    // two pixels a step, each choice a mask (the scalar loop's arithmetic)
+    const __m128d zero = _mm_setzero_pd(), v_inf = _mm_set1_pd(inf), v_q = _mm_set1_pd(q);
+    const __m128d v_min_r2 = _mm_set1_pd(min_r2), v_max_r2 = _mm_set1_pd(max_r2);
+    const __m128d v_margin = _mm_set1_pd(hit_margin_m);
+    for (; u + 2 <= w_px; u += 2) {
+      const __m128 d_ps = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(depth + u)));
+      const __m128d d_in = _mm_cvtps_pd(d_ps);
+      const __m128d valid = _mm_and_pd(_mm_cmpgt_pd(d_in, zero), _mm_cmplt_pd(d_in, v_inf));
+      const __m128d d = _mm_and_pd(d_in, valid);
+      const __m128d r2 = _mm_mul_pd(_mm_mul_pd(d, d), _mm_add_pd(v_q, _mm_loadu_pd(col_a2 + u)));
+      const __m128d hit = _mm_max_pd(_mm_sub_pd(d, v_margin), zero);
+      const __m128d in_range = _mm_cmple_pd(r2, v_max_r2);
+      const __m128d f = _mm_or_pd(_mm_and_pd(in_range, hit), _mm_andnot_pd(in_range, _mm_loadu_pd(far + u)));
+      const __m128d keep = _mm_and_pd(valid, _mm_cmpge_pd(r2, v_min_r2));
+      _mm_storel_pi(reinterpret_cast<__m64*>(free_depth_m + u), _mm_cvtpd_ps(_mm_and_pd(f, keep)));
+    }
+#endif
+    for (; u < w_px; ++u) {
+      const double dep_in = depth[u];
+      const bool valid = dep_in > 0.0 && dep_in < inf;
+      const double dep = valid ? dep_in : 0.0;
+      const double r2 = dep * dep * (q + col_a2[u]);
+      const double before = dep - hit_margin_m;
+      const double f = r2 <= max_r2 ? (before > 0.0 ? before : 0.0) : far[u];
+      free_depth_m[u] = valid && r2 >= min_r2 ? static_cast<float>(f) : 0.f;
+    }
   }
   // a hit inside an exclusion box has no ray: each box's rectangle alone,
   // the point tested only at a depth within the box's (its corners' x_C
