@@ -76,7 +76,11 @@ struct MapParams {
   // is projected into the image once and freed when its centre's optical
   // depth lies before every surface of its pixel_stride block by half a
   // voxel diagonal (the end voxels and their hits as with rays;
-  // core/map/projective_free.hpp)
+  // core/map/projective_free.hpp). On a 6 s street flight projective frees
+  // ~11% fewer voxels (those whose centre is out of view or behind a pixel
+  // without a ray), none that rays holds occupied, and keeps every voxel
+  // rays holds occupied (Jaccard 0.89 each; free_space_test), for 36% fewer
+  // InsertDepth instructions (bench_map_street)
   std::string free_space = "rays";
 
   template <typename Archive>

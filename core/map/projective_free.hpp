@@ -10,6 +10,11 @@
 // four frustum planes and inside the range sphere. The depths are read from a
 // bound image at the map's pixel stride: per stride x stride block, the least
 // depth up to which its pixels' rays free space (BackProjection::RowFreeDepths).
+// Against the rays: a voxel whose centre is out of view (a ray near the image
+// border or the camera may cross it) or projects into a block with a pixel
+// without a ray (no depth, too close, a hit in an exclusion box) is not
+// freed, nor one whose centre lies within the margin before a surface; a
+// voxel in view whose centre no ray crosses is.
 
 #include <cstddef>
 #include <vector>

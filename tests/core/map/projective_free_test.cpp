@@ -130,7 +130,7 @@ TEST(ProjectiveFreeTest, AWallFreesExactlyTheVoxelsBeforeItInsideTheFrustumAndRa
   int freed = 0;
   EXPECT_EQ(Disagreements(map, Reference{p, img, T_WC, {}}, &freed), 0);
   EXPECT_GT(freed, 10000);
-  EXPECT_EQ(map.LastProjectedVoxels() > static_cast<size_t>(freed), true);
+  EXPECT_GT(map.LastProjectedVoxels(), static_cast<size_t>(freed));
   // along the optical axis: free to the wall less the margin, hit at the
   // wall, unknown behind it
   for (double x = 0.05; x < wall_x - 0.11; x += 0.02)
