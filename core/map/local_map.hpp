@@ -141,7 +141,9 @@ class LocalMap : public StaticDistance {
   /// a bit-identical map.
   void InsertDepth(const DepthImage& depth, const Eigen::Isometry3d& T_WC,
                    const std::vector<Eigen::AlignedBox3d>& exclusion_W);
-  /// End voxels (hits and free-only, in the cube and in the hash) the last InsertDepth cast rays to.
+  /// End voxels (hits and free-only, in the cube and in the hash) of the
+  /// last InsertDepth: the rays' ends, or with free_space "projective" the
+  /// voxels its hits were taken from (the same set).
   [[nodiscard]] std::size_t LastInsertedEnds() const { return last_inserted_ends_; }
   /// Voxels the last InsertDepth projected (free_space "projective"; 0 with rays).
   [[nodiscard]] std::size_t LastProjectedVoxels() const { return last_projected_voxels_; }
