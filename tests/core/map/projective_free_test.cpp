@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -189,6 +190,68 @@ TEST(ProjectiveFreeTest, StreetFramesFreeWhatTheReferenceFrees) {
     EXPECT_EQ(bad, 0) << k;
     EXPECT_GT(freed, 5000) << k;
   }
+}
+
+// seeded random cameras (any orientation, inside or outside the window),
+// image sizes, strides, resolutions and ranges, over random boxes with
+// dropouts: the voxels freed are the reference's
+TEST(ProjectiveFreeTest, RandomCamerasAndParametersFreeWhatTheReferenceFrees) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int trials = asaa::testing::Trials(40, 6);
+  int nontrivial = 0;  // trials that freed more than 100 voxels
+  for (int k = 0; k < trials; ++k) {
+    MapParams p = OneHitProjective();
+    p.size_log2 = 4 + static_cast<int>(unit(rng) * 3);  // 16-64 voxels a side
+    p.resolution_m = 0.05 + 0.2 * unit(rng);
+    p.max_range_m = 1.0 + 6.0 * unit(rng);
+    p.min_range_m = 0.3 * unit(rng);
+    p.pixel_stride = 1 + static_cast<int>(unit(rng) * 5);
+    const int w = 16 + static_cast<int>(unit(rng) * 100), h = 12 + static_cast<int>(unit(rng) * 80);
+    const double hfov = 0.5 + 2.0 * unit(rng);
+    Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+    T_WC.linear() = Eigen::Quaterniond(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5)
+                        .normalized()
+                        .toRotationMatrix();
+    T_WC.translation() = Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5) * 4.0;
+    // a room of six walls 1.5-8 m from the camera (some beyond range) and boxes in it
+    std::vector<Eigen::AlignedBox3d> boxes;
+    for (int a = 0; a < 3; ++a)
+      for (int side = -1; side <= 1; side += 2) {
+        Eigen::Vector3d lo = T_WC.translation() - Eigen::Vector3d::Constant(20.0);
+        Eigen::Vector3d hi = T_WC.translation() + Eigen::Vector3d::Constant(20.0);
+        const double d = T_WC.translation()[a] + side * (1.5 + 6.5 * unit(rng));
+        lo[a] = side < 0 ? d - 0.3 : d;
+        hi[a] = side < 0 ? d : d + 0.3;
+        boxes.emplace_back(lo, hi);
+      }
+    for (int b = 0; b < 6; ++b) {
+      const Eigen::Vector3d c = Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5) * 12.0;
+      const Eigen::Vector3d half = Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * 2.0 + Eigen::Vector3d::Constant(0.1);
+      boxes.emplace_back(c - half, c + half);
+    }
+    DepthImage img = testing::RenderAxisBoxes(boxes, T_WC, w, h, hfov, 2.0 * p.max_range_m);
+    for (float& d : img.depth_m)
+      if (unit(rng) < 0.05) d = unit(rng) < 0.5 ? 0.f : std::numeric_limits<float>::quiet_NaN();
+    const Eigen::AlignedBox3d ped(T_WC * Eigen::Vector3d(2.0, -0.3, -0.5), T_WC * Eigen::Vector3d(2.6, 0.3, 0.5));
+    const Eigen::AlignedBox3d ped_box(ped.min().cwiseMin(ped.max()), ped.max().cwiseMax(ped.min()));
+    LocalMap map(p);
+    map.Recenter(T_WC.translation() + Eigen::Vector3d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5) * 3.0);
+    map.InsertDepth(img, T_WC, {ped_box});
+    const Reference ref{p, img, T_WC, {ped_box}};
+    const float miss = static_cast<float>(p.log_odds_miss), hit = static_cast<float>(p.log_odds_hit);
+    int bad = 0, freed = 0;
+    testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
+      const float l = map.LogOdds(i);
+      if (l == hit || ped_box.contains(map.CentreOf(i))) return;
+      freed += l == miss;
+      bad += ref.Frees(map.CentreOf(i)) ? l != miss : l != 0.f;
+    });
+    EXPECT_EQ(bad, 0) << k;
+    nontrivial += freed > 100;
+  }
+  // a camera inside a box, or a small window out of view, frees nothing
+  EXPECT_GE(nontrivial, trials / 2);
 }
 
 TEST(ProjectiveFreeTest, PixelsWithoutDepthFreeNothingAlongThem) {
