@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/map/end_voxels.hpp"
 #include "core/map/voxel_window.hpp"
 
@@ -94,7 +98,8 @@ void BackProjection::PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry
         d2 += g * g;
       }
       if (d2 > reach2) continue;
-      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1};
+      BoxRect r{&box, 0, w_px - 1, 0, h_px - 1, std::numeric_limits<double>::infinity(),
+                -std::numeric_limits<double>::infinity()};
       double u_lo = std::numeric_limits<double>::infinity(), u_hi = -u_lo, v_lo = u_lo, v_hi = -u_lo;
       bool front = finite_k;
       bool behind = true;
@@ -103,6 +108,8 @@ void BackProjection::PruneBoxes(const CameraIntrinsics& K, const Eigen::Isometry
                                      c & 4 ? box.max().z() : box.min().z());
         const Eigen::Vector3d p_C = R_WC.transpose() * (corner - p_WC);
         behind = behind && p_C.x() < -1e-6;
+        r.x_lo = std::min(r.x_lo, p_C.x());
+        r.x_hi = std::max(r.x_hi, p_C.x());
         if (!(p_C.x() >= kFront && p_C.allFinite())) {
           front = false;
           continue;
@@ -242,6 +249,65 @@ int BackProjection::BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi
   }
   for (int j = 0; j < n; ++j) mid[j] = row.Key(cols[j]);
   return n;
+}
+
+// the row's free depths without branches on the depth (noise and dropouts
+// make them unpredictable; two pixels a step with SSE2), then the hits inside an exclusion box zeroed
+// (the points of Key: the same tests in the same arithmetic)
+void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth_m) {
+  const int w_px = depth_->K.width;
+  const RowKeyer row = Row(v);
+  const double inf = std::numeric_limits<double>::infinity();
+  const float* depth = row.depth;
+  const double* col_a2 = row.col_a2;
+  const double* far = row.far;
+  const double q = row.q, min_r2 = row.min_r2, max_r2 = row.max_r2;
+  {
+    int u = 0;
+#if defined(__SSE2__)
+    // two pixels a step, each choice a mask (the scalar loop's arithmetic)
+    const __m128d zero = _mm_setzero_pd(), v_inf = _mm_set1_pd(inf), v_q = _mm_set1_pd(q);
+    const __m128d v_min_r2 = _mm_set1_pd(min_r2), v_max_r2 = _mm_set1_pd(max_r2);
+    const __m128d v_margin = _mm_set1_pd(hit_margin_m);
+    for (; u + 2 <= w_px; u += 2) {
+      const __m128 d_ps = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(depth + u)));
+      const __m128d d_in = _mm_cvtps_pd(d_ps);
+      const __m128d valid = _mm_and_pd(_mm_cmpgt_pd(d_in, zero), _mm_cmplt_pd(d_in, v_inf));
+      const __m128d d = _mm_and_pd(d_in, valid);
+      const __m128d r2 = _mm_mul_pd(_mm_mul_pd(d, d), _mm_add_pd(v_q, _mm_loadu_pd(col_a2 + u)));
+      const __m128d hit = _mm_max_pd(_mm_sub_pd(d, v_margin), zero);
+      const __m128d in_range = _mm_cmple_pd(r2, v_max_r2);
+      const __m128d f = _mm_or_pd(_mm_and_pd(in_range, hit), _mm_andnot_pd(in_range, _mm_loadu_pd(far + u)));
+      const __m128d keep = _mm_and_pd(valid, _mm_cmpge_pd(r2, v_min_r2));
+      _mm_storel_pi(reinterpret_cast<__m64*>(free_depth_m + u), _mm_cvtpd_ps(_mm_and_pd(f, keep)));
+    }
+#endif
+    for (; u < w_px; ++u) {
+      const double dep_in = depth[u];
+      const bool valid = dep_in > 0.0 && dep_in < inf;
+      const double dep = valid ? dep_in : 0.0;
+      const double r2 = dep * dep * (q + col_a2[u]);
+      const double before = dep - hit_margin_m;
+      const double f = r2 <= max_r2 ? (before > 0.0 ? before : 0.0) : far[u];
+      free_depth_m[u] = valid && r2 >= min_r2 ? static_cast<float>(f) : 0.f;
+    }
+  }
+  // a hit inside an exclusion box has no ray: each box's rectangle alone,
+  // the point tested only at a depth within the box's (its corners' x_C
+  // bound it, widened by 1 mm for the point's rounding)
+  for (const BoxRect* const* r = row.rects; r != row.rects_end; ++r) {
+    const Eigen::AlignedBox3d& box = *(*r)->box;
+    const double x_lo = (*r)->x_lo - 1e-3, x_hi = (*r)->x_hi + 1e-3;
+    for (int u = (*r)->u0; u <= (*r)->u1; ++u) {
+      const double dep = depth[u];
+      if (!(dep >= x_lo && dep <= x_hi) || free_depth_m[u] == 0.f) continue;
+      if (!(dep * dep * (q + col_a2[u]) <= max_r2)) continue;
+      const Eigen::Vector3d p_W(row.p_WC.x() + dep * (row.dir.x() + row.col_x[u]),
+                                row.p_WC.y() + dep * (row.dir.y() + row.col_y[u]),
+                                row.p_WC.z() + dep * (row.dir.z() + row.col_z[u]));
+      if (box.contains(p_W)) free_depth_m[u] = 0.f;
+    }
+  }
 }
 
 }  // namespace asaa::core
