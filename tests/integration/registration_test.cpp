@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -37,8 +38,8 @@ struct Flight {
   double peak_rate_rad_s = 0.0;    // largest |camera yaw rate in W| (rad/s)
 };
 
-Flight Fly(const std::string& paradigm) {
-  const auto sc = scenarios::LoadScenario("tests/data/registration/corridor.yaml");
+Flight Fly(const std::string& paradigm, const std::string& free_space) {
+  const auto sc = scenarios::LoadScenario("tests/data/registration/corridor.yaml", {"map.free_space=" + free_space});
   const double hfov = core::DegToRad(sc.config.sensors.camera.fov_deg);
   Flight f;
   int steps = 0;
@@ -81,11 +82,11 @@ Flight Fly(const std::string& paradigm) {
   return f;
 }
 
-class Registration : public ::testing::TestWithParam<std::string> {};
+class Registration : public ::testing::TestWithParam<std::tuple<std::string, std::string>> {};
 
 TEST_P(Registration, MapHoldsOnlyTrueGeometryWhileTheCameraSweeps) {
-  const std::string paradigm = GetParam();
-  const Flight f = Fly(paradigm);
+  const auto& [paradigm, free_space] = GetParam();
+  const Flight f = Fly(paradigm, free_space);
   RecordProperty("samples", f.samples);
   RecordProperty("occupied_voxel_samples", f.occupied);
   RecordProperty("max_occupied_sdf_m", std::to_string(f.max_sdf_m));
@@ -123,8 +124,13 @@ TEST_P(Registration, MapHoldsOnlyTrueGeometryWhileTheCameraSweeps) {
   EXPECT_GE(f.min_recall, 0.4);
 }
 
-INSTANTIATE_TEST_SUITE_P(Paradigms, Registration, ::testing::ValuesIn(core::ParadigmNames()),
-                         [](const ::testing::TestParamInfo<std::string>& p) { return p.param; });
+// each paradigm with each free-space rule (map.free_space)
+INSTANTIATE_TEST_SUITE_P(Paradigms, Registration,
+                         ::testing::Combine(::testing::ValuesIn(core::ParadigmNames()),
+                                            ::testing::Values(std::string("rays"), std::string("projective"))),
+                         [](const ::testing::TestParamInfo<std::tuple<std::string, std::string>>& p) {
+                           return std::get<0>(p.param) + "_" + std::get<1>(p.param);
+                         });
 
 }  // namespace
 }  // namespace asaa
