@@ -268,7 +268,7 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
     // two pixels a step, each choice a mask (the scalar loop's arithmetic)
     const __m128d zero = _mm_setzero_pd(), v_inf = _mm_set1_pd(inf), v_q = _mm_set1_pd(q);
     const __m128d v_min_r2 = _mm_set1_pd(min_r2), v_max_r2 = _mm_set1_pd(max_r2);
-    const __m128d v_margin = _mm_set1_pd(hit_margin_m), v_no_ray = _mm_set1_pd(-1.0);
+    const __m128d v_margin = _mm_set1_pd(hit_margin_m);
     for (; u + 2 <= w_px; u += 2) {
       const __m128 d_ps = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(depth + u)));
       const __m128d d_in = _mm_cvtps_pd(d_ps);
@@ -279,8 +279,7 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
       const __m128d in_range = _mm_cmple_pd(r2, v_max_r2);
       const __m128d f = _mm_or_pd(_mm_and_pd(in_range, hit), _mm_andnot_pd(in_range, _mm_loadu_pd(far + u)));
       const __m128d keep = _mm_and_pd(valid, _mm_cmpge_pd(r2, v_min_r2));
-      _mm_storel_pi(reinterpret_cast<__m64*>(free_depth_m + u),
-                    _mm_cvtpd_ps(_mm_or_pd(_mm_and_pd(keep, f), _mm_andnot_pd(keep, v_no_ray))));
+      _mm_storel_pi(reinterpret_cast<__m64*>(free_depth_m + u), _mm_cvtpd_ps(_mm_and_pd(f, keep)));
     }
 #endif
     for (; u < w_px; ++u) {
@@ -290,7 +289,7 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
       const double r2 = dep * dep * (q + col_a2[u]);
       const double before = dep - hit_margin_m;
       const double f = r2 <= max_r2 ? (before > 0.0 ? before : 0.0) : far[u];
-      free_depth_m[u] = valid && r2 >= min_r2 ? static_cast<float>(f) : -1.f;
+      free_depth_m[u] = valid && r2 >= min_r2 ? static_cast<float>(f) : 0.f;
     }
   }
   // a hit inside an exclusion box has no ray: each box's rectangle alone,
@@ -301,12 +300,12 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
     const double x_lo = (*r)->x_lo - 1e-3, x_hi = (*r)->x_hi + 1e-3;
     for (int u = (*r)->u0; u <= (*r)->u1; ++u) {
       const double dep = depth[u];
-      if (!(dep >= x_lo && dep <= x_hi) || free_depth_m[u] < 0.f) continue;
+      if (!(dep >= x_lo && dep <= x_hi) || free_depth_m[u] == 0.f) continue;
       if (!(dep * dep * (q + col_a2[u]) <= max_r2)) continue;
       const Eigen::Vector3d p_W(row.p_WC.x() + dep * (row.dir.x() + row.col_x[u]),
                                 row.p_WC.y() + dep * (row.dir.y() + row.col_y[u]),
                                 row.p_WC.z() + dep * (row.dir.z() + row.col_z[u]));
-      if (box.contains(p_W)) free_depth_m[u] = -1.f;
+      if (box.contains(p_W)) free_depth_m[u] = 0.f;
     }
   }
 }

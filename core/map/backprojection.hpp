@@ -40,7 +40,7 @@ class BackProjection {
   /// How far along the optical axis the ray of each pixel of row v frees
   /// space (width values, m): a hit's depth less hit_margin_m (at least 0),
   /// a ray beyond max range the depth of its point at max range (no margin:
-  /// free space only), -1 for a pixel without a ray (no depth, closer than
+  /// free space only), 0 for a pixel without a ray (no depth, closer than
   /// min range, or a hit inside an exclusion box), as GridRowKeys drops them.
   void RowFreeDepths(int v, double hit_margin_m, float* free_depth_m);
 

@@ -76,16 +76,16 @@ struct MapParams {
   // a street frame frees 2% fewer voxels, the map is 10-17% faster; FIDELITY row 36)
   RayWalk ray_walk = RayWalk::kDda;
   // How a frame's free space is found: "rays", a ray walked from each end
-  // voxel to the camera (ray_walk, ray_merge_range_m); "projective", no rays:
-  // every voxel of the window inside the view frustum and within max_range_m
-  // is projected into the image once and freed when its centre's optical
-  // depth lies before every surface of its pixel_stride block by half a
-  // voxel diagonal (the end voxels and their hits as with rays;
-  // core/map/projective_free.hpp). On a 6 s street flight projective frees
-  // ~11% fewer voxels (those whose centre is out of view or behind a pixel
-  // without a ray), none that rays holds occupied, and keeps every voxel
-  // rays holds occupied (Jaccard 0.89 each; free_space_test), for 36% fewer
-  // InsertDepth instructions (bench_map_street)
+  // voxel to the camera (ray_walk, ray_merge_range_m; the authors' ray
+  // casting); "projective", no rays: every voxel of the window inside the
+  // view frustum and within max_range_m is projected into the image once and
+  // freed when its centre's optical depth lies before every surface of its
+  // pixel_stride block by half a voxel diagonal (the end voxels and their
+  // hits as with rays; core/map/projective_free.hpp). On a 6 s street flight
+  // projective frees ~11% fewer voxels, none that rays holds occupied
+  // (Jaccard 0.89 each; free_space_test), the map ~20% faster a frame; over
+  // the paper protocol its robots fly slower and hover more (FIDELITY row
+  // 60), so rays stays the default
   FreeSpace free_space = FreeSpace::kRays;
 
   template <typename Archive>

@@ -31,28 +31,26 @@ ProjectiveFree::ProjectiveFree(double max_range_m, double resolution_m, int pixe
       stride_(pixel_stride),
       hit_margin_m_(0.5 * std::sqrt(3.0) * resolution_m) {}
 
-// bound_: per stride x stride block, the least depth up to which the rays of
-// its pixels free space, over the pixels that have a ray (0, nothing freed,
-// when none has: a voxel is freed only before every surface of its block,
-// and beside a pixel without a ray as its neighbours' rays free it)
+// bound_: per stride x stride block, the least depth up to which its pixels'
+// rays free space (0 when any pixel has no ray: a voxel is freed only before
+// every surface of its block)
 void ProjectiveFree::BuildBounds(const CameraIntrinsics& K, BackProjection* projection) {
   const int w_px = K.width, h_px = K.height, s = stride_;
-  constexpr float kNone = std::numeric_limits<float>::infinity();
   cells_w_ = (w_px + s - 1) / s;
   cells_h_ = (h_px + s - 1) / s;
-  bound_.assign(static_cast<size_t>(cells_w_) * cells_h_, kNone);
+  bound_.resize(static_cast<size_t>(cells_w_) * cells_h_);
   row_.resize(static_cast<size_t>(w_px));
   for (int v = 0; v < h_px; ++v) {
     projection->RowFreeDepths(v, hit_margin_m_, row_.data());
     float* cells = bound_.data() + static_cast<size_t>(v / s) * cells_w_;
+    const bool first = v % s == 0;
     for (int c = 0; c < cells_w_; ++c) {
       const int u0 = c * s, u1 = std::min(u0 + s, w_px);
-      float m = cells[c];
-      for (int u = u0; u < u1; ++u) m = row_[u] >= 0.f ? std::min(m, row_[u]) : m;
-      cells[c] = m;
+      float m = row_[u0];
+      for (int u = u0 + 1; u < u1; ++u) m = std::min(m, row_[u]);
+      cells[c] = first ? m : std::min(cells[c], m);
     }
   }
-  for (float& b : bound_) b = b == kNone ? 0.f : b;
 }
 
 void ProjectiveFree::FlagFree(const CameraIntrinsics& K, const Eigen::Isometry3d& T_WC, const VoxelWindow& win,
@@ -84,9 +82,8 @@ void ProjectiveFree::FlagFree(const CameraIntrinsics& K, const Eigen::Isometry3d
       plo = plo.cwiseMin(corner_W);
       phi = phi.cwiseMax(corner_W);
     }
-    // the widened side planes (below) reach half a voxel diagonal further
-    lo_m = lo_m.cwiseMax(plo - Eigen::Vector3d::Constant(hit_margin_m_));
-    hi_m = hi_m.cwiseMin(phi + Eigen::Vector3d::Constant(hit_margin_m_));
+    lo_m = lo_m.cwiseMax(plo);
+    hi_m = hi_m.cwiseMin(phi);
   }
   Eigen::Vector3i box_lo, box_hi;  // window-relative, inclusive; a voxel of margin for rounding
   for (int a = 0; a < 3; ++a) {
@@ -99,16 +96,9 @@ void ProjectiveFree::FlagFree(const CameraIntrinsics& K, const Eigen::Isometry3d
   const Eigen::Vector3d base =
       R_CW * ((win.origin.cast<double>().array() + 0.5).matrix() * res - p_WC);
   const Eigen::Vector3d ex = res * R_CW.col(0), ey = res * R_CW.col(1), ez = res * R_CW.col(2);
-  // a voxel whose centre lies within half a voxel diagonal outside a side
-  // plane of the frustum reaches into it, as rays along the image border
-  // cross it: the planes are widened by that, the pixel clamped to the image
-  const double m = hit_margin_m_;
-  const double wu0 = m * std::hypot(K.cx, K.fx), wu1 = m * std::hypot(W - K.cx, K.fx);
-  const double wv0 = m * std::hypot(K.cy, K.fy), wv1 = m * std::hypot(H - K.cy, K.fy);
   const double inv_s = 1.0 / stride_;
   const double fxs = K.fx * inv_s, fys = K.fy * inv_s, cxs = K.cx * inv_s, cys = K.cy * inv_s;
-  const auto cw = static_cast<unsigned>(cells_w_);
-  const double cu_max = cells_w_ - 1, cv_max = cells_h_ - 1;
+  const auto cw = static_cast<unsigned>(cells_w_), ch = static_cast<unsigned>(cells_h_);
   const float* bound = bound_.data();
   const double dd = ex.squaredNorm(), r2 = range * range;
   size_t tested = 0;
@@ -121,10 +111,10 @@ void ProjectiveFree::FlagFree(const CameraIntrinsics& K, const Eigen::Isometry3d
       const Eigen::Vector3d a = base + ry * ey + rz * ez;
       double t_lo = box_lo.x(), t_hi = box_hi.x();
       ClipLinear(a.x() - kMinDepth, ex.x(), &t_lo, &t_hi);
-      ClipLinear(K.cx * a.x() - K.fx * a.y() + wu0, K.cx * ex.x() - K.fx * ex.y(), &t_lo, &t_hi);
-      ClipLinear((W - K.cx) * a.x() + K.fx * a.y() + wu1, (W - K.cx) * ex.x() + K.fx * ex.y(), &t_lo, &t_hi);
-      ClipLinear(K.cy * a.x() - K.fy * a.z() + wv0, K.cy * ex.x() - K.fy * ex.z(), &t_lo, &t_hi);
-      ClipLinear((H - K.cy) * a.x() + K.fy * a.z() + wv1, (H - K.cy) * ex.x() + K.fy * ex.z(), &t_lo, &t_hi);
+      ClipLinear(K.cx * a.x() - K.fx * a.y(), K.cx * ex.x() - K.fx * ex.y(), &t_lo, &t_hi);
+      ClipLinear((W - K.cx) * a.x() + K.fx * a.y(), (W - K.cx) * ex.x() + K.fx * ex.y(), &t_lo, &t_hi);
+      ClipLinear(K.cy * a.x() - K.fy * a.z(), K.cy * ex.x() - K.fy * ex.z(), &t_lo, &t_hi);
+      ClipLinear((H - K.cy) * a.x() + K.fy * a.z(), (H - K.cy) * ex.x() + K.fy * ex.z(), &t_lo, &t_hi);
       if (!(t_lo <= t_hi)) continue;
       // |a + t ex|^2 <= range^2: dd t^2 + 2 (a . ex) t + |a|^2 - range^2 <= 0
       const double b = a.dot(ex), c = a.squaredNorm() - r2;
@@ -145,8 +135,9 @@ void ProjectiveFree::FlagFree(const CameraIntrinsics& K, const Eigen::Isometry3d
       int first = win.n, last = -1;
       for (int rx = x_lo; rx <= x_hi; ++rx, x += ex.x(), y += ex.y(), z += ex.z()) {
         const double inv_x = 1.0 / x;
-        const auto cu = static_cast<unsigned>(std::clamp(cxs - fxs * y * inv_x, 0.0, cu_max));
-        const auto cv = static_cast<unsigned>(std::clamp(cys - fys * z * inv_x, 0.0, cv_max));
+        const auto cu = static_cast<unsigned>(static_cast<int>(cxs - fxs * y * inv_x));
+        const auto cv = static_cast<unsigned>(static_cast<int>(cys - fys * z * inv_x));
+        if (cu >= cw || cv >= ch) continue;
         if (!(x < bound[cv * cw + cu])) continue;
         row[rx] |= kRayFree;
         first = std::min(first, rx);

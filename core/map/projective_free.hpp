@@ -7,16 +7,14 @@
 // x, where the camera-frame coordinates of the voxel centres are affine in x
 // (one add per coordinate and one division per voxel); each row is clipped
 // analytically to the x interval in front of the camera, inside the image's
-// four frustum planes widened by half a voxel diagonal (a voxel whose centre
-// lies that close outside reaches into the view, as the border rays cross
-// it; its pixel is clamped to the image) and inside the range sphere. The
-// depths are read from a bound image at the map's pixel stride: per stride x
-// stride block, the least depth up to which the rays of its pixels that have
-// one free space (BackProjection::RowFreeDepths), nothing when none has.
-// Against the rays: a voxel whose centre lies within the margin before a
-// surface is not freed, nor one near the camera plane or beyond range that a
-// ray may cross; a voxel whose centre no ray crosses (between the rays of a
-// block, or beside a pixel without a ray) is.
+// four frustum planes and inside the range sphere. The depths are read from a
+// bound image at the map's pixel stride: per stride x stride block, the least
+// depth up to which its pixels' rays free space (BackProjection::RowFreeDepths).
+// Against the rays: a voxel whose centre is out of view (a ray near the image
+// border or the camera may cross it) or projects into a block with a pixel
+// without a ray (no depth, too close, a hit in an exclusion box) is not
+// freed, nor one whose centre lies within the margin before a surface; a
+// voxel in view whose centre no ray crosses is.
 
 #include <cstddef>
 #include <vector>

@@ -154,24 +154,25 @@ TEST(FreeSpace, ProjectiveAgreesWithRaysOnRealStreetFrames) {
   RecordProperty("projective_free_rays_occupied_worst", std::to_string(worst_eroded));
 
   // measured (180 frames of 6 s, sampled every 30 frames and at the end):
-  // occupied voxels 6,491 (rays) and 7,020 (projective) at the end, all but
-  // 8 rays-occupied voxels occupied in projective too; Jaccard 0.922 at the
-  // end, 0.898 at the worst sample. Free voxels 63,623 and 61,022, of which
-  // 60,771 free in both; Jaccard 0.951 at the end, 0.922 at the worst
-  // sample. (Before the frustum was widened by half a voxel diagonal and a
-  // block's pixels without a ray were left out of its bound: 56,611 free,
-  // Jaccard 0.890 and 0.837 worst; in single frames the voxels only the rays
-  // freed had their centre just outside the view (49%) or in a block with a
-  // pixel without a ray (46%).) No voxel occupied by rays is observed free in
-  // projective (measured 0). ~26,100 voxels projected a frame against ~5,050
-  // end voxels (rays)
+  // occupied voxels 6,491 (rays) and 7,314 (projective) at the end, every
+  // rays-occupied voxel occupied in projective too; Jaccard 0.887 at the end,
+  // 0.856 at the worst sample. Free voxels 63,623 and 56,611, every
+  // projective-free voxel free in rays too; Jaccard 0.890 at the end, 0.837
+  // at the worst sample. Projective frees less: in single frames the voxels
+  // only the rays free have their centre outside the view or range (49%;
+  // rays near the image border and the camera cross voxels whose centre is
+  // outside), in a pixel block with a pixel without a ray (46%: no depth,
+  // too close, a pedestrian's box) or within the half-diagonal margin of a
+  // surface of the block (5%); none other. So it erodes less occupancy, and
+  // no voxel occupied by rays is observed free in projective (measured 0).
+  // ~23,300 voxels projected a frame against ~5,050 end voxels (rays)
   ASSERT_GT(last.occ_rays, 1000);
   ASSERT_GT(last.free_rays, 10000);
-  EXPECT_GE(worst_occ_j, 0.85);
-  EXPECT_GE(worst_free_j, 0.88);
+  EXPECT_GE(worst_occ_j, 0.80);
+  EXPECT_GE(worst_free_j, 0.78);
   EXPECT_LE(worst_eroded, 0.002);
-  // projective's free space lies inside the rays' (measured: 99.6%)
-  EXPECT_GE(static_cast<double>(last.free_both), 0.98 * last.free_proj);
+  // projective's free space lies inside the rays' (measured: wholly)
+  EXPECT_GE(static_cast<double>(last.free_both), 0.99 * last.free_proj);
   EXPECT_GE(static_cast<double>(last.occ_both), 0.99 * last.occ_rays);
 }
 

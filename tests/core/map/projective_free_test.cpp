@@ -67,54 +67,38 @@ Eigen::Isometry3d FlightPose(int k) {
 }
 
 // the rule written out voxel by voxel: the pixel of the voxel centre's
-// projection (the frustum's side planes widened by half a voxel diagonal,
-// the pixel clamped to the image), the least free depth over the pixels of
-// its pixel_stride block that have a ray (none: nothing; the depth at max
-// range beyond it, the hit's depth less half a voxel diagonal), the range sphere
+// projection, the least free depth over its pixel_stride block (0 without a
+// ray, the depth at max range beyond it, the hit's depth less half a voxel
+// diagonal), the range sphere
 struct Reference {
   const MapParams& p;
   const DepthImage& img;
   Eigen::Isometry3d T_WC;
   std::vector<Eigen::AlignedBox3d> exclusion_W;
 
-  // how far pixel (u, v)'s ray frees space (m, optical depth); -1: no ray
+  // how far pixel (u, v)'s ray frees space (m, optical depth)
   [[nodiscard]] double PixelFree(int u, int v) const {
     const double dep = img.At(u, v);
-    if (!(dep > 0.0) || !std::isfinite(dep)) return -1.0;
+    if (!(dep > 0.0) || !std::isfinite(dep)) return 0.0;
     const Eigen::Vector3d p_C = img.K.BackProject(u + 0.5, v + 0.5, dep);
     const double r = p_C.norm();
-    if (r < p.min_range_m) return -1.0;
+    if (r < p.min_range_m) return 0.0;
     if (r > p.max_range_m) return dep * p.max_range_m / r;
     for (const auto& box : exclusion_W)
-      if (box.contains(T_WC * p_C)) return -1.0;
+      if (box.contains(T_WC * p_C)) return 0.0;
     return std::max(0.0, dep - 0.5 * std::sqrt(3.0) * p.resolution_m);
-  }
-  // true when the centre p_C lies inside the frustum's side planes widened by margin m
-  [[nodiscard]] bool InWidenedView(const Eigen::Vector3d& p_C, double m) const {
-    const CameraIntrinsics& K = img.K;
-    const double W = K.width, H = K.height;
-    return K.cx * p_C.x() - K.fx * p_C.y() + m * std::hypot(K.cx, K.fx) >= 0.0 &&
-           (W - K.cx) * p_C.x() + K.fx * p_C.y() + m * std::hypot(W - K.cx, K.fx) >= 0.0 &&
-           K.cy * p_C.x() - K.fy * p_C.z() + m * std::hypot(K.cy, K.fy) >= 0.0 &&
-           (H - K.cy) * p_C.x() + K.fy * p_C.z() + m * std::hypot(H - K.cy, K.fy) >= 0.0;
   }
   // true when the voxel of centre c_W is freed
   [[nodiscard]] bool Frees(const Eigen::Vector3d& c_W) const {
     const Eigen::Vector3d p_C = T_WC.inverse() * c_W;
     if (!(p_C.x() > 1e-3) || p_C.norm() > p.max_range_m) return false;
-    if (!InWidenedView(p_C, 0.5 * std::sqrt(3.0) * p.resolution_m)) return false;
     const double U = img.K.cx - img.K.fx * p_C.y() / p_C.x(), V = img.K.cy - img.K.fy * p_C.z() / p_C.x();
+    if (!(U >= 0.0 && U < img.K.width && V >= 0.0 && V < img.K.height)) return false;
     const int s = p.pixel_stride;
-    const int cells_w = (img.K.width + s - 1) / s, cells_h = (img.K.height + s - 1) / s;
-    const int u0 = std::clamp(static_cast<int>(std::clamp(U / s, 0.0, cells_w - 1.0)), 0, cells_w - 1) * s;
-    const int v0 = std::clamp(static_cast<int>(std::clamp(V / s, 0.0, cells_h - 1.0)), 0, cells_h - 1) * s;
+    const int u0 = static_cast<int>(U) / s * s, v0 = static_cast<int>(V) / s * s;
     double bound = std::numeric_limits<double>::infinity();
     for (int v = v0; v < std::min(v0 + s, img.K.height); ++v)
-      for (int u = u0; u < std::min(u0 + s, img.K.width); ++u) {
-        const double f = PixelFree(u, v);
-        if (f >= 0.0) bound = std::min(bound, f);
-      }
-    if (bound == std::numeric_limits<double>::infinity()) return false;
+      for (int u = u0; u < std::min(u0 + s, img.K.width); ++u) bound = std::min(bound, PixelFree(u, v));
     return p_C.x() < static_cast<double>(static_cast<float>(bound));
   }
 };
@@ -305,7 +289,7 @@ TEST(ProjectiveFreeTest, PixelsWithoutDepthFreeNothingAlongThem) {
   EXPECT_GT(freed, 10000);
 }
 
-TEST(ProjectiveFreeTest, VoxelsOutsideTheWidenedFrustumAreNeverTouched) {
+TEST(ProjectiveFreeTest, VoxelsOutsideTheFrustumAreNeverTouched) {
   const MapParams p = OneHitProjective();
   LocalMap map(p);
   for (int k = 0; k < asaa::testing::Trials(6, 2); ++k) {
@@ -319,9 +303,9 @@ TEST(ProjectiveFreeTest, VoxelsOutsideTheWidenedFrustumAreNeverTouched) {
     testing::ForEachWindowVoxel(map, [&](const Eigen::Vector3i& i) {
       if (map.LogOdds(i) == 0.f) return;
       const Eigen::Vector3d p_C = T_WC.inverse() * map.CentreOf(i);
-      const Reference ref{p, img, T_WC, {}};
-      const bool in_view = p_C.x() > 0.0 && ref.InWidenedView(p_C, 0.5 * std::sqrt(3.0) * p.resolution_m) &&
-                           p_C.norm() <= p.max_range_m;
+      Eigen::Vector2d uv;
+      const bool in_view = img.K.Project(p_C, &uv) && uv.x() >= 0.0 && uv.x() < 160.0 && uv.y() >= 0.0 &&
+                           uv.y() < 120.0 && p_C.norm() <= p.max_range_m;
       (in_view ? inside : outside)++;
     });
     EXPECT_EQ(outside, 0) << k;
