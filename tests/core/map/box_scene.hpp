@@ -13,6 +13,7 @@
 
 #include "core/map/local_map.hpp"
 #include "core/messages.hpp"
+#include "core/units.hpp"
 
 namespace asaa::core::testing {
 
@@ -52,6 +53,34 @@ inline DepthImage RenderAxisBoxes(const std::vector<Eigen::AlignedBox3d>& boxes,
         img.depth_m[static_cast<size_t>(v) * w + u] = static_cast<float>(best);
     }
   return img;
+}
+
+/// Camera k of a flight along that street at 30 Hz, the head sweeping.
+inline Eigen::Isometry3d StreetFlightPose(int k) {
+  const double t = k / 30.0;
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(0.9 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(0.1 + 0.05 * std::sin(2.0 * t), Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(-1.0 + 1.5 * t, 0.4 * std::sin(0.4 * t), 1.5 + 0.1 * std::sin(t));
+  return T;
+}
+
+/// A street-like scene of axis-aligned boxes seen from T_WC: a floor,
+/// facades, a far wall beyond max range, boxes and a thin pole.
+inline DepthImage RenderStreetBoxes(const Eigen::Isometry3d& T_WC, int w = 320, int h = 240,
+                                    double hfov_rad = DegToRad(80.0)) {
+  static const std::vector<Eigen::AlignedBox3d> boxes = {
+      {Eigen::Vector3d(-20.0, -20.0, -0.3), Eigen::Vector3d(40.0, 20.0, 0.0)},  // floor
+      {Eigen::Vector3d(-20.0, 3.0, 0.0), Eigen::Vector3d(40.0, 3.5, 6.0)},     // facade left
+      {Eigen::Vector3d(-20.0, -3.6, 0.0), Eigen::Vector3d(40.0, -3.1, 6.0)},   // facade right
+      {Eigen::Vector3d(12.0, -20.0, 0.0), Eigen::Vector3d(12.5, 20.0, 6.0)},   // far wall
+      {Eigen::Vector3d(2.5, -1.2, 0.0), Eigen::Vector3d(3.1, -0.5, 1.1)},      // boxes
+      {Eigen::Vector3d(3.6, 0.6, 0.0), Eigen::Vector3d(4.4, 1.5, 1.7)},
+      {Eigen::Vector3d(5.0, -0.2, 0.0), Eigen::Vector3d(5.6, 0.3, 0.9)},
+      {Eigen::Vector3d(1.8, 0.9, 0.0), Eigen::Vector3d(1.85, 0.95, 2.5)},  // pole
+  };
+  return RenderAxisBoxes(boxes, T_WC, w, h, hfov_rad, 30.0);
 }
 
 }  // namespace asaa::core::testing

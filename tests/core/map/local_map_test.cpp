@@ -41,33 +41,7 @@ std::vector<Eigen::Vector3i> Occupied(const LocalMap& map) {
   return out;
 }
 
-// a w x h depth image of axis-aligned boxes seen from T_WC (depth along x of
-// C, 0 where no box is hit): a street-like scene with a floor, facades, a far
-// wall beyond max range, boxes and a thin pole
-DepthImage RenderScene(const Eigen::Isometry3d& T_WC, int w = 320, int h = 240, double hfov_rad = core::DegToRad(80.0)) {
-  static const std::vector<Eigen::AlignedBox3d> boxes = {
-      {Eigen::Vector3d(-20.0, -20.0, -0.3), Eigen::Vector3d(40.0, 20.0, 0.0)},   // floor
-      {Eigen::Vector3d(-20.0, 3.0, 0.0), Eigen::Vector3d(40.0, 3.5, 6.0)},      // facade left
-      {Eigen::Vector3d(-20.0, -3.6, 0.0), Eigen::Vector3d(40.0, -3.1, 6.0)},    // facade right
-      {Eigen::Vector3d(12.0, -20.0, 0.0), Eigen::Vector3d(12.5, 20.0, 6.0)},    // far wall
-      {Eigen::Vector3d(2.5, -1.2, 0.0), Eigen::Vector3d(3.1, -0.5, 1.1)},       // boxes
-      {Eigen::Vector3d(3.6, 0.6, 0.0), Eigen::Vector3d(4.4, 1.5, 1.7)},
-      {Eigen::Vector3d(5.0, -0.2, 0.0), Eigen::Vector3d(5.6, 0.3, 0.9)},
-      {Eigen::Vector3d(1.8, 0.9, 0.0), Eigen::Vector3d(1.85, 0.95, 2.5)},      // pole
-  };
-  return testing::RenderAxisBoxes(boxes, T_WC, w, h, hfov_rad, 30.0);
-}
 
-// camera k of a flight along the street with the head sweeping
-Eigen::Isometry3d FlightPose(int k) {
-  const double t = k / 30.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(0.9 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(0.1 + 0.05 * std::sin(2.0 * t), Eigen::Vector3d::UnitY()))
-                   .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(-1.0 + 1.5 * t, 0.4 * std::sin(0.4 * t), 1.5 + 0.1 * std::sin(t));
-  return T;
-}
 
 // per voxel of the map: unknown 0, free -1, occupied +1
 std::map<std::tuple<int, int, int>, int> States(const LocalMap& map) {
@@ -288,8 +262,8 @@ TEST(LocalMapTest, BresenhamAndDdaWalksGiveTheSameHitsAndNearlyTheSameFreeSpace)
   LocalMap dda(p);
   p.ray_walk = RayWalk::kBresenham;
   LocalMap bres(p);
-  const Eigen::Isometry3d T_WC = FlightPose(20);
-  const DepthImage img = RenderScene(T_WC);
+  const Eigen::Isometry3d T_WC = testing::StreetFlightPose(20);
+  const DepthImage img = testing::RenderStreetBoxes(T_WC);
   for (LocalMap* m : {&dda, &bres}) {
     m->Recenter(T_WC.translation());
     m->InsertDepth(img, T_WC, {});
@@ -499,8 +473,8 @@ TEST(LocalMapTest, PixelStrideChangesFewVoxelsOfAStreet) {
   p.pixel_stride = 2;
   LocalMap strided(p);
   for (int k = 0; k < 40; ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(3 * k);
-    const DepthImage img = RenderScene(T_WC);
+    const Eigen::Isometry3d T_WC = testing::StreetFlightPose(3 * k);
+    const DepthImage img = testing::RenderStreetBoxes(T_WC);
     for (LocalMap* m : {&exact, &strided}) {
       m->Recenter(T_WC.translation());
       m->InsertDepth(img, T_WC, {});
@@ -522,8 +496,8 @@ TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
   LocalMap merged(p);
   // one frame: the same hits, a subset of the free voxels
   {
-    const Eigen::Isometry3d T_WC = FlightPose(20);
-    const DepthImage img = RenderScene(T_WC);
+    const Eigen::Isometry3d T_WC = testing::StreetFlightPose(20);
+    const DepthImage img = testing::RenderStreetBoxes(T_WC);
     for (LocalMap* m : {&exact, &merged}) {
       m->Recenter(T_WC.translation());
       m->InsertDepth(img, T_WC, {});
@@ -537,8 +511,8 @@ TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
   // a flight: a merged ray only skips misses, so no voxel's log-odds is below
   // the exact one, and few differ in state
   for (int k = 1; k < 40; ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(20 + 3 * k);
-    const DepthImage img = RenderScene(T_WC);
+    const Eigen::Isometry3d T_WC = testing::StreetFlightPose(20 + 3 * k);
+    const DepthImage img = testing::RenderStreetBoxes(T_WC);
     for (LocalMap* m : {&exact, &merged}) {
       m->Recenter(T_WC.translation());
       m->InsertDepth(img, T_WC, {});
@@ -558,30 +532,34 @@ TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
   EXPECT_LE(d.occ_only_b, d.occ_a / 1000) << d.occ_only_b;
 }
 
+// with either free-space rule (map.free_space)
 TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
-  MapParams p = OneHit();
-  LocalMap a(p), b(p);
-  const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
-  for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(4 * k);
-    const DepthImage img = RenderScene(T_WC);
-    for (LocalMap* m : {&a, &b}) {
-      m->Recenter(T_WC.translation());
-      m->InsertDepth(img, T_WC, {ped});
-      m->UpdateDistanceField();
-    }
-  }
-  const Eigen::Vector3i o = a.OriginIndex();
-  ASSERT_EQ(o, b.OriginIndex());
-  for (int z = 0; z < a.Size(); ++z)
-    for (int y = 0; y < a.Size(); ++y)
-      for (int x = 0; x < a.Size(); ++x) {
-        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
-        const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
-                    eb = b.SquaredDistanceVoxels(i);
-        ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
-        ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
+  for (const FreeSpace rule : {FreeSpace::kRays, FreeSpace::kProjective}) {
+    MapParams p = OneHit();
+    p.free_space = rule;
+    LocalMap a(p), b(p);
+    const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
+    for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
+      const Eigen::Isometry3d T_WC = testing::StreetFlightPose(4 * k);
+      const DepthImage img = testing::RenderStreetBoxes(T_WC);
+      for (LocalMap* m : {&a, &b}) {
+        m->Recenter(T_WC.translation());
+        m->InsertDepth(img, T_WC, {ped});
+        m->UpdateDistanceField();
       }
+    }
+    const Eigen::Vector3i o = a.OriginIndex();
+    ASSERT_EQ(o, b.OriginIndex());
+    for (int z = 0; z < a.Size(); ++z)
+      for (int y = 0; y < a.Size(); ++y)
+        for (int x = 0; x < a.Size(); ++x) {
+          const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
+          const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
+                      eb = b.SquaredDistanceVoxels(i);
+          ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
+          ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
+        }
+  }
 }
 
 TEST(LocalMapTest, CameraOutsideTheMapStillMapsWhatItSees) {

@@ -40,31 +40,7 @@ MapParams OneHitProjective() {
   return p;
 }
 
-// a street-like scene of axis-aligned boxes (as local_map_test's) seen from T_WC
-DepthImage RenderScene(const Eigen::Isometry3d& T_WC) {
-  static const std::vector<Eigen::AlignedBox3d> boxes = {
-      {Eigen::Vector3d(-20.0, -20.0, -0.3), Eigen::Vector3d(40.0, 20.0, 0.0)},  // floor
-      {Eigen::Vector3d(-20.0, 3.0, 0.0), Eigen::Vector3d(40.0, 3.5, 6.0)},     // facade left
-      {Eigen::Vector3d(-20.0, -3.6, 0.0), Eigen::Vector3d(40.0, -3.1, 6.0)},   // facade right
-      {Eigen::Vector3d(12.0, -20.0, 0.0), Eigen::Vector3d(12.5, 20.0, 6.0)},   // far wall
-      {Eigen::Vector3d(2.5, -1.2, 0.0), Eigen::Vector3d(3.1, -0.5, 1.1)},      // boxes
-      {Eigen::Vector3d(3.6, 0.6, 0.0), Eigen::Vector3d(4.4, 1.5, 1.7)},
-      {Eigen::Vector3d(5.0, -0.2, 0.0), Eigen::Vector3d(5.6, 0.3, 0.9)},
-      {Eigen::Vector3d(1.8, 0.9, 0.0), Eigen::Vector3d(1.85, 0.95, 2.5)},  // pole
-  };
-  return testing::RenderAxisBoxes(boxes, T_WC, 320, 240, DegToRad(80.0), 30.0);
-}
 
-// camera k of a flight along the street with the head sweeping
-Eigen::Isometry3d FlightPose(int k) {
-  const double t = k / 30.0;
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = (Eigen::AngleAxisd(0.9 * std::sin(1.3 * t), Eigen::Vector3d::UnitZ()) *
-                Eigen::AngleAxisd(0.1 + 0.05 * std::sin(2.0 * t), Eigen::Vector3d::UnitY()))
-                   .toRotationMatrix();
-  T.translation() = Eigen::Vector3d(-1.0 + 1.5 * t, 0.4 * std::sin(0.4 * t), 1.5 + 0.1 * std::sin(t));
-  return T;
-}
 
 // the rule written out voxel by voxel: the pixel of the voxel centre's
 // projection, the least free depth over its pixel_stride block (0 without a
@@ -149,8 +125,8 @@ TEST(ProjectiveFreeTest, TheHitsAreTheRaysHits) {
   rays_p.free_space = FreeSpace::kRays;
   LocalMap rays(rays_p), proj(OneHitProjective());
   for (int k = 0; k < asaa::testing::Trials(6, 2); ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(7 * k);
-    const DepthImage img = RenderScene(T_WC);
+    const Eigen::Isometry3d T_WC = testing::StreetFlightPose(7 * k);
+    const DepthImage img = testing::RenderStreetBoxes(T_WC);
     for (LocalMap* m : {&rays, &proj}) {
       m->Clear();
       m->Recenter(T_WC.translation());
@@ -172,8 +148,8 @@ TEST(ProjectiveFreeTest, StreetFramesFreeWhatTheReferenceFrees) {
   LocalMap map(p);
   const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
   for (int k = 0; k < asaa::testing::Trials(6, 2); ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(9 * k);
-    const DepthImage img = RenderScene(T_WC);
+    const Eigen::Isometry3d T_WC = testing::StreetFlightPose(9 * k);
+    const DepthImage img = testing::RenderStreetBoxes(T_WC);
     map.Clear();
     map.Recenter(T_WC.translation());
     map.InsertDepth(img, T_WC, {ped});
@@ -293,7 +269,7 @@ TEST(ProjectiveFreeTest, VoxelsOutsideTheFrustumAreNeverTouched) {
   const MapParams p = OneHitProjective();
   LocalMap map(p);
   for (int k = 0; k < asaa::testing::Trials(6, 2); ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(11 * k + 3);
+    const Eigen::Isometry3d T_WC = testing::StreetFlightPose(11 * k + 3);
     map.Clear();
     map.Recenter(T_WC.translation());
     // depth everywhere beyond max range: everything in view within range is freed
@@ -334,28 +310,6 @@ TEST(ProjectiveFreeTest, BeyondMaxRangeFreeSpaceStopsAtMaxRange) {
   EXPECT_EQ(map.LogOdds(map.IndexOf({5.3, 0.0, 0.0})), 0.f);
   int freed = 0;
   EXPECT_EQ(Disagreements(map, Reference{p, img, Eigen::Isometry3d::Identity(), {}}, &freed), 0);
-}
-
-TEST(ProjectiveFreeTest, TheSameFramesGiveABitIdenticalMap) {
-  const MapParams p = OneHitProjective();
-  LocalMap a(p), b(p);
-  const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
-  for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
-    const Eigen::Isometry3d T_WC = FlightPose(4 * k);
-    const DepthImage img = RenderScene(T_WC);
-    for (LocalMap* m : {&a, &b}) {
-      m->Recenter(T_WC.translation());
-      m->InsertDepth(img, T_WC, {ped});
-      m->UpdateDistanceField();
-    }
-  }
-  ASSERT_EQ(a.OriginIndex(), b.OriginIndex());
-  testing::ForEachWindowVoxel(a, [&](const Eigen::Vector3i& i) {
-    const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
-                eb = b.SquaredDistanceVoxels(i);
-    ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
-    ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
-  });
 }
 
 }  // namespace
