@@ -27,6 +27,17 @@ void ForEachWindowVoxel(const LocalMap& map, F&& f) {
       for (int x = 0; x < n; ++x) f(Eigen::Vector3i(o + Eigen::Vector3i(x, y, z)));
 }
 
+/// A depth image with every pixel at depth_fn(u, v) (m).
+template <typename F>
+DepthImage MakeDepth(int w, int h, double hfov_rad, F depth_fn) {
+  DepthImage img;
+  img.K = CameraIntrinsics::FromFov(w, h, hfov_rad);
+  img.depth_m.resize(static_cast<size_t>(w) * h);
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) img.depth_m[static_cast<size_t>(v) * w + u] = static_cast<float>(depth_fn(u, v));
+  return img;
+}
+
 /// Pixels whose nearest hit is at or beyond max_depth_m stay 0 (no return).
 inline DepthImage RenderAxisBoxes(const std::vector<Eigen::AlignedBox3d>& boxes,
                                   const Eigen::Isometry3d& T_WC, int w, int h, double hfov_rad,

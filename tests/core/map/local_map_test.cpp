@@ -24,16 +24,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// a depth image with every pixel at depth_fn(u, v)
-template <typename F>
-DepthImage MakeDepth(int w, int h, double hfov_rad, F depth_fn) {
-  DepthImage img;
-  img.K = CameraIntrinsics::FromFov(w, h, hfov_rad);
-  img.depth_m.resize(static_cast<size_t>(w) * h);
-  for (int v = 0; v < h; ++v)
-    for (int u = 0; u < w; ++u) img.depth_m[static_cast<size_t>(v) * w + u] = static_cast<float>(depth_fn(u, v));
-  return img;
-}
+using testing::MakeDepth;
 
 std::vector<Eigen::Vector3i> Occupied(const LocalMap& map) {
   std::vector<Eigen::Vector3i> out;
