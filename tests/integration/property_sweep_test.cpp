@@ -43,7 +43,10 @@ class SchemaArchive {
   template <class T>
   void Visit(const std::string& name, T* field, const Check& check = Check()) {
     const std::string path = prefix_.empty() ? name : prefix_ + "." + name;
-    if constexpr (std::is_same_v<T, double>) {
+    if constexpr (config::detail::IsOptional<T>::value) {
+      typename T::value_type value{};  // a key that may be null: drawn as its value's kind
+      Visit(name, &value, check);
+    } else if constexpr (std::is_same_v<T, double>) {
       out_->push_back({path, Key::kDouble, check});
     } else if constexpr (std::is_same_v<T, int>) {
       out_->push_back({path, Key::kInt, check});
@@ -51,20 +54,10 @@ class SchemaArchive {
       out_->push_back({path, Key::kBool, check});
     } else if constexpr (std::is_same_v<T, std::string>) {
       if (!check.one_of.empty()) out_->push_back({path, Key::kEnum, check});
-    } else if constexpr (std::is_same_v<T, std::optional<std::string>>) {
-      if (!check.one_of.empty()) out_->push_back({path, Key::kEnum, check});
     } else if constexpr (IsNamedEnum<T>::value) {
       Check named = check;
       named.one_of = NamesOf<T>();
       out_->push_back({path, Key::kEnum, named});
-    } else if constexpr (config::detail::IsOptional<T>::value && !std::is_same_v<T, std::optional<double>>) {
-      if constexpr (IsNamedEnum<typename T::value_type>::value) {
-        Check named = check;
-        named.one_of = NamesOf<typename T::value_type>();
-        out_->push_back({path, Key::kEnum, named});
-      }
-    } else if constexpr (std::is_same_v<T, std::optional<double>>) {
-      out_->push_back({path, Key::kDouble, check});
     } else if constexpr (config::detail::HasSerialize<T>::value) {
       SchemaArchive sub(path, out_);
       field->Serialize(&sub);
