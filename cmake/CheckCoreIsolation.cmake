@@ -13,9 +13,11 @@ set(ASAA_STD_HEADERS
   ostream queue random ratio regex set shared_mutex sstream stack stdexcept streambuf
   string string_view system_error thread tuple type_traits typeinfo unordered_map
   unordered_set utility valarray variant vector)
-# the compiler's own SSE/SSE2 intrinsics (x86-64's baseline; no library, and
-# Eigen includes them too), always behind #if defined(__SSE2__) with a plain fallback
-set(ASAA_COMPILER_HEADERS xmmintrin.h emmintrin.h)
+# the compiler's own intrinsics (no library; Eigen includes them too): SSE/SSE2
+# (x86-64's baseline), always behind #if defined(__SSE2__) with a plain
+# fallback, and immintrin.h for code compiled for AVX2 by a target attribute,
+# picked at run time from the CPU, with a plain fallback giving the same numbers
+set(ASAA_COMPILER_HEADERS xmmintrin.h emmintrin.h immintrin.h)
 
 # Every "file: #include <header>" under dir whose header `allowed` (a
 # function of the header name that sets ok) refuses, in out_var.

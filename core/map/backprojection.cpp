@@ -9,6 +9,7 @@
 #endif
 
 #include "core/map/end_voxels.hpp"
+#include "core/map/row_keys.hpp"
 #include "core/map/voxel_window.hpp"
 
 namespace asaa::core {
@@ -25,7 +26,7 @@ void BackProjection::BeginFrame(const DepthImage& depth, const Eigen::Isometry3d
   depth_ = &depth;
   R_WC_ = T_WC.linear();
   p_WC_ = T_WC.translation();
-  cols_.resize(static_cast<size_t>(depth.K.width));
+  row_keys_.resize(static_cast<size_t>(depth.K.width));
   PrepareColumns(depth.K, R_WC_);
   PruneBoxes(depth.K, T_WC, exclusion_W);
 }
@@ -156,32 +157,26 @@ struct BackProjection::RowKeyer {
   const BoxRect* const* rects_end;
   int u_lo, u_hi;                            // the span of their columns
 
-  // the end voxel key of pixel u (kEndHitBit set for a hit), kNoEndKey
-  // without one (branch light: depth noise and dropouts make the outcome of
-  // a test at one pixel a poor guess of the next one's)
-  [[nodiscard]] uint64_t Key(int u) const {
-    const double dep_in = depth[u];
-    const bool valid = dep_in > 0.0 && dep_in < std::numeric_limits<double>::infinity();
-    const double dep = valid ? dep_in : 0.0;
-    // squared range, then the point (clipped to max range: free space only)
-    const double q_u = q + col_a2[u];
-    const double r2 = dep * dep * q_u;
-    const bool in_range = r2 <= max_r2;
-    const bool hit = valid && in_range;
-    double scale = dep;
-    if (!in_range) scale = far[u];
-    const Eigen::Vector3d p_W(p_WC.x() + scale * (dir.x() + col_x[u]), p_WC.y() + scale * (dir.y() + col_y[u]),
-                              p_WC.z() + scale * (dir.z() + col_z[u]));
-    bool keep = valid && !(r2 < min_r2);
-    if (hit && u >= u_lo && u <= u_hi)
-      for (const BoxRect* const* r = rects; r != rects_end; ++r)
-        if (u >= (*r)->u0 && u <= (*r)->u1 && (*r)->box->contains(p_W)) keep = false;
-    const Eigen::Vector3i idx(FloorToInt(p_W.x() * inv_res), FloorToInt(p_W.y() * inv_res),
-                              FloorToInt(p_W.z() * inv_res));
-    const uint64_t key = PackEndKey(idx) | (hit ? kEndHitBit : 0);
-    return keep ? key : kNoEndKey;
+  // the point of pixel u at depth (or far scale) scale, in the world (m)
+  [[nodiscard]] Eigen::Vector3d Point(int u, double scale) const {
+    return {p_WC.x() + scale * (dir.x() + col_x[u]), p_WC.y() + scale * (dir.y() + col_y[u]),
+            p_WC.z() + scale * (dir.z() + col_z[u])};
   }
+  // the keys of every pixel of the row into keys[0, width) (kEndHitBit set
+  // for a hit, kNoEndKey without one)
+  void AllKeys(int width, uint64_t* keys) const;
 };
+
+
+// the keys of every pixel of the row into keys[0, width): RowKeys, then
+// each box's hits dropped over its rectangle's columns
+void BackProjection::RowKeyer::AllKeys(int width, uint64_t* keys) const {
+  const RowTerms t{depth,    col_x,    col_y,    col_z,    col_a2, far,     p_WC.x(), p_WC.y(),
+                   p_WC.z(), dir.x(),  dir.y(),  dir.z(),  q,      inv_res, min_r2,   max_r2};
+  RowKeys(t, width, keys);
+  for (const BoxRect* const* r = rects; r != rects_end; ++r)
+    BoxOutHits(t, (*r)->box->min().data(), (*r)->box->max().data(), (*r)->u0, (*r)->u1, keys);
+}
 
 // the terms of row v: its direction, far scales and exclusion rectangles
 BackProjection::RowKeyer BackProjection::Row(int v) {
@@ -215,39 +210,30 @@ BackProjection::RowKeyer BackProjection::Row(int v) {
   return k;
 }
 
-// the columns to back-project are listed first (branch free), then their keys computed
+// every pixel's key computed (vector arithmetic costs less than choosing the
+// pixels), then the rule kept: a grid column's own, a column between two
+// grid columns with equal keys theirs, any other its own
 void BackProjection::GridRowKeys(int v, uint64_t* keys) {
   const int w_px = depth_->K.width;
   const int stride = stride_;
-  int* cols = cols_.data();
-  const RowKeyer row = Row(v);
-  // the grid columns, then those between two whose keys differ
-  for (int a = 0; a < w_px - 1; a += stride) keys[a] = row.Key(a);
-  keys[w_px - 1] = row.Key(w_px - 1);
-  int n = 0;
+  Row(v).AllKeys(w_px, keys);
   for (int a = 0; a < w_px - 1; a += stride) {
     const int b = std::min(a + stride, w_px - 1);
     const uint64_t ka = keys[a];
-    const bool differ = ka != keys[b];
-    for (int u = a + 1; u < b; ++u) {
-      keys[u] = ka;
-      cols[n] = u;
-      n += differ;
-    }
+    const bool same = ka == keys[b];
+    for (int u = a + 1; u < b; ++u) keys[u] = same ? ka : keys[u];  // a select: a poor guess of the next one
   }
-  for (int j = 0; j < n; ++j) keys[cols[j]] = row.Key(cols[j]);
 }
 
 int BackProjection::BetweenRowKeys(int v, const uint64_t* lo, const uint64_t* hi, uint64_t* mid) {
   const int w_px = depth_->K.width;
-  int* cols = cols_.data();
-  const RowKeyer row = Row(v);
+  uint64_t* all = row_keys_.data();
+  Row(v).AllKeys(w_px, all);
   int n = 0;
   for (int u = 0; u < w_px; ++u) {
-    cols[n] = u;
+    mid[n] = all[u];
     n += lo[u] != hi[u];
   }
-  for (int j = 0; j < n; ++j) mid[j] = row.Key(cols[j]);
   return n;
 }
 
@@ -302,10 +288,7 @@ void BackProjection::RowFreeDepths(int v, double hit_margin_m, float* free_depth
       const double dep = depth[u];
       if (!(dep >= x_lo && dep <= x_hi) || free_depth_m[u] == 0.f) continue;
       if (!(dep * dep * (q + col_a2[u]) <= max_r2)) continue;
-      const Eigen::Vector3d p_W(row.p_WC.x() + dep * (row.dir.x() + row.col_x[u]),
-                                row.p_WC.y() + dep * (row.dir.y() + row.col_y[u]),
-                                row.p_WC.z() + dep * (row.dir.z() + row.col_z[u]));
-      if (box.contains(p_W)) free_depth_m[u] = 0.f;
+      if (box.contains(row.Point(u, dep))) free_depth_m[u] = 0.f;
     }
   }
 }

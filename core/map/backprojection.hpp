@@ -76,7 +76,7 @@ class BackProjection {
 
   // this row's
   std::vector<const BoxRect*> row_rects_;  // the rectangles holding the row
-  std::vector<int> cols_;                  // (width) columns of the row to back-project
+  std::vector<uint64_t> row_keys_;         // (width) the keys of a row between two grid rows
 };
 
 }  // namespace asaa::core
