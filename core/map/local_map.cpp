@@ -295,6 +295,12 @@ void LocalMap::CastRays(const Eigen::Vector3d& p_WC) {
   rays_.hi = Eigen::Vector3i::Constant(-1);
   const Eigen::Vector3d s_vox = p_WC * inv_res;
   const double merge_vox = params_.ray_merge_range_m * inv_res;
+  if (params_.ray_walk == RayWalk::kDda) {
+    ray_ends_.clear();
+    ends_.Drain([this](const Eigen::Vector3i& end, bool hit) { ray_ends_.push_back({end, hit}); });
+    CastRaysDda(win_, s_vox, ray_ends_, merge_vox, &rays_, &ray_scratch_);
+    return;
+  }
   ends_.Drain([this, &s_vox, merge_vox](const Eigen::Vector3i& end, bool hit) {
     CastRay(win_, params_.ray_walk, s_vox, end, hit, MergeTau(s_vox, end, merge_vox), &rays_);
   });
@@ -314,27 +320,41 @@ void LocalMap::FlagHits() {
   });
 }
 
-// one log-odds update per flagged voxel (hit wins over free), in memory
-// order over the box of the flags, 8 flags at a time; the flags cleared
+// one log-odds update per flagged voxel (hit wins over free; free also
+// where stamped), in memory order over the box of the flags, 8 flags at a
+// time; the flags and stamps cleared
 void LocalMap::ApplyFlags() {
   const float hit_lo = static_cast<float>(params_.log_odds_hit);
   const float miss_lo = static_cast<float>(params_.log_odds_miss);
   const float lo_min = static_cast<float>(params_.log_odds_min);
   const float lo_max = static_cast<float>(params_.log_odds_max);
+  const bool stamped = rays_.stamped;
+  rays_.stamped = false;
   for (int rz = rays_.lo.z(); rz <= rays_.hi.z(); ++rz)
     for (int ry = rays_.lo.y(); ry <= rays_.hi.y(); ++ry) {
-      uint8_t* row = rays_.flags.data() + Relative(win_.origin + Eigen::Vector3i(0, ry, rz));
+      const size_t rel = Relative(win_.origin + Eigen::Vector3i(0, ry, rz));
+      uint8_t* row = rays_.flags.data() + rel;
+      uint16_t* stamp_row = stamped ? rays_.stamp.data() + rel : nullptr;
       const size_t syz = Storage(0, win_.origin.y() + ry, win_.origin.z() + rz);
       for (int rx = rays_.lo.x(); rx <= rays_.hi.x(); ++rx) {
         if (rx + 8 <= rays_.hi.x() + 1 && (rx & 7) == 0) {
           uint64_t word = 0;
           std::memcpy(&word, row + rx, sizeof word);
+          if (stamped) {
+            uint64_t s[2];
+            std::memcpy(s, stamp_row + rx, sizeof s);
+            word |= ~(s[0] & s[1]);  // 0 when all 8 are kNoStamp
+          }
           if (word == 0) {
             rx += 7;
             continue;
           }
         }
-        const uint8_t f = row[rx];
+        uint8_t f = row[rx];
+        if (stamped && stamp_row[rx] != kNoStamp) {
+          f |= kRayFree;
+          stamp_row[rx] = kNoStamp;
+        }
         if (f == 0) continue;
         row[rx] = 0;
         const size_t st = syz | static_cast<size_t>((win_.origin.x() + rx) & win_.mask);

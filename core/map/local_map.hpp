@@ -229,6 +229,8 @@ class LocalMap : public StaticDistance {
   std::vector<uint64_t> key_rows_;  // (3 x width) end voxel keys of two grid rows and one between
   EndVoxelSet ends_;                // a frame's end voxels, each once
   RayFlags rays_;                   // the voxels a frame's rays crossed and ended in
+  std::vector<RayEnd> ray_ends_;    // a frame's end voxels in order (ray_walk "dda")
+  RayScratch ray_scratch_;          // CastRaysDda's
   ProjectiveFree projective_free_;  // free space without rays (free_space "projective")
   std::size_t last_inserted_ends_ = 0;
   std::size_t last_projected_voxels_ = 0;

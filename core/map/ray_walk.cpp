@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstddef>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 namespace asaa::core {
 
 namespace {
@@ -44,57 +48,65 @@ bool ClipToWindow(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen:
   return Eigen::Vector3i(i.cwiseMax(lo_i).cwiseMin(hi_i));
 }
 
-// the DDA walk from voxel c (already flagged) to voxel `first`, both in window
-// win, along the line through e (the end voxel's centre) of direction dir
-// (toward e); see CastRay for merge_tau
-void WalkDda(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
-             const Eigen::Vector3d& e, const Eigen::Vector3d& dir, double merge_tau, uint8_t* flags) {
-  // 3-D DDA (Amanatides-Woo) on the reversed line e - tau dir, stepping only
-  // along axes that still differ from `first` so it ends exactly there after
-  // |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
-  // the walk is integer adds and compares (branches, which predict well:
-  // a ray's steps follow a near-periodic pattern of axes): an axis
-  // whose last crossing is past has tau_next = kDone, a degenerate one (dir ~
-  // 0, left by clamping) kLate so it goes last; ties go to the highest axis,
-  // the mirror of a forward walk's order
-  constexpr int kFix = 48;
-  constexpr double kOne = static_cast<double>(int64_t{1} << kFix);
-  constexpr int64_t kDone = int64_t{1} << 62;  // beyond every real crossing (< 2^61), no overflow when advanced
-  constexpr int64_t kLate = int64_t{3} << 60;
-  ptrdiff_t inc[3];        // window-relative index increment of one step along each axis
-  int64_t tau[3];          // next crossing
-  int64_t dtau[3];         // between crossings
-  int64_t tau_last[3];     // last crossing
-  int steps = 0;
+// fixed-point DDA constants (see DdaSetup)
+constexpr int kFix = 48;
+constexpr double kOne = static_cast<double>(int64_t{1} << kFix);
+constexpr int64_t kDone = int64_t{1} << 62;  // beyond every real crossing (< 2^61), no overflow when advanced
+constexpr int64_t kLate = int64_t{3} << 60;
+
+
+// the DDA walk from voxel c (already flagged) to voxel `first`, both in
+// window win, along the line through e (the end voxel's centre) of
+// direction dir (toward e); see CastRay for merge_tau. 3-D DDA
+// (Amanatides-Woo) on the reversed line e - tau dir, stepping only along
+// axes that still differ from `first` so it ends exactly there after
+// |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
+// the walk is integer adds and compares: an axis whose last crossing is past
+// has its next crossing kDone, a degenerate one (dir ~ 0, left by clamping)
+// kLate so it goes last; ties go to the highest axis, the mirror of a
+// forward walk's order
+DdaState DdaSetup(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
+                  const Eigen::Vector3d& e, const Eigen::Vector3d& dir, double merge_tau) {
+  DdaState w;
+  w.steps = 0;
   for (int k = 0; k < 3; ++k) {
     const int step = first[k] > c[k] ? 1 : (first[k] < c[k] ? -1 : 0);
     const int rem = std::abs(first[k] - c[k]);
-    steps += rem;
-    inc[k] = step * (ptrdiff_t{1} << (k * win.log2));
+    w.steps += rem;
+    w.inc[k] = step * (ptrdiff_t{1} << (k * win.log2));
     if (step == 0) {
-      tau[k] = tau_last[k] = kDone;
-      dtau[k] = 0;
+      w.u[k] = w.l[k] = kDone;
+      w.d[k] = 0;
     } else if (std::abs(dir[k]) < 1e-12) {
-      tau[k] = tau_last[k] = kLate;
-      dtau[k] = 0;
+      w.u[k] = w.l[k] = kLate;
+      w.d[k] = 0;
     } else {
       // the reversed line moves by -dir; its next boundary toward `first`
       const double boundary = c[k] + (step > 0 ? 1.0 : 0.0);
       const double t = std::min(4.0, std::max(0.0, (e[k] - boundary) / dir[k]));
-      tau[k] = static_cast<int64_t>(t * kOne);
-      dtau[k] = static_cast<int64_t>(std::min(4.0, 1.0 / std::abs(dir[k])) * kOne);
-      tau_last[k] = tau[k] + (rem - 1) * dtau[k];
+      w.u[k] = static_cast<int64_t>(t * kOne);
+      w.d[k] = static_cast<int64_t>(std::min(4.0, 1.0 / std::abs(dir[k])) * kOne);
+      w.l[k] = w.u[k] + (rem - 1) * w.d[k];
     }
   }
-  const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
-  size_t st = win.Relative(c);
-  const int64_t d0 = dtau[0], d1 = dtau[1], d2 = dtau[2];
-  const int64_t l0 = tau_last[0], l1 = tau_last[1], l2 = tau_last[2];
-  int64_t u0 = tau[0], u1 = tau[1], u2 = tau[2];
-  const ptrdiff_t i0 = inc[0], i1 = inc[1], i2 = inc[2];
-  for (; steps > 0; --steps) {
+  w.merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
+  w.st = win.Relative(c);
+  return w;
+}
+
+// the DDA walk of w, flagging each voxel free; with merge_tau < 1 it stops
+// at the first voxel already freed this frame that it enters past line
+// parameter merge_tau
+void WalkDda(DdaState w, uint8_t* flags) {
+  size_t st = w.st;
+  const int64_t d0 = w.d[0], d1 = w.d[1], d2 = w.d[2];
+  const int64_t l0 = w.l[0], l1 = w.l[1], l2 = w.l[2];
+  int64_t u0 = w.u[0], u1 = w.u[1], u2 = w.u[2];
+  const ptrdiff_t i0 = w.inc[0], i1 = w.inc[1], i2 = w.inc[2];
+  const int64_t merge_fix = w.merge_fix;
+  for (int steps = w.steps; steps > 0; --steps) {
     // axis of the nearest crossing, then its next crossing (or done after its
-    // last); selects, not branches: the axis pattern defeats the predictor
+    // last)
     const bool a0 = u0 < std::min(u1, u2);
     const bool a1 = !a0 && u1 < u2;
     const bool a2 = !a0 && !a1;
@@ -147,27 +159,250 @@ void WalkDda(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vect
   }
 }
 
-}  // namespace
-
-void CastRay(const VoxelWindow& win, RayWalk walk, const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit,
-             double merge_tau, RayFlags* rays) {
-  const Eigen::Vector3d e = end.cast<double>().array() + 0.5;
-  const Eigen::Vector3d dir = e - s;
+// the segment of a ray from s (voxel units) to the centre of voxel `end`
+// clipped to window win: its far voxel *c (the walk's start), its camera-side
+// voxel *first, the end's centre *e and the direction *dir (s to e); the box
+// of rays grown over them; false when none of it is in the window
+bool RaySegment(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen::Vector3i& end, Eigen::Vector3i* c,
+                Eigen::Vector3i* first, Eigen::Vector3d* e, Eigen::Vector3d* dir, RayFlags* rays) {
+  *e = end.cast<double>().array() + 0.5;
+  *dir = *e - s;
   const bool end_inside = win.ContainsIndex(end);
   // the segment clipped to the map box
   double t0 = 0.0, t1 = 1.0;
-  if (!ClipToWindow(win, s, dir, end_inside, &t0, &t1)) return;
-  const Eigen::Vector3i first = ClampFloor(win, s + t0 * dir);  // camera side
-  const Eigen::Vector3i c = end_inside ? end : ClampFloor(win, s + t1 * dir);  // far side, the walk's start
+  if (!ClipToWindow(win, s, *dir, end_inside, &t0, &t1)) return false;
+  *first = ClampFloor(win, s + t0 * *dir);                      // camera side
+  *c = end_inside ? end : ClampFloor(win, s + t1 * *dir);       // far side, the walk's start
   // the box of voxels flagged this frame
-  const Eigen::Vector3i rc = c - win.origin, rf = first - win.origin;
+  const Eigen::Vector3i rc = *c - win.origin, rf = *first - win.origin;
   rays->lo = rays->lo.cwiseMin(rc.cwiseMin(rf));
   rays->hi = rays->hi.cwiseMax(rc.cwiseMax(rf));
-  rays->flags[win.Relative(c)] |= (end_inside && hit) ? kRayHit : kRayFree;
+  return true;
+}
+
+// a walk's next step: the axis of the nearest crossing (ties to the highest)
+// and the crossing it is at; the walk's state advanced
+[[gnu::always_inline]] inline int64_t Step(DdaState* w) {
+  const bool a0 = w->u[0] < std::min(w->u[1], w->u[2]);
+  const bool a1 = !a0 && w->u[1] < w->u[2];
+  const int k = a0 ? 0 : (a1 ? 1 : 2);
+  const int64_t ta = w->u[k];
+  w->st += w->inc[k];
+  const int64_t n = ta + w->d[k];
+  w->u[k] = n > w->l[k] ? kDone : n;
+  --w->steps;
+  return ta;
+}
+
+// the nearest crossing of w (the next step's)
+[[gnu::always_inline]] inline int64_t NextCrossing(const DdaState& w) {
+  return std::min(w.u[0], std::min(w.u[1], w.u[2]));
+}
+
+// the steps of walk w (ray k) before its merge point: each voxel's stamp
+// lowered to k; w left at the first step past it
+void WalkBeforeMerge(DdaState* w, uint16_t k, uint16_t* stamp) {
+  while (w->steps > 0 && NextCrossing(*w) <= w->merge_fix) {
+    Step(w);
+    uint16_t& v = stamp[w->st];
+    v = std::min(v, k);
+  }
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define ASAA_RAY_WALK_AVX2 1
+// WalkBeforeMerge for walks[0, n), four at a time (each choice a mask, the
+// same integer steps in the same order per walk; the stamps' min is
+// commutative, so the order across walks does not matter); the last ones by
+// WalkBeforeMerge
+__attribute__((target("avx2"))) void WalkBeforeMergeAvx2(DdaState* walks, const uint16_t* index, size_t n,
+                                                         uint16_t* stamp) {
+  // lane state, kept in arrays between runs: a run lasts while every lane walks
+  alignas(32) int64_t U[3][4], D[3][4], L[3][4], I[3][4], ST[4], STEPS[4], MF[4];
+  size_t lane_walk[4];
+  size_t next = 0;
+  auto load = [&](int lane, size_t j) {
+    const DdaState& w = walks[j];
+    for (int a = 0; a < 3; ++a) {
+      U[a][lane] = w.u[a];
+      D[a][lane] = w.d[a];
+      L[a][lane] = w.l[a];
+      I[a][lane] = w.inc[a];
+    }
+    ST[lane] = static_cast<int64_t>(w.st);
+    STEPS[lane] = w.steps;
+    MF[lane] = w.merge_fix;
+    lane_walk[lane] = j;
+  };
+  auto store = [&](int lane) {
+    DdaState& w = walks[lane_walk[lane]];
+    for (int a = 0; a < 3; ++a) w.u[a] = U[a][lane];
+    w.st = static_cast<size_t>(ST[lane]);
+    w.steps = static_cast<int>(STEPS[lane]);
+  };
+  // a lane is refilled with the next walk that has a step before its merge point
+  auto refill = [&](int lane) {
+    while (next < n) {
+      const DdaState& w = walks[next];
+      if (w.steps > 0 && NextCrossing(w) <= w.merge_fix) {
+        load(lane, next++);
+        return true;
+      }
+      ++next;
+    }
+    return false;
+  };
+  for (int lane = 0; lane < 4; ++lane)
+    if (!refill(lane)) {
+      // fewer than four walks: one at a time
+      for (int k = 0; k < lane; ++k) {
+        store(k);
+        WalkBeforeMerge(&walks[lane_walk[k]], index[lane_walk[k]], stamp);
+      }
+      return;
+    }
+  const __m256i done = _mm256_set1_epi64x(kDone), one = _mm256_set1_epi64x(1);
+  for (;;) {
+    __m256i u0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(U[0]));
+    __m256i u1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(U[1]));
+    __m256i u2 = _mm256_load_si256(reinterpret_cast<const __m256i*>(U[2]));
+    const __m256i d0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(D[0]));
+    const __m256i d1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(D[1]));
+    const __m256i d2 = _mm256_load_si256(reinterpret_cast<const __m256i*>(D[2]));
+    const __m256i l0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(L[0]));
+    const __m256i l1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(L[1]));
+    const __m256i l2 = _mm256_load_si256(reinterpret_cast<const __m256i*>(L[2]));
+    const __m256i i0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(I[0]));
+    const __m256i i1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(I[1]));
+    const __m256i i2 = _mm256_load_si256(reinterpret_cast<const __m256i*>(I[2]));
+    const __m256i mf = _mm256_load_si256(reinterpret_cast<const __m256i*>(MF));
+    __m256i st = _mm256_load_si256(reinterpret_cast<const __m256i*>(ST));
+    __m256i steps = _mm256_load_si256(reinterpret_cast<const __m256i*>(STEPS));
+    const uint16_t k0 = index[lane_walk[0]], k1 = index[lane_walk[1]], k2 = index[lane_walk[2]],
+                   k3 = index[lane_walk[3]];
+    int ended;
+    for (;;) {
+      // the nearest crossing: axis 0 when below both others, else 1 when below 2, else 2
+      const __m256i gt12 = _mm256_cmpgt_epi64(u1, u2);  // u2 < u1
+      const __m256i min12 = _mm256_blendv_epi8(u1, u2, gt12);
+      const __m256i a0 = _mm256_cmpgt_epi64(min12, u0);
+      const __m256i ta = _mm256_blendv_epi8(min12, u0, a0);
+      // a lane walks on while it has steps and its next crossing is before its merge point
+      const __m256i stop = _mm256_or_si256(_mm256_cmpgt_epi64(ta, mf), _mm256_cmpgt_epi64(one, steps));
+      ended = _mm256_movemask_pd(_mm256_castsi256_pd(stop));
+      if (ended) break;
+      const __m256i a1 = _mm256_andnot_si256(a0, _mm256_cmpgt_epi64(u2, u1));
+      const __m256i a2 = _mm256_andnot_si256(_mm256_or_si256(a0, a1), _mm256_set1_epi64x(-1));
+      st = _mm256_add_epi64(st, _mm256_or_si256(_mm256_or_si256(_mm256_and_si256(a0, i0), _mm256_and_si256(a1, i1)),
+                                                _mm256_and_si256(a2, i2)));
+      const __m256i n0 = _mm256_add_epi64(u0, d0), n1 = _mm256_add_epi64(u1, d1), n2 = _mm256_add_epi64(u2, d2);
+      u0 = _mm256_blendv_epi8(u0, _mm256_blendv_epi8(n0, done, _mm256_cmpgt_epi64(n0, l0)), a0);
+      u1 = _mm256_blendv_epi8(u1, _mm256_blendv_epi8(n1, done, _mm256_cmpgt_epi64(n1, l1)), a1);
+      u2 = _mm256_blendv_epi8(u2, _mm256_blendv_epi8(n2, done, _mm256_cmpgt_epi64(n2, l2)), a2);
+      steps = _mm256_sub_epi64(steps, one);
+      // the four voxels' stamps lowered
+      const __m128i lo = _mm256_castsi256_si128(st), hi = _mm256_extracti128_si256(st, 1);
+      uint16_t* s0 = stamp + _mm_cvtsi128_si64(lo);
+      uint16_t* s1 = stamp + _mm_extract_epi64(lo, 1);
+      uint16_t* s2 = stamp + _mm_cvtsi128_si64(hi);
+      uint16_t* s3 = stamp + _mm_extract_epi64(hi, 1);
+      *s0 = std::min(*s0, k0);
+      *s1 = std::min(*s1, k1);
+      *s2 = std::min(*s2, k2);
+      *s3 = std::min(*s3, k3);
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(U[0]), u0);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(U[1]), u1);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(U[2]), u2);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(ST), st);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(STEPS), steps);
+    // the walks that reached their merge point (or their end) handed back,
+    // their lanes refilled; once the walks run out, the rest one at a time
+    bool out = false;
+    for (int lane = 0; lane < 4; ++lane) {
+      if (!((ended >> lane) & 1)) continue;
+      store(lane);
+      if (!refill(lane)) {
+        out = true;
+        lane_walk[lane] = n;  // empty
+      }
+    }
+    if (out) {
+      for (int lane = 0; lane < 4; ++lane) {
+        if (lane_walk[lane] == n) continue;
+        store(lane);
+        WalkBeforeMerge(&walks[lane_walk[lane]], index[lane_walk[lane]], stamp);
+      }
+      return;
+    }
+  }
+}
+#endif
+
+}  // namespace
+
+void CastRaysDda(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
+                 double merge_vox, RayFlags* rays, RayScratch* scratch) {
+  if (ends.size() >= kNoStamp) {
+    // too many for a 16-bit stamp: one ray at a time
+    for (const RayEnd& r : ends) CastRay(win, RayWalk::kDda, s, r.end, r.hit, MergeTau(s, r.end, merge_vox), rays);
+    return;
+  }
+  if (rays->stamp.size() != rays->flags.size()) rays->stamp.assign(rays->flags.size(), kNoStamp);
+  uint16_t* stamp = rays->stamp.data();
+  rays->stamped = true;
+  // the rays' segments and walks, their end voxels flagged
+  std::vector<DdaState>& walks = scratch->walks;
+  std::vector<uint16_t>& index = scratch->index;
+  walks.clear();
+  index.clear();
+  for (size_t k = 0; k < ends.size(); ++k) {
+    Eigen::Vector3i c, first;
+    Eigen::Vector3d e, dir;
+    if (!RaySegment(win, s, ends[k].end, &c, &first, &e, &dir, rays)) continue;
+    const bool hit = ends[k].hit && win.ContainsIndex(ends[k].end);
+    const size_t sc = win.Relative(c);
+    if (hit) {
+      rays->flags[sc] |= kRayHit;
+    } else {
+      stamp[sc] = std::min(stamp[sc], static_cast<uint16_t>(k));
+    }
+    walks.push_back(DdaSetup(win, c, first, e, dir, MergeTau(s, ends[k].end, merge_vox)));
+    index.push_back(static_cast<uint16_t>(k));
+  }
+  // every walk up to its merge point, in any order
+#if defined(ASAA_RAY_WALK_AVX2)
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2 && !scratch->scalar) {
+    WalkBeforeMergeAvx2(walks.data(), index.data(), walks.size(), stamp);
+  } else
+#endif
+  {
+    for (size_t j = 0; j < walks.size(); ++j) WalkBeforeMerge(&walks[j], index[j], stamp);
+  }
+  // then past it, in order: a ray stops at a voxel freed by a ray before it
+  for (size_t j = 0; j < walks.size(); ++j) {
+    DdaState w = walks[j];
+    const uint16_t k = index[j];
+    while (w.steps > 0) {
+      Step(&w);
+      uint16_t& v = stamp[w.st];
+      if (v < k) break;
+      v = k;
+    }
+  }
+}
+
+void CastRay(const VoxelWindow& win, RayWalk walk, const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit,
+             double merge_tau, RayFlags* rays) {
+  Eigen::Vector3i c, first;
+  Eigen::Vector3d e, dir;
+  if (!RaySegment(win, s, end, &c, &first, &e, &dir, rays)) return;
+  rays->flags[win.Relative(c)] |= (hit && win.ContainsIndex(end)) ? kRayHit : kRayFree;
   if (walk == RayWalk::kBresenham) {
     WalkBresenham(win, c, first, merge_tau, rays->flags.data());
   } else {
-    WalkDda(win, c, first, e, dir, merge_tau, rays->flags.data());
+    WalkDda(DdaSetup(win, c, first, e, dir, merge_tau), rays->flags.data());
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -23,11 +24,42 @@ constexpr std::array<const char*, 2> EnumNames(RayWalk) { return {"dda", "bresen
 /// Bits of a voxel's flag in RayFlags.
 constexpr uint8_t kRayFree = 1, kRayHit = 2;
 
+/// No ray freed the voxel (RayFlags::stamp).
+constexpr uint16_t kNoStamp = 0xffff;
+
 /// The voxels one frame's rays crossed and ended in.
 struct RayFlags {
   std::vector<uint8_t> flags;  // (N^3) window-relative (x fastest, no wrap): kRayFree, kRayHit bits
+  // with `stamped`, also free: (N^3, or empty) the first ray (index in the
+  // frame) that freed each voxel, kNoStamp for none (CastRaysDda)
+  std::vector<uint16_t> stamp;
+  bool stamped = false;
   Eigen::Vector3i lo = Eigen::Vector3i::Zero();  // window-relative box of the voxels flagged this frame
   Eigen::Vector3i hi = Eigen::Vector3i::Zero();  // (inclusive; empty when lo > hi)
+};
+
+/// One end voxel of a frame's rays and whether a hit ended in it.
+struct RayEnd {
+  Eigen::Vector3i end;
+  bool hit;
+};
+
+/// A DDA walk's state (see ray_walk.cpp): crossings in fixed point.
+struct DdaState {
+  int64_t u[3];       // next crossing per axis
+  int64_t d[3];       // between crossings
+  int64_t l[3];       // last crossing
+  ptrdiff_t inc[3];   // window-relative index increment of one step along each axis
+  size_t st;          // window-relative index of the voxel walked last
+  int steps;          // steps left
+  int64_t merge_fix;  // the merge line parameter (see CastRay) in fixed point
+};
+
+/// Scratch of CastRaysDda, reused between frames.
+struct RayScratch {
+  std::vector<DdaState> walks;
+  std::vector<uint16_t> index;  // each walk's ray (index in the frame)
+  bool scalar = false;          // walk one ray at a time even where the CPU has AVX2 (tests)
 };
 
 /// The line parameter past which the ray from s_vox (voxel units) to the
@@ -46,5 +78,16 @@ struct RayFlags {
 /// parameter merge_tau (see MergeTau).
 void CastRay(const VoxelWindow& win, RayWalk walk, const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit,
              double merge_tau, RayFlags* rays);
+
+/// CastRay(win, kDda, s, r.end, r.hit, MergeTau(s, r.end, merge_vox), rays)
+/// for each r of ends in order, with the same voxels freed and hit, bit for
+/// bit, the freed ones recorded in rays->stamp (rays->stamped set; frames of
+/// 65,535 rays or more go one ray at a time into rays->flags). As a ray's
+/// walk reads the frame's free voxels only past its merge point, every walk
+/// goes up to it first, in any order and four at a time where the CPU has
+/// AVX2 (each voxel stamped with the first ray that freed it), then past it
+/// in order, stopping at a voxel stamped by an earlier ray.
+void CastRaysDda(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
+                 double merge_vox, RayFlags* rays, RayScratch* scratch);
 
 }  // namespace asaa::core
