@@ -155,7 +155,6 @@ struct BackProjection::RowKeyer {
   double inv_res, min_r2, max_r2;            // see BackProjection
   const BoxRect* const* rects;               // the rectangles holding the row
   const BoxRect* const* rects_end;
-  int u_lo, u_hi;                            // the span of their columns
 
   // the point of pixel u at depth (or far scale) scale, in the world (m)
   [[nodiscard]] Eigen::Vector3d Point(int u, double scale) const {
@@ -166,7 +165,6 @@ struct BackProjection::RowKeyer {
   // for a hit, kNoEndKey without one)
   void AllKeys(int width, uint64_t* keys) const;
 };
-
 
 // the keys of every pixel of the row into keys[0, width): RowKeys, then
 // each box's hits dropped over its rectangle's columns
@@ -197,14 +195,8 @@ BackProjection::RowKeyer BackProjection::Row(int v) {
   k.min_r2 = min_r2_;
   k.max_r2 = max_r2_;
   row_rects_.clear();
-  k.u_lo = w_px;
-  k.u_hi = -1;
   for (const BoxRect& r : rects_)
-    if (v >= r.v0 && v <= r.v1) {
-      row_rects_.push_back(&r);
-      k.u_lo = std::min(k.u_lo, r.u0);
-      k.u_hi = std::max(k.u_hi, r.u1);
-    }
+    if (v >= r.v0 && v <= r.v1) row_rects_.push_back(&r);
   k.rects = row_rects_.data();
   k.rects_end = row_rects_.data() + row_rects_.size();
   return k;
