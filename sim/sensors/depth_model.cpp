@@ -8,10 +8,6 @@
 #include <limits>
 #include <stdexcept>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
-
 namespace asaa::sim {
 
 namespace {
@@ -199,118 +195,30 @@ struct PixelLoop {
   uint64_t drop_threshold;
 };
 
-// the depth of one pixel at true depth z (m) with normal sample g
-// (disparity noise in std units, 0 without noise) after quantisation, 0 for
-// none: the disparity fb / z + sd g rounded to the nearest step (halves away
-// from zero; 0 steps: no depth), the table's depth for it, or by division
-// beyond the table, in range
-template <bool kNoise>
-float QuantisedDepth(const PixelLoop& a, double z, double g) {
-  double d = a.fb / z;
-  if (kNoise) d += a.sd * g;
-  const double t = d * a.inv_q;
-  if (!(t >= 0.5)) return 0.0f;
-  if (t < a.t_table) return a.z_of_step[static_cast<int64_t>(t + 0.5)];
-  d = Round(t) * a.q;
-  if (!(d > 0.0)) return 0.0f;
-  const double zm = a.fb / d;
-  if (zm < a.z_lo || zm > a.z_hi) return 0.0f;
-  return static_cast<float>(zm);
-}
-
-// QuantisedDepth of pixels [i0, i0 + m) with samples g[0, m) (NaN: no
-// depth, the pixel's out = 0)
-template <bool kNoise>
-void QuantisedScalar(const PixelLoop& a, size_t i0, size_t j0, size_t m, const double* g) {
-  for (size_t j = j0; j < m; ++j)
-    a.out[i0 + j] = g[j] == g[j] ? QuantisedDepth<kNoise>(a, a.depth[i0 + j], g[j]) : 0.0f;
-}
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define ASAA_DEPTH_MODEL_AVX2 1
-// QuantisedScalar four pixels a step (each choice a mask, the same IEEE
-// operations in the same order, no FMA); a pixel beyond the table by
-// QuantisedDepth
-template <bool kNoise>
-__attribute__((target("avx2"))) void QuantisedAvx2(const PixelLoop& a, size_t i0, size_t m, const double* g) {
-  const __m256d fb = _mm256_set1_pd(a.fb), sd = _mm256_set1_pd(a.sd), inv_q = _mm256_set1_pd(a.inv_q);
-  const __m256d half = _mm256_set1_pd(0.5), t_table = _mm256_set1_pd(a.t_table);
-  size_t j = 0;
-  for (; j + 4 <= m; j += 4) {
-    const __m256d z = _mm256_cvtps_pd(_mm_loadu_ps(a.depth + i0 + j));
-    const __m256d gj = _mm256_loadu_pd(g + j);
-    __m256d d = _mm256_div_pd(fb, z);
-    if (kNoise) d = _mm256_add_pd(d, _mm256_mul_pd(sd, gj));
-    const __m256d t = _mm256_mul_pd(d, inv_q);
-    // a depth (g not NaN) and t >= 0.5 (false for NaN)
-    const __m256d some = _mm256_and_pd(_mm256_cmp_pd(gj, gj, _CMP_ORD_Q), _mm256_cmp_pd(t, half, _CMP_GE_OQ));
-    const __m256d in_table = _mm256_and_pd(some, _mm256_cmp_pd(t, t_table, _CMP_LT_OQ));
-    const int beyond = _mm256_movemask_pd(_mm256_andnot_pd(in_table, some));
-    // the table's entries (index 0, masked off, where not in it)
-    const __m128i k = _mm256_cvttpd_epi32(_mm256_and_pd(_mm256_add_pd(t, half), in_table));
-    const __m128i lanes = _mm256_castsi256_si128(
-        _mm256_permutevar8x32_epi32(_mm256_castpd_si256(in_table), _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6)));
-    const __m128 zt = _mm_mask_i32gather_ps(_mm_setzero_ps(), a.z_of_step, k, _mm_castsi128_ps(lanes), 4);
-    _mm_storeu_ps(a.out + i0 + j, zt);
-    if (beyond)
-      for (int l = 0; l < 4; ++l)
-        if ((beyond >> l) & 1) a.out[i0 + j + l] = QuantisedDepth<kNoise>(a, a.depth[i0 + j + l], g[j + l]);
-  }
-  QuantisedScalar<kNoise>(a, i0, j, m, g);
-}
-#endif
-
 // the pixel loop, compiled once per combination of the frame-constant
 // switches (dropout, noise, quantisation) so that none is tested per pixel;
-// the same operations in the same order as with the tests. With
-// quantisation it runs over blocks of pixels: the random stream in order
-// (a dropout draw, a normal sample) first, then the pixels' depths in a loop
-// of their own, off the stream's serial chain, four at a time where the CPU
-// has AVX2 (one at a time with one_pass, as the definition)
+// the same operations in the same order as with the tests
 template <bool kDrop, bool kNoise, bool kQuant>
-void NoisyPixels(const PixelLoop& a, const Ziggurat& gauss, Bits32* bits_in, bool one_pass) {
+void NoisyPixels(const PixelLoop& a, const Ziggurat& gauss, Bits32* bits_in) {
   Bits32 bits = *bits_in;  // a local copy stays in registers
-  if (kQuant && !one_pass) {
-    constexpr size_t kBlock = 256;
-    constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
-#if defined(ASAA_DEPTH_MODEL_AVX2)
-    static const bool avx2 = __builtin_cpu_supports("avx2");
-#endif
-    double g[kBlock];
-    for (size_t i0 = 0; i0 < a.n; i0 += kBlock) {
-      const size_t m = std::min(kBlock, a.n - i0);
-      for (size_t j = 0; j < m; ++j) {
-        // no return (sky) or out of range: no depth and no random numbers drawn
-        const double z = a.depth[i0 + j];
-        g[j] = kNone;
-        if (!(z >= a.z_min && z <= a.z_hi)) continue;
-        if (kDrop && bits.Next() < a.drop_threshold) continue;
-        g[j] = kNoise ? gauss.Sample(&bits) : 0.0;
-      }
-#if defined(ASAA_DEPTH_MODEL_AVX2)
-      if (avx2) {
-        QuantisedAvx2<kNoise>(a, i0, m, g);
-        continue;
-      }
-#endif
-      QuantisedScalar<kNoise>(a, i0, 0, m, g);
-    }
-    *bits_in = bits;
-    return;
-  }
   for (size_t i = 0; i < a.n; ++i) {
     a.out[i] = 0.0f;
     // no return (sky) or out of range: no depth and no random numbers drawn
     const double z = a.depth[i];
     if (!(z >= a.z_min && z <= a.z_hi)) continue;
     if (kDrop && bits.Next() < a.drop_threshold) continue;
-    const double g = kNoise ? gauss.Sample(&bits) : 0.0;
-    if (kQuant) {
-      a.out[i] = QuantisedDepth<kNoise>(a, z, g);
-      continue;
-    }
     double d = a.fb / z;
-    if (kNoise) d += a.sd * g;
+    if (kNoise) d += a.sd * gauss.Sample(&bits);
+    if (kQuant) {
+      // round to the nearest step (halves away from zero); 0 steps: no depth
+      const double t = d * a.inv_q;
+      if (!(t >= 0.5)) continue;
+      if (t < a.t_table) {
+        a.out[i] = a.z_of_step[static_cast<int64_t>(t + 0.5)];
+        continue;
+      }
+      d = Round(t) * a.q;
+    }
     if (!(d > 0.0)) continue;
     const double zm = a.fb / d;
     if (zm < a.z_lo || zm > a.z_hi) continue;
@@ -322,7 +230,7 @@ void NoisyPixels(const PixelLoop& a, const Ziggurat& gauss, Bits32* bits_in, boo
 }  // namespace
 
 void DepthModel::Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::mt19937_64* rng,
-                       std::vector<float>* depth_out, bool one_pass) const {
+                       std::vector<float>* depth_out) const {
   const size_t n = truth.depth_m.size();
   depth_out->resize(n);
   const double w = std::abs(v_cam_rot_rad_s);
@@ -349,14 +257,14 @@ void DepthModel::Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::m
   Bits32 bits((*rng)());
   const int kind = (a.drop_threshold > 0 ? 4 : 0) | (a.sd > 0.0 ? 2 : 0) | (a.q > 0.0 ? 1 : 0);
   switch (kind) {
-    case 0: NoisyPixels<false, false, false>(a, gauss, &bits, one_pass); break;
-    case 1: NoisyPixels<false, false, true>(a, gauss, &bits, one_pass); break;
-    case 2: NoisyPixels<false, true, false>(a, gauss, &bits, one_pass); break;
-    case 3: NoisyPixels<false, true, true>(a, gauss, &bits, one_pass); break;
-    case 4: NoisyPixels<true, false, false>(a, gauss, &bits, one_pass); break;
-    case 5: NoisyPixels<true, false, true>(a, gauss, &bits, one_pass); break;
-    case 6: NoisyPixels<true, true, false>(a, gauss, &bits, one_pass); break;
-    default: NoisyPixels<true, true, true>(a, gauss, &bits, one_pass); break;
+    case 0: NoisyPixels<false, false, false>(a, gauss, &bits); break;
+    case 1: NoisyPixels<false, false, true>(a, gauss, &bits); break;
+    case 2: NoisyPixels<false, true, false>(a, gauss, &bits); break;
+    case 3: NoisyPixels<false, true, true>(a, gauss, &bits); break;
+    case 4: NoisyPixels<true, false, false>(a, gauss, &bits); break;
+    case 5: NoisyPixels<true, false, true>(a, gauss, &bits); break;
+    case 6: NoisyPixels<true, true, false>(a, gauss, &bits); break;
+    default: NoisyPixels<true, true, true>(a, gauss, &bits); break;
   }
 }
 

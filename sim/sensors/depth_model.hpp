@@ -24,11 +24,8 @@ class DepthModel {
   /// the frame and fully written (reuse it across frames). v_cam_rot_rad_s is the
   /// camera's yaw rate (xi_dot + psi_dot); a pixel at depth z moves at
   /// |v_cam| = z |omega| relative to the camera (eq:relative velocity).
-  /// one_pass: each pixel from its random numbers to its depth before the
-  /// next (the definition, for tests; the default computes the depths in a
-  /// loop of their own, with the same numbers bit for bit).
   void Apply(const DepthIdFrame& truth, double v_cam_rot_rad_s, std::mt19937_64* rng,
-             std::vector<float>* depth_out, bool one_pass = false) const;
+             std::vector<float>* depth_out) const;
 
   /// Std of the stereo (no blur) depth error at z, first order:
   /// z^2 / (f B) * sqrt(sigma_d^2 + q^2 / 12).

@@ -2,9 +2,6 @@
 #include "core/units.hpp"
 
 #include <cmath>
-#include <cstring>
-#include <limits>
-#include <random>
 
 #include <gtest/gtest.h>
 
@@ -158,52 +155,6 @@ TEST(DepthModel, DeterministicGivenTheSeed) {
   m.Apply(f, 1.0, &r1, &a);
   m.Apply(f, 1.0, &r2, &b);
   EXPECT_EQ(a, b);
-}
-
-TEST(DepthModel, TheDepthsLoopGivesTheOnePassDefinitionBitForBit) {
-  // random frames with every kind of depth (none, NaN, inf, negative, near
-  // and beyond the range, near min range with large noise: the table's end),
-  // odd sizes (the vector loop's tail), every switch of the pixel loop
-  // (dropout, noise, quantisation), turning and not
-  std::mt19937_64 gen(17);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  size_t depths = 0, near_table_end = 0;
-  for (int trial = 0; trial < 96; ++trial) {
-    StereoParams p;
-    if (trial % 2 == 1) p.disparity_quant_px = 0.0;
-    if (trial % 4 >= 2) p.disparity_sigma_px = trial % 8 >= 4 ? 0.0 : 3.0;
-    p.blur_dropout_start = trial % 3 == 0 ? 0.1 : 1.0;  // dropouts when turning
-    const DepthModel m(p, kK);
-    const int w = 17 + static_cast<int>(gen() % 300), h = 1 + static_cast<int>(gen() % 9);
-    DepthIdFrame f = Flat(w, h, 0.f);
-    for (float& z : f.depth_m) {
-      const double k = unit(gen);
-      if (k < 0.05) z = 0.f;
-      else if (k < 0.08) z = std::numeric_limits<float>::quiet_NaN();
-      else if (k < 0.10) z = std::numeric_limits<float>::infinity();
-      else if (k < 0.12) z = -1.f;
-      else if (k < 0.25) z = static_cast<float>(p.min_depth_m + 0.02 * unit(gen));  // the table's end
-      else if (k < 0.30) z = static_cast<float>(p.max_depth_m * (0.98 + 0.04 * unit(gen)));
-      else z = static_cast<float>(0.1 + 12.0 * unit(gen));
-    }
-    const double omega = trial % 5 == 0 ? 0.0 : 6.0 * unit(gen);
-    std::mt19937_64 r1(trial), r2(trial);
-    std::vector<float> best, one_pass;
-    m.Apply(f, omega, &r1, &best);
-    m.Apply(f, omega, &r2, &one_pass, true);
-    ASSERT_EQ(best.size(), one_pass.size());
-    for (size_t i = 0; i < best.size(); ++i) {
-      ASSERT_EQ(std::memcmp(&best[i], &one_pass[i], sizeof(float)), 0)
-          << "trial " << trial << " pixel " << i << ": " << best[i] << " against " << one_pass[i];
-      depths += best[i] > 0.f;
-      const double z = f.depth_m[i];
-      near_table_end += z >= p.min_depth_m && z < p.min_depth_m + 0.02 && p.disparity_quant_px > 0.0 &&
-                      p.disparity_sigma_px > 1.0;
-    }
-    EXPECT_EQ(r1(), r2()) << "trial " << trial << ": the same draws of the caller's generator";
-  }
-  EXPECT_GT(depths, 30000u);
-  EXPECT_GT(near_table_end, 1500u);
 }
 
 }  // namespace
