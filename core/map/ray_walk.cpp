@@ -94,32 +94,30 @@ DdaState DdaSetup(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen:
   return w;
 }
 
+// a walk's next step: the axis of the nearest crossing (ties to the highest)
+// and the crossing it is at; the walk's state advanced
+[[gnu::always_inline]] inline int64_t Step(DdaState* w) {
+  const bool a0 = w->u[0] < std::min(w->u[1], w->u[2]);
+  const bool a1 = !a0 && w->u[1] < w->u[2];
+  const int k = a0 ? 0 : (a1 ? 1 : 2);
+  const int64_t ta = w->u[k];
+  w->st += w->inc[k];
+  const int64_t n = ta + w->d[k];
+  w->u[k] = n > w->l[k] ? kDone : n;
+  --w->steps;
+  return ta;
+}
+
 // the DDA walk of w, flagging each voxel free; with merge_tau < 1 it stops
 // at the first voxel already freed this frame that it enters past line
 // parameter merge_tau
 void WalkDda(DdaState w, uint8_t* flags) {
-  size_t st = w.st;
-  const int64_t d0 = w.d[0], d1 = w.d[1], d2 = w.d[2];
-  const int64_t l0 = w.l[0], l1 = w.l[1], l2 = w.l[2];
-  int64_t u0 = w.u[0], u1 = w.u[1], u2 = w.u[2];
-  const ptrdiff_t i0 = w.inc[0], i1 = w.inc[1], i2 = w.inc[2];
-  const int64_t merge_fix = w.merge_fix;
-  for (int steps = w.steps; steps > 0; --steps) {
-    // axis of the nearest crossing, then its next crossing (or done after its
-    // last)
-    const bool a0 = u0 < std::min(u1, u2);
-    const bool a1 = !a0 && u1 < u2;
-    const bool a2 = !a0 && !a1;
-    const int64_t ta = a0 ? u0 : (a1 ? u1 : u2);
-    st += a0 ? i0 : (a1 ? i1 : i2);
-    const int64_t n0 = u0 + d0, n1 = u1 + d1, n2 = u2 + d2;
-    u0 = a0 ? (n0 > l0 ? kDone : n0) : u0;
-    u1 = a1 ? (n1 > l1 ? kDone : n1) : u1;
-    u2 = a2 ? (n2 > l2 ? kDone : n2) : u2;
-    const uint8_t f = flags[st];
+  while (w.steps > 0) {
+    const int64_t ta = Step(&w);
+    const uint8_t f = flags[w.st];
     // merge: stop at a voxel already freed this frame once near the camera
-    if ((f & kRayFree) && ta > merge_fix) break;
-    flags[st] = f | kRayFree;
+    if ((f & kRayFree) && ta > w.merge_fix) break;
+    flags[w.st] = f | kRayFree;
   }
 }
 
@@ -178,20 +176,6 @@ bool RaySegment(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen::V
   rays->lo = rays->lo.cwiseMin(rc.cwiseMin(rf));
   rays->hi = rays->hi.cwiseMax(rc.cwiseMax(rf));
   return true;
-}
-
-// a walk's next step: the axis of the nearest crossing (ties to the highest)
-// and the crossing it is at; the walk's state advanced
-[[gnu::always_inline]] inline int64_t Step(DdaState* w) {
-  const bool a0 = w->u[0] < std::min(w->u[1], w->u[2]);
-  const bool a1 = !a0 && w->u[1] < w->u[2];
-  const int k = a0 ? 0 : (a1 ? 1 : 2);
-  const int64_t ta = w->u[k];
-  w->st += w->inc[k];
-  const int64_t n = ta + w->d[k];
-  w->u[k] = n > w->l[k] ? kDone : n;
-  --w->steps;
-  return ta;
 }
 
 // the nearest crossing of w (the next step's)
