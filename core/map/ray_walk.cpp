@@ -4,9 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
+#include "core/map/cpu_dispatch.hpp"
+
 
 namespace asaa::core {
 
@@ -193,13 +192,12 @@ void WalkBeforeMerge(DdaState* w, uint16_t k, uint16_t* stamp) {
   }
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define ASAA_RAY_WALK_AVX2 1
+#if defined(ASAA_AVX2_TARGET)
 // WalkBeforeMerge for walks[0, n), four at a time (each choice a mask, the
 // same integer steps in the same order per walk; the stamps' min is
 // commutative, so the order across walks does not matter); the last ones by
 // WalkBeforeMerge
-__attribute__((target("avx2"))) void WalkBeforeMergeAvx2(DdaState* walks, const uint16_t* index, size_t n,
+ASAA_AVX2_FN void WalkBeforeMergeAvx2(DdaState* walks, const uint16_t* index, size_t n,
                                                          uint16_t* stamp) {
   // lane state, kept in arrays between runs: a run lasts while every lane walks
   alignas(32) int64_t U[3][4], D[3][4], L[3][4], I[3][4], ST[4], STEPS[4], MF[4];
@@ -355,9 +353,8 @@ void CastRaysDda(const VoxelWindow& win, const Eigen::Vector3d& s, const std::ve
     index.push_back(static_cast<uint16_t>(k));
   }
   // every walk up to its merge point, in any order
-#if defined(ASAA_RAY_WALK_AVX2)
-  static const bool avx2 = __builtin_cpu_supports("avx2");
-  if (avx2 && !scratch->scalar) {
+#if defined(ASAA_AVX2_TARGET)
+  if (CpuHasAvx2() && !scratch->scalar) {
     WalkBeforeMergeAvx2(walks.data(), index.data(), walks.size(), stamp);
   } else
 #endif

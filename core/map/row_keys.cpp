@@ -4,10 +4,8 @@
 
 #include <Eigen/Core>
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
+#include "core/map/cpu_dispatch.hpp"
 #include "core/map/end_voxels.hpp"
 #include "core/map/voxel_window.hpp"
 
@@ -36,12 +34,11 @@ void KeysScalar(const RowTerms& t, int u0, int n, uint64_t* keys) {
   }
 }
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-#define ASAA_ROW_KEYS_AVX2 1
+#if defined(ASAA_AVX2_TARGET)
 // KeysScalar four pixels a step, each choice a mask: the same IEEE
 // operations in the same order (no FMA), so the same keys bit for bit; the
 // last n % 4 pixels by KeysScalar
-__attribute__((target("avx2"))) void KeysAvx2(const RowTerms& t, int n, uint64_t* keys) {
+ASAA_AVX2_FN void KeysAvx2(const RowTerms& t, int n, uint64_t* keys) {
   const __m256d zero = _mm256_setzero_pd(), inf = _mm256_set1_pd(std::numeric_limits<double>::infinity());
   const __m256d q = _mm256_set1_pd(t.q), min_r2 = _mm256_set1_pd(t.min_r2), max_r2 = _mm256_set1_pd(t.max_r2);
   const __m256d inv_res = _mm256_set1_pd(t.inv_res);
@@ -93,9 +90,9 @@ void BoxOutScalar(const RowTerms& t, const double* lo, const double* hi, int u0,
   }
 }
 
-#if defined(ASAA_ROW_KEYS_AVX2)
+#if defined(ASAA_AVX2_TARGET)
 // BoxOutScalar four pixels a step, each choice a mask (the same arithmetic)
-__attribute__((target("avx2"))) void BoxOutAvx2(const RowTerms& t, const double* lo, const double* hi, int u0,
+ASAA_AVX2_FN void BoxOutAvx2(const RowTerms& t, const double* lo, const double* hi, int u0,
                                                 int u1, uint64_t* keys) {
   const __m256d p[3] = {_mm256_set1_pd(t.px), _mm256_set1_pd(t.py), _mm256_set1_pd(t.pz)};
   const __m256d d[3] = {_mm256_set1_pd(t.dx), _mm256_set1_pd(t.dy), _mm256_set1_pd(t.dz)};
@@ -119,24 +116,12 @@ __attribute__((target("avx2"))) void BoxOutAvx2(const RowTerms& t, const double*
 }
 #endif
 
-
-bool Avx2(RowKernel kernel) {
-#if defined(ASAA_ROW_KEYS_AVX2)
-  static const bool has = __builtin_cpu_supports("avx2");
-  return kernel == RowKernel::kBest && has;
-#else
-  (void)kernel;
-  return false;
-#endif
-}
-
 }  // namespace
 
-bool RowKeysUseAvx2() { return Avx2(RowKernel::kBest); }
-
 void RowKeys(const RowTerms& t, int n, uint64_t* keys, RowKernel kernel) {
-#if defined(ASAA_ROW_KEYS_AVX2)
-  if (Avx2(kernel)) {
+  (void)kernel;  // (no choice without AVX2 code)
+#if defined(ASAA_AVX2_TARGET)
+  if (kernel == RowKernel::kBest && CpuHasAvx2()) {
     KeysAvx2(t, n, keys);
     return;
   }
@@ -146,8 +131,9 @@ void RowKeys(const RowTerms& t, int n, uint64_t* keys, RowKernel kernel) {
 
 void BoxOutHits(const RowTerms& t, const double* lo, const double* hi, int u0, int u1, uint64_t* keys,
                 RowKernel kernel) {
-#if defined(ASAA_ROW_KEYS_AVX2)
-  if (Avx2(kernel)) {
+  (void)kernel;
+#if defined(ASAA_AVX2_TARGET)
+  if (kernel == RowKernel::kBest && CpuHasAvx2()) {
     BoxOutAvx2(t, lo, hi, u0, u1, keys);
     return;
   }

@@ -41,7 +41,4 @@ void RowKeys(const RowTerms& t, int n, uint64_t* keys, RowKernel kernel = RowKer
 void BoxOutHits(const RowTerms& t, const double* lo, const double* hi, int u0, int u1, uint64_t* keys,
                 RowKernel kernel = RowKernel::kBest);
 
-/// True when RowKernel::kBest runs AVX2 code on this CPU.
-[[nodiscard]] bool RowKeysUseAvx2();
-
 }  // namespace asaa::core

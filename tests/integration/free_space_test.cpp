@@ -19,6 +19,7 @@
 
 #include "core/map/local_map.hpp"
 #include "scenarios/episode.hpp"
+#include "tests/core/map/box_scene.hpp"
 #include "sim/sensors/sensors.hpp"
 
 namespace asaa {
@@ -90,21 +91,17 @@ Agreement Compare(const core::LocalMap& rays, const core::LocalMap& proj) {
   const core::MapParams& p = rays.Params();
   const auto occ = [&](float l) { return l > static_cast<float>(p.occupied_threshold); };
   const auto fre = [&](float l) { return l < static_cast<float>(p.free_threshold); };
-  const Eigen::Vector3i o = rays.OriginIndex();
-  EXPECT_EQ(o, proj.OriginIndex());
-  for (int z = 0; z < rays.Size(); ++z)
-    for (int y = 0; y < rays.Size(); ++y)
-      for (int x = 0; x < rays.Size(); ++x) {
-        const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
-        const float lr = rays.LogOdds(i), lp = proj.LogOdds(i);
-        a.occ_rays += occ(lr);
-        a.occ_proj += occ(lp);
-        a.occ_both += occ(lr) && occ(lp);
-        a.free_rays += fre(lr);
-        a.free_proj += fre(lp);
-        a.free_both += fre(lr) && fre(lp);
-        a.proj_free_rays_occ += fre(lp) && occ(lr);
-      }
+  EXPECT_EQ(rays.OriginIndex(), proj.OriginIndex());
+  core::testing::ForEachWindowVoxel(rays, [&](const Eigen::Vector3i& i) {
+    const float lr = rays.LogOdds(i), lp = proj.LogOdds(i);
+    a.occ_rays += occ(lr);
+    a.occ_proj += occ(lp);
+    a.occ_both += occ(lr) && occ(lp);
+    a.free_rays += fre(lr);
+    a.free_proj += fre(lp);
+    a.free_both += fre(lr) && fre(lp);
+    a.proj_free_rays_occ += fre(lp) && occ(lr);
+  });
   return a;
 }
 

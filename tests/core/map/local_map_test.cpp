@@ -539,17 +539,14 @@ TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
         m->UpdateDistanceField();
       }
     }
-    const Eigen::Vector3i o = a.OriginIndex();
-    ASSERT_EQ(o, b.OriginIndex());
-    for (int z = 0; z < a.Size(); ++z)
-      for (int y = 0; y < a.Size(); ++y)
-        for (int x = 0; x < a.Size(); ++x) {
-          const Eigen::Vector3i i = o + Eigen::Vector3i(x, y, z);
-          const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
-                      eb = b.SquaredDistanceVoxels(i);
-          ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
-          ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
-        }
+    ASSERT_EQ(a.OriginIndex(), b.OriginIndex());
+    testing::ForEachWindowVoxel(a, [&](const Eigen::Vector3i& i) {
+      if (::testing::Test::HasFatalFailure()) return;  // the first difference only
+      const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
+                  eb = b.SquaredDistanceVoxels(i);
+      ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
+      ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
+    });
   }
 }
 
