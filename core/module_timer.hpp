@@ -31,7 +31,7 @@ inline double ThreadCpuSeconds() {
 }
 
 enum class Module {
-  kMap,          // robot: recentre, insert the depth image, distance field
+  kMap,          // robot: recentre, insert the depth image (a call); the distance field
   kRender,       // OSMesa depth (and instance id) pass and its read-back
   kNoise,        // the stereo depth model (or the ideal/sgbm modes)
   kTracker,      // robot: lifting detections and the tracker update
@@ -79,19 +79,20 @@ class ModuleTimer {
     cpu0_s_ = cpu_last_s_ = ThreadCpuSeconds();
     last_ = t0_ = Clock::now();
   }
-  /// The time since the last mark (or Start) was m's work.
-  void Mark(Module m) {
+  /// The time since the last mark (or Start) was m's work; `call`: it ended
+  /// a call of m (false: it is counted with m's calls, not as one).
+  void Mark(Module m, bool call = true) {
     if (!on_) return;
-    ++calls_[static_cast<size_t>(m)];
+    if (call) ++calls_[static_cast<size_t>(m)];
     const Clock::time_point now = Clock::now();
     stretch_ns_[static_cast<size_t>(m)] += std::chrono::duration_cast<std::chrono::nanoseconds>(now - last_).count();
     last_ = now;
   }
   /// The same, and the CPU time since the last CPU read is shared out over
   /// the stretch's marks (call it at the ends of coarse work).
-  void MarkCpu(Module m) {
+  void MarkCpu(Module m, bool call = true) {
     if (!on_) return;
-    Mark(m);
+    Mark(m, call);
     const double cpu = ThreadCpuSeconds();
     std::int64_t total = 0;
     for (std::int64_t ns : stretch_ns_) total += ns;
@@ -130,15 +131,21 @@ class ModuleTimer {
   double cpu0_s_ = 0.0, cpu_last_s_ = 0.0;
 };
 
+/// How a ModuleScope's work counts in its module's calls.
+enum class ScopeCall { kCall, kPartOfCalls };
+
 /// Marks the work before it as kOther and its own as `m` on a timer (none:
-/// nothing): `cpu` reads the thread's CPU time at both ends (coarse work).
+/// nothing): `cpu` reads the thread's CPU time at both ends (coarse work);
+/// kPartOfCalls: the work is m's but not a call of its own (the map's distance
+/// field, brought up to date for the planner, belongs to the frames' calls).
 class ModuleScope {
  public:
-  ModuleScope(ModuleTimer* timer, Module m, bool cpu = true) : timer_(timer), m_(m), cpu_(cpu) {
+  ModuleScope(ModuleTimer* timer, Module m, bool cpu = true, ScopeCall call = ScopeCall::kCall)
+      : timer_(timer), m_(m), cpu_(cpu), call_(call == ScopeCall::kCall) {
     if (timer_ != nullptr) cpu_ ? timer_->MarkCpu(Module::kOther) : timer_->Mark(Module::kOther);
   }
   ~ModuleScope() {
-    if (timer_ != nullptr) cpu_ ? timer_->MarkCpu(m_) : timer_->Mark(m_);
+    if (timer_ != nullptr) cpu_ ? timer_->MarkCpu(m_, call_) : timer_->Mark(m_, call_);
   }
   ModuleScope(const ModuleScope&) = delete;
   ModuleScope& operator=(const ModuleScope&) = delete;
@@ -147,6 +154,7 @@ class ModuleScope {
   ModuleTimer* timer_;
   Module m_;
   bool cpu_;
+  bool call_;
 };
 
 }  // namespace asaa::core

@@ -201,7 +201,8 @@ SyncStatus Pipeline::UseDepth(const DepthImage& image) {
   ++debug_.depth_frames;
   const Eigen::Isometry3d T_WC = CameraPose(pose, head_angle);
 
-  // map: recentre, insert with tracked pedestrians boxed out, distance field
+  // map: recentre, insert with tracked pedestrians boxed out (the distance
+  // field waits for the planner, StepPlanner)
   {
     const ModuleScope timed(timer_, Module::kMap);
     const std::vector<Eigen::AlignedBox3d> exclusion_W =
@@ -209,7 +210,6 @@ SyncStatus Pipeline::UseDepth(const DepthImage& image) {
     map_.Recenter(pose.p_WB);
     map_.InsertDepth(image, T_WC, exclusion_W);
     if (map_.LastInsertedEnds() > 0) ++debug_.map_insert_frames;
-    map_.UpdateDistanceField();
   }
 
   // kept for lifting late detections; the oldest buffer is reused, not freed
@@ -361,6 +361,12 @@ void Pipeline::LiftPendingDetections() {
 
 void Pipeline::StepPlanner(double t_s) {
   if (!have_pose_ || !has_goal_) return;
+  {
+    // the distance field of the frames since the last plan, at once (the
+    // field is the same as one brought up to date after each frame)
+    const ModuleScope timed(timer_, Module::kMap, true, ScopeCall::kPartOfCalls);
+    map_.UpdateDistanceField();
+  }
   const ModuleScope timed(timer_, Module::kPlanner);
   PlannerState s;
   s.p_W = pose_.p_WB;

@@ -256,7 +256,7 @@ void DistanceField::LowerAdded(const VoxelWindow& w, const OccupancyView& occ) {
 }
 
 void DistanceField::Update(const VoxelWindow& w, const OccupancyView& occ) {
-  if (!all_dirty_ && added_.empty() && removed_.empty() && stale_.empty()) return;
+  if (!Pending()) return;
   // blocks to recompute (window-relative)
   std::fill(block_out_.begin(), block_out_.end(), all_dirty_ ? 1 : 0);
   any_block_ = all_dirty_;

@@ -8,7 +8,8 @@
 // voxels that had it as their nearest recomputed, as have the voxels entering
 // the grid next to occupied ones; a recomputation is separable (a binary scan
 // along z, then min-plus passes along y and x over the offsets below the
-// truncation), so the field equals a full recomputation bit for bit.
+// truncation), so the field equals a full recomputation bit for bit, however
+// many changes and window moves are noted between two updates.
 
 #include <cstdint>
 #include <limits>
@@ -50,6 +51,8 @@ class DistanceField {
   void NoteEntering(const VoxelWindow& w, const Eigen::Vector3i& shift, const OccupancyView& occ);
   /// Bring the field of window w up to date with occupancy occ.
   void Update(const VoxelWindow& w, const OccupancyView& occ);
+  /// Changes are noted that the next Update applies.
+  [[nodiscard]] bool Pending() const { return all_dirty_ || !added_.empty() || !removed_.empty() || !stale_.empty(); }
 
   /// Squared distance (voxels^2) at storage slot s; +inf at the truncation.
   [[nodiscard]] float SquaredVoxels(size_t s) const { return edt2_[s]; }

@@ -85,6 +85,7 @@ float LocalMap::LogOdds(const Eigen::Vector3i& i) const {
 
 float LocalMap::SquaredDistanceVoxels(const Eigen::Vector3i& i) const {
   ASAA_MAP_DEMAND(ContainsIndex(i));
+  UpdateDistanceField();
   return field_.SquaredVoxels(Storage(i));
 }
 
@@ -97,6 +98,7 @@ double LocalMap::DistanceAt(size_t s) const {
 bool LocalMap::Distance(const Eigen::Vector3d& p_W, double* d) const {
   const Eigen::Vector3i i = IndexOf(p_W);
   if (!ContainsIndex(i)) return false;
+  UpdateDistanceField();
   *d = DistanceAt(Storage(i));
   return true;
 }
@@ -104,6 +106,7 @@ bool LocalMap::Distance(const Eigen::Vector3d& p_W, double* d) const {
 bool LocalMap::DistanceGradient(const Eigen::Vector3d& p_W, double* d, Eigen::Vector3d* grad) const {
   const Eigen::Vector3i i = IndexOf(p_W);
   if (!ContainsIndex(i)) return false;
+  UpdateDistanceField();
   *d = DistanceAt(Storage(i));
   for (int a = 0; a < 3; ++a) {
     Eigen::Vector3i ip = i, im = i;
@@ -392,7 +395,9 @@ void LocalMap::ClearBoxes(const std::vector<Eigen::AlignedBox3d>& exclusion_W) {
   }
 }
 
-void LocalMap::UpdateDistanceField() { field_.Update(win_, Occupancy()); }
+void LocalMap::UpdateDistanceField() const {
+  if (field_.Pending()) field_.Update(win_, Occupancy());
+}
 
 void LocalMap::RecomputeDistanceField() {
   field_.MarkAllDirty();

@@ -2,7 +2,7 @@
 // Egocentric local occupancy map (ewok-style ring buffer, the paper's ref.
 // Ringbuffer, see core/map/voxel_window.hpp) with its truncated Euclidean distance
 // field (Sec. III-E, core/map/distance_field.hpp), kept up to date from the
-// occupancy changes. Occupancy is a clamped log-odds per voxel (0 = unknown,
+// occupancy changes when it is read (or at UpdateDistanceField). Occupancy is a clamped log-odds per voxel (0 = unknown,
 // > threshold = occupied).
 
 #include <array>
@@ -154,8 +154,10 @@ class LocalMap : public StaticDistance {
   [[nodiscard]] std::size_t LastProjectedVoxels() const { return last_projected_voxels_; }
 
   /// Bring the distance field up to date with the occupancy changes since the
-  /// last call (see the file comment).
-  void UpdateDistanceField();
+  /// last call (see the file comment). Reading the field does it too when
+  /// changes are pending (the same field: it equals a full recomputation), so
+  /// a caller may take the cost where it chooses; one thread at a time.
+  void UpdateDistanceField() const;
   /// Recompute the distance field over the whole map.
   void RecomputeDistanceField();
 
@@ -222,7 +224,7 @@ class LocalMap : public StaticDistance {
   // state
   VoxelWindow win_;              // size and origin
   std::vector<float> log_odds_;  // (N^3), storage order
-  DistanceField field_;          // of the occupancy, pending the changes since its last update
+  mutable DistanceField field_;  // of the occupancy, pending the changes since its last update
 
   // scratch, reused between calls
   BackProjection projection_;       // a frame's pixels to end voxel keys

@@ -188,9 +188,17 @@ TEST(Pipeline, StreamsInGiveAMapATrackAndAPathOut) {
   for (const std::string& paradigm : ParadigmNames()) {
     Rig rig(paradigm, 0.0);
     rig.robot().SetGoal(Eigen::Vector3d(2.0, 0.8, 1.5));
+    ModuleTimer timer;
+    rig.robot().SetTimer(&timer);
+    timer.Start();
     rig.RunTo(2.0);
+    const ModuleCpu split = timer.Stop();
     const PipelineDebug& d = rig.robot().debug();
     EXPECT_GE(d.depth_frames, 55) << paradigm;  // 30 Hz for 2 s, less the delay
+    // one map call a frame: the distance field, brought up to date when the
+    // planner reads it, is timed as the map's but counted with its frames
+    EXPECT_EQ(split.calls[static_cast<std::size_t>(Module::kMap)], d.depth_frames) << paradigm;
+    EXPECT_GE(split.calls[static_cast<std::size_t>(Module::kPlanner)], 19) << paradigm;  // the rig plans at 10 Hz
     EXPECT_EQ(d.sync_failures, 0) << paradigm;
     EXPECT_GE(d.detections_frames, 15) << paradigm;  // 15 Hz while the person is in view
     // the wall is in the map, two hits or more

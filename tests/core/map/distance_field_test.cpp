@@ -277,6 +277,48 @@ TEST(DistanceFieldTest, IncrementalUpdateEqualsFullRecomputeWhileFlying) {
   }
 }
 
+TEST(DistanceFieldTest, UpdatesAfterSeveralFramesEqualOneAfterEachFrame) {
+  // the pipeline brings the field up to date when the planner reads it (20 Hz)
+  // while frames come at 30 Hz: several frames' changes and window moves
+  // (up to several voxels on every axis) between two updates; at each of them
+  // the field is that of a map updated after every frame, and of a full
+  // recomputation; reading a map with changes pending (no update called) reads
+  // the same
+  for (const double truncation : {0.8, 0.35}) {
+    MapParams p;
+    p.size_log2 = 5;
+    p.truncation_m = truncation;
+    LocalMap each(p), lazy(p), read(p);
+    const int gaps[] = {1, 2, 1, 3, 2, 5, 1, 4, 2, 2, 3};
+    int next = 0, g = 0, compared = 0;
+    for (int k = 0; k < 48; ++k) {
+      const double t = 0.1 * k;
+      // a fast stretch in the middle: shifts of several voxels a frame
+      const double x = k < 16 ? 0.9 * t : (k < 32 ? 1.44 + 4.0 * (t - 1.6) : 7.84 + 0.9 * (t - 3.2));
+      Eigen::Isometry3d T_WC = Eigen::Isometry3d::Identity();
+      T_WC.linear() = Eigen::AngleAxisd(0.8 * std::sin(1.7 * t), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      T_WC.translation() = Eigen::Vector3d(-1.0 + x, 0.6 * std::sin(2.0 * t), 1.2 + 0.5 * std::sin(2.3 * t));
+      const Eigen::AlignedBox3d ped(Eigen::Vector3d(2.0 + 0.2 * k, -0.3, 0.0), Eigen::Vector3d(2.6 + 0.2 * k, 0.3, 1.8));
+      const DepthImage depth = RenderBoxes(T_WC);
+      for (LocalMap* m : {&each, &lazy, &read}) {
+        m->Recenter(T_WC.translation());
+        m->InsertDepth(depth, T_WC, {ped});
+      }
+      each.UpdateDistanceField();
+      if (k != next) continue;
+      next += gaps[g++ % std::size(gaps)];
+      lazy.UpdateDistanceField();
+      LocalMap full = lazy;
+      full.RecomputeDistanceField();
+      ExpectSameField(lazy, each);
+      ExpectSameField(lazy, full);
+      ExpectSameField(read, each);  // read without an update: brought up to date by the read
+      ++compared;
+    }
+    EXPECT_GE(compared, 18);
+  }
+}
+
 TEST(DistanceFieldTest, IncrementalUpdateEqualsFullRecomputeAfterManyChanges) {
   // many additions and removals between updates (each handled block-wise),
   // voxels that flip twice, and a few of each (handled one by one)
