@@ -11,6 +11,9 @@ namespace asaa::core {
 
 namespace {
 
+// the direction below which an axis is degenerate (dir ~ 0)
+constexpr double kDegenerate = 1e-12;
+
 // the part [*t0, *t1] of the segment s + t dir, t in [0, 1], inside window
 // win; false when none is
 bool ClipToWindow(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen::Vector3d& dir, bool end_inside,
@@ -25,7 +28,7 @@ bool ClipToWindow(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen:
   if (!(s_inside && end_inside)) {
     for (int a = 0; a < 3; ++a) {
       const double lo = win.origin[a], hi = win.origin[a] + win.n;
-      if (std::abs(dir[a]) < 1e-12) {
+      if (std::abs(dir[a]) < kDegenerate) {
         if (s[a] < lo || s[a] >= hi) return false;
         continue;
       }
@@ -64,8 +67,11 @@ constexpr int64_t kLate = int64_t{3} << 60;
 // has its next crossing kDone, a degenerate one (dir ~ 0, left by clamping)
 // kLate so it goes last; ties go to the highest axis, the mirror of a
 // forward walk's order
-DdaState DdaSetup(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
-                  const Eigen::Vector3d& e, const Eigen::Vector3d& dir, double merge_tau) {
+// the walk's state from its crossings: per axis the first crossing and the
+// one between crossings in fixed point (axes with a step and dir not ~0)
+DdaState DdaFromCrossings(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
+                          const bool degenerate[3], const int64_t u_fix[3], const int64_t d_fix[3],
+                          int64_t merge_fix) {
   DdaState w;
   w.steps = 0;
   for (int k = 0; k < 3; ++k) {
@@ -76,21 +82,35 @@ DdaState DdaSetup(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen:
     if (step == 0) {
       w.u[k] = w.l[k] = kDone;
       w.d[k] = 0;
-    } else if (std::abs(dir[k]) < 1e-12) {
+    } else if (degenerate[k]) {
       w.u[k] = w.l[k] = kLate;
       w.d[k] = 0;
     } else {
-      // the reversed line moves by -dir; its next boundary toward `first`
-      const double boundary = c[k] + (step > 0 ? 1.0 : 0.0);
-      const double t = std::min(4.0, std::max(0.0, (e[k] - boundary) / dir[k]));
-      w.u[k] = static_cast<int64_t>(t * kOne);
-      w.d[k] = static_cast<int64_t>(std::min(4.0, 1.0 / std::abs(dir[k])) * kOne);
+      w.u[k] = u_fix[k];
+      w.d[k] = d_fix[k];
       w.l[k] = w.u[k] + (rem - 1) * w.d[k];
     }
   }
-  w.merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
+  w.merge_fix = merge_fix;
   w.st = win.Relative(c);
   return w;
+}
+
+DdaState DdaSetup(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
+                  const Eigen::Vector3d& e, const Eigen::Vector3d& dir, double merge_tau) {
+  bool degenerate[3];
+  int64_t u_fix[3] = {0, 0, 0}, d_fix[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    degenerate[k] = std::abs(dir[k]) < kDegenerate;
+    if (first[k] == c[k] || degenerate[k]) continue;
+    // the reversed line moves by -dir; its next boundary toward `first`
+    const double boundary = c[k] + (first[k] > c[k] ? 1.0 : 0.0);
+    const double t = std::min(4.0, std::max(0.0, (e[k] - boundary) / dir[k]));
+    u_fix[k] = static_cast<int64_t>(t * kOne);
+    d_fix[k] = static_cast<int64_t>(std::min(4.0, 1.0 / std::abs(dir[k])) * kOne);
+  }
+  const int64_t merge_fix = merge_tau < 1.0 ? static_cast<int64_t>(merge_tau * kOne) : kDone;
+  return DdaFromCrossings(win, c, first, degenerate, u_fix, d_fix, merge_fix);
 }
 
 // a walk's next step: the axis of the nearest crossing (ties to the highest)
@@ -156,6 +176,13 @@ void WalkDda(DdaState w, uint8_t* flags) {
   }
 }
 
+// the box of voxels flagged this frame grown over a segment's voxels c and first
+void GrowBox(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first, RayFlags* rays) {
+  const Eigen::Vector3i rc = c - win.origin, rf = first - win.origin;
+  rays->lo = rays->lo.cwiseMin(rc.cwiseMin(rf));
+  rays->hi = rays->hi.cwiseMax(rc.cwiseMax(rf));
+}
+
 // the segment of a ray from s (voxel units) to the centre of voxel `end`
 // clipped to window win: its far voxel *c (the walk's start), its camera-side
 // voxel *first, the end's centre *e and the direction *dir (s to e); the box
@@ -170,10 +197,7 @@ bool RaySegment(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen::V
   if (!ClipToWindow(win, s, *dir, end_inside, &t0, &t1)) return false;
   *first = ClampFloor(win, s + t0 * *dir);                      // camera side
   *c = end_inside ? end : ClampFloor(win, s + t1 * *dir);       // far side, the walk's start
-  // the box of voxels flagged this frame
-  const Eigen::Vector3i rc = *c - win.origin, rf = *first - win.origin;
-  rays->lo = rays->lo.cwiseMin(rc.cwiseMin(rf));
-  rays->hi = rays->hi.cwiseMax(rc.cwiseMax(rf));
+  GrowBox(win, *c, *first, rays);
   return true;
 }
 
@@ -190,6 +214,31 @@ void WalkBeforeMerge(DdaState* w, uint16_t k, uint16_t* stamp) {
     uint16_t& v = stamp[w->st];
     v = std::min(v, k);
   }
+}
+
+
+// ray k's walk added to the frame: its far voxel c flagged (a hit) or stamped
+// (free) and the walk listed
+[[gnu::always_inline]] inline void AddWalk(const VoxelWindow& win, size_t k, bool hit, const Eigen::Vector3i& c,
+                                           const DdaState& w, RayFlags* rays, uint16_t* stamp, RayScratch* scratch) {
+  const size_t sc = win.Relative(c);
+  if (hit) {
+    rays->flags[sc] |= kRayHit;
+  } else {
+    stamp[sc] = std::min(stamp[sc], static_cast<uint16_t>(k));
+  }
+  scratch->walks.push_back(w);
+  scratch->index.push_back(static_cast<uint16_t>(k));
+}
+
+// ray k's segment and walk as RaySegment, DdaSetup and MergeTau give them
+void SetupRay(const VoxelWindow& win, const Eigen::Vector3d& s, const RayEnd& r, size_t k, double merge_vox,
+              RayFlags* rays, uint16_t* stamp, RayScratch* scratch) {
+  Eigen::Vector3i c, first;
+  Eigen::Vector3d e, dir;
+  if (!RaySegment(win, s, r.end, &c, &first, &e, &dir, rays)) return;
+  const DdaState w = DdaSetup(win, c, first, e, dir, MergeTau(s, r.end, merge_vox));
+  AddWalk(win, k, r.hit && win.ContainsIndex(r.end), c, w, rays, stamp, scratch);
 }
 
 #if defined(ASAA_AVX2_TARGET)
@@ -319,9 +368,158 @@ ASAA_AVX2_FN void WalkBeforeMergeAvx2(DdaState* walks, const uint16_t* index, si
     }
   }
 }
+
+// x (whole, in [0, 2^52)) as an integer (AVX2 has no double to int64)
+ASAA_AVX2_FN inline __m256i WholeToInt64(__m256d x) {
+  const __m256d magic = _mm256_set1_pd(4503599627370496.0);  // 2^52
+  return _mm256_sub_epi64(_mm256_castpd_si256(_mm256_add_pd(x, magic)), _mm256_castpd_si256(magic));
+}
+
+// (int64_t)(x) for x in [0, 2^52): truncated, then whole
+ASAA_AVX2_FN inline __m256i TruncToInt64(__m256d x) {
+  return WholeToInt64(_mm256_round_pd(x, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC));
+}
+
+// the 64-bit lane masks of four 32-bit lane masks
+ASAA_AVX2_FN inline __m256d WideMask(__m128i m32) { return _mm256_castsi256_pd(_mm256_cvtepi32_epi64(m32)); }
+
+// ClampFloor of four points' coordinate p into [lo, hi]: FloorToInt's
+// truncation, less one where it went up
+ASAA_AVX2_FN inline __m128i ClampFloor4(__m256d p, __m128i lo, __m128i hi) {
+  __m128i i = _mm256_cvttpd_epi32(p);
+  const __m256d up = _mm256_cmp_pd(p, _mm256_cvtepi32_pd(i), _CMP_LT_OQ);
+  const __m256i packed = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(up), _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
+  i = _mm_add_epi32(i, _mm256_castsi256_si128(packed));
+  return _mm_min_epi32(_mm_max_epi32(i, lo), hi);
+}
+
+// SetupRay for ends[0, n - n % 4), four rays at a time: the same divisions,
+// products, sums, square roots, compares and selects in the same order per
+// ray (std::min(a, b) is b < a ? b : a, std::max(a, b) is a < b ? b : a); the
+// rays with a segment added in order
+ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
+                                double merge_vox, RayFlags* rays, uint16_t* stamp, RayScratch* scratch) {
+  const bool s_inside = (s.array() >= win.origin.cast<double>().array()).all() &&
+                        (s.array() < (win.origin.array() + win.n).cast<double>()).all();
+  __m256d vs[3], lo_s[3], hi_s[3];
+  __m128i wo[3], wlo[3], whi[3];
+  bool s_out[3];
+  for (int a = 0; a < 3; ++a) {
+    const double lo = win.origin[a], hi = win.origin[a] + win.n;
+    vs[a] = _mm256_set1_pd(s[a]);
+    lo_s[a] = _mm256_set1_pd(lo - s[a]);
+    hi_s[a] = _mm256_set1_pd(hi - s[a]);
+    s_out[a] = s[a] < lo || s[a] >= hi;
+    wo[a] = _mm_set1_epi32(win.origin[a]);
+    wlo[a] = wo[a];
+    whi[a] = _mm_set1_epi32(win.origin[a] + win.n - 1);
+  }
+  const __m256d sign = _mm256_set1_pd(-0.0), deg = _mm256_set1_pd(kDegenerate), zero = _mm256_setzero_pd(),
+                one = _mm256_set1_pd(1.0), four = _mm256_set1_pd(4.0), half = _mm256_set1_pd(0.5),
+                fix = _mm256_set1_pd(kOne), vmerge = _mm256_set1_pd(merge_vox), tiny = _mm256_set1_pd(1e-9);
+  const __m128i none = _mm_set1_epi32(-1), nn = _mm_set1_epi32(win.n);
+  alignas(32) int32_t C[3][4], F[3][4], IN[4];
+  alignas(32) int64_t U[3][4], D[3][4], MF[4], DG[3][4], BAD[4];
+  const size_t n4 = ends.size() - ends.size() % 4;
+  for (size_t j = 0; j < n4; j += 4) {
+    alignas(16) int32_t E[3][4];
+    for (int lane = 0; lane < 4; ++lane)
+      for (int a = 0; a < 3; ++a) E[a][lane] = ends[j + static_cast<size_t>(lane)].end[a];
+    __m128i ei[3], inside = none;
+    __m256d e[3], dir[3], absd[3], dg[3];
+    for (int a = 0; a < 3; ++a) {
+      ei[a] = _mm_load_si128(reinterpret_cast<const __m128i*>(E[a]));
+      const __m128i r = _mm_sub_epi32(ei[a], wo[a]);
+      inside = _mm_and_si128(inside, _mm_and_si128(_mm_cmpgt_epi32(r, none), _mm_cmpgt_epi32(nn, r)));
+      e[a] = _mm256_add_pd(_mm256_cvtepi32_pd(ei[a]), half);
+      dir[a] = _mm256_sub_pd(e[a], vs[a]);
+      absd[a] = _mm256_andnot_pd(sign, dir[a]);
+      dg[a] = _mm256_cmp_pd(absd[a], deg, _CMP_LT_OQ);
+    }
+    const __m256d in_pd = WideMask(inside);
+    // ClipToWindow: the lanes with s or the end outside
+    const __m256d clip = s_inside ? _mm256_andnot_pd(in_pd, _mm256_castsi256_pd(_mm256_set1_epi64x(-1)))
+                                  : _mm256_castsi256_pd(_mm256_set1_epi64x(-1));
+    __m256d t0 = zero, t1 = one, bad = zero;
+    if (_mm256_movemask_pd(clip) != 0) {
+      for (int a = 0; a < 3; ++a) {
+        if (s_out[a]) bad = _mm256_or_pd(bad, _mm256_and_pd(clip, dg[a]));
+        const __m256d ta = _mm256_div_pd(lo_s[a], dir[a]), tb = _mm256_div_pd(hi_s[a], dir[a]);
+        const __m256d sw = _mm256_cmp_pd(ta, tb, _CMP_GT_OQ);
+        const __m256d tlo = _mm256_blendv_pd(ta, tb, sw), thi = _mm256_blendv_pd(tb, ta, sw);
+        const __m256d use = _mm256_andnot_pd(dg[a], clip);
+        const __m256d t0n = _mm256_blendv_pd(t0, tlo, _mm256_cmp_pd(t0, tlo, _CMP_LT_OQ));
+        const __m256d t1n = _mm256_blendv_pd(t1, thi, _mm256_cmp_pd(thi, t1, _CMP_LT_OQ));
+        t0 = _mm256_blendv_pd(t0, t0n, use);
+        t1 = _mm256_blendv_pd(t1, t1n, use);
+      }
+      bad = _mm256_or_pd(bad, _mm256_and_pd(clip, _mm256_cmp_pd(t0, t1, _CMP_GT_OQ)));
+    }
+    // MergeTau: the length of dir, x^2 + (y^2 + z^2) as Eigen's norm of its expression
+    __m256d mfix = _mm256_castsi256_pd(_mm256_set1_epi64x(kDone));
+    if (merge_vox > 0.0) {
+      const __m256d sq = _mm256_add_pd(_mm256_mul_pd(dir[0], dir[0]),
+                                       _mm256_add_pd(_mm256_mul_pd(dir[1], dir[1]), _mm256_mul_pd(dir[2], dir[2])));
+      __m256d len = _mm256_sqrt_pd(sq);
+      len = _mm256_blendv_pd(len, tiny, _mm256_cmp_pd(len, tiny, _CMP_LT_OQ));
+      __m256d tau = _mm256_sub_pd(one, _mm256_div_pd(vmerge, len));
+      tau = _mm256_blendv_pd(zero, tau, _mm256_cmp_pd(zero, tau, _CMP_LT_OQ));
+      mfix = _mm256_blendv_pd(mfix, _mm256_castsi256_pd(TruncToInt64(_mm256_mul_pd(tau, fix))),
+                              _mm256_cmp_pd(tau, one, _CMP_LT_OQ));
+    }
+    // the segment's voxels, then DdaSetup's crossings
+    for (int a = 0; a < 3; ++a) {
+      const __m128i first = ClampFloor4(_mm256_add_pd(vs[a], _mm256_mul_pd(t0, dir[a])), wlo[a], whi[a]);
+      const __m128i cfar = ClampFloor4(_mm256_add_pd(vs[a], _mm256_mul_pd(t1, dir[a])), wlo[a], whi[a]);
+      const __m128i c = _mm_blendv_epi8(cfar, ei[a], inside);
+      _mm_store_si128(reinterpret_cast<__m128i*>(F[a]), first);
+      _mm_store_si128(reinterpret_cast<__m128i*>(C[a]), c);
+      const __m256d up = WideMask(_mm_cmpgt_epi32(first, c));
+      const __m256d boundary = _mm256_add_pd(_mm256_cvtepi32_pd(c), _mm256_blendv_pd(zero, one, up));
+      __m256d t = _mm256_div_pd(_mm256_sub_pd(e[a], boundary), dir[a]);
+      t = _mm256_blendv_pd(zero, t, _mm256_cmp_pd(zero, t, _CMP_LT_OQ));
+      t = _mm256_blendv_pd(four, t, _mm256_cmp_pd(t, four, _CMP_LT_OQ));
+      __m256d inv = _mm256_div_pd(one, absd[a]);
+      inv = _mm256_blendv_pd(four, inv, _mm256_cmp_pd(inv, four, _CMP_LT_OQ));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(U[a]), TruncToInt64(_mm256_mul_pd(t, fix)));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(D[a]), TruncToInt64(_mm256_mul_pd(inv, fix)));
+      _mm256_store_si256(reinterpret_cast<__m256i*>(DG[a]), _mm256_castpd_si256(dg[a]));
+    }
+    _mm256_store_si256(reinterpret_cast<__m256i*>(MF), _mm256_castpd_si256(mfix));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(BAD), _mm256_castpd_si256(bad));
+    _mm_store_si128(reinterpret_cast<__m128i*>(IN), inside);
+    for (int lane = 0; lane < 4; ++lane) {
+      if (BAD[lane] != 0) continue;
+      const size_t k = j + static_cast<size_t>(lane);
+      const Eigen::Vector3i c(C[0][lane], C[1][lane], C[2][lane]), first(F[0][lane], F[1][lane], F[2][lane]);
+      const bool degenerate[3] = {DG[0][lane] != 0, DG[1][lane] != 0, DG[2][lane] != 0};
+      const int64_t u_fix[3] = {U[0][lane], U[1][lane], U[2][lane]}, d_fix[3] = {D[0][lane], D[1][lane], D[2][lane]};
+      GrowBox(win, c, first, rays);
+      AddWalk(win, k, ends[k].hit && IN[lane] != 0, c, DdaFromCrossings(win, c, first, degenerate, u_fix, d_fix, MF[lane]),
+              rays, stamp, scratch);
+    }
+  }
+}
 #endif
 
 }  // namespace
+
+void SetupDdaWalks(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
+                   double merge_vox, RayFlags* rays, RayScratch* scratch) {
+  if (rays->stamp.size() != rays->flags.size()) rays->stamp.assign(rays->flags.size(), kNoStamp);
+  uint16_t* stamp = rays->stamp.data();
+  rays->stamped = true;
+  scratch->walks.clear();
+  scratch->index.clear();
+  size_t k = 0;
+#if defined(ASAA_AVX2_TARGET)
+  if (CpuHasAvx2() && !scratch->scalar) {
+    SetupRaysAvx2(win, s, ends, merge_vox, rays, stamp, scratch);
+    k = ends.size() - ends.size() % 4;
+  }
+#endif
+  for (; k < ends.size(); ++k) SetupRay(win, s, ends[k], k, merge_vox, rays, stamp, scratch);
+}
 
 void CastRaysDda(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
                  double merge_vox, RayFlags* rays, RayScratch* scratch) {
@@ -330,28 +528,10 @@ void CastRaysDda(const VoxelWindow& win, const Eigen::Vector3d& s, const std::ve
     for (const RayEnd& r : ends) CastRay(win, RayWalk::kDda, s, r.end, r.hit, MergeTau(s, r.end, merge_vox), rays);
     return;
   }
-  if (rays->stamp.size() != rays->flags.size()) rays->stamp.assign(rays->flags.size(), kNoStamp);
+  SetupDdaWalks(win, s, ends, merge_vox, rays, scratch);
   uint16_t* stamp = rays->stamp.data();
-  rays->stamped = true;
-  // the rays' segments and walks, their end voxels flagged
   std::vector<DdaState>& walks = scratch->walks;
-  std::vector<uint16_t>& index = scratch->index;
-  walks.clear();
-  index.clear();
-  for (size_t k = 0; k < ends.size(); ++k) {
-    Eigen::Vector3i c, first;
-    Eigen::Vector3d e, dir;
-    if (!RaySegment(win, s, ends[k].end, &c, &first, &e, &dir, rays)) continue;
-    const bool hit = ends[k].hit && win.ContainsIndex(ends[k].end);
-    const size_t sc = win.Relative(c);
-    if (hit) {
-      rays->flags[sc] |= kRayHit;
-    } else {
-      stamp[sc] = std::min(stamp[sc], static_cast<uint16_t>(k));
-    }
-    walks.push_back(DdaSetup(win, c, first, e, dir, MergeTau(s, ends[k].end, merge_vox)));
-    index.push_back(static_cast<uint16_t>(k));
-  }
+  const std::vector<uint16_t>& index = scratch->index;
   // every walk up to its merge point, in any order
 #if defined(ASAA_AVX2_TARGET)
   if (CpuHasAvx2() && !scratch->scalar) {

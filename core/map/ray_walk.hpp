@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -66,7 +67,9 @@ struct RayScratch {
 /// centre of voxel `end` is within merge_vox voxels of s_vox (1 at s_vox, 0
 /// at the centre); 1 (never) when merge_vox is 0.
 [[nodiscard]] inline double MergeTau(const Eigen::Vector3d& s_vox, const Eigen::Vector3i& end, double merge_vox) {
-  const double len = ((end.cast<double>().array() + 0.5).matrix() - s_vox).norm();
+  const Eigen::Vector3d d = (end.cast<double>().array() + 0.5).matrix() - s_vox;
+  // the sum in this order (as the ray set-up's four lanes take it)
+  const double len = std::sqrt(d.x() * d.x() + (d.y() * d.y() + d.z() * d.z()));
   return merge_vox > 0.0 ? std::max(0.0, 1.0 - merge_vox / std::max(len, 1e-9)) : 1.0;
 }
 
@@ -78,6 +81,14 @@ struct RayScratch {
 /// parameter merge_tau (see MergeTau).
 void CastRay(const VoxelWindow& win, RayWalk walk, const Eigen::Vector3d& s, const Eigen::Vector3i& end, bool hit,
              double merge_tau, RayFlags* rays);
+
+/// CastRaysDda's set-up (frames of fewer than 65,535 rays): the walks of the
+/// rays with a segment in the window, in order, into scratch->walks (their
+/// rays into scratch->index), each far voxel flagged a hit or stamped free,
+/// the box grown over them (rays->stamped set). Four rays at a time where the
+/// CPU has AVX2 (scratch->scalar: one at a time), the same walks bit for bit.
+void SetupDdaWalks(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
+                   double merge_vox, RayFlags* rays, RayScratch* scratch);
 
 /// CastRay(win, kDda, s, r.end, r.hit, MergeTau(s, r.end, merge_vox), rays)
 /// for each r of ends in order, with the same voxels freed and hit, bit for

@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -80,6 +81,68 @@ TEST(CastRaysDda, FreesAndHitsExactlyWhatCastRayDoesRayByRayInOrder) {
   }
   EXPECT_GT(freed, 200000u);
   EXPECT_GT(stopped_early, 20u);
+}
+
+// every field of two walks
+void ExpectSameWalk(const DdaState& a, const DdaState& b, const std::string& where) {
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(a.u[k], b.u[k]) << where << " axis " << k;
+    ASSERT_EQ(a.d[k], b.d[k]) << where << " axis " << k;
+    ASSERT_EQ(a.l[k], b.l[k]) << where << " axis " << k;
+    ASSERT_EQ(a.inc[k], b.inc[k]) << where << " axis " << k;
+  }
+  ASSERT_EQ(a.st, b.st) << where;
+  ASSERT_EQ(a.steps, b.steps) << where;
+  ASSERT_EQ(a.merge_fix, b.merge_fix) << where;
+}
+
+TEST(SetupDdaWalks, FourAtATimeGivesTheWalksOfOneAtATime) {
+  // cameras inside the window, on its faces and outside it; ends inside,
+  // beyond and on the window's border, on the camera's voxel, along axes and
+  // nearly so; odd counts (the tail); merge ranges from 0 to 12 voxels
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  VoxelWindow win(6);
+  win.origin = Eigen::Vector3i(-30, -35, -20);
+  size_t walks = 0, clipped = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    Eigen::Vector3d s(unit(rng) * 20.0 - 8.0, unit(rng) * 20.0 - 12.0, unit(rng) * 10.0 - 3.0);
+    if (trial % 5 == 1) s.x() = win.origin.x() - 3.0 * unit(rng);  // outside
+    if (trial % 5 == 2) s.y() = static_cast<double>(win.origin.y() + win.n);  // on the far face: outside
+    if (trial % 5 == 3) s.z() = static_cast<double>(win.origin.z());  // on the near face: inside
+    const double merge_vox = trial % 4 == 0 ? 0.0 : 12.0 * unit(rng);
+    std::vector<RayEnd> ends;
+    const int n = 1 + static_cast<int>(rng() % 900);
+    for (int k = 0; k < n; ++k) {
+      Eigen::Vector3d d(unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5);
+      if (k % 7 == 0) d.z() = 0.0;
+      if (k % 11 == 0) d.y() = 1e-14;
+      if (k % 13 == 0) d.x() = 0.0;
+      const double len = (trial % 3 == 0 ? 70.0 : 40.0) * unit(rng);
+      Eigen::Vector3d p = s + len * d.normalized();
+      if (k % 17 == 0) p = s;  // the camera's own voxel
+      Eigen::Vector3i end(FloorToInt(p.x()), FloorToInt(p.y()), FloorToInt(p.z()));
+      if (k % 19 == 0) end.x() = win.origin.x() + (k % 2 == 0 ? -1 : win.n);  // just outside the border
+      ends.push_back({end, unit(rng) < 0.7});
+    }
+    RayFlags want = Empty(win), got = Empty(win);
+    RayScratch one, four;
+    one.scalar = true;
+    SetupDdaWalks(win, s, ends, merge_vox, &want, &one);
+    SetupDdaWalks(win, s, ends, merge_vox, &got, &four);
+    const std::string where = "trial " + std::to_string(trial);
+    ASSERT_EQ(four.index, one.index) << where;
+    for (size_t j = 0; j < one.walks.size(); ++j)
+      ExpectSameWalk(four.walks[j], one.walks[j], where + " walk " + std::to_string(j));
+    ASSERT_EQ(got.flags, want.flags) << where;
+    ASSERT_EQ(got.stamp, want.stamp) << where;
+    EXPECT_EQ(got.lo, want.lo) << where;
+    EXPECT_EQ(got.hi, want.hi) << where;
+    walks += one.walks.size();
+    clipped += ends.size() - one.walks.size();
+  }
+  EXPECT_GT(walks, 30000u);
+  EXPECT_GT(clipped, 1000u);  // rays with no segment in the window were met
 }
 
 TEST(CastRaysDda, AFrameOfMoreRaysThanStampsGoesRayByRay) {
