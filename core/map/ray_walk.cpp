@@ -69,7 +69,7 @@ constexpr int64_t kLate = int64_t{3} << 60;
 // forward walk's order
 // the walk's state from its crossings: per axis the first crossing and the
 // one between crossings in fixed point (axes with a step and dir not ~0)
-DdaState DdaFromCrossings(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
+[[gnu::always_inline]] inline DdaState DdaFromCrossings(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
                           const bool degenerate[3], const int64_t u_fix[3], const int64_t d_fix[3],
                           int64_t merge_fix) {
   DdaState w;
@@ -419,6 +419,12 @@ ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s
                 fix = _mm256_set1_pd(kOne), vmerge = _mm256_set1_pd(merge_vox), tiny = _mm256_set1_pd(1e-9);
   const __m128i none = _mm_set1_epi32(-1), nn = _mm_set1_epi32(win.n);
   alignas(32) int32_t C[3][4], F[3][4], IN[4];
+  // the box of the rays' voxels (window-relative), per lane
+  __m128i box_lo[3], box_hi[3];
+  for (int a = 0; a < 3; ++a) {
+    box_lo[a] = _mm_set1_epi32(rays->lo[a]);
+    box_hi[a] = _mm_set1_epi32(rays->hi[a]);
+  }
   alignas(32) int64_t U[3][4], D[3][4], MF[4], DG[3][4], BAD[4];
   const size_t n4 = ends.size() - ends.size() % 4;
   for (size_t j = 0; j < n4; j += 4) {
@@ -488,16 +494,31 @@ ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s
     _mm256_store_si256(reinterpret_cast<__m256i*>(MF), _mm256_castpd_si256(mfix));
     _mm256_store_si256(reinterpret_cast<__m256i*>(BAD), _mm256_castpd_si256(bad));
     _mm_store_si128(reinterpret_cast<__m128i*>(IN), inside);
+    const __m128i good = _mm_xor_si128(_mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
+                                           _mm256_castpd_si256(bad), _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7))),
+                                       none);
+    for (int a = 0; a < 3; ++a) {
+      const __m128i rc = _mm_sub_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(C[a])), wo[a]);
+      const __m128i rf = _mm_sub_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(F[a])), wo[a]);
+      box_lo[a] = _mm_blendv_epi8(box_lo[a], _mm_min_epi32(box_lo[a], _mm_min_epi32(rc, rf)), good);
+      box_hi[a] = _mm_blendv_epi8(box_hi[a], _mm_max_epi32(box_hi[a], _mm_max_epi32(rc, rf)), good);
+    }
     for (int lane = 0; lane < 4; ++lane) {
       if (BAD[lane] != 0) continue;
       const size_t k = j + static_cast<size_t>(lane);
       const Eigen::Vector3i c(C[0][lane], C[1][lane], C[2][lane]), first(F[0][lane], F[1][lane], F[2][lane]);
       const bool degenerate[3] = {DG[0][lane] != 0, DG[1][lane] != 0, DG[2][lane] != 0};
       const int64_t u_fix[3] = {U[0][lane], U[1][lane], U[2][lane]}, d_fix[3] = {D[0][lane], D[1][lane], D[2][lane]};
-      GrowBox(win, c, first, rays);
       AddWalk(win, k, ends[k].hit && IN[lane] != 0, c, DdaFromCrossings(win, c, first, degenerate, u_fix, d_fix, MF[lane]),
               rays, stamp, scratch);
     }
+  }
+  for (int a = 0; a < 3; ++a) {
+    alignas(16) int32_t lo[4], hi[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lo), box_lo[a]);
+    _mm_store_si128(reinterpret_cast<__m128i*>(hi), box_hi[a]);
+    rays->lo[a] = std::min(std::min(lo[0], lo[1]), std::min(lo[2], lo[3]));
+    rays->hi[a] = std::max(std::max(hi[0], hi[1]), std::max(hi[2], hi[3]));
   }
 }
 #endif
