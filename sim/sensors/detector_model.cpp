@@ -45,20 +45,27 @@ std::vector<core::BoundingBox> DetectorModel::Detect(
   int static_px = 0;
   int static_exact = 0;  // static pixels of depth in (0, cull], the full scene's
   const int32_t* instance = frame.instance.data();
+  const double cull = frame.cull_depth_m;
   int last_id = kInstanceNone;
   Blob* last = nullptr;  // the blob of last_id: neighbours mostly share an id
   for (int v = 0; v < h; ++v) {
+    const size_t row = static_cast<size_t>(v) * w;
+    // the row's static pixels counted (a loop without branches), then its
+    // pedestrians' pixels, if any, into their blobs
+    int ped_px = 0;
     for (int u = 0; u < w; ++u) {
-      const size_t i = static_cast<size_t>(v) * w + u;
+      const int id = instance[row + u];
+      const float z = frame.depth_m[row + u];
+      const bool is_static = (id >= 0) & !IsPedestrianInstance(id);
+      static_px += is_static;
+      static_exact += is_static & (z > 0.0f) & (z <= cull);
+      ped_px += IsPedestrianInstance(id);
+    }
+    if (ped_px == 0) continue;
+    for (int u = 0; u < w; ++u) {
+      const size_t i = row + u;
       const int id = instance[i];
-      if (!IsPedestrianInstance(id)) {
-        if (id >= 0) {
-          ++static_px;
-          const float z = frame.depth_m[i];
-          static_exact += z > 0.0f && z <= frame.cull_depth_m;
-        }
-        continue;
-      }
+      if (!IsPedestrianInstance(id)) continue;
       if (last == nullptr || id != last_id) {
         last = &blobs[id];  // std::map: the reference stays valid
         last_id = id;
