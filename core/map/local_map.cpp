@@ -1,5 +1,7 @@
 #include "core/map/local_map.hpp"
 
+#include "core/map/cpu_dispatch.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -323,14 +325,61 @@ void LocalMap::FlagHits() {
   });
 }
 
+namespace {
+
+// the log-odds update of voxels whose flags are set (a hit wins over free)
+struct LogOddsUpdate {
+  float hit, miss, lo_min, lo_max, threshold;
+  [[nodiscard]] float Of(float l, uint8_t f) const {
+    return (f & kRayHit) ? std::min(l + hit, lo_max) : std::max(l + miss, lo_min);
+  }
+};
+
+#if defined(ASAA_AVX2_TARGET)
+// Of for eight voxels at once, their log-odds l contiguous, their flags and
+// stamps (or none) read and cleared: the same float adds and selects
+// (std::min(x, m) is m < x ? m : x); returns the voxels whose occupancy
+// changed (bit i: voxel i), *was their occupancy before
+ASAA_AVX2_FN unsigned UpdateEight(const LogOddsUpdate& u, uint8_t* flags, uint16_t* stamp, float* l,
+                                  unsigned* was) {
+  __m256i f = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(flags)));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(flags), _mm_setzero_si128());
+  if (stamp != nullptr) {
+    const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(stamp));
+    const __m256i none = _mm256_set1_epi32(kNoStamp);
+    const __m256i stamped = _mm256_andnot_si256(_mm256_cmpeq_epi32(_mm256_cvtepu16_epi32(s), none), _mm256_set1_epi32(kRayFree));
+    f = _mm256_or_si256(f, stamped);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(stamp), _mm_set1_epi16(static_cast<int16_t>(kNoStamp)));
+  }
+  const __m256i zero = _mm256_setzero_si256();
+  const __m256 any = _mm256_castsi256_ps(_mm256_xor_si256(_mm256_cmpeq_epi32(f, zero), _mm256_set1_epi32(-1)));
+  const __m256 hit = _mm256_castsi256_ps(_mm256_cmpgt_epi32(_mm256_and_si256(f, _mm256_set1_epi32(kRayHit)), zero));
+  const __m256 old = _mm256_loadu_ps(l);
+  const __m256 up = _mm256_min_ps(_mm256_set1_ps(u.lo_max), _mm256_add_ps(old, _mm256_set1_ps(u.hit)));
+  const __m256 down = _mm256_max_ps(_mm256_set1_ps(u.lo_min), _mm256_add_ps(old, _mm256_set1_ps(u.miss)));
+  const __m256 next = _mm256_blendv_ps(old, _mm256_blendv_ps(down, up, hit), any);
+  _mm256_storeu_ps(l, next);
+  const __m256 thr = _mm256_set1_ps(u.threshold);
+  const unsigned w = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(old, thr, _CMP_GT_OQ)));
+  const unsigned n = static_cast<unsigned>(_mm256_movemask_ps(_mm256_cmp_ps(next, thr, _CMP_GT_OQ)));
+  *was = w;
+  return w ^ n;
+}
+#endif
+
+}  // namespace
+
 // one log-odds update per flagged voxel (hit wins over free; free also
 // where stamped), in memory order over the box of the flags, 8 flags at a
-// time; the flags and stamps cleared
+// time (eight at once with AVX2 where their storage is contiguous); the
+// flags and stamps cleared
 void LocalMap::ApplyFlags() {
-  const float hit_lo = static_cast<float>(params_.log_odds_hit);
-  const float miss_lo = static_cast<float>(params_.log_odds_miss);
-  const float lo_min = static_cast<float>(params_.log_odds_min);
-  const float lo_max = static_cast<float>(params_.log_odds_max);
+  const LogOddsUpdate update{static_cast<float>(params_.log_odds_hit), static_cast<float>(params_.log_odds_miss),
+                             static_cast<float>(params_.log_odds_min), static_cast<float>(params_.log_odds_max),
+                             threshold_};
+#if defined(ASAA_AVX2_TARGET)
+  const bool avx2 = CpuHasAvx2() && !scalar_update_;
+#endif
   const bool stamped = rays_.stamped;
   rays_.stamped = false;
   for (int rz = rays_.lo.z(); rz <= rays_.hi.z(); ++rz)
@@ -352,6 +401,20 @@ void LocalMap::ApplyFlags() {
             rx += 7;
             continue;
           }
+#if defined(ASAA_AVX2_TARGET)
+          const int sx = (win_.origin.x() + rx) & win_.mask;
+          if (avx2 && sx + 8 <= win_.n) {
+            unsigned was = 0;
+            unsigned changed = UpdateEight(update, row + rx, stamp_row != nullptr ? stamp_row + rx : nullptr,
+                                           log_odds_.data() + (syz | static_cast<size_t>(sx)), &was);
+            for (; changed != 0; changed &= changed - 1) {
+              const int i = __builtin_ctz(changed);
+              field_.NoteChange(win_.origin + Eigen::Vector3i(rx + i, ry, rz), ((was >> i) & 1u) == 0);
+            }
+            rx += 7;
+            continue;
+          }
+#endif
         }
         uint8_t f = row[rx];
         if (stamped && stamp_row[rx] != kNoStamp) {
@@ -363,7 +426,7 @@ void LocalMap::ApplyFlags() {
         const size_t st = syz | static_cast<size_t>((win_.origin.x() + rx) & win_.mask);
         const bool was = Occupied(st);
         float& l = log_odds_[st];
-        l = (f & kRayHit) ? std::min(l + hit_lo, lo_max) : std::max(l + miss_lo, lo_min);
+        l = update.Of(l, f);
         if (Occupied(st) != was) field_.NoteChange(win_.origin + Eigen::Vector3i(rx, ry, rz), !was);
       }
     }

@@ -160,6 +160,12 @@ class LocalMap : public StaticDistance {
   void UpdateDistanceField() const;
   /// Recompute the distance field over the whole map.
   void RecomputeDistanceField();
+  /// Tests: the plain code where the CPU has AVX2 kernels for the rays'
+  /// set-up and first pass and for the log-odds update (the same map bit for bit).
+  void SetScalarKernels(bool on) {
+    ray_scratch_.scalar = on;
+    scalar_update_ = on;
+  }
 
   /// Truncated distance (m) to the nearest occupied voxel centre, of the
   /// voxel containing p_W; false outside the map (then *d is untouched).
@@ -233,6 +239,7 @@ class LocalMap : public StaticDistance {
   RayFlags rays_;                   // the voxels a frame's rays crossed and ended in
   std::vector<RayEnd> ray_ends_;    // a frame's end voxels in order (ray_walk "dda")
   RayScratch ray_scratch_;          // CastRaysDda's
+  bool scalar_update_ = false;      // ApplyFlags without its AVX2 kernel (tests)
   ProjectiveFree projective_free_;  // free space without rays (free_space "projective")
   std::size_t last_inserted_ends_ = 0;
   std::size_t last_projected_voxels_ = 0;

@@ -56,22 +56,12 @@ constexpr double kOne = static_cast<double>(int64_t{1} << kFix);
 constexpr int64_t kDone = int64_t{1} << 62;  // beyond every real crossing (< 2^61), no overflow when advanced
 constexpr int64_t kLate = int64_t{3} << 60;
 
-
-// the DDA walk from voxel c (already flagged) to voxel `first`, both in
-// window win, along the line through e (the end voxel's centre) of
-// direction dir (toward e); see CastRay for merge_tau. 3-D DDA
-// (Amanatides-Woo) on the reversed line e - tau dir, stepping only along
-// axes that still differ from `first` so it ends exactly there after
-// |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
-// the walk is integer adds and compares: an axis whose last crossing is past
-// has its next crossing kDone, a degenerate one (dir ~ 0, left by clamping)
-// kLate so it goes last; ties go to the highest axis, the mirror of a
-// forward walk's order
 // the walk's state from its crossings: per axis the first crossing and the
 // one between crossings in fixed point (axes with a step and dir not ~0)
-[[gnu::always_inline]] inline DdaState DdaFromCrossings(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
-                          const bool degenerate[3], const int64_t u_fix[3], const int64_t d_fix[3],
-                          int64_t merge_fix) {
+[[gnu::always_inline]] inline DdaState DdaFromCrossings(const VoxelWindow& win, const Eigen::Vector3i& c,
+                                                        const Eigen::Vector3i& first, const bool degenerate[3],
+                                                        const int64_t u_fix[3], const int64_t d_fix[3],
+                                                        int64_t merge_fix) {
   DdaState w;
   w.steps = 0;
   for (int k = 0; k < 3; ++k) {
@@ -96,6 +86,16 @@ constexpr int64_t kLate = int64_t{3} << 60;
   return w;
 }
 
+// the DDA walk from voxel c (already flagged) to voxel `first`, both in
+// window win, along the line through e (the end voxel's centre) of
+// direction dir (toward e); see CastRay for merge_tau. 3-D DDA
+// (Amanatides-Woo) on the reversed line e - tau dir, stepping only along
+// axes that still differ from `first` so it ends exactly there after
+// |first - c|_1 steps. The crossing parameters are fixed point (2^-kFix) so
+// the walk is integer adds and compares: an axis whose last crossing is past
+// has its next crossing kDone, a degenerate one (dir ~ 0, left by clamping)
+// kLate so it goes last; ties go to the highest axis, the mirror of a
+// forward walk's order
 DdaState DdaSetup(const VoxelWindow& win, const Eigen::Vector3i& c, const Eigen::Vector3i& first,
                   const Eigen::Vector3d& e, const Eigen::Vector3d& dir, double merge_tau) {
   bool degenerate[3];
@@ -215,7 +215,6 @@ void WalkBeforeMerge(DdaState* w, uint16_t k, uint16_t* stamp) {
     v = std::min(v, k);
   }
 }
-
 
 // ray k's walk added to the frame: its far voxel c flagged (a hit) or stamped
 // (free) and the walk listed

@@ -523,31 +523,39 @@ TEST(LocalMapTest, MergedRaysFreeNearlyTheExactFreeSpace) {
   EXPECT_LE(d.occ_only_b, d.occ_a / 1000) << d.occ_only_b;
 }
 
-// with either free-space rule (map.free_space)
+// with either free-space rule (map.free_space), one hit or two to occupy,
+// and with the plain code in place of the AVX2 kernels
 TEST(LocalMapTest, TheSameFramesGiveABitIdenticalMap) {
-  for (const FreeSpace rule : {FreeSpace::kRays, FreeSpace::kProjective}) {
-    MapParams p = OneHit();
-    p.free_space = rule;
-    LocalMap a(p), b(p);
-    const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
-    for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
-      const Eigen::Isometry3d T_WC = testing::StreetFlightPose(4 * k);
-      const DepthImage img = testing::RenderStreetBoxes(T_WC);
-      for (LocalMap* m : {&a, &b}) {
-        m->Recenter(T_WC.translation());
-        m->InsertDepth(img, T_WC, {ped});
-        m->UpdateDistanceField();
+  for (const FreeSpace rule : {FreeSpace::kRays, FreeSpace::kProjective})
+    for (const bool one_hit : {true, false}) {
+      MapParams p = one_hit ? OneHit() : MapParams{};
+      p.free_space = rule;
+      LocalMap a(p), b(p), plain(p);
+      plain.SetScalarKernels(true);
+      const Eigen::AlignedBox3d ped(Eigen::Vector3d(3.0, -0.3, 0.0), Eigen::Vector3d(3.6, 0.3, 1.8));
+      for (int k = 0; k < asaa::testing::Trials(30, 3); ++k) {
+        const Eigen::Isometry3d T_WC = testing::StreetFlightPose(4 * k);
+        const DepthImage img = testing::RenderStreetBoxes(T_WC);
+        for (LocalMap* m : {&a, &b, &plain}) {
+          m->Recenter(T_WC.translation());
+          m->InsertDepth(img, T_WC, {ped});
+          m->UpdateDistanceField();
+        }
+      }
+      for (const LocalMap* m : {&b, &plain}) {
+        ASSERT_EQ(a.OriginIndex(), m->OriginIndex());
+        size_t occupied = 0;
+        testing::ForEachWindowVoxel(a, [&](const Eigen::Vector3i& i) {
+          if (::testing::Test::HasFatalFailure()) return;  // the first difference only
+          const float la = a.LogOdds(i), lb = m->LogOdds(i), ea = a.SquaredDistanceVoxels(i),
+                      eb = m->SquaredDistanceVoxels(i);
+          ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
+          ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
+          occupied += ea == 0.f;
+        });
+        EXPECT_GT(occupied, 500u);
       }
     }
-    ASSERT_EQ(a.OriginIndex(), b.OriginIndex());
-    testing::ForEachWindowVoxel(a, [&](const Eigen::Vector3i& i) {
-      if (::testing::Test::HasFatalFailure()) return;  // the first difference only
-      const float la = a.LogOdds(i), lb = b.LogOdds(i), ea = a.SquaredDistanceVoxels(i),
-                  eb = b.SquaredDistanceVoxels(i);
-      ASSERT_EQ(std::memcmp(&la, &lb, sizeof la), 0) << i.transpose();
-      ASSERT_EQ(std::memcmp(&ea, &eb, sizeof ea), 0) << i.transpose();
-    });
-  }
 }
 
 TEST(LocalMapTest, CameraOutsideTheMapStillMapsWhatItSees) {
