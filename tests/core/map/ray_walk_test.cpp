@@ -33,14 +33,25 @@ RayFlags Empty(const VoxelWindow& win) {
   return r;
 }
 
+// the tests' window, off the origin, and a camera drawn inside it (voxels)
+VoxelWindow TestWindow() {
+  VoxelWindow win(6);
+  win.origin = Eigen::Vector3i(-30, -35, -20);
+  return win;
+}
+Eigen::Vector3d CameraIn(std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double x = unit(*rng) * 20.0 - 8.0, y = unit(*rng) * 20.0 - 12.0, z = unit(*rng) * 10.0 - 3.0;
+  return {x, y, z};
+}
+
 TEST(CastRaysDda, FreesAndHitsExactlyWhatCastRayDoesRayByRayInOrder) {
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  VoxelWindow win(6);
-  win.origin = Eigen::Vector3i(-30, -35, -20);
+  const VoxelWindow win = TestWindow();
   size_t freed = 0, stopped_early = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    const Eigen::Vector3d s(unit(rng) * 20.0 - 8.0, unit(rng) * 20.0 - 12.0, unit(rng) * 10.0 - 3.0);  // voxels
+    const Eigen::Vector3d s = CameraIn(&rng);
     const double reach = trial % 3 == 0 ? 60.0 : 42.0;  // some ends far beyond the window
     const double merge_vox = trial % 4 == 0 ? 0.0 : 2.0 + 10.0 * unit(rng);
     std::vector<RayEnd> ends;
@@ -102,11 +113,10 @@ TEST(SetupDdaWalks, FourAtATimeGivesTheWalksOfOneAtATime) {
   // nearly so; odd counts (the tail); merge ranges from 0 to 12 voxels
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  VoxelWindow win(6);
-  win.origin = Eigen::Vector3i(-30, -35, -20);
+  const VoxelWindow win = TestWindow();
   size_t walks = 0, clipped = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    Eigen::Vector3d s(unit(rng) * 20.0 - 8.0, unit(rng) * 20.0 - 12.0, unit(rng) * 10.0 - 3.0);
+    Eigen::Vector3d s = CameraIn(&rng);
     if (trial % 5 == 1) s.x() = win.origin.x() - 3.0 * unit(rng);  // outside
     if (trial % 5 == 2) s.y() = static_cast<double>(win.origin.y() + win.n);  // on the far face: outside
     if (trial % 5 == 3) s.z() = static_cast<double>(win.origin.z());  // on the near face: inside
