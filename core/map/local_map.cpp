@@ -1,7 +1,5 @@
 #include "core/map/local_map.hpp"
 
-#include "core/map/cpu_dispatch.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +7,8 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "core/map/cpu_dispatch.hpp"
 
 #if defined(__SSE2__)
 #include <xmmintrin.h>
@@ -347,7 +347,8 @@ ASAA_AVX2_FN unsigned UpdateEight(const LogOddsUpdate& u, uint8_t* flags, uint16
   if (stamp != nullptr) {
     const __m128i s = _mm_loadu_si128(reinterpret_cast<const __m128i*>(stamp));
     const __m256i none = _mm256_set1_epi32(kNoStamp);
-    const __m256i stamped = _mm256_andnot_si256(_mm256_cmpeq_epi32(_mm256_cvtepu16_epi32(s), none), _mm256_set1_epi32(kRayFree));
+    const __m256i stamped =
+        _mm256_andnot_si256(_mm256_cmpeq_epi32(_mm256_cvtepu16_epi32(s), none), _mm256_set1_epi32(kRayFree));
     f = _mm256_or_si256(f, stamped);
     _mm_storeu_si128(reinterpret_cast<__m128i*>(stamp), _mm_set1_epi16(static_cast<int16_t>(kNoStamp)));
   }

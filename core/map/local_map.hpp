@@ -1,9 +1,10 @@
 #pragma once
 // Egocentric local occupancy map (ewok-style ring buffer, the paper's ref.
 // Ringbuffer, see core/map/voxel_window.hpp) with its truncated Euclidean distance
-// field (Sec. III-E, core/map/distance_field.hpp), kept up to date from the
-// occupancy changes when it is read (or at UpdateDistanceField). Occupancy is a clamped log-odds per voxel (0 = unknown,
-// > threshold = occupied).
+// field (Sec. III-E, core/map/distance_field.hpp), brought up to date from
+// the occupancy changes when it is read (or at UpdateDistanceField).
+// Occupancy is a clamped log-odds per voxel (0 = unknown, > threshold =
+// occupied).
 
 #include <array>
 #include <cstdint>

@@ -508,8 +508,8 @@ ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s
       const Eigen::Vector3i c(C[0][lane], C[1][lane], C[2][lane]), first(F[0][lane], F[1][lane], F[2][lane]);
       const bool degenerate[3] = {DG[0][lane] != 0, DG[1][lane] != 0, DG[2][lane] != 0};
       const int64_t u_fix[3] = {U[0][lane], U[1][lane], U[2][lane]}, d_fix[3] = {D[0][lane], D[1][lane], D[2][lane]};
-      AddWalk(win, k, ends[k].hit && IN[lane] != 0, c, DdaFromCrossings(win, c, first, degenerate, u_fix, d_fix, MF[lane]),
-              rays, stamp, scratch);
+      const DdaState w = DdaFromCrossings(win, c, first, degenerate, u_fix, d_fix, MF[lane]);
+      AddWalk(win, k, ends[k].hit && IN[lane] != 0, c, w, rays, stamp, scratch);
     }
   }
   for (int a = 0; a < 3; ++a) {
