@@ -14,6 +14,12 @@ namespace {
 // the direction below which an axis is degenerate (dir ~ 0)
 constexpr double kDegenerate = 1e-12;
 
+// true when point p (voxel units) lies in window win
+bool InWindow(const VoxelWindow& win, const Eigen::Vector3d& p) {
+  return (p.array() >= win.origin.cast<double>().array()).all() &&
+         (p.array() < (win.origin.array() + win.n).cast<double>()).all();
+}
+
 // the part [*t0, *t1] of the segment s + t dir, t in [0, 1], inside window
 // win; false when none is
 bool ClipToWindow(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen::Vector3d& dir, bool end_inside,
@@ -21,8 +27,7 @@ bool ClipToWindow(const VoxelWindow& win, const Eigen::Vector3d& s, const Eigen:
   // none to do with s and the end voxel's centre inside it (every axis'
   // entry parameter is then <= 0 and its exit one >= 1, rounding included,
   // as the centre is half a voxel inside)
-  const bool s_inside = (s.array() >= win.origin.cast<double>().array()).all() &&
-                        (s.array() < (win.origin.array() + win.n).cast<double>()).all();
+  const bool s_inside = InWindow(win, s);
   *t0 = 0.0;
   *t1 = 1.0;
   if (!(s_inside && end_inside)) {
@@ -379,16 +384,18 @@ ASAA_AVX2_FN inline __m256i TruncToInt64(__m256d x) {
   return WholeToInt64(_mm256_round_pd(x, _MM_FROUND_TO_ZERO | _MM_FROUND_NO_EXC));
 }
 
-// the 64-bit lane masks of four 32-bit lane masks
+// the 64-bit lane masks of four 32-bit lane masks, and back
 ASAA_AVX2_FN inline __m256d WideMask(__m128i m32) { return _mm256_castsi256_pd(_mm256_cvtepi32_epi64(m32)); }
+ASAA_AVX2_FN inline __m128i NarrowMask(__m256d m64) {
+  return _mm256_castsi256_si128(
+      _mm256_permutevar8x32_epi32(_mm256_castpd_si256(m64), _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7)));
+}
 
 // ClampFloor of four points' coordinate p into [lo, hi]: FloorToInt's
 // truncation, less one where it went up
 ASAA_AVX2_FN inline __m128i ClampFloor4(__m256d p, __m128i lo, __m128i hi) {
   __m128i i = _mm256_cvttpd_epi32(p);
-  const __m256d up = _mm256_cmp_pd(p, _mm256_cvtepi32_pd(i), _CMP_LT_OQ);
-  const __m256i packed = _mm256_permutevar8x32_epi32(_mm256_castpd_si256(up), _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7));
-  i = _mm_add_epi32(i, _mm256_castsi256_si128(packed));
+  i = _mm_add_epi32(i, NarrowMask(_mm256_cmp_pd(p, _mm256_cvtepi32_pd(i), _CMP_LT_OQ)));
   return _mm_min_epi32(_mm_max_epi32(i, lo), hi);
 }
 
@@ -398,10 +405,9 @@ ASAA_AVX2_FN inline __m128i ClampFloor4(__m256d p, __m128i lo, __m128i hi) {
 // rays with a segment added in order
 ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s, const std::vector<RayEnd>& ends,
                                 double merge_vox, RayFlags* rays, uint16_t* stamp, RayScratch* scratch) {
-  const bool s_inside = (s.array() >= win.origin.cast<double>().array()).all() &&
-                        (s.array() < (win.origin.array() + win.n).cast<double>()).all();
+  const bool s_inside = InWindow(win, s);
   __m256d vs[3], lo_s[3], hi_s[3];
-  __m128i wo[3], wlo[3], whi[3];
+  __m128i wo[3], whi[3];
   bool s_out[3];
   for (int a = 0; a < 3; ++a) {
     const double lo = win.origin[a], hi = win.origin[a] + win.n;
@@ -410,7 +416,6 @@ ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s
     hi_s[a] = _mm256_set1_pd(hi - s[a]);
     s_out[a] = s[a] < lo || s[a] >= hi;
     wo[a] = _mm_set1_epi32(win.origin[a]);
-    wlo[a] = wo[a];
     whi[a] = _mm_set1_epi32(win.origin[a] + win.n - 1);
   }
   const __m256d sign = _mm256_set1_pd(-0.0), deg = _mm256_set1_pd(kDegenerate), zero = _mm256_setzero_pd(),
@@ -474,8 +479,8 @@ ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s
     }
     // the segment's voxels, then DdaSetup's crossings
     for (int a = 0; a < 3; ++a) {
-      const __m128i first = ClampFloor4(_mm256_add_pd(vs[a], _mm256_mul_pd(t0, dir[a])), wlo[a], whi[a]);
-      const __m128i cfar = ClampFloor4(_mm256_add_pd(vs[a], _mm256_mul_pd(t1, dir[a])), wlo[a], whi[a]);
+      const __m128i first = ClampFloor4(_mm256_add_pd(vs[a], _mm256_mul_pd(t0, dir[a])), wo[a], whi[a]);
+      const __m128i cfar = ClampFloor4(_mm256_add_pd(vs[a], _mm256_mul_pd(t1, dir[a])), wo[a], whi[a]);
       const __m128i c = _mm_blendv_epi8(cfar, ei[a], inside);
       _mm_store_si128(reinterpret_cast<__m128i*>(F[a]), first);
       _mm_store_si128(reinterpret_cast<__m128i*>(C[a]), c);
@@ -493,9 +498,7 @@ ASAA_AVX2_FN void SetupRaysAvx2(const VoxelWindow& win, const Eigen::Vector3d& s
     _mm256_store_si256(reinterpret_cast<__m256i*>(MF), _mm256_castpd_si256(mfix));
     _mm256_store_si256(reinterpret_cast<__m256i*>(BAD), _mm256_castpd_si256(bad));
     _mm_store_si128(reinterpret_cast<__m128i*>(IN), inside);
-    const __m128i good = _mm_xor_si128(_mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
-                                           _mm256_castpd_si256(bad), _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7))),
-                                       none);
+    const __m128i good = _mm_xor_si128(NarrowMask(bad), none);
     for (int a = 0; a < 3; ++a) {
       const __m128i rc = _mm_sub_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(C[a])), wo[a]);
       const __m128i rf = _mm_sub_epi32(_mm_load_si128(reinterpret_cast<const __m128i*>(F[a])), wo[a]);
