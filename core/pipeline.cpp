@@ -359,14 +359,22 @@ void Pipeline::LiftPendingDetections() {
   }
 }
 
+void Pipeline::UpdateMapField() const {
+  if (!map_.DistanceFieldPending()) return;
+  const ModuleScope timed(timer_, Module::kMap, true, ScopeCall::kPartOfCalls);
+  map_.UpdateDistanceField();
+}
+
+const LocalMap& Pipeline::map() const {
+  UpdateMapField();
+  return map_;
+}
+
 void Pipeline::StepPlanner(double t_s) {
   if (!have_pose_ || !has_goal_) return;
-  {
-    // the distance field of the frames since the last plan, at once (the
-    // field is the same as one brought up to date after each frame)
-    const ModuleScope timed(timer_, Module::kMap, true, ScopeCall::kPartOfCalls);
-    map_.UpdateDistanceField();
-  }
+  // the distance field of the frames since the last plan, at once (the
+  // field is the same as one brought up to date after each frame)
+  UpdateMapField();
   const ModuleScope timed(timer_, Module::kPlanner);
   PlannerState s;
   s.p_W = pose_.p_WB;

@@ -183,10 +183,16 @@ class Pipeline {
   /// The published state at t_s (predictions for t_s).
   [[nodiscard]] RobotSnapshot Snapshot(double t_s) const;
   [[nodiscard]] const Sud& sud() const { return sud_; }
-  [[nodiscard]] const LocalMap& map() const { return map_; }
+  /// The map, its distance field first brought up to date with the frames
+  /// since the last plan, timed as the map's work (counted with its frames):
+  /// a reader outside the robot (a meter, a trace) sees what the planner
+  /// would, and the map's time stays whole whoever reads first.
+  [[nodiscard]] const LocalMap& map() const;
   [[nodiscard]] const Tracker& tracker() const { return tracker_; }
 
  private:
+  // the distance field of the frames since it was last brought up to date, timed as the map's
+  void UpdateMapField() const;
   // the camera pose from a body pose and a hinge angle
   Eigen::Isometry3d CameraPose(const PoseStamped& pose, double head_angle_rad) const;
   // the synced pose and head angle for an image stamp; false when unavailable

@@ -159,6 +159,8 @@ class LocalMap : public StaticDistance {
   /// changes are pending (the same field: it equals a full recomputation), so
   /// a caller may take the cost where it chooses; one thread at a time.
   void UpdateDistanceField() const;
+  /// Occupancy changes wait for the distance field (the next read or update does them).
+  [[nodiscard]] bool DistanceFieldPending() const { return field_.Pending(); }
   /// Recompute the distance field over the whole map.
   void RecomputeDistanceField();
   /// Tests: the plain code where the CPU has AVX2 kernels for the rays'

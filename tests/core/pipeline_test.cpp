@@ -217,6 +217,28 @@ TEST(Pipeline, StreamsInGiveAMapATrackAndAPathOut) {
   }
 }
 
+// a reader outside the robot (a meter) that reads the map before the planner
+// does brings the distance field up to date as the map's work: the map's
+// time stays whole, counted with its frames, whoever reads first
+TEST(Pipeline, AReadOfTheMapBeforeThePlannerIsTheMapsWork) {
+  Rig rig("asaa", 0.0);  // no goal: the planner never runs, the field waits
+  rig.RunTo(0.5);
+  ASSERT_GE(rig.robot().debug().depth_frames, 10);
+  ModuleTimer timer;
+  rig.robot().SetTimer(&timer);
+  timer.Start();
+  const LocalMap& map = rig.robot().map();  // the frames' changes, pending until now
+  const ModuleCpu read = timer.Stop();
+  EXPECT_FALSE(map.DistanceFieldPending());
+  const auto kMap = static_cast<std::size_t>(Module::kMap);
+  EXPECT_GT(read.module_cpu_s[kMap], 0.0);  // the field's update, on the map's account
+  EXPECT_EQ(read.calls[kMap], 0);            // not a call: counted with the frames
+  // nothing pending: a second read is no map work at all
+  timer.Start();
+  (void)rig.robot().map();
+  EXPECT_EQ(timer.Stop().module_cpu_s[kMap], 0.0);
+}
+
 // the target goes to the servo (body yaw held) or to the yaw setpoint
 // (hinge held at 0), each under the one rate limit
 TEST(Pipeline, TheGazeTargetReachesItsActuatorUnderTheRateLimit) {
