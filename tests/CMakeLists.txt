@@ -48,7 +48,7 @@ set_tests_properties(tools_arrows_fail PROPERTIES WILL_FAIL TRUE)
 add_test(NAME tools_arrows_catch
   COMMAND ${CMAKE_COMMAND} -DTOOLS_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data/arrows/tools -P ${PROJECT_SOURCE_DIR}/cmake/CheckCoreIsolation.cmake)
 set_tests_properties(tools_arrows_catch PROPERTIES PASS_REGULAR_EXPRESSION
-  "experiment/bad\\.hpp: #include <tools/report/stats\\.hpp>.*experiment/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*experiment/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*report/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*report/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*bench/bad\\.hpp: #include <tools/report/report\\.hpp>.*bench/bad\\.hpp: #include <tools/cli/commands\\.hpp>")
+  "experiment/bad\\.hpp: #include <tools/report/report\\.hpp>.*experiment/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*experiment/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*report/bad\\.hpp: #include <tools/bench/bench\\.hpp>.*report/bad\\.hpp: #include <tools/cli/commands\\.hpp>.*bench/bad\\.hpp: #include <tools/report/report\\.hpp>.*bench/bad\\.hpp: #include <tools/cli/commands\\.hpp>")
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/perception/perception.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/core/gaze/gaze.cmake)

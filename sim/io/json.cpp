@@ -79,7 +79,7 @@ std::string JsonObject::Inline() const {
   return s + "}";
 }
 
-std::map<std::string, std::string> ParseFlatJson(const std::string& text) {
+std::map<std::string, std::string> ParseFlatJson(const std::string& text, std::map<std::string, std::string>* nested) {
   std::map<std::string, std::string> out;
   std::size_t i = 0;
   auto skip = [&] {
@@ -119,6 +119,7 @@ std::map<std::string, std::string> ParseFlatJson(const std::string& text) {
       out[key] = read_string();
     } else if (text[i] == '[' || text[i] == '{') {
       // nested values are skipped (balanced brackets, strings respected)
+      const std::size_t start = i;
       int depth = 0;
       do {
         if (text[i] == '"') { read_string(); continue; }
@@ -126,6 +127,7 @@ std::map<std::string, std::string> ParseFlatJson(const std::string& text) {
         if (text[i] == ']' || text[i] == '}') --depth;
         ++i;
       } while (i < text.size() && depth > 0);
+      if (nested != nullptr) (*nested)[key] = text.substr(start, i - start);
     } else {
       const std::size_t start = i;
       while (i < text.size() && text[i] != ',' && text[i] != '}' && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;

@@ -53,7 +53,10 @@ class JsonObject {
 
 /// Reads an object of ours (as JsonObject::Lines writes it) into key -> the
 /// text of its value: strings unescaped, numbers and literals as written,
-/// nested lists and objects skipped. Throws std::runtime_error.
-[[nodiscard]] std::map<std::string, std::string> ParseFlatJson(const std::string& text);
+/// nested lists and objects skipped (their text, as written, into *nested
+/// when given: read an inner object with ParseFlatJson again). Throws
+/// std::runtime_error.
+[[nodiscard]] std::map<std::string, std::string> ParseFlatJson(
+    const std::string& text, std::map<std::string, std::string>* nested = nullptr);
 
 }  // namespace asaa::sim

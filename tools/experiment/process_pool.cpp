@@ -94,6 +94,8 @@ PoolExit ExitOf(const Running& job, int status, const struct rusage& ru,
   e.wait_status = status;
   e.wall_s = std::chrono::duration<double>(now - job.start).count();
   e.peak_rss_mb = static_cast<double>(ru.ru_maxrss) / 1024.0;  // ru_maxrss in KiB
+  const auto seconds = [](const struct timeval& tv) { return static_cast<double>(tv.tv_sec) + 1e-6 * static_cast<double>(tv.tv_usec); };
+  e.cpu_s = seconds(ru.ru_utime) + seconds(ru.ru_stime);
   for (const auto& [pid, other] : running) {
     e.running.emplace_back(other.item, std::chrono::duration<double>(now - other.start).count());
   }

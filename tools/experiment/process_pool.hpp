@@ -24,6 +24,7 @@ struct PoolExit {
   int wait_status = 0;
   double wall_s = 0.0;       // from its start to its end
   double peak_rss_mb = 0.0;  // its peak resident memory (MiB)
+  double cpu_s = 0.0;        // its user + system CPU time, start-up included (s)
   std::vector<std::pair<std::size_t, double>> running;  // the items still running: item, wall s so far
 };
 

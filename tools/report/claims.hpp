@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "tools/report/stats.hpp"
+#include "tools/experiment/stats.hpp"
 #include "tools/experiment/summary.hpp"
 
 namespace asaa::tools {

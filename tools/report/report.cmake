@@ -2,7 +2,6 @@
 # bootstrap statistics, the figures through report_figures.py, report.html and
 # the paper's claims). Links asaa_experiment only (the arrow report -> experiment).
 add_library(asaa_report STATIC
-  ${CMAKE_CURRENT_LIST_DIR}/stats.cpp
   ${CMAKE_CURRENT_LIST_DIR}/report.cpp
   ${CMAKE_CURRENT_LIST_DIR}/report_html.cpp
   ${CMAKE_CURRENT_LIST_DIR}/claims.cpp)

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tools/experiment/experiment_config.hpp"
-#include "tools/report/stats.hpp"
+#include "tools/experiment/stats.hpp"
 #include "tools/experiment/summary.hpp"
 
 namespace asaa::tools {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <cstdlib>
 #include <string>
@@ -63,6 +64,13 @@ TEST(Json, ReaderKeepsNumberTextAndSkipsNestedValues) {
   EXPECT_EQ(m.count("nested"), 0u);
   EXPECT_EQ(m.count("list"), 0u);
   EXPECT_EQ(m.at("after"), "2");
+  // the nested values' text, when asked for: an inner object reads the same way
+  std::map<std::string, std::string> nested;
+  EXPECT_EQ(ParseFlatJson(text, &nested), m);
+  ASSERT_EQ(nested.size(), 2u);
+  EXPECT_EQ(nested.at("nested"), "{\"a\": 1}");
+  EXPECT_EQ(nested.at("list"), "[\"a,b}\"]");
+  EXPECT_EQ(ParseFlatJson(nested.at("nested")).at("a"), "1");
   EXPECT_THROW((void)ParseFlatJson("[1]"), std::runtime_error);
   EXPECT_THROW((void)ParseFlatJson("{\"a\": 1,"), std::runtime_error);
 }

@@ -27,3 +27,7 @@ asaa_test(shipped_configs_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/shipped_configs
 asaa_test(tools_slurm_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/slurm_test.cpp LIBS asaa_experiment)
 # SubmitSlurm: its checks, a dry run, submissions through an sbatch stand-in
 asaa_test(tools_slurm_submit_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/slurm_submit_test.cpp LIBS asaa_experiment)
+# the paired bootstrap and sign-flip statistics (of report and bench)
+asaa_test(tools_stats_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/stats_test.cpp
+  ${PROJECT_SOURCE_DIR}/tools/experiment/stats.cpp)
+target_include_directories(tools_stats_test PRIVATE ${PROJECT_SOURCE_DIR})

@@ -61,6 +61,25 @@ TEST(ProcessPool, EveryItemEndsOnceWithItsStatusAndOutput) {
   EXPECT_LE(most_running, 2u);
 }
 
+// a child's CPU time is its own: a busy one-thread child used some, never
+// more than its wall time; a sleeping one almost none of its wall time
+TEST(ProcessPool, EachChildsCpuTimeIsItsOwn) {
+  const test::ScratchDir dir("process_pool_test_cpu");
+  std::map<std::size_t, PoolExit> exits;
+  PoolHooks hooks;
+  hooks.start = [&](std::size_t i) {
+    const std::string script = i == 0 ? "i=0; while [ $i -lt 100000 ]; do i=$((i+1)); done" : "sleep 0.4";
+    return PoolTask{{"/bin/sh", "-c", script}, dir / "out.txt", dir / "err.txt"};
+  };
+  hooks.ended = [&](std::size_t i, const PoolExit& e) { exits[i] = e; };
+  hooks.stopped = [&](std::size_t) { ADD_FAILURE() << "nothing was interrupted"; };
+  ASSERT_EQ(RunPool({0, 1}, 2, hooks), 0);
+  ASSERT_EQ(exits.size(), 2u);
+  EXPECT_GT(exits[0].cpu_s, 0.0);
+  EXPECT_LE(exits[0].cpu_s, exits[0].wall_s + 0.02);  // clocks of 10 ms ticks at worst
+  EXPECT_LT(exits[1].cpu_s, 0.5 * exits[1].wall_s);
+}
+
 TEST(ProcessPool, AnInterruptStopsTheRunningChildrenAndStartsNoMore) {
   const test::ScratchDir dir("process_pool_test_stop");
   std::set<std::size_t> started, stopped;

@@ -1,8 +1,5 @@
-# tests/tools/report: bootstrap statistics, the report, the paper's claims and
+# tests/tools/report: the report, the paper's claims and
 # report.html.
-asaa_test(tools_stats_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/stats_test.cpp
-  ${PROJECT_SOURCE_DIR}/tools/report/stats.cpp)
-target_include_directories(tools_stats_test PRIVATE ${PROJECT_SOURCE_DIR})
 asaa_test(tools_report_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/report_test.cpp LIBS asaa_report)
 # the paper's claims and their verdict rule; the report page's encoders
 asaa_test(tools_claims_test SOURCES ${CMAKE_CURRENT_LIST_DIR}/claims_test.cpp LIBS asaa_report)

@@ -1,6 +1,7 @@
 #pragma once
-// Statistics of a sweep: percentile bootstrap confidence intervals of a mean
-// and of the paired relative change between two paradigms on the same seeds.
+// Statistics of a sweep (and of `bench --against`): percentile bootstrap
+// confidence intervals of a mean and of the paired relative change between
+// two paradigms (or builds) on the same seeds.
 // Seeded and deterministic (std::mt19937_64, indices by modulo-free
 // rejection, so the same seed gives the same interval on every platform).
 

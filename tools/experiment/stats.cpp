@@ -1,4 +1,4 @@
-#include "tools/report/stats.hpp"
+#include "tools/experiment/stats.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Bootstrap intervals against exact enumeration of the bootstrap distribution.
 
-#include "tools/report/stats.hpp"
+#include "tools/experiment/stats.hpp"
 
 #include <algorithm>
 #include <cmath>
