@@ -67,8 +67,8 @@ PairRun ReadRun(const std::string& dir, double cpu_s) {
 // both builds fly the pair at once; each child's CPU time from the pool
 BenchPair FlyPair(const AgainstRequest& r, const std::string& scenario, int seed, const std::string& paradigm) {
   const std::string id = Stem(scenario) + "_" + paradigm + "_s" + std::to_string(seed);
-  const std::string self_exe = fs::read_symlink("/proc/self/exe").string();
-  const std::string bins[2] = {r.against, self_exe};
+  // this process's image even when the file is rebuilt during a long comparison
+  const std::string bins[2] = {r.against, "/proc/self/exe"};
   const std::string dirs[2] = {r.out + "/other/" + id, r.out + "/this/" + id};
   PoolExit exits[2];
   PoolHooks hooks;
@@ -84,7 +84,7 @@ BenchPair FlyPair(const AgainstRequest& r, const std::string& scenario, int seed
   for (std::size_t i = 0; i < 2; ++i) {
     const int st = exits[i].wait_status;
     if (!WIFEXITED(st) || WEXITSTATUS(st) != 0)
-      throw std::runtime_error("bench --against: " + bins[i] + " run " + scenario + " --seed " + std::to_string(seed) +
+      throw std::runtime_error("bench --against: " + (i == 0 ? r.against : std::string("this build")) + " run " + scenario + " --seed " + std::to_string(seed) +
                                " --paradigm " + paradigm + " failed (" +
                                (WIFEXITED(st) ? "exit " + std::to_string(WEXITSTATUS(st))
                                               : "signal " + std::to_string(WTERMSIG(st))) +
@@ -219,7 +219,7 @@ std::string AgainstTable(const std::vector<PairedRatio>& summaries, const Agains
                 "paired bootstrap 95%% interval, sign-flip p; CPU: the process's, start-up included)\n"
                 "%-24s %5s %9s %15s %27s %9s %25s %9s\n",
                 request.against.c_str(), request.seeds, sim::FormatDouble(request.seconds).c_str(), "scenario",
-                "pairs", "same out", "CPU s/sim s", "CPU ratio [95%]", "p", "map ms/frame ratio [95%]", "p");
+                "pairs", "same out", "CPU s/sim s", "CPU ratio [95%]", "p", "map/frame ratio [95%]", "p");
   std::string out = line;
   for (const PairedRatio& s : summaries) {
     char cpu[64], map[64];
@@ -227,7 +227,7 @@ std::string AgainstTable(const std::vector<PairedRatio>& summaries, const Agains
     std::snprintf(map, sizeof(map), "%.3f [%.3f, %.3f]", s.map.estimate, s.map.lo, s.map.hi);
     char ratio[64];
     std::snprintf(ratio, sizeof(ratio), "%.3f [%.3f, %.3f]", s.cpu.estimate, s.cpu.lo, s.cpu.hi);
-    std::snprintf(line, sizeof(line), "%-24s %5d %4d/%-4d %15s %27s %9.4f %25s %9.4f\n",
+    std::snprintf(line, sizeof(line), "%-24s %5d %4d/%-4d %15s %27s %9.2g %25s %9.2g\n",
                   s.scenario.c_str(), s.pairs, s.same_outcomes, s.pairs, cpu, ratio, s.cpu_test.p, map,
                   s.map_test.p);
     out += line;
