@@ -37,10 +37,12 @@ void CheckRequest(const AgainstRequest& r) {
   for (const std::string& s : r.scenarios) {
     if (!fs::is_regular_file(s, ec)) throw OptionError("--loops", "no such scenario file: " + s);
   }
-  const std::vector<std::string>& known = core::ParadigmNames();
   for (const std::string& p : r.paradigms) {
-    if (std::find(known.begin(), known.end(), p) == known.end())
-      throw OptionError("--paradigms", "unknown paradigm \"" + p + "\"");
+    try {
+      (void)core::ParseParadigm(p);
+    } catch (const std::invalid_argument& e) {
+      throw OptionError("--paradigms", e.what());
+    }
   }
   if (r.seeds < 1) throw OptionError("--pair-seeds", "expected at least 1 seed");
   if (!(r.seconds > 0.0)) throw OptionError("--pair-seconds", "expected a positive sim time");
@@ -48,10 +50,10 @@ void CheckRequest(const AgainstRequest& r) {
 
 std::string Stem(const std::string& scenario) { return fs::path(scenario).stem().string(); }
 
-// what the run in `dir` wrote, and its CPU time
-PairRun ReadRun(const std::string& dir, double cpu_s) {
+// what a run's metrics.json says, and its CPU time
+PairRun ReadRun(const std::string& metrics, double cpu_s) {
   std::map<std::string, std::string> nested;
-  const auto m = sim::ParseFlatJson(sim::ReadTextFile(dir + "/metrics.json"), &nested);
+  const auto m = sim::ParseFlatJson(metrics, &nested);
   PairRun r;
   r.cpu_s = cpu_s;
   r.sim_s = std::stod(m.at("sim_time_s"));
@@ -94,10 +96,11 @@ BenchPair FlyPair(const AgainstRequest& r, const std::string& scenario, int seed
   p.scenario = scenario;
   p.seed = seed;
   p.paradigm = paradigm;
-  p.other = ReadRun(dirs[0], exits[0].cpu_s);
-  p.self = ReadRun(dirs[1], exits[1].cpu_s);
-  p.differing = DifferingOutcomes(sim::ReadTextFile(dirs[0] + "/metrics.json"),
-                                  sim::ReadTextFile(dirs[1] + "/metrics.json"));
+  const std::string metrics[2] = {sim::ReadTextFile(dirs[0] + "/metrics.json"),
+                                  sim::ReadTextFile(dirs[1] + "/metrics.json")};
+  p.other = ReadRun(metrics[0], exits[0].cpu_s);
+  p.self = ReadRun(metrics[1], exits[1].cpu_s);
+  p.differing = DifferingOutcomes(metrics[0], metrics[1]);
   return p;
 }
 
@@ -213,14 +216,14 @@ std::vector<PairedRatio> SummarisePairs(const std::vector<BenchPair>& pairs) {
 }
 
 std::string AgainstTable(const std::vector<PairedRatio>& summaries, const AgainstRequest& request) {
+  std::string out = "this build against " + request.against + ", side by side (seeds 1-" +
+                    std::to_string(request.seeds) + ", at most " + sim::FormatDouble(request.seconds) +
+                    " s each; ratio this / other,\n"
+                    "paired bootstrap 95% interval, sign-flip p; CPU: the process's, start-up included)\n";
   char line[400];
-  std::snprintf(line, sizeof(line),
-                "this build against %s, side by side (seeds 1-%d, at most %s s each; ratio this / other,\n"
-                "paired bootstrap 95%% interval, sign-flip p; CPU: the process's, start-up included)\n"
-                "%-24s %5s %9s %15s %27s %9s %25s %9s\n",
-                request.against.c_str(), request.seeds, sim::FormatDouble(request.seconds).c_str(), "scenario",
-                "pairs", "same out", "CPU s/sim s", "CPU ratio [95%]", "p", "map/frame ratio [95%]", "p");
-  std::string out = line;
+  std::snprintf(line, sizeof(line), "%-24s %5s %9s %15s %27s %9s %25s %9s\n", "scenario", "pairs", "same out",
+                "CPU s/sim s", "CPU ratio [95%]", "p", "map/frame ratio [95%]", "p");
+  out += line;
   for (const PairedRatio& s : summaries) {
     char cpu[64], map[64];
     std::snprintf(cpu, sizeof(cpu), "%.4f -> %.4f", s.other_cpu_per_sim_s, s.self_cpu_per_sim_s);
@@ -263,10 +266,10 @@ void BenchAgainst(const AgainstRequest& request, std::ostream& os, std::ostream&
     }
   }
   const std::vector<PairedRatio> summaries = SummarisePairs(pairs);
+  const double load = std::max(load0, LoadAverage());
   os << AgainstTable(summaries, request);
-  os << "load average " << sim::FormatDouble(std::max(load0, LoadAverage())) << "; pairs in " << csv_path << "\n";
-  if (!request.json.empty())
-    sim::WriteFileAtomic(request.json, SummaryJson(summaries, request, std::max(load0, LoadAverage())));
+  os << "load average " << sim::FormatDouble(load) << "; pairs in " << csv_path << "\n";
+  if (!request.json.empty()) sim::WriteFileAtomic(request.json, SummaryJson(summaries, request, load));
 }
 
 }  // namespace asaa::tools
